@@ -1,0 +1,46 @@
+// hss_blob.h — the versioned little-endian `.hss` file: header (magic, version, options, τ, rig fingerprint),
+// permutations p and q, node table, arena of float32 generators; an xxhash64 checksum per section.
+// Layout and field list: docs/hss-blob.md. Loading memory-maps the file and validates everything; the returned
+// HssMatrix's arena points into the mapping (no copy). Same input and options → byte-identical file.
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+
+#include "core/hss_build.h"
+#include "core/hss_matrix.h"
+#include "core/rig.h"
+
+namespace fplay::core {
+
+/// Identifies the rig a blob was made from: V, T and a hash of n and B (xxhash64 of their float bytes).
+struct RigFingerprint {
+  std::uint32_t nVertices = 0;
+  std::uint32_t nTargets = 0;
+  std::uint64_t hash = 0;
+  bool operator==(const RigFingerprint& o) const {
+    return nVertices == o.nVertices && nTargets == o.nTargets && hash == o.hash;
+  }
+  bool operator!=(const RigFingerprint& o) const { return !(*this == o); }
+};
+RigFingerprint fingerprint(const Rig& rig);
+RigFingerprint fingerprint(const Positions& n, const Eigen::MatrixXf& B);
+
+struct HssBlob {
+  HssMatrix H;
+  HssOptions options;        ///< the options it was built with (τ, levels, banded mode, reorder method)
+  RigFingerprint rig;
+  std::uint32_t version = 0;
+};
+
+/// Writes atomically (file_io.h). Throws FileError naming the path.
+void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& options, const RigFingerprint& rig);
+
+/// Maps and validates. Throws FileError naming the path and what is wrong: bad magic, unsupported version,
+/// truncated (expected N bytes, got M), checksum mismatch in section S, inconsistent node table, ...
+HssBlob loadHssBlob(const std::string& path);
+
+/// Loads and also checks the fingerprint against `rig`; throws FileError("<path>: made for another rig: ...").
+HssBlob loadHssBlobFor(const std::string& path, const Rig& rig);
+
+}  // namespace fplay::core

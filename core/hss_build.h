@@ -1,0 +1,40 @@
+// hss_build.h — dense B (3V x T) → HSS H with permutations (paper 3.2), optionally banded Householder (Irving 2011).
+//
+// Each compression SVD is truncated at σ_i <= τ σ_1 of that block. Leaves: D_k = A(r_k,c_k), U_k from the SVD of
+// the off-diagonal block row A(r_k, ~c_k), V_k from the off-diagonal block column A(~r_k, c_k)ᵀ. Inner nodes
+// compress their block rows/columns seen through the children's bases (nested bases, see hss_matrix.h).
+// Error bound: documented in docs/hss.md and tested in tests/core/hss_build_test.cpp.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+
+#include "core/hss_matrix.h"
+#include "core/progress.h"
+#include "core/reorder.h"
+
+namespace fplay::core {
+
+enum class BandedMode { None, All, TransferOnly };  ///< which bases get the banded Householder form
+
+struct HssOptions {
+  float tau = 1e-3f;                ///< relative truncation tolerance per block (σ_i <= τ σ_1 dropped); >= 0
+  int levels = -1;                  ///< tree depth; -1 = hssLevels(V, T)
+  BandedMode banded = BandedMode::None;
+  ReorderOptions reorder;           ///< reordering applied first (method None keeps the input order)
+};
+
+/// Default tree depth: L = floor(log2(T)) capped so that leaves keep >= 16 vertices; >= 1 when T >= 2.
+int hssLevels(int nVertices, int nTargets);
+
+struct HssBuildTimings {
+  double reorderSeconds = 0, hssSeconds = 0, bandedSeconds = 0;  ///< the paper's Table 2 columns
+};
+
+/// Builds PHQ ≈ B. B: 3V x T (finite, else InvalidInput). Deterministic.
+HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options = HssOptions(),
+                   const Progress& progress = Progress(), HssBuildTimings* timings = nullptr);
+
+BandedMode parseBandedMode(const std::string& name);  ///< "none" | "all" | "transfer"
+std::string toString(BandedMode m);
+
+}  // namespace fplay::core

@@ -1,0 +1,129 @@
+// hss_matrix.h — the HSS representation H of a reordered rectangular blendshape matrix (paper 3.2, Fig. 3 and 5).
+//
+//   B ≈ P · H · Q        P: vertex permutation (3x3 identity blocks), Q: column permutation
+//   (Q w)_j = w[q[j]]    (P y) rows of original vertex p[i] = rows of permuted vertex i of y
+//
+// Tree: a binary tree whose leaves partition the permuted rows into consecutive row blocks r_k (whole vertices,
+// i.e. multiples of 3 rows) and the permuted columns into the same number of column blocks c_k. Block (r_k, c_k)
+// plays the diagonal. Every node k covers r_k / c_k = the union of its children's ranges. Each node has 0 or 2
+// children.
+//
+// Generators (the paper's notation, which stacks Chandrasekaran's R_a;R_b into the parent's U and W_a;W_b into V):
+//   leaf k:   D   = H(r_k, c_k)                      |r_k| x |c_k|
+//             U   column basis of H(r_k, ~c_k)         |r_k| x ku_k     (orthonormal columns)
+//             V   row basis of    H(~r_k, c_k)         |c_k| x kv_k     (orthonormal columns)
+//   inner p with children a = child(0), b = child(1):
+//             B01 = coupling of (r_a, c_b)             ku_a x kv_b      H(r_a,c_b) ≈ Û_a B01 V̂_bᵀ
+//             B10 = coupling of (r_b, c_a)             ku_b x kv_a      H(r_b,c_a) ≈ Û_b B10 V̂_aᵀ
+//             U   = [R_a; R_b] transfer               (ku_a + ku_b) x ku_p   Û_p = diag(Û_a, Û_b) U
+//             V   = [W_a; W_b] transfer               (kv_a + kv_b) x kv_p   V̂_p = diag(V̂_a, V̂_b) V
+//   root:     no U, V (0 x 0).
+//   where Û_k is the full-row basis of node k (leaf: U_k; inner: the product above).
+//
+// Matvec y = H x (hss_matvec.h):
+//   upSweep:   leaf g_k = V_kᵀ x(c_k);  inner g_p = V_pᵀ [g_a; g_b]
+//   downSweep: root f_root = 0 (empty); for inner p:  [f_a'; f_b'] = U_p f_p  (split ku_a | ku_b),
+//              f_a = f_a' + B01 g_b,  f_b = f_b' + B10 g_a
+//              leaf y(r_k) = D_k x(c_k) + U_k f_k
+//
+// Banded Householder form (Irving 2011, banded_householder.h): any node's U or V (m x n, m >= n) may be replaced
+// by G = H_1···H_n [I_n; 0] with reflectors H_i = I - tau_i v_i v_iᵀ, v_i nonzero only in rows i..i+m-n,
+// v_i[i] = 1 implicit, so G needs n(m-n) floats (+ n taus). The n x n rotation C with U = G C is absorbed into the
+// neighbouring generators at build time, so the matvec uses G exactly where it used U.
+//
+// Storage: every generator is a column-major float block inside one arena (HssMatrix::arena()), so a blob can be
+// memory-mapped and used without copying (hss_blob.h) and uploaded to the GPU in one transfer.
+#pragma once
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace fplay::core {
+
+/// A dense column-major block in the arena: rows x cols floats starting at arena()[offset].
+struct Block {
+  std::size_t offset = 0;
+  int rows = 0;
+  int cols = 0;
+  std::size_t size() const { return static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols); }
+  bool empty() const { return size() == 0; }
+};
+
+/// An m x n orthonormal basis in banded Householder form. `v` is an (m-n) x n block: column i holds reflector i's
+/// entries at rows i+1 .. i+m-n (its entry at row i is an implicit 1). `tau` is an n x 1 block of 2/(v_iᵀv_i).
+struct BandedBlock {
+  int m = 0;
+  int n = 0;
+  Block v;
+  Block tau;
+  bool empty() const { return n == 0; }
+};
+
+/// One node of H. Leaves use D, U, V; inner nodes use B01, B10, U, V. A basis is dense (U / V) or banded
+/// (Ub / Vb): uBanded / vBanded say which.
+struct HssNode {
+  int child[2] = {-1, -1};
+  int parent = -1;
+  int level = 0;            ///< root = 0
+  int row0 = 0, nRows = 0;  ///< scalar rows of the permuted matrix (row0 and nRows are multiples of 3)
+  int col0 = 0, nCols = 0;  ///< permuted columns
+
+  Block D;                  ///< leaf: nRows x nCols
+  Block U;                  ///< leaf: nRows x ku; inner: (ku_a + ku_b) x ku; root: empty
+  Block V;                  ///< leaf: nCols x kv; inner: (kv_a + kv_b) x kv; root: empty
+  Block B01;                ///< inner: ku(child0) x kv(child1)
+  Block B10;                ///< inner: ku(child1) x kv(child0)
+  BandedBlock Ub, Vb;       ///< banded replacements of U / V
+  bool uBanded = false, vBanded = false;
+
+  bool isLeaf() const { return child[0] < 0; }
+  int ku() const { return uBanded ? Ub.n : U.cols; }  ///< rank of this node's row basis
+  int kv() const { return vBanded ? Vb.n : V.cols; }  ///< rank of this node's column basis
+};
+
+/// H plus the permutations. nodes[0] is the root; children come after their parent; levels[l] lists the node
+/// indices of level l (independent work in either sweep).
+class HssMatrix {
+ public:
+  int nRows = 0;                   ///< 3V
+  int nCols = 0;                   ///< T
+  std::vector<int> p;              ///< V entries: permuted vertex i is original vertex p[i]
+  std::vector<int> q;              ///< T entries: permuted column j is original column q[j]
+  std::vector<HssNode> nodes;
+  std::vector<std::vector<int>> levels;
+  float tau = 0.0f;                ///< truncation tolerance it was built with
+
+  const HssNode& root() const { return nodes[0]; }
+  int nLevels() const { return static_cast<int>(levels.size()); }
+
+  // ---- arena ------------------------------------------------------------------------------------------------
+  const float* arena() const { return arena_; }
+  std::size_t arenaFloats() const { return arenaFloats_; }
+  /// A view of a block (valid while this HssMatrix, or a copy sharing its storage, lives).
+  Eigen::Map<const Eigen::MatrixXf> map(const Block& b) const {
+    return Eigen::Map<const Eigen::MatrixXf>(arena_ + b.offset, b.rows, b.cols);
+  }
+  /// Appends a matrix to the owned arena (build time only) and returns its block. Invalidates earlier map()s.
+  /// Copies of an HssMatrix share its storage (cheap to copy, immutable after build).
+  Block append(const Eigen::Ref<const Eigen::MatrixXf>& m);
+  /// Reserves arena capacity (floats) before a sequence of append()s.
+  void reserveArena(std::size_t nFloats);
+  /// Uses external storage (e.g. a memory-mapped blob): `keepAlive` owns the memory `data` points into.
+  void adoptArena(std::shared_ptr<const void> keepAlive, const float* data, std::size_t nFloats);
+
+  /// Payload bytes as the paper's Table 1 counts them: every generator float (D, U/V or banded tails + taus,
+  /// B01, B10) plus the permutations p, q as 32-bit ints.
+  std::size_t storageBytes() const;
+  /// Throws InvalidInput naming the node and field when shapes, ranges or arena offsets are inconsistent.
+  void validate() const;
+
+ private:
+  std::shared_ptr<std::vector<float>> owned_;  ///< build-time storage (also held by keepAlive_)
+  std::shared_ptr<const void> keepAlive_;
+  const float* arena_ = nullptr;
+  std::size_t arenaFloats_ = 0;
+};
+
+}  // namespace fplay::core

@@ -1,0 +1,11 @@
+# fplay_gpu: CUDA evaluators (one .cuh/.cu pair per op). Built when CUDA is available (FPLAY_WITH_CUDA).
+if(NOT FPLAY_HAVE_CUDA)
+  return()
+endif()
+file(GLOB FPLAY_GPU_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cu ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(fplay_gpu STATIC ${FPLAY_GPU_SOURCES})
+target_include_directories(fplay_gpu PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(fplay_gpu PUBLIC fplay_core CUDA::cudart)
+target_compile_definitions(fplay_gpu PUBLIC FPLAY_HAVE_CUDA=1)
+set_target_properties(fplay_gpu PROPERTIES CUDA_SEPARABLE_COMPILATION OFF POSITION_INDEPENDENT_CODE ON)
+target_compile_options(fplay_gpu PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -Xcompiler=-Wall>)

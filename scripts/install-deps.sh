@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# install-deps.sh — installs every FacePlay build/test dependency from Debian 12 packages.
+# Idempotent; needs root (or sudo). The CUDA toolkit is optional and is taken from the machine
+# (/usr/local/cuda) when present; without it the build is CPU-only.
+set -euo pipefail
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+PKGS=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev libnlopt-cxx-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
+  libcli11-dev libxxhash-dev libtinyobjloader-dev libmetis-dev
+  catch2
+  libglfw3-dev libglm-dev libimgui-dev libepoxy-dev
+  libegl-dev libgl-dev libegl1-mesa-dev libgl1-mesa-dri libegl-mesa0 libgles-dev
+  xvfb xauth xz-utils
+)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "install-deps: all ${#PKGS[@]} packages present"
+fi

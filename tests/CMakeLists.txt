@@ -1,0 +1,47 @@
+# Tests: Catch2 v2 (Debian's catch2). One executable per group; one CTest entry per test source file, run with
+# Catch's filename tags (-# "[#file]") and --warn NoTests so a file whose tests do not run fails.
+#   core/   fplay_tests_core    no data, no GPU (also run under ASan+UBSan in CI), label "core"
+#   shared/ fplay_tests_shared  reads ../shared (ICT-FaceKit, Live Link CSVs); exits 77 = SKIPPED when absent
+#   app/    fplay_tests_app     player / renderer / CLI end-to-end (Xvfb, EGL); built with FPLAY_BUILD_APP
+#   gpu/    fplay_tests_gpu     CUDA vs CPU reference; exits 77 = SKIPPED without a CUDA device
+find_package(Catch2 2 REQUIRED)
+
+function(fplay_test_group group exe main)
+  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${group}/*_test.cpp)
+  if(NOT _srcs)
+    return()
+  endif()
+  add_executable(${exe} ${main} ${_srcs} ${ARGN})
+  target_include_directories(${exe} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${exe} PRIVATE Catch2::Catch2 fplay_core fplay_warnings nlohmann_json::nlohmann_json)
+  target_compile_definitions(${exe} PRIVATE
+    FPLAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    FPLAY_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    FPLAY_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/_test_tmp"
+    FPLAY_SHARED_DIR="${FPLAY_SHARED_DIR}"
+    FPLAY_ICT_DIR="${FPLAY_ICT_DIR}"
+    FPLAY_LIVELINK_DIR="${FPLAY_LIVELINK_DIR}")
+  foreach(_src ${_srcs})
+    get_filename_component(_name ${_src} NAME_WE)
+    add_test(NAME ${group}.${_name} COMMAND ${exe} "-#" "[#${_name}]" --warn NoTests)
+    set_tests_properties(${group}.${_name} PROPERTIES LABELS ${group} SKIP_RETURN_CODE 77)
+  endforeach()
+endfunction()
+
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/_test_tmp)
+fplay_test_group(core fplay_tests_core main_core.cpp)
+fplay_test_group(shared fplay_tests_shared main_shared.cpp)
+if(TARGET fplay_tests_shared)
+  target_compile_definitions(fplay_tests_shared PRIVATE FPLAY_FACEPACK_EXE="$<TARGET_FILE:facepack>")
+  add_dependencies(fplay_tests_shared facepack)
+endif()
+if(FPLAY_BUILD_APP AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
+  add_subdirectory(app)
+endif()
+if(FPLAY_HAVE_CUDA AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/CMakeLists.txt)
+  add_subdirectory(gpu)
+endif()
+# CLI end-to-end tests that need only facepack (bad input, exit codes) live in tests/cli/CMakeLists.txt.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+  add_subdirectory(cli)
+endif()
