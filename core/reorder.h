@@ -32,6 +32,12 @@ struct Reordering {
   double crossingAfter = 0.0;   ///< same, after reordering
 };
 
+/// The one split rule shared by reorder(), crossingWeight() and the HSS tree (hss_build.cpp): a range of n items
+/// (vertices of a node's row range, or columns of its column range) splits into a first half (child(0)) of
+/// splitPoint(n) = floor(n / 2) items and a second half (child(1)) of n - splitPoint(n) items. Recursing this on
+/// rows and columns independently for `levels` levels gives the 2^levels leaf blocks (r_k, c_k).
+inline int splitPoint(int n) { return n / 2; }
+
 /// A(v,j) = ‖B(3v..3v+2, j)‖: V x T. B is 3V x T.
 Eigen::MatrixXf blockNorms(const Eigen::MatrixXf& B);
 
