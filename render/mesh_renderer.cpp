@@ -1,0 +1,50 @@
+// mesh_renderer.cpp — GL state and uniforms for the three shading paths.
+#include "render/mesh_renderer.h"
+
+#include <epoxy/gl.h>
+
+#include "render/gl_check.h"
+#include "render/render_shaders.h"
+#include "render/shader_program.h"
+
+namespace fplay::render {
+
+MeshRenderer::MeshRenderer()
+    : program_(std::make_unique<ShaderProgram>("mesh_renderer", shaders::mesh_renderer_vert,
+                                               shaders::mesh_renderer_frag)) {}
+
+MeshRenderer::~MeshRenderer() = default;
+
+void MeshRenderer::draw(const VertexBuffers& mesh, const OrbitCamera& camera, int width, int height,
+                        const DrawOptions& o) const {
+  glViewport(0, 0, width, height);
+  glClearColor(o.background.x(), o.background.y(), o.background.z(), 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glDisable(GL_SCISSOR_TEST);
+  const Eigen::Matrix4f mv = camera.view();
+  const Eigen::Matrix3f nm = mv.topLeftCorner<3, 3>().inverse().transpose();
+  program_->use();
+  program_->set("uModelView", mv);
+  program_->set("uProjection", camera.projection(float(width) / float(height > 0 ? height : 1)));
+  program_->set("uNormalMatrix", nm);
+  program_->set("uMode", o.mode == ShadingMode::Heatmap ? 2 : 0);
+  program_->set("uBaseColor", o.baseColor);
+  program_->set("uHeatMax", o.heatMax);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.0f, 1.0f);
+  mesh.drawTriangles();
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  if (o.wireframe) {
+    program_->set("uMode", 1);
+    program_->set("uBaseColor", o.wireColor);
+    mesh.drawEdges();
+  }
+  glUseProgram(0);
+  glCheck("MeshRenderer::draw");
+}
+
+}  // namespace fplay::render

@@ -1,0 +1,138 @@
+// vertex_buffers.cpp — VAO/VBO setup, per-frame mapping, wireframe edge extraction.
+#include "render/vertex_buffers.h"
+
+#include <epoxy/gl.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "core/error.h"
+#include "render/gl_check.h"
+
+namespace fplay::render {
+
+VertexBuffers::VertexBuffers(int nVertices, const core::Triangles& triangles)
+    : nVertices_(nVertices), nTriangles_(static_cast<int>(triangles.rows())) {
+  if (nVertices <= 0) throw InvalidInput("VertexBuffers: nVertices: expected > 0, got " + std::to_string(nVertices));
+  std::vector<std::uint64_t> edges;
+  edges.reserve(3 * static_cast<std::size_t>(nTriangles_));
+  for (int f = 0; f < nTriangles_; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = triangles(f, k), b = triangles(f, (k + 1) % 3);
+      if (a < 0 || a >= nVertices)
+        throw InvalidInput("VertexBuffers: triangle " + std::to_string(f) + ": vertex index: expected 0.." +
+                           std::to_string(nVertices - 1) + ", got " + std::to_string(a));
+      edges.push_back((std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b)));
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::vector<std::uint32_t> edgeIdx;
+  edgeIdx.reserve(2 * edges.size());
+  for (std::uint64_t e : edges) {
+    edgeIdx.push_back(std::uint32_t(e >> 32));
+    edgeIdx.push_back(std::uint32_t(e & 0xffffffffu));
+  }
+  nEdges_ = static_cast<int>(edges.size());
+
+  glGenVertexArrays(1, &vao_);
+  glBindVertexArray(vao_);
+  const GLsizeiptr v3 = GLsizeiptr(sizeof(float)) * 3 * nVertices;
+  auto makeVbo = [&](unsigned& vbo, GLsizeiptr bytes, GLuint attrib, GLint comps) {
+    glGenBuffers(1, &vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo);
+    glBufferData(GL_ARRAY_BUFFER, bytes, nullptr, GL_DYNAMIC_DRAW);
+    glVertexAttribPointer(attrib, comps, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glEnableVertexAttribArray(attrib);
+  };
+  makeVbo(vboPositions_, v3, 0, 3);
+  makeVbo(vboNormals_, v3, 1, 3);
+  makeVbo(vboScalars_, GLsizeiptr(sizeof(float)) * nVertices, 2, 1);
+  {  // zero scalars so an unset heatmap draws as "no error"
+    std::vector<float> zeros(static_cast<std::size_t>(nVertices), 0.0f);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(sizeof(float)) * nVertices, zeros.data());
+  }
+  glGenBuffers(1, &eboTriangles_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, eboTriangles_);
+  std::vector<std::uint32_t> tri(triangles.data(), triangles.data() + 3 * static_cast<std::size_t>(nTriangles_));
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(tri.size() * 4), tri.data(), GL_STATIC_DRAW);
+  glGenBuffers(1, &eboEdges_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, eboEdges_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(edgeIdx.size() * 4), edgeIdx.data(), GL_STATIC_DRAW);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, eboTriangles_);  // the VAO's default index buffer
+  glBindVertexArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  glCheck("VertexBuffers: allocate");
+}
+
+VertexBuffers::~VertexBuffers() {
+  const GLuint bufs[] = {vboPositions_, vboNormals_, vboScalars_, eboTriangles_, eboEdges_};
+  glDeleteBuffers(5, bufs);
+  glDeleteVertexArrays(1, &vao_);
+}
+
+HostVertexView VertexBuffers::mapHost(bool withScalars) {
+  const GLbitfield access = GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT;
+  const GLsizeiptr v3 = GLsizeiptr(sizeof(float)) * 3 * nVertices_;
+  HostVertexView v;
+  v.nVertices = nVertices_;
+  glBindBuffer(GL_ARRAY_BUFFER, vboPositions_);
+  v.positions = static_cast<float*>(glMapBufferRange(GL_ARRAY_BUFFER, 0, v3, access));
+  glBindBuffer(GL_ARRAY_BUFFER, vboNormals_);
+  v.normals = static_cast<float*>(glMapBufferRange(GL_ARRAY_BUFFER, 0, v3, access));
+  mappedScalars_ = withScalars;
+  if (withScalars) {
+    glBindBuffer(GL_ARRAY_BUFFER, vboScalars_);
+    v.scalars = static_cast<float*>(glMapBufferRange(GL_ARRAY_BUFFER, 0, GLsizeiptr(sizeof(float)) * nVertices_, access));
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  if (!v.positions || !v.normals || (withScalars && !v.scalars)) {
+    unmapHost();
+    glCheck("VertexBuffers::mapHost");
+    throw GlError("VertexBuffers::mapHost: glMapBufferRange returned null");
+  }
+  return v;
+}
+
+void VertexBuffers::unmapHost() {
+  glBindBuffer(GL_ARRAY_BUFFER, vboPositions_);
+  glUnmapBuffer(GL_ARRAY_BUFFER);
+  glBindBuffer(GL_ARRAY_BUFFER, vboNormals_);
+  glUnmapBuffer(GL_ARRAY_BUFFER);
+  if (mappedScalars_) {
+    glBindBuffer(GL_ARRAY_BUFFER, vboScalars_);
+    glUnmapBuffer(GL_ARRAY_BUFFER);
+  }
+  mappedScalars_ = false;
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+}
+
+void VertexBuffers::upload(const float* positions, const float* normals, const float* scalars) {
+  const GLsizeiptr v3 = GLsizeiptr(sizeof(float)) * 3 * nVertices_;
+  glBindBuffer(GL_ARRAY_BUFFER, vboPositions_);
+  glBufferSubData(GL_ARRAY_BUFFER, 0, v3, positions);
+  glBindBuffer(GL_ARRAY_BUFFER, vboNormals_);
+  glBufferSubData(GL_ARRAY_BUFFER, 0, v3, normals);
+  if (scalars) {
+    glBindBuffer(GL_ARRAY_BUFFER, vboScalars_);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(sizeof(float)) * nVertices_, scalars);
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+}
+
+void VertexBuffers::drawTriangles() const {
+  glBindVertexArray(vao_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, eboTriangles_);
+  glDrawElements(GL_TRIANGLES, 3 * nTriangles_, GL_UNSIGNED_INT, nullptr);
+  glBindVertexArray(0);
+}
+
+void VertexBuffers::drawEdges() const {
+  glBindVertexArray(vao_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, eboEdges_);
+  glDrawElements(GL_LINES, 2 * nEdges_, GL_UNSIGNED_INT, nullptr);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, eboTriangles_);
+  glBindVertexArray(0);
+}
+
+}  // namespace fplay::render

@@ -1,0 +1,43 @@
+// vertex_buffers.h — the GL vertex data of one mesh: a VAO with three VBOs (positions: attribute 0, vec3; normals:
+// attribute 1, vec3; heatmap scalars: attribute 2, float) and two index buffers (triangles, unique edges for the
+// wireframe). Positions/normals/scalars are GL_DYNAMIC_DRAW, rewritten every frame by a FrameEvaluator through the
+// VertexSink interface (glMapBufferRange with GL_MAP_INVALIDATE_BUFFER_BIT, or CUDA–GL interop on glBuffers()).
+// Memory: 28 bytes per vertex + 12 per triangle + 8 per edge. Needs a current GL 3.3 context for every call.
+#pragma once
+#include <Eigen/Core>
+
+#include "core/rig.h"
+#include "render/vertex_sink.h"
+
+namespace fplay::render {
+
+class VertexBuffers final : public VertexSink {
+ public:
+  /// Allocates buffers for V vertices and uploads the triangle and edge indices. Throws InvalidInput for an index
+  /// outside [0, V), GlError on a GL failure.
+  VertexBuffers(int nVertices, const core::Triangles& triangles);
+  ~VertexBuffers() override;
+  VertexBuffers(const VertexBuffers&) = delete;
+  VertexBuffers& operator=(const VertexBuffers&) = delete;
+
+  int nVertices() const override { return nVertices_; }
+  int nTriangles() const { return nTriangles_; }
+  int nEdges() const { return nEdges_; }
+  HostVertexView mapHost(bool withScalars) override;
+  void unmapHost() override;
+  GlBufferNames glBuffers() const override { return {vboPositions_, vboNormals_, vboScalars_}; }
+
+  /// Whole-buffer uploads (glBufferSubData) — the alternative to mapHost for callers that already hold the data.
+  void upload(const float* positions, const float* normals, const float* scalars = nullptr);
+
+  /// Binds the VAO; drawTriangles / drawEdges issue the draw call (the caller has bound a program).
+  void drawTriangles() const;
+  void drawEdges() const;
+
+ private:
+  int nVertices_ = 0, nTriangles_ = 0, nEdges_ = 0;
+  unsigned vao_ = 0, vboPositions_ = 0, vboNormals_ = 0, vboScalars_ = 0, eboTriangles_ = 0, eboEdges_ = 0;
+  bool mappedScalars_ = false;
+};
+
+}  // namespace fplay::render

@@ -1,0 +1,19 @@
+// mesh_renderer.vert — MeshRenderer (render/mesh_renderer.h): positions/normals from VertexBuffers, view-space
+// lighting inputs, and the per-vertex heatmap scalar (attribute 2, mesh units).
+#version 330 core
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aNormal;
+layout(location = 2) in float aScalar;
+uniform mat4 uModelView;
+uniform mat4 uProjection;
+uniform mat3 uNormalMatrix;
+out vec3 vViewPos;
+out vec3 vViewNormal;
+out float vScalar;
+void main() {
+  vec4 p = uModelView * vec4(aPosition, 1.0);
+  vViewPos = p.xyz;
+  vViewNormal = uNormalMatrix * aNormal;
+  vScalar = aScalar;
+  gl_Position = uProjection * p;
+}
