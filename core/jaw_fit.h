@@ -12,6 +12,7 @@
 // Each fitted target's B column is then replaced by its residual  b_v − (LBS(n_v) − n_v)  with the jaw at that
 // target alone (open = 1, or side = ±1, or fwd = 1), so LBS(n + B f(x)) reproduces the original target at
 // x = e_target up to the second-order cross term s(T − I)b_residual.
+// RMS values are over the (vertex, target) pairs the original targets move (‖b_v‖ > 1e-6 mesh units).
 // Cost: O(V) per jaw target (plus a 3x3 SVD).
 #pragma once
 #include "core/rig.h"
@@ -29,6 +30,8 @@ struct JawFitReport {
   float openAngle = 0;                     ///< radians
   float rmsBefore = 0, maxBefore = 0;      ///< ‖b_v‖ of the original targets: the error with no jaw at all
   float rmsAfter = 0, maxAfter = 0;        ///< ‖LBS(n) − (n + b)‖: what the joint alone misses (= residuals)
+  float rmsRebuilt = 0, maxRebuilt = 0;    ///< ‖LBS(n + r) − (n + b)‖ at x = e_target: the fitted rig's error
+  int nMoving = 0;                         ///< vertex-target pairs the RMS values average over (‖b_v‖ > 1e-6)
 };
 
 /// Fits rig.jaw from the targets named jawOpen (required), jawLeft/jawRight, jawForward (optional), sets the

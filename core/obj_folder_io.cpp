@@ -1,0 +1,236 @@
+// obj_folder_io.cpp — a Rig from a folder of same-topology OBJs (layout and conventions: obj_folder_io.h).
+#include "core/obj_folder_io.h"
+
+#include <tiny_obj_loader.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "core/error.h"
+
+namespace fplay::core {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+/// One parsed OBJ. Errors are stored (not thrown) so the parse can run inside an OpenMP loop.
+struct ObjData {
+  std::vector<float> v;        ///< 3 per vertex
+  std::vector<float> vt;       ///< 2 per texcoord
+  std::vector<int> faceSizes;  ///< corners per face
+  std::vector<int> vidx, tidx; ///< per corner
+  std::string error;           ///< non-empty on failure (FileError message)
+  std::string invalid;         ///< non-empty on bad content (InvalidInput message)
+};
+
+void parseObj(const std::string& path, bool topology, ObjData& out) {
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = false;
+  config.vertex_color = false;
+  config.mtl_search_path = "";
+  tinyobj::ObjReader reader;
+  // Material files are irrelevant to a rig: parse from a string so tinyobjloader never opens the .mtl.
+  std::string text;
+  {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) {
+      out.error = path + ": cannot open: " + std::strerror(errno);
+      return;
+    }
+    std::fseek(f, 0, SEEK_END);
+    const long size = std::ftell(f);
+    std::fseek(f, 0, SEEK_SET);
+    text.resize(static_cast<size_t>(std::max(0L, size)));
+    const size_t got = text.empty() ? 0 : std::fread(&text[0], 1, text.size(), f);
+    std::fclose(f);
+    if (got != text.size()) {
+      out.error = path + ": read " + std::to_string(got) + " of " + std::to_string(text.size()) + " bytes";
+      return;
+    }
+  }
+  if (!reader.ParseFromString(text, "", config)) {
+    std::string e = reader.Error();
+    while (!e.empty() && (e.back() == '\n' || e.back() == '\r')) e.pop_back();
+    out.error = path + ": cannot parse OBJ: " + (e.empty() ? std::string("unknown error") : e);
+    return;
+  }
+  const auto& attrib = reader.GetAttrib();
+  out.v.assign(attrib.vertices.begin(), attrib.vertices.end());
+  for (size_t i = 0; i < out.v.size(); ++i)
+    if (!std::isfinite(out.v[i])) {
+      out.invalid = path + ": vertex " + std::to_string(i / 3) + ": expected finite coordinates, got " +
+                    (std::isnan(out.v[i]) ? "NaN" : "Inf");
+      return;
+    }
+  if (!topology) return;
+  out.vt.assign(attrib.texcoords.begin(), attrib.texcoords.end());
+  for (const auto& shape : reader.GetShapes()) {
+    const auto& mesh = shape.mesh;
+    for (unsigned char fv : mesh.num_face_vertices) out.faceSizes.push_back(fv);
+    for (const auto& idx : mesh.indices) {
+      out.vidx.push_back(idx.vertex_index);
+      out.tidx.push_back(idx.texcoord_index);
+    }
+  }
+}
+
+}  // namespace
+
+bool isIctFolder(const std::string& dir) { return fs::exists(fs::path(dir) / "generic_neutral_mesh.obj"); }
+
+Rig loadObjFolder(const std::string& dir, const Progress& progress) {
+  const fs::path root(dir);
+  if (!fs::is_directory(root)) throw FileError(dir + ": expected a folder of OBJ files, not found or not a folder");
+  std::vector<std::string> objs;
+  for (const auto& e : fs::directory_iterator(root))
+    if (e.is_regular_file() && lower(e.path().extension().string()) == ".obj") objs.push_back(e.path().filename().string());
+  if (objs.empty()) throw FileError(dir + ": expected OBJ files in the folder, found none");
+
+  // ---- neutral / targets / identities ----
+  std::string neutral;
+  for (const char* n : {"generic_neutral_mesh.obj", "neutral.obj"})
+    if (std::find(objs.begin(), objs.end(), n) != objs.end() && neutral.empty()) neutral = n;
+  if (neutral.empty()) {
+    std::vector<std::string> cands;
+    for (const auto& o : objs)
+      if (lower(o).find("neutral") != std::string::npos) cands.push_back(o);
+    if (cands.size() != 1)
+      throw FileError(dir + ": expected one neutral OBJ (generic_neutral_mesh.obj, neutral.obj or a name containing "
+                            "\"neutral\"), found " + std::to_string(cands.size()));
+    neutral = cands[0];
+  }
+  std::vector<std::string> targets, identities;
+  for (const auto& o : objs) {
+    if (o == neutral) continue;
+    const std::string l = lower(o);
+    const bool isIdentity = l.rfind("identity", 0) == 0 && l.size() > 12 &&
+                            std::all_of(l.begin() + 8, l.end() - 4, [](unsigned char c) { return std::isdigit(c); });
+    (isIdentity ? identities : targets).push_back(o);
+  }
+  std::sort(targets.begin(), targets.end(), [](const std::string& a, const std::string& b) {
+    const std::string la = lower(a), lb = lower(b);
+    return la != lb ? la < lb : a < b;
+  });
+  std::sort(identities.begin(), identities.end(), [](const std::string& a, const std::string& b) {
+    return std::stol(a.substr(8)) < std::stol(b.substr(8));
+  });
+
+  // ---- parse all in parallel ----
+  std::vector<std::string> files;
+  files.push_back(neutral);
+  files.insert(files.end(), targets.begin(), targets.end());
+  files.insert(files.end(), identities.begin(), identities.end());
+  const int nFiles = static_cast<int>(files.size());
+  std::vector<ObjData> data(files.size());
+  std::atomic<int> done{0};
+  const std::string stage = "import OBJ folder";
+  report(progress, stage, 0.0);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int i = 0; i < nFiles; ++i) {
+    parseObj((root / files[static_cast<size_t>(i)]).string(), i == 0, data[static_cast<size_t>(i)]);
+    const int d = ++done;
+#pragma omp critical(fplay_obj_progress)
+    report(progress, stage, 0.95 * d / nFiles);
+  }
+  for (int i = 0; i < nFiles; ++i) {
+    if (!data[static_cast<size_t>(i)].error.empty()) throw FileError(data[static_cast<size_t>(i)].error);
+    if (!data[static_cast<size_t>(i)].invalid.empty()) throw InvalidInput(data[static_cast<size_t>(i)].invalid);
+  }
+
+  // ---- neutral topology ----
+  const ObjData& n0 = data[0];
+  const std::string neutralPath = (root / neutral).string();
+  const Eigen::Index V = static_cast<Eigen::Index>(n0.v.size() / 3);
+  if (V == 0) throw FileError(neutralPath + ": expected vertices, found none");
+  Rig rig;
+  rig.name = isIctFolder(dir) ? "ICT-FaceKit" : root.filename().string();
+  if (rig.name.empty()) rig.name = root.parent_path().filename().string();
+  rig.n.resize(V, 3);
+  std::memcpy(rig.n.data(), n0.v.data(), n0.v.size() * sizeof(float));
+  std::vector<int> tris;
+  size_t corner = 0;
+  for (size_t f = 0; f < n0.faceSizes.size(); ++f) {
+    const int k = n0.faceSizes[f];
+    for (int c = 0; c < k; ++c) {
+      const int vi = n0.vidx[corner + static_cast<size_t>(c)];
+      if (vi < 0 || vi >= V)
+        throw FileError(neutralPath + ": face " + std::to_string(f) + ": vertex index " + std::to_string(vi + 1) +
+                        " out of range [1, " + std::to_string(V) + "]");
+    }
+    for (int c = 1; c + 1 < k; ++c) {
+      tris.push_back(n0.vidx[corner]);
+      tris.push_back(n0.vidx[corner + static_cast<size_t>(c)]);
+      tris.push_back(n0.vidx[corner + static_cast<size_t>(c) + 1]);
+    }
+    corner += static_cast<size_t>(k);
+  }
+  rig.triangles.resize(static_cast<Eigen::Index>(tris.size() / 3), 3);
+  if (!tris.empty()) std::memcpy(rig.triangles.data(), tris.data(), tris.size() * sizeof(int));
+
+  // UVs: one per vertex when every corner of the vertex agrees.
+  if (!n0.vt.empty()) {
+    std::vector<int> tOf(static_cast<size_t>(V), -1);
+    bool ok = true;
+    const size_t nT = n0.vt.size() / 2;
+    for (size_t c = 0; c < n0.vidx.size() && ok; ++c) {
+      const int v = n0.vidx[c], t = n0.tidx[c];
+      if (t < 0 || static_cast<size_t>(t) >= nT) {
+        ok = false;
+        break;
+      }
+      int& cur = tOf[static_cast<size_t>(v)];
+      if (cur < 0) {
+        cur = t;
+      } else if (cur != t && (n0.vt[2 * static_cast<size_t>(cur)] != n0.vt[2 * static_cast<size_t>(t)] ||
+                              n0.vt[2 * static_cast<size_t>(cur) + 1] != n0.vt[2 * static_cast<size_t>(t) + 1])) {
+        ok = false;
+      }
+    }
+    if (ok && std::all_of(tOf.begin(), tOf.end(), [](int t) { return t >= 0; })) {
+      rig.uv.resize(V, 2);
+      for (Eigen::Index v = 0; v < V; ++v) {
+        rig.uv(v, 0) = n0.vt[2 * static_cast<size_t>(tOf[static_cast<size_t>(v)])];
+        rig.uv(v, 1) = n0.vt[2 * static_cast<size_t>(tOf[static_cast<size_t>(v)]) + 1];
+      }
+    }
+  }
+
+  // ---- deltas ----
+  auto deltas = [&](size_t fileIndex, float* dst) {
+    const ObjData& d = data[fileIndex];
+    const Eigen::Index nv = static_cast<Eigen::Index>(d.v.size() / 3);
+    if (nv != V)
+      throw FileError((root / files[fileIndex]).string() + ": expected " + std::to_string(V) + " vertices (as " +
+                      neutral + "), got " + std::to_string(nv));
+    for (size_t i = 0; i < d.v.size(); ++i) dst[i] = d.v[i] - n0.v[i];
+  };
+  const Eigen::Index T = static_cast<Eigen::Index>(targets.size());
+  rig.B.resize(3 * V, T);
+  for (Eigen::Index j = 0; j < T; ++j) {
+    deltas(1 + static_cast<size_t>(j), rig.B.col(j).data());
+    const std::string& f = targets[static_cast<size_t>(j)];
+    rig.targetNames.push_back(f.substr(0, f.size() - 4));
+  }
+  const Eigen::Index K = static_cast<Eigen::Index>(identities.size());
+  rig.identity.I.resize(3 * V, K);
+  for (Eigen::Index k = 0; k < K; ++k) {
+    deltas(1 + static_cast<size_t>(T + k), rig.identity.I.col(k).data());
+    const std::string& f = identities[static_cast<size_t>(k)];
+    rig.identity.names.push_back(f.substr(0, f.size() - 4));
+  }
+  rig.rules = allPrimaryRules(rig.targetNames);
+  rig.validate(dir);
+  report(progress, stage, 1.0);
+  return rig;
+}
+
+}  // namespace fplay::core
