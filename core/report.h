@@ -1,0 +1,46 @@
+// report.h — how close an operator M is to the rig's dense B, and how fast it applies: the error and timing
+// figures of `facepack verify`, `facepack table` and bench/compression_bench.cpp (the paper's Tables 1, 3, 4).
+//
+//   relativeError      ‖B − M‖_F / ‖B‖_F                          (Table 3 "Rel. Error")
+//   e_v                max_j ‖(B − M)(3v..3v+2, j)‖, the worst single target at weight 1, mesh units
+//   maxVertexError     max_v e_v;  p99VertexError = the 99th percentile of e_v over vertices (nearest rank)
+//   clipMaxVertexError max over sampled clip frames t of max_v ‖((B − M) f(x(t)))_v‖  (-1 when the rig has no clip)
+//   poseMaxVertexError same over `randomPoses` seeded random poses (each control on with probability 0.3, value
+//                      uniform in (0,1]); exercises correctives and in-betweens even when a rig has no clip
+//   allOnMaxVertexError the frame with every control at 1 (the paper's Fig. 10 stress pose)
+// M's entries are read through vertexRows() in chunks (all operators), except names starting "hss", read through
+// applyBatch() on unit vectors (T applies), whichever is cheaper for that representation. Cost O(3V·T) + the
+// reads; the frames cost one dense GEMV + one apply each.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+
+#include "core/blendshape_operator.h"
+#include "core/rig.h"
+
+namespace fplay::core {
+
+struct ErrorOptions {
+  int clipFrames = 120;     ///< frames sampled evenly over each clip (>= 1)
+  int randomPoses = 32;     ///< random poses (>= 0)
+  unsigned seed = 1;
+};
+
+struct ErrorReport {
+  double relativeError = 0;
+  double maxVertexError = 0;
+  double p99VertexError = 0;
+  double clipMaxVertexError = -1;
+  int clipFramesSampled = 0;
+  double poseMaxVertexError = 0;
+  double allOnMaxVertexError = 0;
+};
+
+/// Compares M with rig.B (same shape, else InvalidInput naming both shapes).
+ErrorReport compareToDense(const Rig& rig, const BlendshapeOperator& M, const ErrorOptions& options = ErrorOptions());
+
+/// Median wall time of `runs` calls of M.apply() (after 2 warm-up calls) on a fixed seeded random w with about
+/// `activeFraction` of the weights nonzero (1 = all), in milliseconds. runs >= 1.
+double medianApplyMs(const BlendshapeOperator& M, int runs, double activeFraction = 1.0, unsigned seed = 1);
+
+}  // namespace fplay::core
