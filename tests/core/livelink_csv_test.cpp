@@ -1,0 +1,158 @@
+// livelink_csv_test.cpp — Live Link Face CSV parsing on small files written by the test (every malformed case),
+// channel → control binding rules, and sampleControls (livelink_csv.h).
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "core/error.h"
+#include "core/file_io.h"
+#include "core/livelink_csv.h"
+#include "test_paths.h"
+
+using namespace fplay;
+
+namespace {
+const char* kHeader = "Timecode,BlendshapeCount,EyeBlinkLeft,JawOpen,BrowInnerUp,HeadYaw\n";
+
+std::string writeCsv(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir + "/" + name;
+  core::writeFileAtomic(path, text);
+  return path;
+}
+}  // namespace
+
+TEST_CASE("livelink_csv: parses timecodes at the capture rate and values per channel", "[core]") {
+  const std::string dir = test::tmpDir("livelink_ok");
+  // 60 fps (a second boundary occurs, largest FF is 59): t = SS + (FF + .mmm) / 60.
+  const std::string path = writeCsv(dir, "take.csv",
+                                    std::string(kHeader) +
+                                        "10:00:00:59.000,4,0.1,0.2,0.3,0.05\r\n"
+                                        "10:00:01:00.000,4,0.2,0.4,0.6,-0.1\r\n"
+                                        "\n"
+                                        "10:00:01:01.500,4,1.0,0.0,0.25,0.0\r\n");
+  const core::Clip clip = core::loadLiveLinkCsv(path);
+  REQUIRE_NOTHROW(clip.validate("take.csv"));
+  CHECK(clip.name == "take");
+  CHECK(clip.interpolation == core::Interpolation::Linear);
+  REQUIRE(clip.channels == std::vector<std::string>{"EyeBlinkLeft", "JawOpen", "BrowInnerUp", "HeadYaw"});
+  REQUIRE(clip.nKeys() == 3);
+  CHECK(clip.times[0] == 0.0);
+  CHECK(clip.times[1] == Approx(1.0 / 60.0));
+  CHECK(clip.times[2] == Approx(2.5 / 60.0));
+  CHECK(clip.values(0, 0) == 0.1f);
+  CHECK(clip.values(1, 2) == 0.6f);
+  CHECK(clip.values(1, 3) == -0.1f);
+  CHECK(clip.values(2, 0) == 1.0f);
+  CHECK(clip.sample(0.5 / 60.0)[1] == Approx(0.3f));
+}
+
+TEST_CASE("livelink_csv: a capture within one second defaults to 60 fps; 30 fps is detected", "[core]") {
+  const std::string dir = test::tmpDir("livelink_rate");
+  const core::Clip a = core::loadLiveLinkCsv(writeCsv(dir, "a.csv", std::string(kHeader) +
+                                                                        "01:02:03:10.000,4,0,0,0,0\n"
+                                                                        "01:02:03:12.000,4,0,0,0,0\n"));
+  CHECK(a.times[1] == Approx(2.0 / 60.0));
+  const core::Clip b = core::loadLiveLinkCsv(writeCsv(dir, "b.csv", std::string(kHeader) +
+                                                                        "01:02:03:28.000,4,0,0,0,0\n"
+                                                                        "01:02:03:29.000,4,0,0,0,0\n"
+                                                                        "01:02:04:00.000,4,0,0,0,0\n"));
+  CHECK(b.times[1] == Approx(1.0 / 30.0));
+  CHECK(b.times[2] == Approx(2.0 / 30.0));
+  // Across an hour boundary.
+  const core::Clip c = core::loadLiveLinkCsv(writeCsv(dir, "c.csv", std::string(kHeader) +
+                                                                        "00:59:59:59.000,4,0,0,0,0\n"
+                                                                        "01:00:00:00.000,4,0,0,0,0\n"));
+  CHECK(c.times[1] == Approx(1.0 / 60.0));
+}
+
+TEST_CASE("livelink_csv: malformed files name the file, line, column and value", "[core]") {
+  const std::string dir = test::tmpDir("livelink_bad");
+  const std::string ok = "10:00:00:01.000,4,0.1,0.2,0.3,0.0\n";
+  auto load = [&](const std::string& name, const std::string& text) {
+    return core::loadLiveLinkCsv(writeCsv(dir, name, text));
+  };
+  REQUIRE_THROWS_AS(load("cols.csv", std::string(kHeader) + ok + "10:00:00:02.000,4,0.1,0.2,0.3\n"), FileError);
+  REQUIRE_THROWS_WITH(load("cols.csv", std::string(kHeader) + ok + "10:00:00:02.000,4,0.1,0.2,0.3\n"),
+                      Catch::Contains("cols.csv") && Catch::Contains("line 3") && Catch::Contains("expected 6 columns") &&
+                          Catch::Contains("got 5"));
+  REQUIRE_THROWS_WITH(load("num.csv", std::string(kHeader) + ok + "10:00:00:02.000,4,0.1,abc,0.3,0\n"),
+                      Catch::Contains("num.csv: line 3, column 4 (JawOpen)") && Catch::Contains("expected a number") &&
+                          Catch::Contains("'abc'"));
+  REQUIRE_THROWS_WITH(load("empty_cell.csv", std::string(kHeader) + "10:00:00:02.000,4,0.1,,0.3,0\n"),
+                      Catch::Contains("line 2, column 4 (JawOpen)") && Catch::Contains("got ''"));
+  REQUIRE_THROWS_WITH(load("trail.csv", std::string(kHeader) + "10:00:00:02.000,4,0.1,0.5x,0.3,0\n"),
+                      Catch::Contains("'0.5x'"));
+  REQUIRE_THROWS_WITH(load("nan.csv", std::string(kHeader) + ok + "10:00:00:02.000,4,0.1,0.2,nan,0\n"),
+                      Catch::Contains("line 3, column 5 (BrowInnerUp)") && Catch::Contains("finite") &&
+                          Catch::Contains("'nan'"));
+  REQUIRE_THROWS_WITH(load("inf.csv", std::string(kHeader) + "10:00:00:02.000,4,inf,0.2,0.1,0\n"),
+                      Catch::Contains("column 3 (EyeBlinkLeft)") && Catch::Contains("'inf'"));
+  REQUIRE_THROWS_WITH(load("tc.csv", std::string(kHeader) + ok + "10:00:xx:02.000,4,0.1,0.2,0.3,0\n"),
+                      Catch::Contains("tc.csv: line 3, column 1 (Timecode)") && Catch::Contains("HH:MM:SS:FF.mmm") &&
+                          Catch::Contains("'10:00:xx:02.000'"));
+  REQUIRE_THROWS_WITH(load("tc2.csv", std::string(kHeader) + "10:00:02.000,4,0.1,0.2,0.3,0\n"),
+                      Catch::Contains("line 2, column 1 (Timecode)"));
+  REQUIRE_THROWS_WITH(load("tc3.csv", std::string(kHeader) + "10:61:00:02.000,4,0.1,0.2,0.3,0\n"),
+                      Catch::Contains("'10:61:00:02.000'"));
+  REQUIRE_THROWS_WITH(load("order.csv", std::string(kHeader) + ok + "10:00:00:01.000,4,0.1,0.2,0.3,0\n"),
+                      Catch::Contains("order.csv: line 3, column 1 (Timecode)") && Catch::Contains("strictly increasing"));
+  REQUIRE_THROWS_WITH(load("count.csv", std::string(kHeader) + "10:00:00:01.000,5,0.1,0.2,0.3,0\n"),
+                      Catch::Contains("line 2, column 2 (BlendshapeCount)") && Catch::Contains("expected 4") &&
+                          Catch::Contains("got 5"));
+  REQUIRE_THROWS_WITH(load("count2.csv", std::string(kHeader) + "10:00:00:01.000,x,0.1,0.2,0.3,0\n"),
+                      Catch::Contains("column 2 (BlendshapeCount)") && Catch::Contains("'x'"));
+  REQUIRE_THROWS_WITH(load("header.csv", "Time,Count,EyeBlinkLeft\n" + ok),
+                      Catch::Contains("header.csv: line 1") && Catch::Contains("expected header columns"));
+  REQUIRE_THROWS_WITH(load("header2.csv", "Timecode,BlendshapeCount\n"), Catch::Contains("expected header columns"));
+  REQUIRE_THROWS_WITH(load("dup.csv", "Timecode,BlendshapeCount,JawOpen,JawOpen\n"),
+                      Catch::Contains("line 1, column 4") && Catch::Contains("duplicate 'JawOpen'"));
+  REQUIRE_THROWS_WITH(load("blankname.csv", "Timecode,BlendshapeCount,JawOpen,\n"),
+                      Catch::Contains("column 4") && Catch::Contains("empty header cell"));
+  REQUIRE_THROWS_WITH(load("norows.csv", std::string(kHeader)), Catch::Contains("norows.csv") && Catch::Contains("data row"));
+  REQUIRE_THROWS_WITH(load("empty.csv", ""), Catch::Contains("empty.csv") && Catch::Contains("empty file"));
+  REQUIRE_THROWS_WITH(core::loadLiveLinkCsv(dir + "/missing.csv"), Catch::Contains("missing.csv") && Catch::Contains("cannot open"));
+}
+
+TEST_CASE("livelink_csv: binding is exact, case-insensitive, Left/Right → _L/_R, split controls, rotations unmapped", "[core]") {
+  core::Clip clip;
+  clip.channels = {"EyeBlinkLeft", "JawOpen", "BrowInnerUp", "HeadYaw", "MouthSmileRight", "TongueOut", "custom"};
+  clip.times = {0.0, 1.0};
+  clip.values = Eigen::MatrixXf::Zero(2, 7);
+  clip.values.row(1) << 1.0f, 0.5f, 0.8f, 0.3f, 0.6f, 0.9f, 0.4f;
+  core::RigRules rules;
+  rules.controls = {"eyeBlink_L", "jawopen", "browInnerUp_L", "browInnerUp_R", "mouthSmile_R", "eyeBlink_R", "custom",
+                    "headYaw"};
+  const core::ClipBinding b = core::bindClip(clip, rules);
+  REQUIRE(b.controlsOfChannel.size() == 7);
+  CHECK(b.controlsOfChannel[0] == std::vector<int>{0});
+  CHECK(b.controlsOfChannel[1] == std::vector<int>{1});
+  CHECK(b.controlsOfChannel[2] == std::vector<int>{2, 3});
+  CHECK(b.controlsOfChannel[3].empty());  // head rotation stays unmapped even though a control "headYaw" exists
+  CHECK(b.controlsOfChannel[4] == std::vector<int>{4});
+  CHECK(b.controlsOfChannel[5].empty());
+  CHECK(b.controlsOfChannel[6] == std::vector<int>{6});
+  CHECK(b.unmapped == std::vector<std::string>{"HeadYaw", "TongueOut"});
+  CHECK(b.undriven == std::vector<std::string>{"eyeBlink_R", "headYaw"});
+
+  const Eigen::VectorXf x = core::sampleControls(clip, b, rules.nControls(), 0.5);
+  REQUIRE(x.size() == 8);
+  CHECK(x[0] == Approx(0.5f));
+  CHECK(x[1] == Approx(0.25f));
+  CHECK(x[2] == Approx(0.4f));
+  CHECK(x[3] == Approx(0.4f));
+  CHECK(x[4] == Approx(0.3f));
+  CHECK(x[5] == 0.0f);
+  CHECK(x[6] == Approx(0.2f));
+  CHECK(x[7] == 0.0f);
+
+  // Exact match wins over case-insensitive.
+  core::RigRules r2;
+  r2.controls = {"jawopen", "JawOpen"};
+  core::Clip c2 = clip;
+  CHECK(core::bindClip(c2, r2).controlsOfChannel[1] == std::vector<int>{1});
+
+  core::ClipBinding bad = b;
+  bad.controlsOfChannel.pop_back();
+  REQUIRE_THROWS_WITH(core::sampleControls(clip, bad, 8, 0.0), Catch::Contains("expected 7 channel entries") && Catch::Contains("got 6"));
+  REQUIRE_THROWS_WITH(core::sampleControls(clip, b, 3, 0.0),
+                      Catch::Contains("channel 2 'BrowInnerUp'") && Catch::Contains("got 3"));
+}
