@@ -1,0 +1,459 @@
+// hss_blob.cpp — the `.hss` file (format v1, every byte in docs/hss-blob.md): writer, mmap loader, validation.
+//
+// [SECTION] byte layout constants and little-endian helpers
+// [SECTION] fingerprint
+// [SECTION] save
+// [SECTION] load (mmap, header, sections, checksums, node table)
+#include "core/hss_blob.h"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <xxhash.h>
+
+#include <cerrno>
+#include <cstring>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/file_io.h"
+
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the .hss format is little-endian; add byte swapping");
+static_assert(sizeof(float) == 4, "float32 expected");
+
+namespace fplay::core {
+
+// =================================================================================================================
+// [SECTION] byte layout constants and little-endian helpers
+// =================================================================================================================
+
+namespace {
+
+constexpr char kMagic[8] = {'F', 'P', 'L', 'A', 'Y', 'H', 'S', 'S'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::size_t kHeaderBytes = 256;     // header incl. section table and header checksum, zero padded
+constexpr std::size_t kSectionTable = 88;     // offset of the section table inside the header
+constexpr std::size_t kSectionEntry = 32;     // bytes per section table entry
+constexpr std::size_t kHeaderHashAt = 216;    // xxh64 of header bytes [0, 216)
+constexpr std::size_t kNodeRecord = 200;      // bytes per node record
+constexpr std::size_t kAlign = 64;            // every section starts on a 64-byte boundary
+constexpr int kSections = 4;
+const char* const kSectionNames[kSections] = {"p", "q", "nodes", "arena"};
+constexpr std::uint32_t kFlagBanded = 1u;     // header flags bit 0: some basis is in banded form
+constexpr std::uint32_t kNodeUBanded = 1u, kNodeVBanded = 2u;
+
+std::size_t alignUp(std::size_t x) { return (x + kAlign - 1) / kAlign * kAlign; }
+
+class Writer {
+ public:
+  explicit Writer(std::vector<std::uint8_t>& out) : out_(out) {}
+  template <class T>
+  void put(T v) {
+    const std::size_t at = out_.size();
+    out_.resize(at + sizeof(T));
+    std::memcpy(out_.data() + at, &v, sizeof(T));
+  }
+  void u32(std::uint32_t v) { put(v); }
+  void i32(std::int32_t v) { put(v); }
+  void u64(std::uint64_t v) { put(v); }
+  void f32(float v) { put(v); }
+  void block(const Block& b) {
+    u64(b.offset);
+    i32(b.rows);
+    i32(b.cols);
+  }
+  void banded(const BandedBlock& b) {
+    i32(b.m);
+    i32(b.n);
+    block(b.v);
+    block(b.tau);
+  }
+  void padTo(std::size_t n) { out_.resize(n, 0); }
+
+ private:
+  std::vector<std::uint8_t>& out_;
+};
+
+class Reader {
+ public:
+  Reader(const std::uint8_t* p, std::size_t n) : p_(p), n_(n) {}
+  template <class T>
+  T get() {
+    FPLAY_ASSERT(at_ + sizeof(T) <= n_, "read within a size-checked record");
+    T v;
+    std::memcpy(&v, p_ + at_, sizeof(T));
+    at_ += sizeof(T);
+    return v;
+  }
+  std::uint32_t u32() { return get<std::uint32_t>(); }
+  std::int32_t i32() { return get<std::int32_t>(); }
+  std::uint64_t u64() { return get<std::uint64_t>(); }
+  float f32() { return get<float>(); }
+  Block block() {
+    Block b;
+    b.offset = static_cast<std::size_t>(u64());
+    b.rows = i32();
+    b.cols = i32();
+    return b;
+  }
+  BandedBlock banded() {
+    BandedBlock b;
+    b.m = i32();
+    b.n = i32();
+    b.v = block();
+    b.tau = block();
+    return b;
+  }
+  void seek(std::size_t at) { at_ = at; }
+
+ private:
+  const std::uint8_t* p_;
+  std::size_t n_;
+  std::size_t at_ = 0;
+};
+
+std::string hex64(std::uint64_t h) {
+  std::ostringstream os;
+  os << "0x" << std::hex << h;
+  return os.str();
+}
+
+std::uint32_t bandedCode(BandedMode m) { return m == BandedMode::None ? 0u : m == BandedMode::All ? 1u : 2u; }
+std::uint32_t methodCode(ReorderMethod m) {
+  return m == ReorderMethod::None ? 0u : m == ReorderMethod::KernighanLin ? 1u : 2u;
+}
+
+}  // namespace
+
+// =================================================================================================================
+// [SECTION] fingerprint
+// =================================================================================================================
+
+RigFingerprint fingerprint(const Positions& n, const Eigen::MatrixXf& B) {
+  if (B.rows() != 3 * n.rows())
+    throw InvalidInput("fingerprint: B: expected " + std::to_string(3 * n.rows()) + " rows (3V, V = " +
+                       std::to_string(n.rows()) + "), got " + std::to_string(B.rows()));
+  RigFingerprint f;
+  f.nVertices = static_cast<std::uint32_t>(n.rows());
+  f.nTargets = static_cast<std::uint32_t>(B.cols());
+  XXH64_state_t* st = XXH64_createState();
+  if (!st) throw std::bad_alloc();
+  XXH64_reset(st, 0);
+  XXH64_update(st, n.data(), static_cast<std::size_t>(n.size()) * sizeof(float));
+  XXH64_update(st, B.data(), static_cast<std::size_t>(B.size()) * sizeof(float));
+  f.hash = XXH64_digest(st);
+  XXH64_freeState(st);
+  return f;
+}
+
+RigFingerprint fingerprint(const Rig& rig) { return fingerprint(rig.n, rig.B); }
+
+// =================================================================================================================
+// [SECTION] save
+// =================================================================================================================
+
+void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& options, const RigFingerprint& rig) {
+  try {
+    H.validate();
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(path + ": cannot save an inconsistent HssMatrix: " + e.what());
+  }
+  if (static_cast<std::int64_t>(H.nRows) != 3 * static_cast<std::int64_t>(rig.nVertices) ||
+      static_cast<std::int64_t>(H.nCols) != static_cast<std::int64_t>(rig.nTargets))
+    throw InvalidInput(path + ": fingerprint: expected V=" + std::to_string(H.nRows / 3) + ", T=" +
+                       std::to_string(H.nCols) + " (the HssMatrix's), got V=" + std::to_string(rig.nVertices) +
+                       ", T=" + std::to_string(rig.nTargets));
+  bool anyBanded = false;
+  for (const HssNode& n : H.nodes) anyBanded = anyBanded || n.uBanded || n.vBanded;
+
+  // Section sizes and offsets.
+  std::size_t size[kSections] = {H.p.size() * 4, H.q.size() * 4, H.nodes.size() * kNodeRecord, H.arenaFloats() * 4};
+  std::size_t offset[kSections];
+  std::size_t at = kHeaderBytes;
+  for (int s = 0; s < kSections; ++s) {
+    offset[s] = alignUp(at);
+    at = offset[s] + size[s];
+  }
+  std::vector<std::uint8_t> out;
+  out.reserve(at);
+  Writer w(out);
+  w.padTo(kHeaderBytes);  // header is written last (it holds the section checksums)
+
+  // p, q
+  for (int s = 0; s < 2; ++s) {
+    w.padTo(offset[s]);
+    for (int v : s == 0 ? H.p : H.q) w.i32(v);
+  }
+  // node table
+  w.padTo(offset[2]);
+  for (const HssNode& n : H.nodes) {
+    const std::size_t start = out.size();
+    w.i32(n.child[0]);
+    w.i32(n.child[1]);
+    w.i32(n.parent);
+    w.i32(n.level);
+    w.i32(n.row0);
+    w.i32(n.nRows);
+    w.i32(n.col0);
+    w.i32(n.nCols);
+    w.u32((n.uBanded ? kNodeUBanded : 0u) | (n.vBanded ? kNodeVBanded : 0u));
+    w.u32(0);  // reserved
+    w.block(n.D);
+    w.block(n.U);
+    w.block(n.V);
+    w.block(n.B01);
+    w.block(n.B10);
+    w.banded(n.Ub);
+    w.banded(n.Vb);
+    FPLAY_ASSERT(out.size() - start == kNodeRecord, "node record layout");
+  }
+  // arena
+  w.padTo(offset[3]);
+  if (H.arenaFloats()) {
+    const std::size_t a = out.size();
+    out.resize(a + size[3]);
+    std::memcpy(out.data() + a, H.arena(), size[3]);
+  }
+
+  // header
+  std::vector<std::uint8_t> hdr;
+  Writer h(hdr);
+  for (char c : kMagic) h.put(c);
+  h.u32(kVersion);
+  h.u32(static_cast<std::uint32_t>(kHeaderBytes));
+  h.u32(anyBanded ? kFlagBanded : 0u);
+  h.f32(H.tau);
+  h.f32(options.tau);
+  h.i32(options.levels);
+  h.u32(bandedCode(options.banded));
+  h.u32(methodCode(options.reorder.method));
+  h.i32(options.reorder.levels);
+  h.i32(options.reorder.maxPasses);
+  h.u32(options.reorder.seed);
+  h.i32(H.nRows);
+  h.i32(H.nCols);
+  h.u32(static_cast<std::uint32_t>(H.nodes.size()));
+  h.u32(static_cast<std::uint32_t>(H.levels.size()));
+  h.u32(rig.nVertices);
+  h.u32(rig.nTargets);
+  h.u64(rig.hash);
+  h.u32(0);  // reserved
+  FPLAY_ASSERT(hdr.size() == kSectionTable, "header field layout");
+  for (int s = 0; s < kSections; ++s) {
+    h.u64(offset[s]);
+    h.u64(size[s]);
+    h.u64(XXH64(out.data() + offset[s], size[s], 0));
+    h.u32(static_cast<std::uint32_t>(s));
+    h.u32(0);
+  }
+  FPLAY_ASSERT(hdr.size() == kHeaderHashAt, "section table layout");
+  h.u64(XXH64(hdr.data(), kHeaderHashAt, 0));
+  h.padTo(kHeaderBytes);
+  std::memcpy(out.data(), hdr.data(), kHeaderBytes);
+  writeFileAtomic(path, out);
+}
+
+// =================================================================================================================
+// [SECTION] load
+// =================================================================================================================
+
+namespace {
+
+struct Mapping {
+  const std::uint8_t* data = nullptr;
+  std::size_t size = 0;
+};
+
+std::shared_ptr<const Mapping> mapFile(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw FileError(path + ": cannot open: " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    const int e = errno;
+    ::close(fd);
+    throw FileError(path + ": cannot stat: " + std::strerror(e));
+  }
+  if (S_ISDIR(st.st_mode)) {
+    ::close(fd);
+    throw FileError(path + ": is a directory, expected a .hss file");
+  }
+  const std::size_t size = static_cast<std::size_t>(st.st_size);
+  if (size < kHeaderBytes) {
+    ::close(fd);
+    throw FileError(path + ": truncated: expected at least " + std::to_string(kHeaderBytes) +
+                    " bytes (the header), got " + std::to_string(size));
+  }
+  void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+  const int e = errno;
+  ::close(fd);
+  if (p == MAP_FAILED) throw FileError(path + ": cannot mmap: " + std::strerror(e));
+  auto* m = new Mapping{static_cast<const std::uint8_t*>(p), size};
+  return std::shared_ptr<const Mapping>(m, [](const Mapping* mm) {
+    ::munmap(const_cast<std::uint8_t*>(mm->data), mm->size);
+    delete mm;
+  });
+}
+
+}  // namespace
+
+HssBlob loadHssBlob(const std::string& path) {
+  const std::shared_ptr<const Mapping> map = mapFile(path);
+  const std::uint8_t* base = map->data;
+  const std::size_t fileSize = map->size;
+  auto fail = [&](const std::string& what) { return FileError(path + ": " + what); };
+
+  if (std::memcmp(base, kMagic, 8) != 0) throw fail("bad magic: expected \"FPLAYHSS\" (not a .hss file)");
+  Reader r(base, kHeaderBytes);
+  r.seek(8);
+  const std::uint32_t version = r.u32();
+  if (version != kVersion)
+    throw fail("unsupported version " + std::to_string(version) + " (this build reads version " +
+               std::to_string(kVersion) + ")");
+  {
+    Reader hr(base, kHeaderBytes);
+    hr.seek(kHeaderHashAt);
+    if (hr.u64() != XXH64(base, kHeaderHashAt, 0)) throw fail("checksum mismatch in section header");
+  }
+  const std::uint32_t headerBytes = r.u32();
+  if (headerBytes != kHeaderBytes)
+    throw fail("header: expected " + std::to_string(kHeaderBytes) + " header bytes, got " + std::to_string(headerBytes));
+  const std::uint32_t flags = r.u32();
+  HssBlob blob;
+  blob.version = version;
+  blob.H.tau = r.f32();
+  blob.options.tau = r.f32();
+  blob.options.levels = r.i32();
+  const std::uint32_t banded = r.u32(), method = r.u32();
+  if (banded > 2) throw fail("header: banded mode: expected 0..2 (none, all, transfer), got " + std::to_string(banded));
+  if (method > 2) throw fail("header: reorder method: expected 0..2 (none, kl, metis), got " + std::to_string(method));
+  blob.options.banded = banded == 0 ? BandedMode::None : banded == 1 ? BandedMode::All : BandedMode::TransferOnly;
+  blob.options.reorder.method =
+      method == 0 ? ReorderMethod::None : method == 1 ? ReorderMethod::KernighanLin : ReorderMethod::Metis;
+  blob.options.reorder.levels = r.i32();
+  blob.options.reorder.maxPasses = r.i32();
+  blob.options.reorder.seed = r.u32();
+  blob.H.nRows = r.i32();
+  blob.H.nCols = r.i32();
+  const std::uint32_t nNodes = r.u32(), nLevels = r.u32();
+  blob.rig.nVertices = r.u32();
+  blob.rig.nTargets = r.u32();
+  blob.rig.hash = r.u64();
+  if (blob.H.nRows < 0 || blob.H.nCols < 0 || blob.H.nRows % 3 != 0)
+    throw fail("header: matrix size: expected 3V x T, got " + std::to_string(blob.H.nRows) + " x " +
+               std::to_string(blob.H.nCols));
+  if (static_cast<std::int64_t>(blob.H.nRows) != 3 * static_cast<std::int64_t>(blob.rig.nVertices) ||
+      static_cast<std::uint32_t>(blob.H.nCols) != blob.rig.nTargets)
+    throw fail("header: fingerprint V=" + std::to_string(blob.rig.nVertices) + ", T=" +
+               std::to_string(blob.rig.nTargets) + " does not match the matrix size " + std::to_string(blob.H.nRows) +
+               " x " + std::to_string(blob.H.nCols));
+
+  // Section table.
+  const std::uint64_t expectSize[kSections] = {static_cast<std::uint64_t>(blob.H.nRows / 3) * 4,
+                                               static_cast<std::uint64_t>(blob.H.nCols) * 4,
+                                               static_cast<std::uint64_t>(nNodes) * kNodeRecord, 0};
+  std::uint64_t off[kSections], sz[kSections], sum[kSections];
+  r.seek(kSectionTable);
+  std::uint64_t prevEnd = kHeaderBytes;
+  for (int s = 0; s < kSections; ++s) {
+    off[s] = r.u64();
+    sz[s] = r.u64();
+    sum[s] = r.u64();
+    const std::uint32_t id = r.u32();
+    r.u32();
+    const std::string name = std::string("section ") + kSectionNames[s];
+    if (id != static_cast<std::uint32_t>(s))
+      throw fail(name + ": expected id " + std::to_string(s) + ", got " + std::to_string(id));
+    if (off[s] % kAlign != 0 || off[s] < prevEnd || off[s] > (std::uint64_t(1) << 62) || sz[s] > (std::uint64_t(1) << 62))
+      throw fail(name + ": bad offset " + std::to_string(off[s]) + " (expected 64-byte aligned, after byte " +
+                 std::to_string(prevEnd) + ")");
+    if (s < 3 && sz[s] != expectSize[s])
+      throw fail(name + ": expected " + std::to_string(expectSize[s]) + " bytes, got " + std::to_string(sz[s]));
+    if (s == 3 && sz[s] % 4 != 0)
+      throw fail(name + ": expected a multiple of 4 bytes (float32), got " + std::to_string(sz[s]));
+    prevEnd = off[s] + sz[s];
+  }
+  if (fileSize < prevEnd)
+    throw fail("truncated: expected " + std::to_string(prevEnd) + " bytes, got " + std::to_string(fileSize));
+  if (fileSize > prevEnd)
+    throw fail("trailing data: expected " + std::to_string(prevEnd) + " bytes, got " + std::to_string(fileSize));
+  for (int s = 0; s < kSections; ++s)
+    if (XXH64(base + off[s], static_cast<std::size_t>(sz[s]), 0) != sum[s])
+      throw fail(std::string("checksum mismatch in section ") + kSectionNames[s]);
+  if (flags & ~kFlagBanded) throw fail("header: unknown flags " + std::to_string(flags));
+
+  // p, q
+  for (int s = 0; s < 2; ++s) {
+    std::vector<int>& v = s == 0 ? blob.H.p : blob.H.q;
+    v.resize(static_cast<std::size_t>(sz[s] / 4));
+    std::memcpy(v.data(), base + off[s], static_cast<std::size_t>(sz[s]));
+  }
+  // node table
+  blob.H.nodes.resize(nNodes);
+  Reader nr(base + off[2], static_cast<std::size_t>(sz[2]));
+  bool anyBanded = false;
+  for (std::uint32_t k = 0; k < nNodes; ++k) {
+    HssNode& n = blob.H.nodes[k];
+    n.child[0] = nr.i32();
+    n.child[1] = nr.i32();
+    n.parent = nr.i32();
+    n.level = nr.i32();
+    n.row0 = nr.i32();
+    n.nRows = nr.i32();
+    n.col0 = nr.i32();
+    n.nCols = nr.i32();
+    const std::uint32_t nf = nr.u32();
+    nr.u32();
+    if (nf & ~(kNodeUBanded | kNodeVBanded))
+      throw fail("inconsistent node table: node " + std::to_string(k) + ": unknown flags " + std::to_string(nf));
+    n.uBanded = nf & kNodeUBanded;
+    n.vBanded = nf & kNodeVBanded;
+    anyBanded = anyBanded || n.uBanded || n.vBanded;
+    n.D = nr.block();
+    n.U = nr.block();
+    n.V = nr.block();
+    n.B01 = nr.block();
+    n.B10 = nr.block();
+    n.Ub = nr.banded();
+    n.Vb = nr.banded();
+    if (n.level < 0 || static_cast<std::uint32_t>(n.level) >= nLevels)
+      throw fail("inconsistent node table: node " + std::to_string(k) + ": level " + std::to_string(n.level) +
+                 " outside 0.." + std::to_string(static_cast<int>(nLevels) - 1));
+    if (k == 0 && (n.parent != -1 || n.level != 0))
+      throw fail("inconsistent node table: node 0 (root): expected parent -1 and level 0, got parent " +
+                 std::to_string(n.parent) + " and level " + std::to_string(n.level));
+    if (k > 0 && (n.parent < 0 || static_cast<std::uint32_t>(n.parent) >= k ||
+                  blob.H.nodes[static_cast<std::size_t>(n.parent)].level + 1 != n.level))
+      throw fail("inconsistent node table: node " + std::to_string(k) + ": parent " + std::to_string(n.parent) +
+                 " must precede it and sit one level up");
+  }
+  if (anyBanded != static_cast<bool>(flags & kFlagBanded))
+    throw fail("inconsistent node table: header banded flag does not match the nodes");
+  blob.H.levels.assign(nLevels, {});
+  for (std::uint32_t k = 0; k < nNodes; ++k)
+    blob.H.levels[static_cast<std::size_t>(blob.H.nodes[k].level)].push_back(static_cast<int>(k));
+  // arena: used in place (the mapping stays alive as long as the HssMatrix or a copy of it)
+  const float* arena = reinterpret_cast<const float*>(base + off[3]);
+  blob.H.adoptArena(std::shared_ptr<const void>(map, map.get()), arena, static_cast<std::size_t>(sz[3] / 4));
+  try {
+    blob.H.validate();
+  } catch (const InvalidInput& e) {
+    throw fail(std::string("inconsistent node table: ") + e.what());
+  }
+  return blob;
+}
+
+HssBlob loadHssBlobFor(const std::string& path, const Rig& rig) {
+  HssBlob blob = loadHssBlob(path);
+  const RigFingerprint f = fingerprint(rig);
+  if (f != blob.rig)
+    throw FileError(path + ": made for another rig: blob has V=" + std::to_string(blob.rig.nVertices) + ", T=" +
+                    std::to_string(blob.rig.nTargets) + ", hash=" + hex64(blob.rig.hash) + "; rig has V=" +
+                    std::to_string(f.nVertices) + ", T=" + std::to_string(f.nTargets) + ", hash=" + hex64(f.hash));
+  return blob;
+}
+
+}  // namespace fplay::core

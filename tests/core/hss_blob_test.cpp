@@ -1,0 +1,356 @@
+// hss_blob_test.cpp — the .hss file (core/hss_blob.h, docs/hss-blob.md): round trip of a hand-built HssMatrix
+// with dense and banded bases, deterministic bytes, in-place (mmap) arena, and every refusal path.
+#include <catch2/catch.hpp>
+#include <xxhash.h>
+
+#include <Eigen/QR>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "core/banded_householder.h"
+#include "core/error.h"
+#include "core/file_io.h"
+#include "core/hss_blob.h"
+#include "test_paths.h"
+
+using namespace fplay;
+
+namespace {
+
+Eigen::MatrixXf randomMatrix(int r, int c, std::mt19937& rng) {
+  std::normal_distribution<float> N(0.0f, 1.0f);
+  Eigen::MatrixXf A(r, c);
+  for (int j = 0; j < c; ++j)
+    for (int i = 0; i < r; ++i) A(i, j) = N(rng);
+  return A;
+}
+Eigen::MatrixXf orthonormal(int m, int n, std::mt19937& rng) {
+  Eigen::HouseholderQR<Eigen::MatrixXf> qr(randomMatrix(m, n, rng));
+  return qr.householderQ() * Eigen::MatrixXf::Identity(m, n);
+}
+
+// A two-level H for V = 16 vertices, T = 8 targets: root 0, inner 1 and 2, leaves 3..6 (12 rows x 2 columns).
+// Leaf ranks ku = 2, kv = 1. Banded bases: leaf 3 U, leaf 4 V, inner 1 V, inner 2 U.
+core::HssMatrix makeH(unsigned seed) {
+  std::mt19937 rng(seed);
+  core::HssMatrix H;
+  H.nRows = 48;
+  H.nCols = 8;
+  H.tau = 1e-3f;
+  H.p.resize(16);
+  H.q.resize(8);
+  for (int i = 0; i < 16; ++i) H.p[static_cast<std::size_t>(i)] = i;
+  for (int j = 0; j < 8; ++j) H.q[static_cast<std::size_t>(j)] = j;
+  std::shuffle(H.p.begin(), H.p.end(), rng);
+  std::shuffle(H.q.begin(), H.q.end(), rng);
+  H.nodes.resize(7);
+  H.levels = {{0}, {1, 2}, {3, 4, 5, 6}};
+  auto& N = H.nodes;
+  N[0].child[0] = 1, N[0].child[1] = 2, N[0].nRows = 48, N[0].nCols = 8;
+  for (int k = 1; k <= 2; ++k) {
+    N[static_cast<std::size_t>(k)].child[0] = 2 * k + 1, N[static_cast<std::size_t>(k)].child[1] = 2 * k + 2;
+    N[static_cast<std::size_t>(k)].parent = 0, N[static_cast<std::size_t>(k)].level = 1;
+    N[static_cast<std::size_t>(k)].row0 = (k - 1) * 24, N[static_cast<std::size_t>(k)].nRows = 24;
+    N[static_cast<std::size_t>(k)].col0 = (k - 1) * 4, N[static_cast<std::size_t>(k)].nCols = 4;
+  }
+  for (int k = 3; k <= 6; ++k) {
+    core::HssNode& n = N[static_cast<std::size_t>(k)];
+    n.parent = (k - 1) / 2, n.level = 2;
+    n.row0 = (k - 3) * 12, n.nRows = 12, n.col0 = (k - 3) * 2, n.nCols = 2;
+    n.D = H.append(randomMatrix(12, 2, rng));
+    if (k == 3) {
+      n.uBanded = true;
+      n.Ub = core::appendBanded(H, core::bandedHouseholder(orthonormal(12, 2, rng)));
+    } else {
+      n.U = H.append(orthonormal(12, 2, rng));
+    }
+    if (k == 4) {
+      n.vBanded = true;
+      n.Vb = core::appendBanded(H, core::bandedHouseholder(orthonormal(2, 1, rng)));
+    } else {
+      n.V = H.append(orthonormal(2, 1, rng));
+    }
+  }
+  for (int k = 1; k <= 2; ++k) {
+    core::HssNode& n = N[static_cast<std::size_t>(k)];
+    n.B01 = H.append(randomMatrix(2, 1, rng));
+    n.B10 = H.append(randomMatrix(2, 1, rng));
+    if (k == 2) {
+      n.uBanded = true;
+      n.Ub = core::appendBanded(H, core::bandedHouseholder(orthonormal(4, 2, rng)));
+    } else {
+      n.U = H.append(orthonormal(4, 2, rng));
+    }
+    if (k == 1) {
+      n.vBanded = true;
+      n.Vb = core::appendBanded(H, core::bandedHouseholder(orthonormal(2, 1, rng)));
+    } else {
+      n.V = H.append(orthonormal(2, 1, rng));
+    }
+  }
+  N[0].B01 = H.append(randomMatrix(2, 1, rng));
+  N[0].B10 = H.append(randomMatrix(2, 1, rng));
+  H.validate();
+  return H;
+}
+
+core::Rig makeRig(unsigned seed) {
+  std::mt19937 rng(seed);
+  core::Rig rig;
+  rig.n = randomMatrix(16, 3, rng);
+  rig.B = randomMatrix(48, 8, rng);
+  return rig;
+}
+
+core::HssOptions makeOptions() {
+  core::HssOptions o;
+  o.tau = 1e-3f;
+  o.levels = 2;
+  o.banded = core::BandedMode::All;
+  o.reorder.method = core::ReorderMethod::Metis;
+  o.reorder.levels = 2;
+  o.reorder.maxPasses = 5;
+  o.reorder.seed = 77;
+  return o;
+}
+
+bool sameBlock(const core::Block& a, const core::Block& b) {
+  return a.offset == b.offset && a.rows == b.rows && a.cols == b.cols;
+}
+bool sameBanded(const core::BandedBlock& a, const core::BandedBlock& b) {
+  return a.m == b.m && a.n == b.n && sameBlock(a.v, b.v) && sameBlock(a.tau, b.tau);
+}
+
+std::vector<std::uint8_t> readBytes(const std::string& path) { return core::readFileBytes(path); }
+void writeBytes(const std::string& path, const std::vector<std::uint8_t>& b) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+}
+std::uint64_t u64At(const std::vector<std::uint8_t>& b, std::size_t at) {
+  std::uint64_t v;
+  std::memcpy(&v, b.data() + at, 8);
+  return v;
+}
+void setU64(std::vector<std::uint8_t>& b, std::size_t at, std::uint64_t v) { std::memcpy(b.data() + at, &v, 8); }
+// docs/hss-blob.md: section table at byte 88, 32 bytes per entry {offset, size, xxh64, id, 0}; header xxh64 at 216.
+std::size_t sectionOffset(const std::vector<std::uint8_t>& b, int s) { return u64At(b, 88 + 32 * static_cast<std::size_t>(s)); }
+std::size_t sectionSize(const std::vector<std::uint8_t>& b, int s) { return u64At(b, 88 + 32 * static_cast<std::size_t>(s) + 8); }
+void fixChecksums(std::vector<std::uint8_t>& b) {
+  for (int s = 0; s < 4; ++s)
+    setU64(b, 88 + 32 * static_cast<std::size_t>(s) + 16, XXH64(b.data() + sectionOffset(b, s), sectionSize(b, s), 0));
+  setU64(b, 216, XXH64(b.data(), 216, 0));
+}
+
+}  // namespace
+
+TEST_CASE("hss_blob: round trip keeps every node field and arena float", "[core]") {
+  const std::string dir = test::tmpDir("hss_blob_roundtrip");
+  const core::HssMatrix H = makeH(1);
+  const core::Rig rig = makeRig(2);
+  const core::RigFingerprint fp = core::fingerprint(rig);
+  const core::HssOptions opt = makeOptions();
+  core::saveHssBlob(dir + "/a.hss", H, opt, fp);
+  const core::HssBlob blob = core::loadHssBlobFor(dir + "/a.hss", rig);
+  const core::HssMatrix& L = blob.H;
+  CHECK(blob.version == 1);
+  CHECK(blob.rig == fp);
+  CHECK(blob.options.tau == opt.tau);
+  CHECK(blob.options.levels == opt.levels);
+  CHECK(blob.options.banded == opt.banded);
+  CHECK(blob.options.reorder.method == opt.reorder.method);
+  CHECK(blob.options.reorder.levels == opt.reorder.levels);
+  CHECK(blob.options.reorder.maxPasses == opt.reorder.maxPasses);
+  CHECK(blob.options.reorder.seed == opt.reorder.seed);
+  CHECK(L.nRows == H.nRows);
+  CHECK(L.nCols == H.nCols);
+  CHECK(L.tau == H.tau);
+  CHECK(L.p == H.p);
+  CHECK(L.q == H.q);
+  CHECK(L.levels == H.levels);
+  REQUIRE(L.nodes.size() == H.nodes.size());
+  for (std::size_t k = 0; k < H.nodes.size(); ++k) {
+    CAPTURE(k);
+    const core::HssNode &a = H.nodes[k], &b = L.nodes[k];
+    CHECK(a.child[0] == b.child[0]);
+    CHECK(a.child[1] == b.child[1]);
+    CHECK(a.parent == b.parent);
+    CHECK(a.level == b.level);
+    CHECK(a.row0 == b.row0);
+    CHECK(a.nRows == b.nRows);
+    CHECK(a.col0 == b.col0);
+    CHECK(a.nCols == b.nCols);
+    CHECK(sameBlock(a.D, b.D));
+    CHECK(sameBlock(a.U, b.U));
+    CHECK(sameBlock(a.V, b.V));
+    CHECK(sameBlock(a.B01, b.B01));
+    CHECK(sameBlock(a.B10, b.B10));
+    CHECK(sameBanded(a.Ub, b.Ub));
+    CHECK(sameBanded(a.Vb, b.Vb));
+    CHECK(a.uBanded == b.uBanded);
+    CHECK(a.vBanded == b.vBanded);
+  }
+  REQUIRE(L.arenaFloats() == H.arenaFloats());
+  REQUIRE(H.arenaFloats() > 0);
+  CHECK(std::memcmp(L.arena(), H.arena(), H.arenaFloats() * sizeof(float)) == 0);
+  CHECK(L.storageBytes() == H.storageBytes());
+  // a banded basis read in place gives the same G
+  CHECK((core::bandedDense(L, L.nodes[3].Ub) - core::bandedDense(H, H.nodes[3].Ub)).norm() == 0.0f);
+  CHECK(reinterpret_cast<std::uintptr_t>(L.arena()) % 64 == 0);
+}
+
+TEST_CASE("hss_blob: loading maps the file and uses the arena in place", "[core]") {
+  const std::string dir = test::tmpDir("hss_blob_mmap");
+  const core::HssMatrix H = makeH(3);
+  const core::Rig rig = makeRig(4);
+  const std::string path = std::filesystem::canonical(dir).string() + "/m.hss";
+  core::saveHssBlob(path, H, makeOptions(), core::fingerprint(rig));
+  core::HssMatrix copy;
+  {
+    const core::HssBlob blob = core::loadHssBlob(path);
+    // find the mapping of `path` in /proc/self/maps
+    std::ifstream maps("/proc/self/maps");
+    std::string line;
+    bool inside = false;
+    const auto a = reinterpret_cast<std::uintptr_t>(blob.H.arena());
+    while (std::getline(maps, line)) {
+      if (line.find(path) == std::string::npos) continue;
+      std::uintptr_t lo = 0, hi = 0;
+      char dash = 0;
+      std::istringstream is(line);
+      is >> std::hex >> lo >> dash >> hi;
+      if (a >= lo && a + blob.H.arenaFloats() * sizeof(float) <= hi) inside = true;
+    }
+    CHECK(inside);
+    copy = blob.H;  // shares the mapping
+  }
+  // the copy keeps the mapping alive after the blob is gone
+  CHECK(std::memcmp(copy.arena(), H.arena(), H.arenaFloats() * sizeof(float)) == 0);
+  REQUIRE_THROWS_WITH(copy.append(Eigen::MatrixXf::Ones(1, 1)), Catch::Contains("external"));
+}
+
+TEST_CASE("hss_blob: same input and options give byte-identical files", "[core]") {
+  const std::string dir = test::tmpDir("hss_blob_determinism");
+  const core::Rig rig = makeRig(5);
+  core::saveHssBlob(dir + "/a.hss", makeH(6), makeOptions(), core::fingerprint(rig));
+  core::saveHssBlob(dir + "/b.hss", makeH(6), makeOptions(), core::fingerprint(rig));
+  const auto a = readBytes(dir + "/a.hss"), b = readBytes(dir + "/b.hss");
+  REQUIRE(a.size() > 256);
+  CHECK(a == b);
+  // 64-byte aligned sections; padding is zero
+  for (int s = 0; s < 4; ++s) CHECK(sectionOffset(a, s) % 64 == 0);
+  for (std::size_t i = 224; i < 256; ++i) CHECK(a[i] == 0);
+  core::saveHssBlob(dir + "/c.hss", makeH(7), makeOptions(), core::fingerprint(rig));
+  CHECK(readBytes(dir + "/c.hss") != a);
+}
+
+TEST_CASE("hss_blob: truncated, corrupted and foreign files are refused with the reason", "[core]") {
+  const std::string dir = test::tmpDir("hss_blob_refuse");
+  const core::Rig rig = makeRig(8);
+  const std::string good = dir + "/good.hss";
+  core::saveHssBlob(good, makeH(9), makeOptions(), core::fingerprint(rig));
+  const std::vector<std::uint8_t> bytes = readBytes(good);
+  const std::string bad = dir + "/bad.hss";
+  auto loadBad = [&](const std::vector<std::uint8_t>& b) {
+    writeBytes(bad, b);
+    return core::loadHssBlob(bad);
+  };
+
+  SECTION("missing file") {
+    REQUIRE_THROWS_WITH(core::loadHssBlob(dir + "/none.hss"), Catch::Contains("none.hss") && Catch::Contains("cannot open"));
+    REQUIRE_THROWS_WITH(core::loadHssBlob(dir), Catch::Contains("directory"));
+  }
+  SECTION("truncated") {
+    for (std::size_t n : {std::size_t(0), std::size_t(100)}) {
+      CAPTURE(n);
+      REQUIRE_THROWS_WITH(loadBad(std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n))),
+                          Catch::Contains("bad.hss") && Catch::Contains("truncated: expected at least 256 bytes") &&
+                              Catch::Contains("got " + std::to_string(n)));
+    }
+    for (std::size_t n : {std::size_t(256), bytes.size() / 2, bytes.size() - 1}) {
+      CAPTURE(n);
+      REQUIRE_THROWS_WITH(loadBad(std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n))),
+                          Catch::Contains("truncated: expected " + std::to_string(bytes.size()) + " bytes, got " +
+                                          std::to_string(n)));
+    }
+    std::vector<std::uint8_t> longer = bytes;
+    longer.push_back(0);
+    REQUIRE_THROWS_WITH(loadBad(longer), Catch::Contains("trailing data"));
+  }
+  SECTION("bad magic and version") {
+    std::vector<std::uint8_t> b = bytes;
+    b[0] = 'X';
+    REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("bad magic"));
+    b = bytes;
+    b[8] = 2;
+    REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("unsupported version 2"));
+  }
+  SECTION("bit flips: header and each section") {
+    std::vector<std::uint8_t> b = bytes;
+    b[20] ^= 0x10;  // H.tau
+    REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("checksum mismatch in section header"));
+    const char* names[4] = {"p", "q", "nodes", "arena"};
+    for (int s = 0; s < 4; ++s) {
+      CAPTURE(s);
+      b = bytes;
+      const std::size_t at = sectionOffset(b, s) + sectionSize(b, s) / 2;
+      b[at] ^= 0x01;
+      REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains(std::string("checksum mismatch in section ") + names[s]));
+    }
+  }
+  SECTION("consistent checksums but an inconsistent node table or permutation") {
+    std::vector<std::uint8_t> b = bytes;
+    // node 3, field D.rows (record byte 48): 12 -> 11
+    const std::size_t at = sectionOffset(b, 2) + 3 * 200 + 48;
+    std::int32_t rows = 11;
+    std::memcpy(b.data() + at, &rows, 4);
+    fixChecksums(b);
+    REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("inconsistent node table") && Catch::Contains("node 3 D: expected 12x2, got 11x2"));
+    b = bytes;
+    std::int32_t dup = 0;
+    std::memcpy(b.data() + sectionOffset(b, 0) + 4, &dup, 4);
+    std::memcpy(b.data() + sectionOffset(b, 0), &dup, 4);
+    fixChecksums(b);
+    REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("p: not a permutation"));
+    b = bytes;
+    std::int32_t parent = 5;
+    std::memcpy(b.data() + sectionOffset(b, 2) + 1 * 200 + 8, &parent, 4);  // node 1 parent -> 5
+    fixChecksums(b);
+    REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("node 1: parent 5 must precede it"));
+  }
+  SECTION("made for another rig") {
+    CHECK_NOTHROW(core::loadHssBlobFor(good, rig));
+    core::Rig other = rig;
+    other.B(3, 2) += 1.0f;
+    REQUIRE_THROWS_WITH(core::loadHssBlobFor(good, other),
+                        Catch::Contains("good.hss: made for another rig: blob has V=16, T=8, hash=0x") &&
+                            Catch::Contains("rig has V=16, T=8, hash=0x"));
+    core::Rig smaller = makeRig(8);
+    smaller.n.conservativeResize(15, 3);
+    smaller.B.conservativeResize(45, 8);
+    REQUIRE_THROWS_WITH(core::loadHssBlobFor(good, smaller), Catch::Contains("rig has V=15, T=8"));
+  }
+}
+
+TEST_CASE("hss_blob: fingerprint and save validation", "[core]") {
+  const core::Rig a = makeRig(10);
+  core::Rig b = a;
+  CHECK(core::fingerprint(a) == core::fingerprint(b));
+  b.n(0, 0) += 1e-3f;
+  CHECK(core::fingerprint(a) != core::fingerprint(b));
+  CHECK(core::fingerprint(a).nVertices == 16);
+  CHECK(core::fingerprint(a).nTargets == 8);
+  REQUIRE_THROWS_WITH(core::fingerprint(a.n, Eigen::MatrixXf::Zero(47, 8)), Catch::Contains("expected 48 rows") && Catch::Contains("got 47"));
+
+  const std::string dir = test::tmpDir("hss_blob_save");
+  core::HssMatrix H = makeH(11);
+  core::RigFingerprint wrong = core::fingerprint(a);
+  wrong.nVertices = 15;
+  REQUIRE_THROWS_WITH(core::saveHssBlob(dir + "/x.hss", H, makeOptions(), wrong), Catch::Contains("x.hss") && Catch::Contains("got V=15"));
+  H.nodes[5].D.rows = 11;
+  REQUIRE_THROWS_WITH(core::saveHssBlob(dir + "/y.hss", H, makeOptions(), core::fingerprint(a)),
+                      Catch::Contains("y.hss: cannot save an inconsistent HssMatrix") && Catch::Contains("node 5 D"));
+  CHECK(!std::filesystem::exists(dir + "/y.hss"));
+}
