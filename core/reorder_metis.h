@@ -4,7 +4,7 @@
 // Graph: the bipartite graph of the block, vertices = n_r rows then n_c columns, an edge (r, c) for every a_rc > 0
 // with integer weight w_rc = max(1, round(a_rc / max(a) · W)), W = min(1000, 2^30 / nnz) (so the total weight
 // fits METIS's 32-bit idx_t). ncon = 2 balance constraints: rows weigh (1, 0), columns (0, 1), so both rows and
-// columns are balanced. METIS_PartGraphRecursive, nparts = 2, METIS_OPTION_SEED = seed.
+// columns are balanced. METIS_PartGraphRecursive, nparts = 2, METIS_OPTION_SEED = seed, random matching.
 // Then exact balance: the overfull side of rows (columns) gives up the rows (columns) with the largest move gain
 // g = Σ_{other side} a − Σ_{same side} a (rows are adjacent only to columns, so the gains of rows are independent
 // of each other and the greedy choice is exact) until side 0 holds exactly splitPoint(n_r) rows and

@@ -30,8 +30,9 @@ Eigen::MatrixXf referenceG(const core::BandedFactor& f) {
     Eigen::VectorXd v = Eigen::VectorXd::Zero(m);
     v[i] = 1.0;
     for (int r = 0; r < w; ++r) v[i + 1 + r] = f.v(r, i);
-    const Eigen::MatrixXd H = Eigen::MatrixXd::Identity(m, m) - static_cast<double>(f.tau[i]) * v * v.transpose();
-    G = H * G;
+    // G <- H_i G = G - tau_i v_i (v_iᵀ G)
+    const Eigen::RowVectorXd vtG = v.transpose() * G;
+    G -= static_cast<double>(f.tau[i]) * v * vtG;
   }
   return G.cast<float>();
 }
