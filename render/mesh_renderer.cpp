@@ -3,6 +3,8 @@
 
 #include <epoxy/gl.h>
 
+#include <Eigen/LU>
+
 #include "render/gl_check.h"
 #include "render/render_shaders.h"
 #include "render/shader_program.h"

@@ -1,0 +1,138 @@
+// app_actions.cpp — the player's edits with error reporting to the UI (a bad file never replaces the current rig).
+#include <exception>
+
+#include "app/faceplay/app_context.h"
+#include "core/error.h"
+
+namespace fplay::app {
+
+void StatsState::add(const FrameTimings& t, double wallFrameMs) {
+  last = t;
+  const double a = 0.1;
+  auto mix = [a](double& m, double v) { m = m == 0.0 ? v : (1 - a) * m + a * v; };
+  mix(avg.weights, t.weights);
+  mix(avg.matvec, t.matvec);
+  mix(avg.lbs, t.lbs);
+  mix(avg.normals, t.normals);
+  mix(avg.upload, t.upload);
+  mix(avg.heatmap, t.heatmap);
+  mix(avg.draw, t.draw);
+  mix(frameMs, wallFrameMs);
+  fps = frameMs > 0 ? 1000.0 / frameMs : 0.0;
+}
+
+void reportError(AppContext& c, const std::string& message) { c.ui.errors.push_back(message); }
+
+namespace {
+template <class F>
+bool guarded(AppContext& c, F&& f) {
+  try {
+    f();
+    return true;
+  } catch (const std::exception& e) {
+    reportError(c, e.what());
+    return false;
+  }
+}
+}  // namespace
+
+bool actionOpenRig(AppContext& c, const std::string& path, const std::string& hssPath) {
+  return guarded(c, [&] {
+    c.session.openRig(path, hssPath);
+    c.rigChanged = c.evaluatorChanged = true;
+    c.ui.frameRequested = true;
+    c.ui.status = "opened " + (path.empty() ? std::string("demo rig") : path);
+  });
+}
+
+bool actionAttachBlob(AppContext& c, const std::string& path) {
+  return guarded(c, [&] {
+    c.session.attachBlob(path);
+    c.evaluatorChanged = true;
+    c.ui.status = "loaded blob " + path;
+  });
+}
+
+bool actionImportClip(AppContext& c, const std::string& path) {
+  return guarded(c, [&] {
+    const auto unmapped = c.session.importClip(path);
+    c.ui.status = "imported " + path;
+    if (!unmapped.empty()) {
+      c.ui.listTitle = "Unmapped channels (" + std::to_string(unmapped.size()) + ") in " + path;
+      c.ui.listLines = unmapped;
+    }
+  });
+}
+
+bool actionSavePose(AppContext& c, const std::string& path) {
+  return guarded(c, [&] {
+    c.session.savePose(path);
+    c.ui.lastPosePath = path;
+    c.ui.status = "saved pose " + path;
+  });
+}
+
+bool actionLoadPose(AppContext& c, const std::string& path) {
+  return guarded(c, [&] {
+    const auto unknown = c.session.loadPose(path);
+    c.ui.lastPosePath = path;
+    c.ui.status = "loaded pose " + path;
+    if (!unknown.empty()) {
+      c.ui.listTitle = "Controls not in this rig (" + std::to_string(unknown.size()) + ") in " + path;
+      c.ui.listLines = unknown;
+    }
+  });
+}
+
+bool actionExportClip(AppContext& c, const std::string& path) {
+  return guarded(c, [&] {
+    c.session.exportClip(path);
+    c.ui.status = "exported clip to " + path;
+  });
+}
+
+bool actionSetRepresentation(AppContext& c, const std::string& name) {
+  return guarded(c, [&] {
+    c.session.setRepresentation(name);
+    c.evaluatorChanged = true;
+    c.ui.status = "representation " + name;
+  });
+}
+
+bool actionSetSlider(AppContext& c, const std::string& control, float value) {
+  return guarded(c, [&] {
+    const int i = c.session.rig().controlIndex(control);
+    if (i < 0) throw InvalidInput("set_slider: control: expected a name of the rig, got \"" + control + "\"");
+    c.session.beginEdit("slider " + control);
+    c.session.setControl(i, value);
+  });
+}
+
+bool actionKey(AppContext& c) {
+  return guarded(c, [&] {
+    const int k = c.session.keyCurrentPose();
+    c.ui.status = "keyed pose at t=" + std::to_string(c.session.playback().time()) + " (key " + std::to_string(k) + ")";
+  });
+}
+
+bool actionDeleteKey(AppContext& c) {
+  return guarded(c, [&] {
+    if (!c.session.deleteKeyAtPlayhead()) throw InvalidInput("delete key: expected a key at the playhead, got none");
+    c.ui.status = "deleted key";
+  });
+}
+
+void actionUndo(AppContext& c) { c.ui.status = c.session.undo() ? "undo" : "nothing to undo"; }
+void actionRedo(AppContext& c) { c.ui.status = c.session.redo() ? "redo" : "nothing to redo"; }
+
+void actionTogglePlay(AppContext& c) {
+  if (!c.session.clip()) return;
+  Playback& p = c.session.playback();
+  if (p.playing()) {
+    p.pause();
+  } else {
+    p.play();
+  }
+}
+
+}  // namespace fplay::app

@@ -1,0 +1,84 @@
+// app_context.h — what the window, the panels, the menu and the script player share: the session, the UI state
+// (draw options, popups, stats) and the current frame evaluator. One AppContext per window.
+#pragma once
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/faceplay/frame_evaluator.h"
+#include "app/faceplay/player_session.h"
+#include "render/camera.h"
+#include "render/mesh_renderer.h"
+
+namespace fplay::app {
+
+/// Rolling per-stage timing for the stats panel (exponential moving average, α = 0.1).
+struct StatsState {
+  FrameTimings last, avg;
+  double frameMs = 0.0, fps = 0.0;  ///< wall time between displayed frames
+  void add(const FrameTimings& t, double wallFrameMs);
+};
+
+enum class PathAction { None, OpenRig, AttachBlob, ImportClip, SavePose, LoadPose, ExportClip, Screenshot };
+
+struct UiState {
+  render::DrawOptions draw;
+  bool heatmap = false;
+  bool autoHeatMax = true;           ///< legend top follows the frame's max error
+  float heatMax = 0.01f;             ///< mesh units
+  char search[128] = {};
+  bool groupByRegion = true;         ///< primaries grouped by face region (else by name prefix)
+  bool showOnlyActiveSecondaries = true;
+  std::deque<std::string> errors;    ///< shown one at a time in the "Error" modal
+  std::string listTitle;             ///< "Unmapped channels" popup
+  std::vector<std::string> listLines;
+  PathAction pathAction = PathAction::None;
+  char pathBuffer[1024] = {};
+  std::string lastPosePath = "pose.json";
+  std::string screenshotPath;        ///< set → the window saves a screenshot after drawing the UI
+  std::string status;                ///< one-line message in the status bar
+  bool quit = false;
+  bool frameRequested = true;        ///< F: frame the model
+  StatsState stats;
+};
+
+struct AppContext {
+  PlayerSession session;
+  UiState ui;
+  std::unique_ptr<FrameEvaluator> evaluator;
+  render::OrbitCamera camera;
+  /// Set by the window: rebuild vertex buffers + evaluator after the rig or representation changed.
+  bool rigChanged = true, evaluatorChanged = true;
+};
+
+// [SECTION] actions — every edit the menus, panels, shortcuts and scripts perform. Errors go to ui.errors (the
+// popup); the session is left as it was. Each returns true on success.
+bool actionOpenRig(AppContext& c, const std::string& path, const std::string& hssPath = "");
+bool actionAttachBlob(AppContext& c, const std::string& path);
+bool actionImportClip(AppContext& c, const std::string& path);
+bool actionSavePose(AppContext& c, const std::string& path);
+bool actionLoadPose(AppContext& c, const std::string& path);
+bool actionExportClip(AppContext& c, const std::string& path);
+bool actionSetRepresentation(AppContext& c, const std::string& name);
+/// A whole slider gesture (undo point + value), as a script's "set_slider" does.
+bool actionSetSlider(AppContext& c, const std::string& control, float value);
+bool actionKey(AppContext& c);
+bool actionDeleteKey(AppContext& c);
+void actionUndo(AppContext& c);
+void actionRedo(AppContext& c);
+void actionTogglePlay(AppContext& c);
+void reportError(AppContext& c, const std::string& message);
+
+// [SECTION] panels — one file each (panel_*.cpp)
+void drawMenuBar(AppContext& c);
+void drawPrimariesPanel(AppContext& c);
+void drawSecondariesPanel(AppContext& c);
+void drawPosePanel(AppContext& c);
+void drawStatsPanel(AppContext& c);
+void drawTimelinePanel(AppContext& c);
+void drawHeatmapLegend(AppContext& c);
+void drawPopups(AppContext& c);  ///< error modal, unmapped-channels list, path prompt
+
+}  // namespace fplay::app

@@ -1,0 +1,38 @@
+// app_options.h — faceplay's command line (CLI11) parsed into AppOptions; main.cpp turns it into a run.
+//   faceplay [rig.glb|folder] [rig.hss]
+//   faceplay --headless (--pose p.json | --clip c.csv [--time 1.5]) -o out.png [--size WxH] [--repr NAME]
+//            [--bench-frames N] [--heatmap] [--wireframe]
+//   faceplay --script events.json [rig] ...       (windowed, replays timed input events; tests run it under Xvfb)
+#pragma once
+#include <optional>
+#include <string>
+
+namespace fplay::app {
+
+struct AppOptions {
+  std::string rigPath;         ///< empty → the demo rig
+  std::string hssPath;         ///< empty → "<rig stem>.hss" beside the rig when present
+  bool headless = false;
+  std::string posePath, clipPath, outPath;
+  std::optional<double> time;  ///< clip time, seconds; default: the clip's midpoint
+  int width = 1280, height = 800;  ///< window size, or the --size of a headless render
+  bool sizeGiven = false;
+  std::string representation = "dense";
+  int benchFrames = 0;
+  bool heatmap = false, wireframe = false;
+  std::string scriptPath;
+  int demoResolution = 1;      ///< --demo-small: 0 (the ~2k-vertex demo rig, for tests)
+};
+
+/// Result of parsing: options, or an exit code (0 for --help, 2 for a usage error) with the text to print.
+struct ParsedArgs {
+  AppOptions options;
+  std::optional<int> exitCode;
+  std::string message;
+};
+
+/// Never exits or prints; validation errors (bad --size, --headless without -o, both --pose and --clip) become
+/// exitCode 2 with a message naming the option and the value.
+ParsedArgs parseAppOptions(int argc, char** argv);
+
+}  // namespace fplay::app

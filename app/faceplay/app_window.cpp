@@ -1,0 +1,330 @@
+// app_window.cpp — GLFW + ImGui main loop (after imgui's examples/example_glfw_opengl3/main.cpp), viewport input,
+// script replay, screenshots.
+//
+// Index: [SECTION] GLFW callbacks · [SECTION] script dispatch · [SECTION] main loop
+#include "app/faceplay/app_window.h"
+
+#include <epoxy/gl.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <chrono>
+#include <fstream>
+#include <memory>
+
+#include "app/faceplay/app_context.h"
+#include "app/faceplay/headless.h"
+#include "app/faceplay/script.h"
+#include "app/faceplay/viewport_input.h"
+#include "core/file_io.h"
+#include "render/image.h"
+#include "render/vertex_buffers.h"
+
+namespace fplay::app {
+
+namespace {
+
+struct WindowState {
+  AppContext* ctx = nullptr;
+  ViewportInput input;
+  int fbHeight = 1;
+};
+
+Modifiers modsOf(int mods) {
+  return {(mods & GLFW_MOD_ALT) != 0, (mods & GLFW_MOD_CONTROL) != 0, (mods & GLFW_MOD_SHIFT) != 0};
+}
+
+// [SECTION] GLFW callbacks (installed before ImGui's, which chain to them)
+void onMouseButton(GLFWwindow* w, int button, int action, int mods) {
+  auto* s = static_cast<WindowState*>(glfwGetWindowUserPointer(w));
+  if (button > GLFW_MOUSE_BUTTON_MIDDLE) return;
+  const MouseButton b = static_cast<MouseButton>(button);
+  if (action == GLFW_PRESS) {
+    double x, y;
+    glfwGetCursorPos(w, &x, &y);
+    s->input.press(b, modsOf(mods), x, y, ImGui::GetIO().WantCaptureMouse);
+  } else {
+    s->input.release(b);
+  }
+}
+void onCursor(GLFWwindow* w, double x, double y) {
+  auto* s = static_cast<WindowState*>(glfwGetWindowUserPointer(w));
+  s->input.move(*s->ctx, x, y, s->fbHeight);
+}
+void onScroll(GLFWwindow* w, double, double dy) {
+  auto* s = static_cast<WindowState*>(glfwGetWindowUserPointer(w));
+  s->input.scroll(*s->ctx, dy, ImGui::GetIO().WantCaptureMouse);
+}
+void onKey(GLFWwindow* w, int key, int, int action, int mods) {
+  auto* s = static_cast<WindowState*>(glfwGetWindowUserPointer(w));
+  if (action != GLFW_PRESS && action != GLFW_REPEAT) return;
+  if (ImGui::GetIO().WantCaptureKeyboard) return;
+  int k = key;
+  if (key == GLFW_KEY_LEFT) k = ViewportInput::KeyLeft;
+  if (key == GLFW_KEY_RIGHT) k = ViewportInput::KeyRight;
+  if (key == GLFW_KEY_ESCAPE) k = ViewportInput::KeyEscape;
+  if (key == GLFW_KEY_SPACE) k = ' ';
+  s->input.key(*s->ctx, k, modsOf(mods));
+}
+
+render::Image readWindow(int w, int h) {
+  render::Image img;
+  img.width = w;
+  img.height = h;
+  img.pixels.resize(static_cast<std::size_t>(w) * h * 4);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glReadBuffer(GL_BACK);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, img.pixels.data());
+  for (std::size_t i = 3; i < img.pixels.size(); i += 4) img.pixels[i] = 255;
+  render::flipVertical(img);
+  return img;
+}
+
+// [SECTION] script dispatch: UI actions go through the same action functions as the widgets
+void dumpState(AppContext& c, const std::string& path) {
+  nlohmann::ordered_json j;
+  j["time"] = c.session.playback().time();
+  j["playing"] = c.session.playback().playing();
+  j["clip"] = c.session.clip() ? c.session.clip()->name : "";
+  j["representation"] = c.session.representation();
+  j["device"] = c.evaluator ? c.evaluator->device() : "";
+  j["fps"] = c.ui.stats.fps;
+  j["frames_shown"] = c.session.playback().framesShown();
+  j["frames_dropped"] = c.session.playback().framesDropped();
+  j["undo_steps"] = c.session.history().size();
+  j["wireframe"] = c.ui.draw.wireframe;
+  j["heatmap"] = c.ui.heatmap;
+  j["camera"] = {{"distance", c.camera.distance}, {"yaw", c.camera.yaw}, {"pitch", c.camera.pitch}};
+  nlohmann::ordered_json x = nlohmann::ordered_json::object();
+  for (int i = 0; i < c.session.rig().nControls(); ++i) x[c.session.rig().rules.controls[i]] = c.session.controls()[i];
+  j["controls"] = x;
+  j["errors"] = std::vector<std::string>(c.ui.errors.begin(), c.ui.errors.end());
+  core::writeFileAtomic(path, j.dump(2) + "\n");
+}
+
+void runEvent(AppContext& c, WindowState& ws, const ScriptEvent& e) {
+  const auto& a = e.args;
+  const std::string& d = e.action;
+  auto str = [&](const char* k) { return a[k].get<std::string>(); };
+  try {
+    if (d == "set_slider") actionSetSlider(c, str("control"), a["value"].get<float>());
+    else if (d == "play") { if (c.session.clip() && !c.session.playback().playing()) c.session.playback().play(); }
+    else if (d == "pause") c.session.playback().pause();
+    else if (d == "seek") c.session.seek(a["time"].get<double>());
+    else if (d == "step") c.session.step(a["frames"].get<int>());
+    else if (d == "key") actionKey(c);
+    else if (d == "delete_key") actionDeleteKey(c);
+    else if (d == "undo") actionUndo(c);
+    else if (d == "redo") actionRedo(c);
+    else if (d == "save_pose") actionSavePose(c, str("path"));
+    else if (d == "load_pose") actionLoadPose(c, str("path"));
+    else if (d == "import_clip") actionImportClip(c, str("path"));
+    else if (d == "export_clip") actionExportClip(c, str("path"));
+    else if (d == "open_rig") actionOpenRig(c, str("path"), a.value("hss", std::string()));
+    else if (d == "set_repr") actionSetRepresentation(c, str("name"));
+    else if (d == "frame") c.ui.frameRequested = true;
+    else if (d == "toggle") {
+      const std::string w = str("what");
+      if (w == "wireframe") c.ui.draw.wireframe = !c.ui.draw.wireframe;
+      else if (w == "heatmap") c.ui.heatmap = !c.ui.heatmap;
+      else if (w == "symmetry") c.session.symmetryLock = !c.session.symmetryLock;
+      else reportError(c, "script: toggle: expected wireframe, heatmap or symmetry, got \"" + w + "\"");
+    } else if (d == "screenshot") c.ui.screenshotPath = str("path");
+    else if (d == "dump_state") dumpState(c, str("path"));
+    else if (d == "mouse_drag") {
+      const std::string b = str("button");
+      const MouseButton mb = b == "middle" ? MouseButton::Middle : b == "right" ? MouseButton::Right : MouseButton::Left;
+      Modifiers m;
+      m.alt = a.value("alt", false);
+      const double x0 = a["from"][0], y0 = a["from"][1], x1 = a["to"][0], y1 = a["to"][1];
+      const int steps = std::max(1, a.value("steps", 10));
+      ws.input.press(mb, m, x0, y0, false);
+      for (int i = 1; i <= steps; ++i)
+        ws.input.move(c, x0 + (x1 - x0) * i / steps, y0 + (y1 - y0) * i / steps, ws.fbHeight);
+      ws.input.release(mb);
+    } else if (d == "scroll") ws.input.scroll(c, a["notches"].get<double>(), false);
+    else if (d == "press_key") {
+      const std::string k = str("key");
+      Modifiers m;
+      m.ctrl = a.value("ctrl", false);
+      m.shift = a.value("shift", false);
+      int code = k.size() == 1 ? std::toupper(static_cast<unsigned char>(k[0])) : 0;
+      if (k == "Space") code = ' ';
+      if (k == "Left") code = ViewportInput::KeyLeft;
+      if (k == "Right") code = ViewportInput::KeyRight;
+      if (k == "Escape") code = ViewportInput::KeyEscape;
+      if (!ws.input.key(c, code, m)) reportError(c, "script: press_key: no binding for \"" + k + "\"");
+    } else if (d == "quit") c.ui.quit = true;
+  } catch (const std::exception& ex) {
+    reportError(c, "script event \"" + d + "\" at t=" + std::to_string(e.t) + ": " + ex.what());
+  }
+}
+
+}  // namespace
+
+// [SECTION] main loop
+int runWindow(const AppOptions& o, std::ostream& err) {
+  std::vector<ScriptEvent> script;
+  auto ctx = std::make_unique<AppContext>();
+  AppContext& c = *ctx;
+  try {
+    if (!o.scriptPath.empty()) script = loadScript(o.scriptPath);
+    c.session.openRig(o.rigPath, o.hssPath, o.demoResolution);
+    c.session.setRepresentation(o.representation);
+    applyStartupPose(o, c.session, err);
+  } catch (const std::exception& e) {
+    err << "faceplay: error: " << e.what() << "\n";
+    return 1;
+  }
+  c.ui.draw.wireframe = o.wireframe;
+  c.ui.heatmap = o.heatmap;
+
+  glfwSetErrorCallback([](int code, const char* msg) { (void)code; (void)msg; });
+  if (!glfwInit()) {
+    const char* msg = nullptr;
+    glfwGetError(&msg);
+    err << "faceplay: error: cannot initialise GLFW (no display? set DISPLAY or use --headless): "
+        << (msg ? msg : "unknown") << "\n";
+    return 1;
+  }
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  GLFWwindow* window = glfwCreateWindow(o.width, o.height, "FacePlay", nullptr, nullptr);
+  if (!window) {
+    const char* msg = nullptr;
+    glfwGetError(&msg);
+    err << "faceplay: error: cannot create an OpenGL 3.3 core window: " << (msg ? msg : "unknown") << "\n";
+    glfwTerminate();
+    return 1;
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(script.empty() ? 1 : 0);
+
+  WindowState ws;
+  ws.ctx = &c;
+  glfwSetWindowUserPointer(window, &ws);
+  glfwSetMouseButtonCallback(window, onMouseButton);
+  glfwSetCursorPosCallback(window, onCursor);
+  glfwSetScrollCallback(window, onScroll);
+  glfwSetKeyCallback(window, onKey);
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // deterministic layout (scripts, screenshots)
+  ImGui::StyleColorsDark();
+  ImGui::GetStyle().WindowRounding = 3.0f;
+  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+
+  int exitCode = 0;
+  {
+    std::unique_ptr<render::MeshRenderer> renderer;
+    std::unique_ptr<render::VertexBuffers> mesh;
+    try {
+      renderer = std::make_unique<render::MeshRenderer>();
+    } catch (const std::exception& e) {
+      err << "faceplay: error: " << e.what() << "\n";
+      exitCode = 1;
+      c.ui.quit = true;
+    }
+    std::size_t nextEvent = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto prev = t0;
+    int framesAfterScript = 0;
+    while (!c.ui.quit && !glfwWindowShouldClose(window)) {
+      glfwPollEvents();
+      const auto now = std::chrono::steady_clock::now();
+      const double dt = std::chrono::duration<double>(now - prev).count();
+      const double elapsed = std::chrono::duration<double>(now - t0).count();
+      prev = now;
+      int fbw = 1, fbh = 1;
+      glfwGetFramebufferSize(window, &fbw, &fbh);
+      ws.fbHeight = std::max(fbh, 1);
+
+      while (nextEvent < script.size() && script[nextEvent].t <= elapsed) runEvent(c, ws, script[nextEvent++]);
+      if (!script.empty() && nextEvent == script.size() && ++framesAfterScript > 2) c.ui.quit = true;
+
+      c.session.tick(dt);
+
+      FrameTimings t;
+      try {
+        if (c.rigChanged) {
+          c.evaluator.reset();
+          mesh = std::make_unique<render::VertexBuffers>(c.session.rig().nVertices(), c.session.rig().triangles);
+          c.rigChanged = false;
+          c.evaluatorChanged = true;
+        }
+        if (c.evaluatorChanged) {
+          auto& reps = c.session.representations();
+          c.evaluator = std::make_unique<CpuFrameEvaluator>(c.session.rig(), reps.get(c.session.representation()),
+                                                            &reps.dense());
+          c.evaluatorChanged = false;
+        }
+        if (c.ui.frameRequested) {
+          c.camera = defaultCamera(c.session.rig());
+          c.ui.frameRequested = false;
+        }
+        c.evaluator->setHeatmap(c.ui.heatmap);
+        c.evaluator->evaluate(c.session.controls(), *mesh, t);
+        if (c.ui.heatmap && c.ui.autoHeatMax) c.ui.heatMax = std::max(c.evaluator->maxError(), 1e-6f);
+      } catch (const std::exception& e) {
+        reportError(c, e.what());
+      }
+
+      const auto td = std::chrono::steady_clock::now();
+      render::DrawOptions draw = c.ui.draw;
+      draw.mode = c.ui.heatmap ? render::ShadingMode::Heatmap : render::ShadingMode::Lit;
+      draw.heatMax = c.ui.heatMax;
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+      if (mesh && renderer) renderer->draw(*mesh, c.camera, fbw, fbh, draw);
+      t.draw = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - td).count();
+      c.ui.stats.add(t, dt * 1000.0);
+
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      ImGui::NewFrame();
+      drawMenuBar(c);
+      drawPrimariesPanel(c);
+      drawStatsPanel(c);
+      drawSecondariesPanel(c);
+      drawPosePanel(c);
+      drawTimelinePanel(c);
+      drawHeatmapLegend(c);
+      drawPopups(c);
+      ImGui::Render();
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+
+      if (!c.ui.screenshotPath.empty()) {
+        try {
+          render::savePng(readWindow(fbw, fbh), c.ui.screenshotPath);
+          c.ui.status = "screenshot " + c.ui.screenshotPath;
+        } catch (const std::exception& e) {
+          reportError(c, e.what());
+        }
+        c.ui.screenshotPath.clear();
+      }
+      glfwSwapBuffers(window);
+    }
+    if (!script.empty() && !c.ui.errors.empty()) {
+      for (const auto& e : c.ui.errors) err << "faceplay: script left an error: " << e << "\n";
+      exitCode = 3;
+    }
+    c.evaluator.reset();
+    mesh.reset();
+    renderer.reset();
+  }
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return exitCode;
+}
+
+}  // namespace fplay::app

@@ -1,0 +1,69 @@
+// frame_evaluator.h — evaluates one frame o = LBS_jaw(n + M f(x)) and its normals INTO a render::VertexSink, so
+// the renderer draws whatever the evaluator wrote without another copy (docs/player.md, "Evaluation interface").
+//   CpuFrameEvaluator   core::evaluateFrame on the CPU, then writes the mapped GL buffers (VertexSink::mapHost)
+//   (next) a CUDA evaluator takes VertexSink::glBuffers(), registers them with cudaGraphicsGLRegisterBuffer once and
+//   writes positions/normals on the device each frame (cudaGraphicsMapResources → ResourceGetMappedPointer).
+// Heatmap: with a reference operator (dense B), the evaluator also writes per-vertex ‖o − o_ref‖₂ (mesh units) into
+// the sink's scalars, o_ref = LBS_jaw(n + B f(x)).
+#pragma once
+#include <Eigen/Core>
+#include <string>
+
+#include "core/blendshape_operator.h"
+#include "core/rig.h"
+#include "core/rig_eval.h"
+#include "render/vertex_sink.h"
+
+namespace fplay::app {
+
+/// Per-stage wall times of one displayed frame, milliseconds (the stats panel and --bench-frames print these).
+struct FrameTimings {
+  double weights = 0, matvec = 0, lbs = 0, normals = 0;  ///< core::EvalTimings
+  double upload = 0;                                      ///< writing the sink (map + copy + unmap)
+  double heatmap = 0;                                     ///< reference evaluation + distances (heatmap mode only)
+  double draw = 0;                                        ///< GL draw + finish (filled by the caller)
+  double total() const { return weights + matvec + lbs + normals + upload + heatmap + draw; }
+};
+
+class FrameEvaluator {
+ public:
+  virtual ~FrameEvaluator() = default;
+  virtual std::string representation() const = 0;  ///< the operator's name(), e.g. "hss-banded"
+  virtual std::string device() const = 0;          ///< "CPU (OpenMP, 2 threads)", later "CUDA <device name>"
+  /// x: nControls finite values. Writes sink positions + normals (+ scalars when heatmap is on). Throws InvalidInput
+  /// when x or the sink's vertex count does not match the rig.
+  virtual void evaluate(const Eigen::VectorXf& x, render::VertexSink& sink, FrameTimings& timings) = 0;
+  /// Target weights w = f(x) of the last evaluate() (secondaries panel).
+  virtual const Eigen::VectorXf& weights() const = 0;
+  /// Heatmap on/off (needs the reference operator); maxError() is the largest distance of the last frame.
+  virtual void setHeatmap(bool on) = 0;
+  virtual float maxError() const = 0;
+};
+
+class CpuFrameEvaluator final : public FrameEvaluator {
+ public:
+  /// rig and M (and reference, may be null: no heatmap) must outlive the evaluator.
+  CpuFrameEvaluator(const core::Rig& rig, const core::BlendshapeOperator& M,
+                    const core::BlendshapeOperator* reference);
+  std::string representation() const override { return M_.name(); }
+  std::string device() const override;
+  void evaluate(const Eigen::VectorXf& x, render::VertexSink& sink, FrameTimings& timings) override;
+  const Eigen::VectorXf& weights() const override { return w_; }
+  void setHeatmap(bool on) override { heatmap_ = on && reference_ != nullptr; }
+  float maxError() const override { return maxError_; }
+
+  /// The last frame's positions / normals (V x 3), for tests.
+  const core::Positions& positions() const { return P_; }
+  const core::Positions& normals() const { return N_; }
+
+ private:
+  const core::Rig& rig_;
+  const core::BlendshapeOperator& M_;
+  const core::BlendshapeOperator* reference_;
+  bool heatmap_ = false;
+  float maxError_ = 0.0f;
+  Eigen::VectorXf w_;
+  core::Positions P_, N_, Pref_, Nref_;
+};
+
+}  // namespace fplay::app

@@ -1,0 +1,112 @@
+// panel_stats.cpp — fps, frame-time split (weights, matvec, LBS, normals, upload, heatmap, draw), memory of the
+// current representation against dense, representation/device switch, dropped frames, display toggles; and the
+// heatmap colour legend (mesh units).
+#include <imgui.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "app/faceplay/app_context.h"
+#include "render/colormap.h"
+
+namespace fplay::app {
+
+namespace {
+std::string bytesText(std::size_t b) {
+  char buf[64];
+  if (b >= (1u << 20))
+    std::snprintf(buf, sizeof buf, "%.2f MiB", b / 1048576.0);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f KiB", b / 1024.0);
+  return buf;
+}
+}  // namespace
+
+void drawStatsPanel(AppContext& c) {
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x - 306, vp->WorkPos.y + 6), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(300, 288), ImGuiCond_FirstUseEver);
+  if (!ImGui::Begin("Stats")) {
+    ImGui::End();
+    return;
+  }
+  const core::Rig& rig = c.session.rig();
+  const StatsState& st = c.ui.stats;
+  ImGui::Text("%s%s  V=%d T=%d", rig.name.c_str(), rig.synthetic ? " (synthetic)" : "", rig.nVertices(), rig.nTargets());
+  ImGui::Text("%.1f fps  (%.2f ms / frame)", st.fps, st.frameMs);
+  const FrameTimings& a = st.avg;
+  const std::pair<const char*, double> stages[] = {{"weights", a.weights}, {"matvec", a.matvec}, {"LBS", a.lbs},
+                                                   {"normals", a.normals}, {"upload", a.upload},
+                                                   {"heatmap", a.heatmap}, {"draw", a.draw}};
+  const double total = std::max(a.total(), 1e-9);
+  for (const auto& [name, ms] : stages) {
+    char label[64];
+    std::snprintf(label, sizeof label, "%-8s %7.3f ms", name, ms);
+    ImGui::ProgressBar(float(ms / total), ImVec2(110, 0), "");
+    ImGui::SameLine();
+    ImGui::TextUnformatted(label);
+  }
+  const Playback& p = c.session.playback();
+  if (p.framesDropped() > 0)
+    ImGui::TextColored(ImVec4(1, 0.5f, 0.3f, 1), "dropped %lld of %lld frames (evaluation can't keep up)",
+                       p.framesDropped(), p.framesDropped() + p.framesShown());
+  else
+    ImGui::TextDisabled("no dropped frames");
+
+  ImGui::Separator();
+  auto& reps = c.session.representations();
+  const std::string& cur = c.session.representation();
+  ImGui::SetNextItemWidth(140);
+  if (ImGui::BeginCombo("representation", cur.c_str())) {
+    for (const auto& n : reps.names())
+      if (ImGui::Selectable(n.c_str(), n == cur)) actionSetRepresentation(c, n);
+    ImGui::EndCombo();
+  }
+  const std::size_t denseBytes = reps.dense().storageBytes();
+  const std::size_t curBytes = reps.get(cur).storageBytes();
+  ImGui::Text("memory %s vs dense %s (%.1f%%)", bytesText(curBytes).c_str(), bytesText(denseBytes).c_str(),
+              100.0 * double(curBytes) / double(std::max<std::size_t>(denseBytes, 1)));
+  if (c.evaluator) ImGui::Text("device: %s", c.evaluator->device().c_str());
+  const std::string origin = reps.origin(cur);
+  if (!origin.empty()) ImGui::TextDisabled("%s", origin.c_str());
+
+  ImGui::Separator();
+  ImGui::Checkbox("wireframe (W)", &c.ui.draw.wireframe);
+  ImGui::SameLine();
+  ImGui::Checkbox("heatmap (H)", &c.ui.heatmap);
+  ImGui::End();
+}
+
+void drawHeatmapLegend(AppContext& c) {
+  if (!c.ui.heatmap) return;
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + 312, vp->WorkPos.y + 6), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(250, 0), ImGuiCond_FirstUseEver);
+  if (!ImGui::Begin("Heatmap legend")) {
+    ImGui::End();
+    return;
+  }
+  ImGui::TextWrapped("|o - o_dense| per vertex, mesh units (%s vs dense)", c.session.representation().c_str());
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 p0 = ImGui::GetCursorScreenPos();
+  const float w = ImGui::GetContentRegionAvail().x, h = 16;
+  const int n = 48;
+  for (int i = 0; i < n; ++i) {
+    const auto a = render::colormap(float(i) / n), b = render::colormap(float(i + 1) / n);
+    dl->AddRectFilledMultiColor(ImVec2(p0.x + w * i / n, p0.y), ImVec2(p0.x + w * (i + 1) / n, p0.y + h),
+                                ImColor(a[0], a[1], a[2]), ImColor(b[0], b[1], b[2]), ImColor(b[0], b[1], b[2]),
+                                ImColor(a[0], a[1], a[2]));
+  }
+  ImGui::Dummy(ImVec2(w, h));
+  ImGui::Text("0");
+  ImGui::SameLine(w * 0.42f);
+  ImGui::Text("%.3g", c.ui.heatMax * 0.5f);
+  ImGui::SameLine(w - 50);
+  ImGui::Text("%.3g", c.ui.heatMax);
+  ImGui::Checkbox("auto range", &c.ui.autoHeatMax);
+  if (!c.ui.autoHeatMax) ImGui::DragFloat("max", &c.ui.heatMax, c.ui.heatMax * 0.01f + 1e-7f, 1e-7f, 1e3f, "%.4g");
+  if (c.evaluator) ImGui::Text("frame max %.4g", c.evaluator->maxError());
+  ImGui::End();
+}
+
+}  // namespace fplay::app

@@ -1,0 +1,105 @@
+// player_session.h — everything the player edits, without GL or ImGui (so tests drive it directly): the rig and its
+// representations, the primary controls x, the symmetry lock, the clips and the playhead, undo/redo, pose files,
+// clip import/export. The window (app_window.h), the panels and the headless renderer all work through this.
+//
+// Conventions: x has nControls() values; a clip in the session is a control clip (clip_edit.h). When the playhead
+// moves (play, scrub, frame step) x ← clip.sample(t); slider edits then override x until the playhead moves again.
+#pragma once
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/faceplay/playback.h"
+#include "app/faceplay/representation_set.h"
+#include "app/faceplay/undo_stack.h"
+#include "core/rig.h"
+
+namespace fplay::app {
+
+class PlayerSession {
+ public:
+  /// The demo rig (core::makeDemoRig) when path is empty, else core::loadRig(path); the blob is hssPath, or when
+  /// empty "<rig stem>.hss" beside the rig if that exists. Throws FileError / InvalidInput: on failure the session
+  /// is unchanged (the app keeps the current rig and shows the message).
+  void openRig(const std::string& path, const std::string& hssPath = "", int demoResolution = 1);
+  /// Loads a blob for the current rig (fingerprint checked). Throws FileError; the session is unchanged on failure.
+  void attachBlob(const std::string& path);
+  bool hasRig() const { return rig_ != nullptr; }
+  const core::Rig& rig() const { return *rig_; }
+  std::shared_ptr<const core::Rig> rigPtr() const { return rig_; }
+  const std::string& rigPath() const { return rigPath_; }
+  RepresentationSet& representations() { return *reps_; }
+  /// Current representation name ("dense" after openRig); setRepresentation builds it if needed (throws
+  /// InvalidInput for unknown names, keeping the current one).
+  const std::string& representation() const { return repName_; }
+  void setRepresentation(const std::string& name);
+
+  // [SECTION] controls
+  const Eigen::VectorXf& controls() const { return x_; }
+  /// Sets control c (mirrors to its _L/_R partner when the symmetry lock is on). Throws InvalidInput naming the
+  /// control for an index out of range or a non-finite value. Does not record undo (see beginEdit).
+  void setControl(int c, float value);
+  /// By name (InvalidInput "control: expected a name of the rig, got \"x\"").
+  void setControl(const std::string& name, float value);
+  void setControls(const Eigen::VectorXf& x);
+  /// Records the current state for undo before an edit (slider drag start, key, delete, reset, pose load).
+  void beginEdit(const std::string& label);
+  void resetControls();
+  bool symmetryLock = false;
+  /// Index of the mirror control (name with _L ↔ _R, Left ↔ Right), or -1.
+  int mirrorOf(int c) const { return c >= 0 && c < static_cast<int>(mirror_.size()) ? mirror_[c] : -1; }
+
+  // [SECTION] poses
+  void savePose(const std::string& path) const;
+  /// Applies a pose file (undoable); returns the control names it had that the rig lacks.
+  std::vector<std::string> loadPose(const std::string& path);
+
+  // [SECTION] clips and timeline
+  /// Imports a Live Link Face CSV (.csv) or the clips of a glTF file (.glb/.gltf) as control clips and makes the
+  /// first one active. Returns the unmapped channel names (shown in a popup). Throws FileError / InvalidInput.
+  std::vector<std::string> importClip(const std::string& path);
+  const std::vector<core::Clip>& clips() const { return clips_; }
+  int activeClip() const { return active_; }
+  void setActiveClip(int i);  ///< -1 = none; resets the playhead to the clip start
+  const core::Clip* clip() const { return active_ >= 0 ? &clips_[active_] : nullptr; }
+  Playback& playback() { return playback_; }
+  const Playback& playback() const { return playback_; }
+  /// Advances playback by wall-clock dt; when the playhead moved, x ← clip(t). Returns true then.
+  bool tick(double wallDt);
+  void seek(double t);        ///< scrub: moves the playhead and samples the clip
+  void step(int frames);      ///< frame step (pauses)
+  /// Keys the current x at the playhead (undoable). Creates a clip when none is active.
+  int keyCurrentPose();
+  /// Deletes the key at the playhead (within half a frame); returns false when there is none there.
+  bool deleteKeyAtPlayhead();
+  /// Writes the rig with the active clip added (replacing a clip of the same name) through core::saveRig.
+  void exportClip(const std::string& path) const;
+
+  // [SECTION] undo
+  bool undo();
+  bool redo();
+  const UndoStack& history() const { return undo_; }
+
+ private:
+  void installRig(std::shared_ptr<core::Rig> rig, std::unique_ptr<RepresentationSet> reps, const std::string& path);
+  EditState snapshot() const;
+  void restore(EditState s);
+  void sampleClip();
+
+  std::shared_ptr<core::Rig> rig_;
+  std::unique_ptr<RepresentationSet> reps_;
+  std::string rigPath_, repName_ = "dense";
+  Eigen::VectorXf x_;
+  std::vector<int> mirror_;
+  std::vector<core::Clip> clips_;
+  int active_ = -1;
+  Playback playback_;
+  UndoStack undo_;
+};
+
+/// "<dir>/<stem>.hss" for "<dir>/<stem>.<ext>" (or "<path>.hss" for a folder).
+std::string blobPathBeside(const std::string& rigPath);
+
+}  // namespace fplay::app

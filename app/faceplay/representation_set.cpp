@@ -1,0 +1,57 @@
+// representation_set.cpp — lazy construction of each representation.
+#include "app/faceplay/representation_set.h"
+
+#include "core/dense_operator.h"
+#include "core/error.h"
+#include "core/hss_blob.h"
+#include "core/hss_build.h"
+#include "core/operator_registry.h"
+
+namespace fplay::app {
+
+RepresentationSet::RepresentationSet(std::shared_ptr<const core::Rig> rig) : rig_(std::move(rig)) {
+  ops_["dense"] = core::makeDenseOperator(std::shared_ptr<const Eigen::MatrixXf>(rig_, &rig_->B));
+}
+
+RepresentationSet::~RepresentationSet() {
+  ops_.clear();  // HSS operators share their generators with blob_ / builtHss_: destroy them first
+}
+
+void RepresentationSet::attachBlob(const std::string& path) {
+  auto blob = std::make_shared<core::HssBlob>(core::loadHssBlobFor(path, *rig_));
+  const std::string name = blob->options.banded == core::BandedMode::None ? "hss" : "hss-banded";
+  auto op = core::makeOperator(name, *rig_, &blob->H);
+  ops_.erase(name);
+  blob_ = std::move(blob);
+  ops_[name] = std::move(op);
+  blobPath_ = path;
+  blobName_ = name;
+}
+
+std::vector<std::string> RepresentationSet::names() const { return core::operatorNames(); }
+
+std::string RepresentationSet::origin(const std::string& name) const {
+  if (name != "hss" && name != "hss-banded") return "";
+  if (name == blobName_) return "blob " + blobPath_;
+  return built(name) ? "built in-process (default options)" : "built on first use";
+}
+
+const core::BlendshapeOperator& RepresentationSet::get(const std::string& name, const core::Progress& progress) {
+  auto it = ops_.find(name);
+  if (it != ops_.end()) return *it->second;
+  std::unique_ptr<core::BlendshapeOperator> op;
+  if (name == "hss" || name == "hss-banded") {
+    core::HssOptions o;
+    o.banded = name == "hss" ? core::BandedMode::None : core::BandedMode::All;
+    auto H = std::make_shared<core::HssMatrix>(core::buildHss(rig_->B, o, progress));
+    op = core::makeOperator(name, *rig_, H.get());
+    builtHss_[name == "hss" ? 0 : 1] = H;
+  } else {
+    op = core::makeOperator(name, *rig_);  // unknown names: InvalidInput listing operatorNames()
+  }
+  auto& ref = *op;
+  ops_[name] = std::move(op);
+  return ref;
+}
+
+}  // namespace fplay::app

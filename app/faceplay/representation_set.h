@@ -1,0 +1,52 @@
+// representation_set.h — the representations of B the player can switch between live, built lazily on first use:
+//   dense (core/dense_operator.h, the reference; always present)
+//   csr, vblock, vblock-fp16, pca, local-pca, active-dense (core/operator_registry.h: makeOperator)
+//   hss, hss-banded: from the .hss blob beside the rig when it exists (core/hss_blob.h, fingerprint-checked), else
+//   built in-process with default HssOptions (core/hss_build.h; BandedMode::All for hss-banded)
+// All run on the CPU now; a GPU evaluator (gpu/) will add "<name>@cuda" entries.
+#pragma once
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/blendshape_operator.h"
+#include "core/progress.h"
+#include "core/rig.h"
+
+namespace fplay::core {
+struct HssBlob;
+}
+
+namespace fplay::app {
+
+class RepresentationSet {
+ public:
+  /// Shares the rig (B is read by the builders). Builds "dense" now.
+  explicit RepresentationSet(std::shared_ptr<const core::Rig> rig);
+  ~RepresentationSet();
+
+  /// Loads the .hss blob at path for this rig (loadHssBlobFor). Throws FileError (unreadable, corrupt, made for
+  /// another rig); on failure the set is unchanged.
+  void attachBlob(const std::string& path);
+  const std::string& blobPath() const { return blobPath_; }
+
+  /// Every name get() accepts, in menu order.
+  std::vector<std::string> names() const;
+  /// Built (or building-on-demand) operator. Throws InvalidInput("representation: expected one of dense, csr, ...,
+  /// got \"x\"") for unknown names; the builders' exceptions pass through.
+  const core::BlendshapeOperator& get(const std::string& name, const core::Progress& progress = core::Progress());
+  bool built(const std::string& name) const { return ops_.count(name) != 0; }
+  const core::BlendshapeOperator& dense() const { return *ops_.at("dense"); }
+  /// "blob <path>" / "built in-process" / "" for non-HSS representations.
+  std::string origin(const std::string& name) const;
+
+ private:
+  std::shared_ptr<const core::Rig> rig_;
+  std::map<std::string, std::unique_ptr<core::BlendshapeOperator>> ops_;
+  std::shared_ptr<core::HssBlob> blob_;
+  std::shared_ptr<void> builtHss_[2];
+  std::string blobPath_, blobName_;
+};
+
+}  // namespace fplay::app

@@ -1,0 +1,91 @@
+// script.cpp — script parsing and validation.
+#include "app/faceplay/script.h"
+
+#include <map>
+
+#include "core/error.h"
+#include "core/file_io.h"
+
+namespace fplay::app {
+
+namespace {
+enum class Arg { String, Number, Bool, Point };
+const std::map<std::string, std::vector<std::pair<const char*, Arg>>>& actionTable() {
+  static const std::map<std::string, std::vector<std::pair<const char*, Arg>>> t = {
+      {"set_slider", {{"control", Arg::String}, {"value", Arg::Number}}},
+      {"play", {}}, {"pause", {}}, {"seek", {{"time", Arg::Number}}}, {"step", {{"frames", Arg::Number}}},
+      {"key", {}}, {"delete_key", {}}, {"undo", {}}, {"redo", {}},
+      {"save_pose", {{"path", Arg::String}}}, {"load_pose", {{"path", Arg::String}}},
+      {"import_clip", {{"path", Arg::String}}}, {"export_clip", {{"path", Arg::String}}},
+      {"open_rig", {{"path", Arg::String}}}, {"set_repr", {{"name", Arg::String}}},
+      {"toggle", {{"what", Arg::String}}}, {"frame", {}},
+      {"screenshot", {{"path", Arg::String}}}, {"dump_state", {{"path", Arg::String}}},
+      {"mouse_drag", {{"button", Arg::String}, {"from", Arg::Point}, {"to", Arg::Point}}},
+      {"scroll", {{"notches", Arg::Number}}}, {"press_key", {{"key", Arg::String}}}, {"quit", {}}};
+  return t;
+}
+bool ofType(const nlohmann::json& v, Arg a) {
+  switch (a) {
+    case Arg::String: return v.is_string();
+    case Arg::Number: return v.is_number();
+    case Arg::Bool: return v.is_boolean();
+    case Arg::Point: return v.is_array() && v.size() == 2 && v[0].is_number() && v[1].is_number();
+  }
+  return false;
+}
+const char* typeName(Arg a) {
+  switch (a) {
+    case Arg::String: return "a string";
+    case Arg::Number: return "a number";
+    case Arg::Bool: return "true or false";
+    case Arg::Point: return "[x, y]";
+  }
+  return "";
+}
+}  // namespace
+
+std::vector<ScriptEvent> parseScript(const std::string& text, const std::string& where) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw FileError(where + ": not a JSON script: " + e.what());
+  }
+  if (!j.is_object() || !j.contains("events") || !j["events"].is_array())
+    throw FileError(where + ": expected {\"events\": [...]}, got " + std::string(j.type_name()) +
+                    (j.is_object() ? " without an \"events\" array" : ""));
+  std::vector<ScriptEvent> out;
+  double prev = 0.0;
+  for (std::size_t i = 0; i < j["events"].size(); ++i) {
+    const nlohmann::json& e = j["events"][i];
+    const std::string at = where + ": event " + std::to_string(i);
+    if (!e.is_object()) throw FileError(at + ": expected an object, got " + e.dump());
+    if (!e.contains("do") || !e["do"].is_string())
+      throw FileError(at + ": \"do\": expected an action name, got " + (e.contains("do") ? e["do"].dump() : "nothing"));
+    const std::string action = e["do"].get<std::string>();
+    const auto it = actionTable().find(action);
+    if (it == actionTable().end()) {
+      std::string list;
+      for (const auto& [name, args] : actionTable()) list += (list.empty() ? "" : ", ") + name;
+      throw FileError(at + ": \"do\": expected one of " + list + ", got \"" + action + "\"");
+    }
+    const std::string atA = at + " (\"" + action + "\")";
+    if (!e.contains("t") || !e["t"].is_number() || e["t"].get<double>() < 0.0)
+      throw FileError(atA + ": \"t\": expected seconds >= 0, got " + (e.contains("t") ? e["t"].dump() : "nothing"));
+    const double t = e["t"].get<double>();
+    if (t < prev)
+      throw FileError(atA + ": \"t\": expected >= " + std::to_string(prev) + " (events in time order), got " +
+                      std::to_string(t));
+    prev = t;
+    for (const auto& [name, type] : it->second)
+      if (!e.contains(name) || !ofType(e[name], type))
+        throw FileError(atA + ": \"" + name + "\": expected " + typeName(type) + ", got " +
+                        (e.contains(name) ? e[name].dump() : "nothing"));
+    out.push_back({t, action, e});
+  }
+  return out;
+}
+
+std::vector<ScriptEvent> loadScript(const std::string& path) { return parseScript(core::readFileText(path), path); }
+
+}  // namespace fplay::app

@@ -1,0 +1,31 @@
+// script.h — timed input events replayed in the real windowed app (`faceplay --script events.json`), so tests can
+// drive the UI under Xvfb. File: {"events": [{"t": 0.5, "do": "<action>", ...args}, ...]}, t = seconds since the
+// window opened (wall clock; an event runs on the first frame at or after t; events must be in time order).
+// Actions (args):
+//   set_slider (control, value)    play    pause    seek (time)    step (frames)    key    delete_key    undo    redo
+//   save_pose (path)    load_pose (path)    import_clip (path)    export_clip (path)    open_rig (path[, hss])
+//   set_repr (name)    toggle (what: "wireframe" | "heatmap" | "symmetry")    frame
+//   screenshot (path: PNG of the whole window, UI included)    dump_state (path: JSON with time, playing,
+//   representation, controls, fps, dropped frames, error messages)
+//   mouse_drag (button: "left"|"middle"|"right", from: [x,y], to: [x,y], alt: bool, steps: int)
+//   scroll (notches)    press_key (key: "F", "Space", "Left", "Right", "K", ctrl/shift: bool)    quit
+// The app quits one frame after the last event (or at "quit").
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace fplay::app {
+
+struct ScriptEvent {
+  double t = 0.0;
+  std::string action;
+  nlohmann::json args;  ///< the whole event object
+};
+
+/// Parses and validates (times >= 0 and non-decreasing, known action, required args present with the right
+/// type). Throws FileError("<path>: event 3 (\"set_slider\"): \"value\": expected a number, got \"x\"").
+std::vector<ScriptEvent> loadScript(const std::string& path);
+std::vector<ScriptEvent> parseScript(const std::string& text, const std::string& where);
+
+}  // namespace fplay::app

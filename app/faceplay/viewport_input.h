@@ -1,0 +1,34 @@
+// viewport_input.h — Maya-like camera navigation, independent of GLFW so scripts and tests drive it directly:
+//   Alt+LMB drag  orbit (tumble)      Alt+MMB drag  pan (track)      Alt+RMB drag  dolly      wheel  zoom
+//   LMB drag on empty space (not over a panel)  orbit;   MMB drag  pan
+//   F frame the model, W wireframe, H heatmap, Space play/pause, Left/Right frame step, K key pose,
+//   Ctrl+Z undo, Ctrl+Shift+Z (or Ctrl+Y) redo, Esc quit
+#pragma once
+#include "app/faceplay/app_context.h"
+
+namespace fplay::app {
+
+enum class MouseButton { Left = 0, Right = 1, Middle = 2 };
+struct Modifiers {
+  bool alt = false, ctrl = false, shift = false;
+};
+
+class ViewportInput {
+ public:
+  /// overUi: the press happened over an ImGui window (ImGuiIO::WantCaptureMouse) — plain drags are then ignored.
+  void press(MouseButton b, Modifiers m, double x, double y, bool overUi);
+  void release(MouseButton b);
+  void move(AppContext& c, double x, double y, int viewportHeight);
+  void scroll(AppContext& c, double notches, bool overUi);
+  /// Keys by character ('F', 'W', ' ', ...) or the named constants below; returns true when handled.
+  bool key(AppContext& c, int key, Modifiers m);
+  enum : int { KeyLeft = 1000, KeyRight, KeyEscape };
+
+ private:
+  enum class Drag { None, Orbit, Pan, Dolly };
+  Drag drag_ = Drag::None;
+  MouseButton dragButton_ = MouseButton::Left;
+  double lastX_ = 0, lastY_ = 0;
+};
+
+}  // namespace fplay::app
