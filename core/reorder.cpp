@@ -316,19 +316,29 @@ struct Driver {
       tmp.assign(q.begin() + c0, q.begin() + c0 + nc);
       for (int j = 0; j < nc; ++j) q[static_cast<std::size_t>(c0 + j)] = tmp[static_cast<std::size_t>(lc[static_cast<std::size_t>(j)])];
     }
-    doneWork += static_cast<double>(nr) * nc;
-    report(progress, "reorder", std::min(1.0, doneWork / totalWork));
-    if (depth + 1 >= levels) return;
-    for (int s = 0; s < 2; ++s) {
-      const int a = s ? h : 0, na = s ? nr - h : h, b = s ? w : 0, nb = s ? nc - w : w;
-      Eigen::MatrixXf child(na, nb);
-      for (int j = 0; j < nb; ++j) {
-        const float* src = Ab.data() + static_cast<Eigen::Index>(lc[static_cast<std::size_t>(b + j)]) * Ab.outerStride();
-        float* dst = child.data() + static_cast<Eigen::Index>(j) * na;
-        for (int i = 0; i < na; ++i) dst[i] = src[lr[static_cast<std::size_t>(a + i)]];
-      }
-      run(child, r0 + a, c0 + b, depth + 1);
+#pragma omp critical(fplay_reorder_progress)
+    {
+      doneWork += static_cast<double>(nr) * nc;
+      report(progress, "reorder", std::min(1.0, doneWork / totalWork));
     }
+    if (depth + 1 >= levels) return;
+    // The two children are independent and write disjoint ranges of p and q: OpenMP tasks (the result does not
+    // depend on the thread count). Small blocks stay in the current task.
+    const bool big = static_cast<double>(nr) * nc > 65536.0;
+    for (int s = 0; s < 2; ++s) {
+#pragma omp task default(shared) firstprivate(s) if (big)
+      {
+        const int a = s ? h : 0, na = s ? nr - h : h, b = s ? w : 0, nb = s ? nc - w : w;
+        Eigen::MatrixXf child(na, nb);
+        for (int j = 0; j < nb; ++j) {
+          const float* src = Ab.data() + static_cast<Eigen::Index>(lc[static_cast<std::size_t>(b + j)]) * Ab.outerStride();
+          float* dst = child.data() + static_cast<Eigen::Index>(j) * na;
+          for (int i = 0; i < na; ++i) dst[i] = src[lr[static_cast<std::size_t>(a + i)]];
+        }
+        run(child, r0 + a, c0 + b, depth + 1);
+      }
+    }
+#pragma omp taskwait
   }
 };
 
@@ -350,6 +360,8 @@ Reordering reorder(const Eigen::MatrixXf& A, const ReorderOptions& options, cons
   if (options.method != ReorderMethod::None && V > 0 && T > 0) {
     const double total = std::max(1.0, 2.0 * V * static_cast<double>(T));
     Driver d{options, levels, out.p, out.q, progress, total};
+#pragma omp parallel
+#pragma omp single
     d.run(A, 0, 0, 0);
   }
   report(progress, "reorder", 1.0);

@@ -45,7 +45,10 @@ Eigen::MatrixXf blockNorms(const Eigen::MatrixXf& B);
 /// over `levels` levels.
 double crossingWeight(const Eigen::MatrixXf& A, const std::vector<int>& p, const std::vector<int>& q, int levels);
 
-/// Reorders A (V x T block norms). Deterministic for given options.
+/// Reorders A (V x T block norms). Deterministic for given options (independent of the OpenMP thread count: the
+/// two halves of each bisection recurse as OpenMP tasks). `progress` calls are serialized but may come from
+/// OpenMP worker threads. Cost per KL pass O(n_r n_c) per block, < 2VT per pass over the whole recursion
+/// (docs/hss-reorder.md).
 Reordering reorder(const Eigen::MatrixXf& A, const ReorderOptions& options = ReorderOptions(),
                    const Progress& progress = Progress());
 
