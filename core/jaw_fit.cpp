@@ -3,6 +3,7 @@
 #include "core/jaw_fit.h"
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -174,7 +175,10 @@ JawFitReport fitJaw(Rig& rig, const JawFitOptions& options) {
     for (Eigen::Index v = 0; v < V; ++v) {
       const Eigen::Vector3f p = rig.n.row(v).transpose();
       const Vec3 b = bv(rig.B, j, v);
-      const Vec3 r = b - static_cast<double>(jaw.skinWeights[v]) * (Ts[k] * p - p).cast<double>();
+      // LBS(n + r) = n + r + s (L (n + r) + t − n − r) = n + b  ⇔  (I + s (L − I)) r = b − s (T n − n).
+      const double s = jaw.skinWeights[v];
+      const Mat3 Mv = Mat3::Identity() + s * (Ts[k].linear().cast<double>() - Mat3::Identity());
+      const Vec3 r = Mv.partialPivLu().solve(b - s * (Ts[k] * p - p).cast<double>());
       residual.block<3, 1>(3 * v, static_cast<Eigen::Index>(k)) = r.cast<float>();
     }
   }

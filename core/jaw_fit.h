@@ -9,9 +9,11 @@
 // displacement of M). Per-vertex skin weight:
 //   s_v = argmin_s ‖(1 − s) n_v + s T n_v − (n_v + b_v)‖² = clamp(⟨T n_v − n_v, b_v⟩ / ‖T n_v − n_v‖², 0, 1),
 // summed over the fitted jaw targets (one s per vertex shared by all: the normal equations add up).
-// Each fitted target's B column is then replaced by its residual  b_v − (LBS(n_v) − n_v)  with the jaw at that
-// target alone (open = 1, or side = ±1, or fwd = 1), so LBS(n + B f(x)) reproduces the original target at
-// x = e_target up to the second-order cross term s(T − I)b_residual.
+// Each fitted target's B column is then replaced by its residual r_v, solving LBS(n_v + r_v) = n_v + b_v with the
+// jaw at that target alone (open = 1, or side = ±1, or fwd = 1; T = (L, t)):
+//   (I + s_v (L − I)) r_v = b_v − s_v (T n_v − n_v)        (3x3 per vertex)
+// so LBS(n + B f(x)) reproduces each original jaw target exactly (to float rounding) at x = e_target; mixes of
+// jaw and other targets are what LBS makes of them.
 // RMS values are over the (vertex, target) pairs the original targets move (‖b_v‖ > 1e-6 mesh units).
 // Cost: O(V) per jaw target (plus a 3x3 SVD).
 #pragma once
@@ -29,7 +31,7 @@ struct JawFitReport {
   std::vector<std::string> fittedTargets;  ///< e.g. jawOpen, jawLeft, jawRight, jawForward
   float openAngle = 0;                     ///< radians
   float rmsBefore = 0, maxBefore = 0;      ///< ‖b_v‖ of the original targets: the error with no jaw at all
-  float rmsAfter = 0, maxAfter = 0;        ///< ‖LBS(n) − (n + b)‖: what the joint alone misses (= residuals)
+  float rmsAfter = 0, maxAfter = 0;        ///< ‖r_v‖: what the joint alone does not explain (the new columns)
   float rmsRebuilt = 0, maxRebuilt = 0;    ///< ‖LBS(n + r) − (n + b)‖ at x = e_target: the fitted rig's error
   int nMoving = 0;                         ///< vertex-target pairs the RMS values average over (‖b_v‖ > 1e-6)
 };

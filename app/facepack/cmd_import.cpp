@@ -1,0 +1,102 @@
+// cmd_import.cpp — `facepack import <obj-folder | rig.glb | clip.csv> -o out.glb`: build a rig file from an OBJ
+// folder (ICT-FaceKit: jaw fitted by default) or a glTF, optionally adding Live Link Face CSV clips.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/facepack/command_registry.h"
+#include "app/facepack/progress_bar.h"
+#include "core/error.h"
+#include "core/file_io.h"
+#include "core/jaw_fit.h"
+#include "core/livelink_csv.h"
+#include "core/obj_folder_io.h"
+#include "core/rig_io.h"
+
+namespace fplay::app {
+namespace {
+
+struct ImportOptions {
+  std::string input;
+  std::string output;
+  std::string rig;                 ///< base rig for a clip.csv input
+  std::vector<std::string> clips;  ///< extra Live Link CSVs
+  bool fitJaw = false, noJawFit = false, quiet = false;
+};
+
+void addCsvClip(core::Rig& rig, const std::string& csv) {
+  core::Clip clip = core::loadLiveLinkCsv(csv);
+  if (clip.name.empty()) clip.name = std::filesystem::path(csv).stem().string();
+  const core::ClipBinding binding = core::bindClip(clip, rig.rules);
+  int mapped = 0;
+  for (const auto& c : binding.controlsOfChannel) mapped += c.empty() ? 0 : 1;
+  if (mapped == 0)
+    throw InvalidInput(csv + ": no clip channel drives a control of rig \"" + rig.name + "\" (" +
+                       std::to_string(clip.nChannels()) + " channels, " + std::to_string(rig.nControls()) +
+                       " controls)");
+  if (!binding.unmapped.empty()) {
+    std::string names;
+    for (size_t i = 0; i < binding.unmapped.size(); ++i) names += (i ? ", " : "") + binding.unmapped[i];
+    std::fprintf(stderr, "facepack import: %s: %zu channel(s) drive no rig control: %s\n", csv.c_str(),
+                 binding.unmapped.size(), names.c_str());
+  }
+  std::printf("clip \"%s\": %d keys, %.2f s, %d of %d channels mapped\n", clip.name.c_str(), clip.nKeys(),
+              clip.duration(), mapped, clip.nChannels());
+  rig.clips.push_back(std::move(clip));
+}
+
+void runImport(const ImportOptions& o) {
+  namespace fs = std::filesystem;
+  if (o.fitJaw && o.noJawFit) throw InvalidInput("import: --fit-jaw and --no-jaw-fit are mutually exclusive");
+  ProgressBar bar(o.quiet);
+  core::Rig rig;
+  std::vector<std::string> clips = o.clips;
+  const std::string ext = core::fileExtension(o.input);
+  bool fromFolder = false;
+  if (ext == ".csv") {
+    if (o.rig.empty()) throw InvalidInput("import " + o.input + ": a clip.csv input needs --rig <rig.glb|folder>");
+    rig = core::loadRig(o.rig, bar.callback());
+    fromFolder = fs::is_directory(o.rig);
+    clips.insert(clips.begin(), o.input);
+  } else {
+    if (!o.rig.empty()) throw InvalidInput("import: --rig applies only to a clip.csv input, got " + o.input);
+    rig = core::loadRig(o.input, bar.callback());
+    fromFolder = fs::is_directory(o.input);
+  }
+  bar.finish();
+  const bool ict = fromFolder && core::isIctFolder(ext == ".csv" ? o.rig : o.input);
+  if (!o.noJawFit && (o.fitJaw || (ict && !rig.jaw.present))) {
+    const core::JawFitReport r = core::fitJaw(rig);
+    std::printf("jaw fit (%zu targets:", r.fittedTargets.size());
+    for (const auto& t : r.fittedTargets) std::printf(" %s", t.c_str());
+    std::printf("): open angle %.2f deg; residual RMS %.4f -> %.4f, max %.4f -> %.4f (mesh units); "
+                "rebuilt RMS %.2e, max %.2e\n",
+                r.openAngle * 57.29577951308232, r.rmsBefore, r.rmsAfter, r.maxBefore, r.maxAfter, r.rmsRebuilt,
+                r.maxRebuilt);
+  }
+  for (const auto& csv : clips) addCsvClip(rig, csv);
+  rig.validate(o.output);
+  core::saveRig(rig, o.output);
+  std::printf("wrote %s: %d vertices, %d triangles, %d targets, %d controls, %d identity modes, jaw %s, %zu clips\n",
+              o.output.c_str(), rig.nVertices(), rig.nTriangles(), rig.nTargets(), rig.nControls(),
+              rig.identity.nModes(), rig.jaw.present ? "yes" : "no", rig.clips.size());
+}
+
+const RegisterCommand kImport{
+    "import", "Import an OBJ folder (ICT-FaceKit), a glTF rig or a Live Link CSV clip into a .glb rig",
+    [](CLI::App& sub) {
+      auto o = std::make_shared<ImportOptions>();
+      sub.add_option("input", o->input, "OBJ folder, rig.glb/.gltf, or clip.csv (with --rig)")->required();
+      sub.add_option("-o,--output", o->output, "output rig (.glb or .gltf)")->required();
+      sub.add_option("--rig", o->rig, "base rig when the input is a clip.csv");
+      sub.add_option("--clip", o->clips, "Live Link Face CSV to add as a clip (repeatable)");
+      sub.add_flag("--fit-jaw", o->fitJaw, "fit an LBS jaw to jawOpen/jawLeft/jawRight/jawForward (default for ICT)");
+      sub.add_flag("--no-jaw-fit", o->noJawFit, "keep the jaw targets as plain blendshapes");
+      sub.add_flag("-q,--quiet", o->quiet, "no progress bar");
+      sub.callback([o] { runImport(*o); });
+    }};
+
+}  // namespace
+}  // namespace fplay::app

@@ -1,0 +1,122 @@
+// cmd_info.cpp — `facepack info <rig> [--json]`: sizes, target kinds, density of B, jaw, identity and clips.
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "app/facepack/command_registry.h"
+#include "app/facepack/progress_bar.h"
+#include "core/rig_io.h"
+
+namespace fplay::app {
+namespace {
+
+struct InfoOptions {
+  std::string input;
+  bool json = false, quiet = false;
+};
+
+const char* interpolationName(core::Interpolation i) {
+  switch (i) {
+    case core::Interpolation::Step: return "STEP";
+    case core::Interpolation::CubicSpline: return "CUBICSPLINE";
+    default: return "LINEAR";
+  }
+}
+
+nlohmann::json rigInfo(const core::Rig& rig) {
+  int primary = 0, inbetween = 0, corrective = 0;
+  for (const auto& r : rig.rules.targets) {
+    primary += r.kind == core::TargetKind::Primary;
+    inbetween += r.kind == core::TargetKind::InBetween;
+    corrective += r.kind == core::TargetKind::Corrective;
+  }
+  nlohmann::json j;
+  j["name"] = rig.name;
+  j["synthetic"] = rig.synthetic;
+  j["vertices"] = rig.nVertices();
+  j["triangles"] = rig.nTriangles();
+  j["uv"] = rig.uv.rows() > 0;
+  j["targets"] = {{"total", rig.nTargets()}, {"primary", primary}, {"inbetween", inbetween}, {"corrective", corrective}};
+  j["controls"] = rig.nControls();
+  j["density"] = core::blockDensity(rig.B);
+  j["denseBytes"] = static_cast<std::uint64_t>(rig.B.rows()) * static_cast<std::uint64_t>(rig.B.cols()) * 4u;
+  j["identityModes"] = rig.identity.nModes();
+  nlohmann::json jaw = {{"present", rig.jaw.present}};
+  if (rig.jaw.present) {
+    const auto& J = rig.jaw;
+    auto v3 = [](const Eigen::Vector3f& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+    jaw["pivot"] = v3(J.pivot);
+    jaw["openAxis"] = v3(J.openAxis);
+    jaw["openAngleDeg"] = J.openAngle * 57.29577951308232;
+    jaw["sideAngleDeg"] = J.sideAngle * 57.29577951308232;
+    jaw["forwardDistance"] = J.forwardDistance;
+    int skinned = 0;
+    for (Eigen::Index v = 0; v < J.skinWeights.size(); ++v) skinned += J.skinWeights[v] > 0.0f;
+    jaw["skinnedVertices"] = skinned;
+    jaw["fitted"] = J.fitRmsError >= 0.0f;
+    if (J.fitRmsError >= 0.0f) {
+      jaw["fitRmsError"] = J.fitRmsError;
+      jaw["fitMaxError"] = J.fitMaxError;
+    }
+  }
+  j["jaw"] = jaw;
+  nlohmann::json clips = nlohmann::json::array();
+  for (const auto& c : rig.clips)
+    clips.push_back({{"name", c.name},
+                     {"keys", c.nKeys()},
+                     {"channels", c.nChannels()},
+                     {"duration", c.duration()},
+                     {"interpolation", interpolationName(c.interpolation)}});
+  j["clips"] = clips;
+  return j;
+}
+
+void runInfo(const InfoOptions& o) {
+  ProgressBar bar(o.quiet || o.json);
+  const core::Rig rig = core::loadRig(o.input, bar.callback());
+  bar.finish();
+  const nlohmann::json j = rigInfo(rig);
+  if (o.json) {
+    std::printf("%s\n", j.dump(2).c_str());
+    return;
+  }
+  std::printf("rig            %s%s\n", rig.name.c_str(), rig.synthetic ? " (synthetic: generated, not scanned)" : "");
+  std::printf("vertices       %d\n", rig.nVertices());
+  std::printf("triangles      %d\n", rig.nTriangles());
+  std::printf("targets        %d (primary %d, in-between %d, corrective %d)\n", rig.nTargets(),
+              j["targets"]["primary"].get<int>(), j["targets"]["inbetween"].get<int>(),
+              j["targets"]["corrective"].get<int>());
+  std::printf("controls       %d\n", rig.nControls());
+  std::printf("density of B   %.1f%% of vertex-target pairs move\n", 100.0 * j["density"].get<double>());
+  std::printf("dense B        %.2f MB (3V x T float32)\n", j["denseBytes"].get<double>() / 1e6);
+  std::printf("identity modes %d\n", rig.identity.nModes());
+  if (rig.jaw.present) {
+    std::printf("jaw            pivot (%.3f, %.3f, %.3f), open %.2f deg, side %.2f deg, forward %.3f, %d skinned "
+                "vertices\n",
+                rig.jaw.pivot.x(), rig.jaw.pivot.y(), rig.jaw.pivot.z(), j["jaw"]["openAngleDeg"].get<double>(),
+                j["jaw"]["sideAngleDeg"].get<double>(), rig.jaw.forwardDistance,
+                j["jaw"]["skinnedVertices"].get<int>());
+    if (rig.jaw.fitRmsError >= 0.0f)
+      std::printf("jaw fit        residual RMS %.4f, max %.4f (mesh units)\n", rig.jaw.fitRmsError,
+                  rig.jaw.fitMaxError);
+  } else {
+    std::printf("jaw            none\n");
+  }
+  std::printf("clips          %zu\n", rig.clips.size());
+  for (const auto& c : rig.clips)
+    std::printf("  %-24s %6d keys %4d channels %8.2f s  %s\n", c.name.c_str(), c.nKeys(), c.nChannels(),
+                c.duration(), interpolationName(c.interpolation));
+}
+
+const RegisterCommand kInfo{"info", "Describe a rig: sizes, target kinds, density of B, jaw, identity, clips",
+                            [](CLI::App& sub) {
+                              auto o = std::make_shared<InfoOptions>();
+                              sub.add_option("rig", o->input, "rig (.glb/.gltf or OBJ folder)")->required();
+                              sub.add_flag("--json", o->json, "machine-readable output");
+                              sub.add_flag("-q,--quiet", o->quiet, "no progress bar");
+                              sub.callback([o] { runInfo(*o); });
+                            }};
+
+}  // namespace
+}  // namespace fplay::app
