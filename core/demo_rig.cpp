@@ -94,8 +94,8 @@ struct FieldSpec {
 const FieldSpec kPrimaries[] = {
   // name              side  cx    cy     rx   ry   rz    dx     dy     dz    bulge pinch
   {"browDown",         'L', 2.8f, 3.8f,  2.4f, 1.3f, 3.0f, -0.25f, -0.6f, 0.1f, 0.1f, 0.0f},
-  {"browInnerUp",      'L', 1.3f, 3.9f,  1.6f, 1.5f, 3.0f,  0.0f,  0.8f,  0.0f, 0.0f, 0.0f},
-  {"browOuterUp",      'L', 4.3f, 3.8f,  1.8f, 1.5f, 3.0f,  0.0f,  0.7f, -0.1f, 0.0f, 0.0f},
+  {"browInnerUp",      'L', 1.3f, 3.9f,  2.0f, 2.2f, 3.0f,  0.0f,  0.55f, 0.0f, 0.0f, 0.0f},
+  {"browOuterUp",      'L', 4.3f, 3.8f,  2.0f, 2.0f, 3.0f,  0.0f,  0.5f, -0.1f, 0.0f, 0.0f},
   {"eyeBlink",         'L', 3.2f, 2.0f,  1.6f, 1.0f, 2.0f,  0.0f, -1.1f,  0.15f, 0.0f, 0.0f},
   {"eyeWide",          'L', 3.2f, 2.3f,  1.6f, 1.0f, 2.0f,  0.0f,  0.5f,  0.05f, 0.0f, 0.0f},
   {"eyeSquint",        'L', 3.2f, 0.6f,  1.8f, 0.9f, 2.0f,  0.0f,  0.45f, 0.1f, 0.1f, 0.0f},
