@@ -59,6 +59,13 @@ void PlayerSession::openRig(const std::string& path, const std::string& hssPath,
   installRig(std::move(rig), std::move(reps), path);
 }
 
+void PlayerSession::openRig(core::Rig rig, const std::string& label) {
+  rig.validate(label);
+  auto shared = std::make_shared<core::Rig>(std::move(rig));
+  auto reps = std::make_unique<RepresentationSet>(shared);
+  installRig(std::move(shared), std::move(reps), "");
+}
+
 void PlayerSession::installRig(std::shared_ptr<core::Rig> rig, std::unique_ptr<RepresentationSet> reps,
                                const std::string& path) {
   rig_ = std::move(rig);

@@ -24,6 +24,8 @@ class PlayerSession {
   /// empty "<rig stem>.hss" beside the rig if that exists. Throws FileError / InvalidInput: on failure the session
   /// is unchanged (the app keeps the current rig and shows the message).
   void openRig(const std::string& path, const std::string& hssPath = "", int demoResolution = 1);
+  /// Opens a rig already in memory (validated; throws InvalidInput naming `label`). No blob.
+  void openRig(core::Rig rig, const std::string& label);
   /// Loads a blob for the current rig (fingerprint checked). Throws FileError; the session is unchanged on failure.
   void attachBlob(const std::string& path);
   bool hasRig() const { return rig_ != nullptr; }

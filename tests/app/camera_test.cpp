@@ -1,0 +1,46 @@
+// camera_test.cpp — orbit camera: framing, orbit keeps the distance, pan moves the target, dolly scales distance.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Geometry>
+
+#include "render/camera.h"
+
+using namespace fplay;
+
+TEST_CASE("camera: frame centres the box and sees all of it", "[app]") {
+  render::OrbitCamera c;
+  c.frame(Eigen::Vector3f(-1, -2, -1), Eigen::Vector3f(3, 2, 1));
+  REQUIRE(c.target.isApprox(Eigen::Vector3f(1, 0, 0)));
+  const Eigen::Matrix4f pv = c.projection(1.0f) * c.view();
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector4f p((corner & 1) ? 3.f : -1.f, (corner & 2) ? 2.f : -2.f, (corner & 4) ? 1.f : -1.f, 1.f);
+    const Eigen::Vector4f q = pv * p;
+    REQUIRE(std::abs(q.x() / q.w()) <= 1.0f);
+    REQUIRE(std::abs(q.y() / q.w()) <= 1.0f);
+    REQUIRE(q.z() / q.w() > -1.0f);
+    REQUIRE(q.z() / q.w() < 1.0f);
+  }
+  // the target projects to the centre of the view
+  const Eigen::Vector4f t = pv * Eigen::Vector4f(1, 0, 0, 1);
+  REQUIRE(std::abs(t.x() / t.w()) < 1e-5f);
+}
+
+TEST_CASE("camera: orbit, pan and dolly", "[app]") {
+  render::OrbitCamera c;
+  c.frame(Eigen::Vector3f(-1, -1, -1), Eigen::Vector3f(1, 1, 1));
+  const float d = c.distance;
+  const Eigen::Vector3f e0 = c.eye();
+  c.orbit(100, 0);
+  REQUIRE((c.eye() - c.target).norm() == Approx(d));
+  REQUIRE_FALSE(c.eye().isApprox(e0));
+  c.orbit(0, 1e6f);  // pitch clamps below the pole
+  REQUIRE(c.pitch < 1.5708f);
+  const Eigen::Vector3f t0 = c.target;
+  c.pan(10, 0, 100);
+  REQUIRE((c.target - t0).norm() > 0.0f);
+  REQUIRE((c.eye() - c.target).norm() == Approx(d));
+  c.dolly(50);
+  REQUIRE(c.distance < d);
+  c.zoomWheel(-2);
+  REQUIRE(c.distance == Approx(d * std::exp(-0.5f) * std::exp(0.6f)).epsilon(1e-4));
+}

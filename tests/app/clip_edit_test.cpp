@@ -1,0 +1,54 @@
+// clip_edit_test.cpp — control clips, keying (insert / replace, order kept) and key deletion.
+#include <catch2/catch.hpp>
+
+#include "app/faceplay/clip_edit.h"
+#include "app_test_rig.h"
+
+using namespace fplay;
+
+TEST_CASE("clip_edit: toControlClip holds every control at the source keys", "[app]") {
+  const core::Rig rig = test::tinyRig();
+  const core::Clip& src = rig.clips[0];
+  const core::Clip c = app::toControlClip(src, core::bindClip(src, rig.rules), rig.rules);
+  REQUIRE(c.channels == rig.rules.controls);
+  REQUIRE(c.times == src.times);
+  REQUIRE(c.values(1, 0) == Approx(1.0f));   // jawOpen at t=1
+  REQUIRE(c.values(2, 1) == Approx(1.0f));   // eyeBlink_L at t=2
+  REQUIRE(c.values.col(2).isZero());          // eyeBlink_R undriven
+  REQUIRE(c.sample(0.5)[0] == Approx(0.5f));  // linear between keys
+  core::Clip empty;
+  REQUIRE_THROWS_WITH(app::toControlClip(empty, core::ClipBinding(), rig.rules),
+                      Catch::Contains("expected at least one key, got 0"));
+}
+
+TEST_CASE("clip_edit: keyPose inserts in time order and replaces a key at the same time", "[app]") {
+  const core::Rig rig = test::tinyRig();
+  core::Clip c = app::toControlClip(rig.clips[0], core::bindClip(rig.clips[0], rig.rules), rig.rules);
+  Eigen::VectorXf x = Eigen::VectorXf::Constant(4, 0.3f);
+  REQUIRE(app::keyPose(c, 1.5, x) == 2);
+  REQUIRE(c.nKeys() == 4);
+  REQUIRE(c.times == std::vector<double>{0.0, 1.0, 1.5, 2.0});
+  REQUIRE(c.values.row(2).transpose().isApprox(x));
+  REQUIRE(c.values(3, 1) == Approx(1.0f));  // the old last key moved down intact
+  x.setConstant(0.9f);
+  REQUIRE(app::keyPose(c, 1.0 + 0.5 * app::kKeyTimeTolerance, x) == 1);  // replace
+  REQUIRE(c.nKeys() == 4);
+  REQUIRE(c.values(1, 3) == Approx(0.9f));
+  REQUIRE(app::keyPose(c, 3.0, x) == 4);  // append after the end
+  REQUIRE_THROWS_WITH(app::keyPose(c, 0.5, Eigen::VectorXf::Zero(2)), Catch::Contains("expected 4 values, got 2"));
+  REQUIRE_THROWS_WITH(app::keyPose(c, std::nan(""), x), Catch::Contains("time: expected a finite number"));
+}
+
+TEST_CASE("clip_edit: deleteKey removes one key and keeps the others", "[app]") {
+  core::Clip c = app::singleKeyClip(test::tinyRig().rules, Eigen::VectorXf::Constant(4, 0.1f), "k");
+  app::keyPose(c, 1.0, Eigen::VectorXf::Constant(4, 0.2f));
+  app::keyPose(c, 2.0, Eigen::VectorXf::Constant(4, 0.3f));
+  app::deleteKey(c, 1);
+  REQUIRE(c.times == std::vector<double>{0.0, 2.0});
+  REQUIRE(c.values(1, 0) == Approx(0.3f));
+  REQUIRE(app::keyNear(c, 2.01, 0.05) == 1);
+  REQUIRE(app::keyNear(c, 1.0, 0.05) == -1);
+  REQUIRE_THROWS_WITH(app::deleteKey(c, 5), Catch::Contains("key: expected 0..1, got 5"));
+  app::deleteKey(c, 0);
+  REQUIRE_THROWS_WITH(app::deleteKey(c, 0), Catch::Contains("cannot delete its only key"));
+}

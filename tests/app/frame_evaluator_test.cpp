@@ -1,0 +1,62 @@
+// frame_evaluator_test.cpp — the CPU evaluator writes exactly core::evaluateFrame's result into the sink; the
+// heatmap scalars are the per-vertex distances to the dense result; size mismatches are rejected.
+#include <catch2/catch.hpp>
+
+#include "app/faceplay/frame_evaluator.h"
+#include "app_test_rig.h"
+#include "core/dense_operator.h"
+#include "core/rig_eval.h"
+#include "core/rig_rules.h"
+#include "core/sparse_operators.h"
+
+using namespace fplay;
+
+TEST_CASE("frame_evaluator: CPU evaluator output equals evaluateFrame", "[app]") {
+  const core::Rig rig = test::tinyRig();
+  const auto dense = core::makeDenseOperator(rig.B);
+  app::CpuFrameEvaluator ev(rig, *dense, nullptr);
+  render::HostVertexSink sink(rig.nVertices());
+  Eigen::VectorXf x(4);
+  x << 0.5f, 1.0f, 0.6f, 0.2f;
+  app::FrameTimings t;
+  ev.evaluate(x, sink, t);
+  core::Positions P, N;
+  core::evaluateFrame(rig, *dense, x, P, N);
+  REQUIRE(P.norm() > 0.0f);
+  for (int i = 0; i < 3 * rig.nVertices(); ++i) {
+    REQUIRE(sink.positions()[i] == P.data()[i]);
+    REQUIRE(sink.normals()[i] == N.data()[i]);
+  }
+  REQUIRE(sink.positions()[3 * 1 + 2] == Approx(0.5f));  // jawOpen lifts vertex 1 by x_0
+  REQUIRE(ev.weights().size() == rig.nTargets());
+  REQUIRE(ev.weights()[4] == Approx(0.6f));  // corrective = eyeBlink_L * eyeBlink_R
+  REQUIRE(t.matvec >= 0.0);
+  REQUIRE(ev.representation() == "dense");
+}
+
+TEST_CASE("frame_evaluator: heatmap scalars are |o - o_dense| per vertex", "[app]") {
+  core::Rig rig = test::tinyRig();
+  const auto dense = core::makeDenseOperator(rig.B);
+  const auto csr = core::makeCsrOperator(rig.B, 0.3f);  // drops the 0.25 and 0.1 entries
+  app::CpuFrameEvaluator ev(rig, *csr, dense.get());
+  ev.setHeatmap(true);
+  render::HostVertexSink sink(rig.nVertices());
+  Eigen::VectorXf x(4);
+  x << 0.0f, 1.0f, 1.0f, 1.0f;  // mouthSmile 0.25·1 on z and corrective 0.1·1 on x of the centre vertex
+  app::FrameTimings t;
+  ev.evaluate(x, sink, t);
+  REQUIRE(sink.scalars()[4] == Approx(std::sqrt(0.25f * 0.25f + 0.1f * 0.1f)));
+  REQUIRE(sink.scalars()[0] == Approx(0.0f).margin(1e-7));
+  REQUIRE(ev.maxError() == Approx(sink.scalars()[4]));
+}
+
+TEST_CASE("frame_evaluator: mismatched operator or sink is rejected", "[app]") {
+  const core::Rig rig = test::tinyRig();
+  const auto dense = core::makeDenseOperator(rig.B);
+  const auto other = core::makeDenseOperator(Eigen::MatrixXf::Ones(6, 5));
+  REQUIRE_THROWS_WITH(app::CpuFrameEvaluator(rig, *other, nullptr), Catch::Contains("expected 27 x 5, got 6 x 5"));
+  app::CpuFrameEvaluator ev(rig, *dense, nullptr);
+  render::HostVertexSink small(3);
+  app::FrameTimings t;
+  REQUIRE_THROWS_WITH(ev.evaluate(Eigen::VectorXf::Zero(4), small, t), Catch::Contains("sink: expected 9 vertices, got 3"));
+}

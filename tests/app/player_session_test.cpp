@@ -1,0 +1,161 @@
+// player_session_test.cpp — the player's model without GL: symmetry lock, undo/redo of slider and key edits,
+// keying / deleting at the playhead, clip playback sampling, bad input keeping the current rig, clip export.
+#include <catch2/catch.hpp>
+
+#include "app/faceplay/player_session.h"
+#include "app_test_rig.h"
+#include "core/rig_io.h"
+#include "test_paths.h"
+
+using namespace fplay;
+
+namespace {
+app::PlayerSession tinySession() {
+  app::PlayerSession s;
+  s.openRig(test::tinyRig(), "tiny");
+  return s;
+}
+}  // namespace
+
+TEST_CASE("player_session: the symmetry lock mirrors _L/_R edits", "[app]") {
+  app::PlayerSession s = tinySession();
+  REQUIRE(s.mirrorOf(1) == 2);
+  REQUIRE(s.mirrorOf(2) == 1);
+  REQUIRE(s.mirrorOf(0) == -1);
+  s.setControl("eyeBlink_L", 0.7f);
+  REQUIRE(s.controls()[2] == 0.0f);
+  s.symmetryLock = true;
+  s.setControl("eyeBlink_R", 0.4f);
+  REQUIRE(s.controls()[1] == Approx(0.4f));
+  REQUIRE(s.controls()[2] == Approx(0.4f));
+  s.setControl("jawOpen", 0.2f);  // no partner: only itself
+  REQUIRE(s.controls()[0] == Approx(0.2f));
+  REQUIRE_THROWS_WITH(s.setControl("nope", 1.0f), Catch::Contains("expected a name of the rig \"tiny\", got \"nope\""));
+  REQUIRE_THROWS_WITH(s.setControl(9, 1.0f), Catch::Contains("expected index 0..3, got 9"));
+  REQUIRE_THROWS_WITH(s.setControl(0, std::nanf("")), Catch::Contains("control \"jawOpen\": expected a finite value"));
+}
+
+TEST_CASE("player_session: undo and redo restore slider edits in order", "[app]") {
+  app::PlayerSession s = tinySession();
+  s.setActiveClip(-1);
+  s.beginEdit("a");
+  s.setControl(0, 0.5f);
+  s.beginEdit("b");
+  s.setControl(3, 1.0f);
+  REQUIRE(s.history().nextUndoLabel() == "b");
+  REQUIRE(s.undo());
+  REQUIRE(s.controls()[3] == 0.0f);
+  REQUIRE(s.controls()[0] == Approx(0.5f));
+  REQUIRE(s.undo());
+  REQUIRE(s.controls().isZero());
+  REQUIRE_FALSE(s.undo());
+  REQUIRE(s.redo());
+  REQUIRE(s.controls()[0] == Approx(0.5f));
+  REQUIRE(s.redo());
+  REQUIRE(s.controls()[3] == Approx(1.0f));
+  REQUIRE_FALSE(s.redo());
+  s.undo();
+  s.beginEdit("c");  // a new edit clears the redo list
+  REQUIRE_FALSE(s.history().canRedo());
+}
+
+TEST_CASE("player_session: the rig's clip drives x at the playhead; keys are undoable", "[app]") {
+  app::PlayerSession s = tinySession();
+  REQUIRE(s.clip() != nullptr);
+  REQUIRE(s.clip()->channels == s.rig().rules.controls);
+  s.seek(0.5);
+  REQUIRE(s.controls()[0] == Approx(0.5f));
+  REQUIRE(s.controls()[1] == Approx(0.25f));
+  s.playback().play();
+  REQUIRE(s.tick(0.5));
+  REQUIRE(s.playback().time() == Approx(1.0));
+  REQUIRE(s.controls()[0] == Approx(1.0f));
+  s.playback().pause();
+
+  s.seek(1.5);
+  s.setControl("mouthSmile", 0.8f);
+  const int k = s.keyCurrentPose();
+  REQUIRE(k == 2);
+  REQUIRE(s.clip()->nKeys() == 4);
+  REQUIRE(s.clip()->values(2, 3) == Approx(0.8f));
+  REQUIRE(s.undo());
+  REQUIRE(s.clip()->nKeys() == 3);
+  REQUIRE(s.redo());
+  REQUIRE(s.clip()->nKeys() == 4);
+  s.seek(1.0);
+  REQUIRE(s.deleteKeyAtPlayhead());
+  REQUIRE(s.clip()->times == std::vector<double>{0.0, 1.5, 2.0});
+  s.seek(0.7);
+  REQUIRE_FALSE(s.deleteKeyAtPlayhead());  // no key there
+  REQUIRE(s.undo());
+  REQUIRE(s.clip()->nKeys() == 4);
+}
+
+TEST_CASE("player_session: keying without a clip creates one; undo removes it", "[app]") {
+  app::PlayerSession s = tinySession();
+  s.setActiveClip(-1);
+  const std::size_t before = s.clips().size();
+  s.setControl(0, 0.3f);
+  s.keyCurrentPose();
+  REQUIRE(s.clips().size() == before + 1);
+  REQUIRE(s.clip()->nKeys() == 1);
+  REQUIRE(s.clip()->values(0, 0) == Approx(0.3f));
+  REQUIRE(s.undo());
+  REQUIRE(s.clips().size() == before);
+  REQUIRE(s.clip() == nullptr);
+}
+
+TEST_CASE("player_session: bad input keeps the current rig and representation", "[app]") {
+  app::PlayerSession s = tinySession();
+  s.setControl(0, 0.4f);
+  REQUIRE_THROWS_WITH(s.openRig("/nonexistent/rig.glb"), Catch::Contains("/nonexistent/rig.glb"));
+  REQUIRE(s.rig().name == "tiny");
+  REQUIRE(s.controls()[0] == Approx(0.4f));
+  REQUIRE_THROWS_WITH(s.setRepresentation("zip"), Catch::Contains("\"zip\"") && Catch::Contains("hss-banded"));
+  REQUIRE(s.representation() == "dense");
+  REQUIRE_THROWS_WITH(s.importClip("clip.txt"), Catch::Contains("expected a .csv (Live Link Face) or .glb/.gltf"));
+  REQUIRE_THROWS_WITH(s.attachBlob("/nonexistent/x.hss"), Catch::Contains("/nonexistent/x.hss"));
+  core::Rig bad = test::tinyRig();
+  bad.n(0, 0) = std::nanf("");
+  REQUIRE_THROWS(s.openRig(bad, "bad.glb"));
+  REQUIRE(s.rig().name == "tiny");
+  s.setRepresentation("csr");
+  REQUIRE(s.representation() == "csr");
+  REQUIRE(s.representations().get("csr").name() == "csr");
+}
+
+TEST_CASE("player_session: exported clip loads back as a glTF animation with the keyed values", "[app]") {
+  app::PlayerSession s = tinySession();
+  s.seek(0.5);
+  s.setControl("mouthSmile", 0.6f);
+  s.keyCurrentPose();
+  const std::string path = test::tmpDir("session_export") + "/out.glb";
+  s.exportClip(path);
+  const core::Rig back = core::loadRig(path);
+  REQUIRE(back.clips.size() == 1);
+  const core::Clip& c = back.clips[0];
+  REQUIRE(c.nKeys() == 4);
+  const Eigen::VectorXf x = c.sample(0.5);
+  const int smile = static_cast<int>(std::find(c.channels.begin(), c.channels.end(), "mouthSmile") - c.channels.begin());
+  REQUIRE(smile < c.nChannels());
+  REQUIRE(x[smile] == Approx(0.6f).margin(1e-5));
+}
+
+TEST_CASE("player_session: pose files round-trip through the session", "[app]") {
+  app::PlayerSession s = tinySession();
+  s.setActiveClip(-1);
+  s.setControl("eyeBlink_L", 0.9f);
+  const std::string path = test::tmpDir("session_pose") + "/pose.json";
+  s.savePose(path);
+  s.resetControls();
+  REQUIRE(s.controls().isZero());
+  REQUIRE(s.loadPose(path).empty());
+  REQUIRE(s.controls()[1] == Approx(0.9f));
+  REQUIRE(s.undo());
+  REQUIRE(s.controls().isZero());
+}
+
+TEST_CASE("player_session: blobPathBeside replaces the extension", "[app]") {
+  REQUIRE(app::blobPathBeside("/a/b/face.glb") == "/a/b/face.hss");
+  REQUIRE(app::blobPathBeside("face.gltf") == "face.hss");
+}
