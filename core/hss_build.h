@@ -28,6 +28,12 @@ int hssLevels(int nVertices, int nTargets);
 
 struct HssBuildTimings {
   double reorderSeconds = 0, hssSeconds = 0, bandedSeconds = 0;  ///< the paper's Table 2 columns
+  // Build report (additive): the a-posteriori error bound of docs/hss.md, ‖B − P·H·Q‖_F <= discardedFrobenius
+  // (before float rounding of the stored generators), with discardedFrobenius = sqrt(Σ over every compression of
+  // Σ of its dropped σ_i²). A-priori: discardedFrobenius <= τ·sqrt(2·L·maxDropped)·‖B‖_F.
+  double discardedFrobenius = 0;  ///< sqrt(Σ dropped σ_i²) over all U and V compressions
+  double normFrobenius = 0;       ///< ‖B‖_F
+  int maxDropped = 0;             ///< most singular values dropped by any one compression
 };
 
 /// Builds PHQ ≈ B. B: 3V x T (finite, else InvalidInput). Deterministic.

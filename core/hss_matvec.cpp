@@ -1,0 +1,346 @@
+// hss_matvec.cpp — up/down sweeps of y = H x (dense and banded bases), batched, and row extraction.
+// Index: [basis helpers] [plan] [sweeps] [row extraction]
+#include "core/hss_matvec.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+
+#include "core/banded_householder.h"
+#include "core/error.h"
+
+namespace fplay::core {
+
+namespace {
+using MapC = Eigen::Map<const Eigen::MatrixXf, 0, Eigen::OuterStride<>>;
+using MapM = Eigen::Map<Eigen::MatrixXf, 0, Eigen::OuterStride<>>;
+
+const Block& denseBasis(const HssNode& n, char which) { return which == 'U' ? n.U : n.V; }
+const BandedBlock& bandedBasis(const HssNode& n, char which) { return which == 'U' ? n.Ub : n.Vb; }
+bool isBanded(const HssNode& n, char which) { return which == 'U' ? n.uBanded : n.vBanded; }
+
+/// Work below this many arena floats runs on one thread (the OpenMP fork costs more than it saves).
+constexpr std::size_t kParallelMinFloats = 1u << 15;
+}  // namespace
+
+// ---- [basis helpers] ------------------------------------------------------------------------------------------
+
+void basisApply(const HssMatrix& H, int node, char which, const float* X, int ldx, int k, float* Y, int ldy,
+                bool accumulate) {
+  const HssNode& n = H.nodes[static_cast<std::size_t>(node)];
+  if (!isBanded(n, which)) {
+    const Block& b = denseBasis(n, which);
+    if (b.rows == 0 || k == 0) return;
+    MapM y(Y, b.rows, k, Eigen::OuterStride<>(ldy));
+    if (b.cols == 0) {
+      if (!accumulate) y.setZero();
+      return;
+    }
+    const Eigen::Map<const Eigen::MatrixXf> m = H.map(b);
+    MapC x(X, b.cols, k, Eigen::OuterStride<>(ldx));
+    if (k == 1) {
+      Eigen::Map<Eigen::VectorXf> yv(Y, b.rows);
+      Eigen::Map<const Eigen::VectorXf> xv(X, b.cols);
+      if (accumulate) yv.noalias() += m * xv; else yv.noalias() = m * xv;
+    } else {
+      if (accumulate) y.noalias() += m * x; else y.noalias() = m * x;
+    }
+    return;
+  }
+  const BandedBlock& b = bandedBasis(n, which);
+  if (b.m == 0 || k == 0) return;
+  const float* v = H.arena() + b.v.offset;
+  const float* tau = H.arena() + b.tau.offset;
+  if (!accumulate) {
+    for (int c = 0; c < k; ++c)
+      bandedApply(b.m, b.n, v, tau, X + static_cast<std::size_t>(c) * ldx, Y + static_cast<std::size_t>(c) * ldy);
+    return;
+  }
+  thread_local std::vector<float> tmp;
+  tmp.resize(static_cast<std::size_t>(b.m));
+  for (int c = 0; c < k; ++c) {
+    bandedApply(b.m, b.n, v, tau, X + static_cast<std::size_t>(c) * ldx, tmp.data());
+    float* yc = Y + static_cast<std::size_t>(c) * ldy;
+    for (int i = 0; i < b.m; ++i) yc[i] += tmp[static_cast<std::size_t>(i)];
+  }
+}
+
+void basisApplyT(const HssMatrix& H, int node, char which, const float* X, int ldx, int k, float* Y, int ldy,
+                 bool accumulate) {
+  const HssNode& n = H.nodes[static_cast<std::size_t>(node)];
+  if (!isBanded(n, which)) {
+    const Block& b = denseBasis(n, which);
+    if (b.cols == 0 || k == 0) return;
+    MapM y(Y, b.cols, k, Eigen::OuterStride<>(ldy));
+    if (b.rows == 0) {
+      if (!accumulate) y.setZero();
+      return;
+    }
+    const Eigen::Map<const Eigen::MatrixXf> m = H.map(b);
+    MapC x(X, b.rows, k, Eigen::OuterStride<>(ldx));
+    if (k == 1) {
+      Eigen::Map<Eigen::VectorXf> yv(Y, b.cols);
+      Eigen::Map<const Eigen::VectorXf> xv(X, b.rows);
+      if (accumulate) yv.noalias() += m.transpose() * xv; else yv.noalias() = m.transpose() * xv;
+    } else {
+      if (accumulate) y.noalias() += m.transpose() * x; else y.noalias() = m.transpose() * x;
+    }
+    return;
+  }
+  const BandedBlock& b = bandedBasis(n, which);
+  if (b.n == 0 || k == 0) return;
+  const float* v = H.arena() + b.v.offset;
+  const float* tau = H.arena() + b.tau.offset;
+  thread_local std::vector<float> tmp;
+  tmp.resize(static_cast<std::size_t>(b.n));
+  for (int c = 0; c < k; ++c) {
+    float* yc = Y + static_cast<std::size_t>(c) * ldy;
+    bandedApplyT(b.m, b.n, v, tau, X + static_cast<std::size_t>(c) * ldx, accumulate ? tmp.data() : yc);
+    if (accumulate)
+      for (int i = 0; i < b.n; ++i) yc[i] += tmp[static_cast<std::size_t>(i)];
+  }
+}
+
+Eigen::MatrixXf basisDense(const HssMatrix& H, int node, char which) {
+  const HssNode& n = H.nodes[static_cast<std::size_t>(node)];
+  if (!isBanded(n, which)) return H.map(denseBasis(n, which));
+  const BandedBlock& b = bandedBasis(n, which);
+  Eigen::MatrixXf I = Eigen::MatrixXf::Identity(b.n, b.n);
+  Eigen::MatrixXf out(b.m, b.n);
+  basisApply(H, node, which, I.data(), b.n, b.n, out.data(), b.m);
+  return out;
+}
+
+// ---- [plan] ---------------------------------------------------------------------------------------------------
+
+HssSweepPlan makeSweepPlan(const HssMatrix& H) {
+  HssSweepPlan plan;
+  const std::size_t nn = H.nodes.size();
+  plan.gOffset.assign(nn, 0);
+  plan.fOffset.assign(nn, 0);
+  int g = 0, f = 0;
+  for (std::size_t k = 0; k < nn; ++k) {
+    const HssNode& n = H.nodes[k];
+    if (n.isLeaf()) {
+      plan.maxLeafRows = std::max(plan.maxLeafRows, n.nRows);
+      continue;
+    }
+    const HssNode& a = H.nodes[static_cast<std::size_t>(n.child[0])];
+    const HssNode& b = H.nodes[static_cast<std::size_t>(n.child[1])];
+    plan.gOffset[static_cast<std::size_t>(n.child[0])] = g;
+    plan.gOffset[static_cast<std::size_t>(n.child[1])] = g + a.kv();
+    g += a.kv() + b.kv();
+    plan.fOffset[static_cast<std::size_t>(n.child[0])] = f;
+    plan.fOffset[static_cast<std::size_t>(n.child[1])] = f + a.ku();
+    f += a.ku() + b.ku();
+  }
+  plan.gSize = g;
+  plan.fSize = f;
+  return plan;
+}
+
+// ---- [sweeps] -------------------------------------------------------------------------------------------------
+
+void upSweep(const HssMatrix& H, const HssSweepPlan& plan, const float* x, int k, float* g) {
+  const int ldg = std::max(plan.gSize, 1);
+  const bool par = H.arenaFloats() * static_cast<std::size_t>(k) >= kParallelMinFloats;
+#pragma omp parallel if (par)
+  for (int l = H.nLevels() - 1; l >= 1; --l) {
+    const std::vector<int>& lev = H.levels[static_cast<std::size_t>(l)];
+    const int nl = static_cast<int>(lev.size());
+#pragma omp for schedule(dynamic, 1)
+    for (int i = 0; i < nl; ++i) {
+      const int id = lev[static_cast<std::size_t>(i)];
+      const HssNode& n = H.nodes[static_cast<std::size_t>(id)];
+      if (n.kv() == 0) continue;
+      float* gk = g + plan.gOffset[static_cast<std::size_t>(id)];
+      if (n.isLeaf())
+        basisApplyT(H, id, 'V', x + n.col0, H.nCols, k, gk, ldg);
+      else
+        basisApplyT(H, id, 'V', g + plan.gOffset[static_cast<std::size_t>(n.child[0])], ldg, k, gk, ldg);
+    }
+  }
+}
+
+void downSweep(const HssMatrix& H, const HssSweepPlan& plan, const float* x, const float* g, int k, float* f,
+               float* y, const int* rowMap) {
+  const int ldg = std::max(plan.gSize, 1);
+  const int ldf = std::max(plan.fSize, 1);
+  const bool par = H.arenaFloats() * static_cast<std::size_t>(k) >= kParallelMinFloats;
+#pragma omp parallel if (par)
+  {
+    std::vector<float> scratch(static_cast<std::size_t>(plan.maxLeafRows) * static_cast<std::size_t>(k));
+    for (int l = 0; l < H.nLevels(); ++l) {
+      const std::vector<int>& lev = H.levels[static_cast<std::size_t>(l)];
+      const int nl = static_cast<int>(lev.size());
+#pragma omp for schedule(dynamic, 1)
+      for (int i = 0; i < nl; ++i) {
+        const int id = lev[static_cast<std::size_t>(i)];
+        const HssNode& n = H.nodes[static_cast<std::size_t>(id)];
+        if (!n.isLeaf()) {
+          const int ia = n.child[0], ib = n.child[1];
+          const HssNode& a = H.nodes[static_cast<std::size_t>(ia)];
+          const HssNode& b = H.nodes[static_cast<std::size_t>(ib)];
+          float* fa = f + plan.fOffset[static_cast<std::size_t>(ia)];
+          float* fb = f + plan.fOffset[static_cast<std::size_t>(ib)];
+          const int mu = a.ku() + b.ku();
+          if (mu == 0) continue;
+          if (n.parent < 0 || n.ku() == 0) {
+            MapM(fa, mu, k, Eigen::OuterStride<>(ldf)).setZero();
+          } else {
+            basisApply(H, id, 'U', f + plan.fOffset[static_cast<std::size_t>(id)], ldf, k, fa, ldf);
+          }
+          const float* ga = g + plan.gOffset[static_cast<std::size_t>(ia)];
+          const float* gb = g + plan.gOffset[static_cast<std::size_t>(ib)];
+          if (!n.B01.empty()) {
+            if (k == 1)
+              Eigen::Map<Eigen::VectorXf>(fa, a.ku()).noalias() +=
+                  H.map(n.B01) * Eigen::Map<const Eigen::VectorXf>(gb, b.kv());
+            else
+              MapM(fa, a.ku(), k, Eigen::OuterStride<>(ldf)).noalias() +=
+                  H.map(n.B01) * MapC(gb, b.kv(), k, Eigen::OuterStride<>(ldg));
+          }
+          if (!n.B10.empty()) {
+            if (k == 1)
+              Eigen::Map<Eigen::VectorXf>(fb, b.ku()).noalias() +=
+                  H.map(n.B10) * Eigen::Map<const Eigen::VectorXf>(ga, a.kv());
+            else
+              MapM(fb, b.ku(), k, Eigen::OuterStride<>(ldf)).noalias() +=
+                  H.map(n.B10) * MapC(ga, a.kv(), k, Eigen::OuterStride<>(ldg));
+          }
+          continue;
+        }
+        // leaf: y(r_k) = D_k x(c_k) + U_k f_k
+        const int m = n.nRows;
+        float* t = scratch.data();
+        MapM tm(t, m, k, Eigen::OuterStride<>(m));
+        if (n.ku() > 0)
+          basisApply(H, id, 'U', f + plan.fOffset[static_cast<std::size_t>(id)], ldf, k, t, m);
+        else
+          tm.setZero();
+        if (!n.D.empty()) {
+          if (k == 1)
+            Eigen::Map<Eigen::VectorXf>(t, m).noalias() +=
+                H.map(n.D) * Eigen::Map<const Eigen::VectorXf>(x + n.col0, n.nCols);
+          else
+            tm.noalias() += H.map(n.D) * MapC(x + n.col0, n.nCols, k, Eigen::OuterStride<>(H.nCols));
+        }
+        const int v0 = n.row0 / 3, nv = m / 3;
+        for (int c = 0; c < k; ++c) {
+          float* yc = y + static_cast<std::size_t>(c) * static_cast<std::size_t>(H.nRows);
+          const float* tc = t + static_cast<std::size_t>(c) * static_cast<std::size_t>(m);
+          if (!rowMap) {
+            std::memcpy(yc + n.row0, tc, sizeof(float) * static_cast<std::size_t>(m));
+          } else {
+            for (int v = 0; v < nv; ++v) {
+              float* dst = yc + 3 * static_cast<std::size_t>(rowMap[v0 + v]);
+              dst[0] = tc[3 * v];
+              dst[1] = tc[3 * v + 1];
+              dst[2] = tc[3 * v + 2];
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+void hssMatvec(const HssMatrix& H, const float* x, int k, float* y) {
+  if (k < 0) throw InvalidInput("hssMatvec: k: expected >= 0, got " + std::to_string(k));
+  if (k == 0) return;
+  const HssSweepPlan plan = makeSweepPlan(H);
+  std::vector<float> g(static_cast<std::size_t>(plan.gSize) * k), f(static_cast<std::size_t>(plan.fSize) * k);
+  upSweep(H, plan, x, k, g.data());
+  downSweep(H, plan, x, g.data(), k, f.data(), y);
+}
+
+// ---- [row extraction] -----------------------------------------------------------------------------------------
+
+namespace {
+/// out(S, c_b) = (V̂_b Mt)ᵀ where Mt is kv_b x |S| and V̂_b is node b's full column basis.
+void expandV(const HssMatrix& H, int b, const Eigen::MatrixXf& Mt, const std::vector<int>& outRows,
+             Eigen::MatrixXf& out) {
+  const HssNode& n = H.nodes[static_cast<std::size_t>(b)];
+  if (n.kv() == 0) return;
+  const int s = static_cast<int>(Mt.cols());
+  const int m = n.vBanded ? n.Vb.m : n.V.rows;
+  Eigen::MatrixXf N(m, s);
+  basisApply(H, b, 'V', Mt.data(), static_cast<int>(Mt.rows()), s, N.data(), m);
+  if (n.isLeaf()) {
+    for (int i = 0; i < s; ++i) out.block(outRows[static_cast<std::size_t>(i)], n.col0, 1, n.nCols) += N.col(i).transpose();
+    return;
+  }
+  const int kc = H.nodes[static_cast<std::size_t>(n.child[0])].kv();
+  expandV(H, n.child[0], N.topRows(kc), outRows, out);
+  expandV(H, n.child[1], N.bottomRows(m - kc), outRows, out);
+}
+}  // namespace
+
+Eigen::MatrixXf hssRows(const HssMatrix& H, const std::vector<int>& vertices) {
+  const int nv = H.nRows / 3;
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+    if (vertices[i] < 0 || vertices[i] >= nv)
+      throw InvalidInput("hssRows: vertices[" + std::to_string(i) + "]: expected 0.." + std::to_string(nv - 1) +
+                         ", got " + std::to_string(vertices[i]));
+  Eigen::MatrixXf out = Eigen::MatrixXf::Zero(3 * static_cast<Eigen::Index>(vertices.size()), H.nCols);
+  if (vertices.empty()) return out;
+  // group the requested rows by leaf
+  std::vector<std::vector<int>> byLeaf(H.nodes.size());  // indices into vertices
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    const int row = 3 * vertices[i];
+    int k = 0;
+    while (!H.nodes[static_cast<std::size_t>(k)].isLeaf()) {
+      const HssNode& n = H.nodes[static_cast<std::size_t>(k)];
+      const HssNode& a = H.nodes[static_cast<std::size_t>(n.child[0])];
+      k = row < a.row0 + a.nRows ? n.child[0] : n.child[1];
+    }
+    byLeaf[static_cast<std::size_t>(k)].push_back(static_cast<int>(i));
+  }
+  for (std::size_t leaf = 0; leaf < H.nodes.size(); ++leaf) {
+    const std::vector<int>& sel = byLeaf[leaf];
+    if (sel.empty()) continue;
+    const HssNode& n = H.nodes[leaf];
+    const int s = 3 * static_cast<int>(sel.size());
+    std::vector<int> outRows(static_cast<std::size_t>(s));
+    std::vector<int> localRows(static_cast<std::size_t>(s));
+    for (std::size_t j = 0; j < sel.size(); ++j)
+      for (int c = 0; c < 3; ++c) {
+        outRows[3 * j + c] = 3 * sel[j] + c;
+        localRows[3 * j + c] = 3 * vertices[static_cast<std::size_t>(sel[j])] + c - n.row0;
+      }
+    const Eigen::Map<const Eigen::MatrixXf> D = H.map(n.D);
+    for (int i = 0; i < s; ++i) out.block(outRows[i], n.col0, 1, n.nCols) = D.row(localRows[i]);
+    if (n.parent < 0 || n.ku() == 0) continue;
+    // Zt = U_kᵀ E_S: ku x s
+    Eigen::MatrixXf E = Eigen::MatrixXf::Zero(n.nRows, s);
+    for (int i = 0; i < s; ++i) E(localRows[i], i) = 1.0f;
+    Eigen::MatrixXf Zt(n.ku(), s);
+    basisApplyT(H, static_cast<int>(leaf), 'U', E.data(), n.nRows, s, Zt.data(), n.ku());
+    int a = static_cast<int>(leaf);
+    while (H.nodes[static_cast<std::size_t>(a)].parent >= 0 && Zt.rows() > 0) {
+      const int p = H.nodes[static_cast<std::size_t>(a)].parent;
+      const HssNode& pn = H.nodes[static_cast<std::size_t>(p)];
+      const bool first = pn.child[0] == a;
+      const int b = first ? pn.child[1] : pn.child[0];
+      const Block& Bab = first ? pn.B01 : pn.B10;
+      if (!Bab.empty()) {
+        const Eigen::MatrixXf Mt = H.map(Bab).transpose() * Zt;  // kv_b x s
+        expandV(H, b, Mt, outRows, out);
+      }
+      if (pn.parent < 0 || pn.ku() == 0) break;
+      const int kua = H.nodes[static_cast<std::size_t>(pn.child[0])].ku();
+      const int kub = H.nodes[static_cast<std::size_t>(pn.child[1])].ku();
+      Eigen::MatrixXf X = Eigen::MatrixXf::Zero(kua + kub, s);
+      X.middleRows(first ? 0 : kua, Zt.rows()) = Zt;
+      Eigen::MatrixXf Zp(pn.ku(), s);
+      basisApplyT(H, p, 'U', X.data(), kua + kub, s, Zp.data(), pn.ku());
+      Zt.swap(Zp);
+      a = p;
+    }
+  }
+  return out;
+}
+
+}  // namespace fplay::core

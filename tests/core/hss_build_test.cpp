@@ -1,0 +1,189 @@
+// hss_build_test.cpp — buildHss (core/hss_build.h): exactness at τ = 0, the documented error bound (docs/hss.md),
+// tree structure, banded modes and input validation.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+#include "core/hss_build.h"
+#include "core/hss_to_dense.h"
+#include "hss_test_matrices.h"
+
+using namespace fplay;
+
+namespace {
+core::HssOptions plainOptions(float tau, core::BandedMode banded = core::BandedMode::None, int levels = -1) {
+  core::HssOptions o;
+  o.tau = tau;
+  o.levels = levels;
+  o.banded = banded;
+  o.reorder.method = core::ReorderMethod::None;
+  return o;
+}
+}  // namespace
+
+TEST_CASE("hss_build: tau = 0 reproduces B to float precision", "[core]") {
+  const auto dims = GENERATE(std::make_pair(1, 1), std::make_pair(1, 5), std::make_pair(7, 1), std::make_pair(7, 3),
+                             std::make_pair(33, 17), std::make_pair(64, 40));
+  const auto banded = GENERATE(core::BandedMode::None, core::BandedMode::All, core::BandedMode::TransferOnly);
+  CAPTURE(dims.first, dims.second, core::toString(banded));
+  const Eigen::MatrixXf B = test::localizedTargets(dims.first, dims.second, 11) + 0.01f * test::randomMatrix(3 * dims.first, dims.second, 12);
+  REQUIRE(B.norm() > 0);
+  core::HssBuildTimings tm;
+  const core::HssMatrix H = core::buildHss(B, plainOptions(0.0f, banded), {}, &tm);
+  REQUIRE_NOTHROW(H.validate());
+  REQUIRE(H.nRows == B.rows());
+  REQUIRE(H.nCols == B.cols());
+  REQUIRE(test::relErr(core::hssToDenseOriginal(H), B) < 2e-6);
+  REQUIRE(tm.discardedFrobenius <= 1e-6 * tm.normFrobenius);
+}
+
+TEST_CASE("hss_build: error falls with tau and stays under the documented bound", "[core]") {
+  const int V = GENERATE(96, 150);
+  const int T = GENERATE(24, 37);
+  const int levels = GENERATE(-1, 2);
+  CAPTURE(V, T, levels);
+  const Eigen::MatrixXf B = test::localizedTargets(V, T, 5);
+  REQUIRE(B.norm() > 0);
+  double prev = std::numeric_limits<double>::infinity();
+  std::size_t prevBytes = 0;
+  for (float tau : {1e-1f, 1e-2f, 1e-3f, 1e-4f, 0.0f}) {
+    CAPTURE(tau);
+    core::HssBuildTimings tm;
+    const core::HssMatrix H = core::buildHss(B, plainOptions(tau, core::BandedMode::None, levels), {}, &tm);
+    REQUIRE_NOTHROW(H.validate());
+    const double err = test::relErr(core::hssToDenseOriginal(H), B);
+    const int L = H.nLevels() - 1;
+    const double tauEff = std::max(static_cast<double>(tau), 1.0 / 8388608.0);
+    const double floatSlack = 2e-6;
+    CAPTURE(err, tm.discardedFrobenius / tm.normFrobenius, tm.maxDropped, L);
+    // a-posteriori bound: ‖B − PHQ‖_F <= sqrt(Σ dropped σ²)
+    REQUIRE(err <= tm.discardedFrobenius / tm.normFrobenius + floatSlack);
+    // a-priori bound: <= τ sqrt(2 L d_max) ‖B‖_F
+    REQUIRE(tm.discardedFrobenius <= tauEff * std::sqrt(2.0 * L * tm.maxDropped) * tm.normFrobenius * (1 + 1e-9) + 1e-30);
+    REQUIRE(err <= prev * 1.05 + floatSlack);  // non-increasing (up to rounding)
+    if (prevBytes) REQUIRE(H.storageBytes() >= prevBytes);  // smaller τ never keeps fewer singular values
+    prev = err;
+    prevBytes = H.storageBytes();
+    if (tau == 1e-3f) REQUIRE(err < 1e-2);
+  }
+  REQUIRE(prev < 2e-6);
+}
+
+TEST_CASE("hss_build: tree splits whole vertices by splitPoint and the leaves partition B", "[core]") {
+  const Eigen::MatrixXf B = test::localizedTargets(45, 13, 3);
+  const core::HssMatrix H = core::buildHss(B, plainOptions(1e-3f, core::BandedMode::None, 3));
+  REQUIRE(H.nLevels() == 4);
+  REQUIRE(H.levels[3].size() == 8);
+  int rows = 0, cols = 0;
+  for (int id : H.levels[3]) {
+    const core::HssNode& n = H.nodes[static_cast<std::size_t>(id)];
+    REQUIRE(n.isLeaf());
+    REQUIRE(n.row0 == rows);
+    REQUIRE(n.col0 == cols);
+    REQUIRE(n.nRows % 3 == 0);
+    REQUIRE(n.nRows > 0);
+    REQUIRE(n.nCols > 0);
+    rows += n.nRows;
+    cols += n.nCols;
+  }
+  REQUIRE(rows == B.rows());
+  REQUIRE(cols == B.cols());
+  const core::HssNode& root = H.root();
+  REQUIRE(H.nodes[static_cast<std::size_t>(root.child[0])].nRows == 3 * core::splitPoint(45));
+  REQUIRE(H.nodes[static_cast<std::size_t>(root.child[0])].nCols == core::splitPoint(13));
+  // bases are orthonormal
+  for (std::size_t k = 1; k < H.nodes.size(); ++k) {
+    const Eigen::MatrixXf U = core::hssFullBasis(H, static_cast<int>(k), 'U');
+    const Eigen::MatrixXf V = core::hssFullBasis(H, static_cast<int>(k), 'V');
+    CAPTURE(k);
+    REQUIRE((U.transpose() * U - Eigen::MatrixXf::Identity(U.cols(), U.cols())).norm() < 1e-4);
+    REQUIRE((V.transpose() * V - Eigen::MatrixXf::Identity(V.cols(), V.cols())).norm() < 1e-4);
+  }
+}
+
+TEST_CASE("hss_build: banded modes keep the product and trade storage", "[core]") {
+  const Eigen::MatrixXf B = test::localizedTargets(200, 48, 21);
+  const core::HssMatrix Hd = core::buildHss(B, plainOptions(1e-3f));
+  const core::HssMatrix Ha = core::buildHss(B, plainOptions(1e-3f, core::BandedMode::All));
+  const core::HssMatrix Ht = core::buildHss(B, plainOptions(1e-3f, core::BandedMode::TransferOnly));
+  REQUIRE_NOTHROW(Ha.validate());
+  REQUIRE_NOTHROW(Ht.validate());
+  const Eigen::MatrixXf D = core::hssToDense(Hd);
+  REQUIRE(D.norm() > 0);
+  REQUIRE(test::relErr(core::hssToDense(Ha), D) < 1e-5);
+  REQUIRE(test::relErr(core::hssToDense(Ht), D) < 1e-5);
+  REQUIRE(Ha.storageBytes() < Ht.storageBytes());
+  REQUIRE(Ht.storageBytes() < Hd.storageBytes());
+  bool leafBanded = false, innerBanded = false, leafBandedT = false;
+  for (const core::HssNode& n : Ha.nodes) (n.isLeaf() ? leafBanded : innerBanded) |= n.uBanded || n.vBanded;
+  for (const core::HssNode& n : Ht.nodes) if (n.isLeaf()) leafBandedT |= n.uBanded || n.vBanded;
+  REQUIRE(leafBanded);
+  REQUIRE(innerBanded);
+  REQUIRE_FALSE(leafBandedT);
+}
+
+TEST_CASE("hss_build: hssLevels and the banded mode names", "[core]") {
+  REQUIRE(core::hssLevels(1, 1) == 0);
+  REQUIRE(core::hssLevels(1000, 1) == 0);
+  REQUIRE(core::hssLevels(2, 2) == 1);
+  REQUIRE(core::hssLevels(100000, 720) >= 1);
+  REQUIRE((1 << core::hssLevels(100000, 720)) <= 720);
+  REQUIRE((100000 >> core::hssLevels(100000, 720)) >= 16);
+  REQUIRE(core::hssLevels(40, 1000) == 1);
+  for (auto m : {core::BandedMode::None, core::BandedMode::All, core::BandedMode::TransferOnly})
+    REQUIRE(core::parseBandedMode(core::toString(m)) == m);
+  REQUIRE_THROWS_WITH(core::parseBandedMode("sometimes"), Catch::Contains("none, all, transfer") && Catch::Contains("sometimes"));
+}
+
+TEST_CASE("hss_build: invalid input throws InvalidInput naming the problem", "[core]") {
+  Eigen::MatrixXf B = test::localizedTargets(10, 6, 1);
+  B(4, 2) = std::numeric_limits<float>::quiet_NaN();
+  REQUIRE_THROWS_AS(core::buildHss(B, plainOptions(1e-3f)), InvalidInput);
+  REQUIRE_THROWS_WITH(core::buildHss(B, plainOptions(1e-3f)), Catch::Contains("finite") && Catch::Contains("row 4") && Catch::Contains("column 2"));
+  B(4, 2) = std::numeric_limits<float>::infinity();
+  REQUIRE_THROWS_WITH(core::buildHss(B, plainOptions(1e-3f)), Catch::Contains("finite") && Catch::Contains("inf"));
+  B(4, 2) = 0.0f;
+  REQUIRE_THROWS_WITH(core::buildHss(B, plainOptions(-1e-3f)), Catch::Contains("tau") && Catch::Contains(">= 0"));
+  REQUIRE_THROWS_WITH(core::buildHss(B, plainOptions(std::numeric_limits<float>::quiet_NaN())), Catch::Contains("tau"));
+  REQUIRE_THROWS_WITH(core::buildHss(B, plainOptions(1e-3f, core::BandedMode::None, 4)), Catch::Contains("levels") && Catch::Contains("got 4"));
+  REQUIRE_THROWS_WITH(core::buildHss(B, plainOptions(1e-3f, core::BandedMode::None, -2)), Catch::Contains("levels"));
+  REQUIRE_THROWS_WITH(core::buildHss(Eigen::MatrixXf::Zero(7, 3), plainOptions(1e-3f)), Catch::Contains("3V rows") && Catch::Contains("7"));
+  REQUIRE_THROWS_WITH(core::buildHss(Eigen::MatrixXf::Zero(6, 0), plainOptions(1e-3f)), Catch::Contains("T >= 1"));
+}
+
+TEST_CASE("hss_build: zero and rank-deficient blocks give empty bases, still exact", "[core]") {
+  Eigen::MatrixXf B = Eigen::MatrixXf::Zero(3 * 16, 8);
+  B.block(0, 0, 24, 4).setConstant(1.0f);  // block-diagonal: every off-diagonal block at level 1 is zero
+  B.block(24, 4, 24, 4) = test::randomMatrix(24, 4, 9);
+  core::HssBuildTimings tm;
+  const core::HssMatrix H = core::buildHss(B, plainOptions(1e-3f, core::BandedMode::All, 1), {}, &tm);
+  REQUIRE_NOTHROW(H.validate());
+  REQUIRE(H.nodes[1].ku() == 0);
+  REQUIRE(H.nodes[2].kv() == 0);
+  REQUIRE(test::relErr(core::hssToDenseOriginal(H), B) < 1e-6);
+  const core::HssMatrix Z = core::buildHss(Eigen::MatrixXf::Zero(30, 7), plainOptions(1e-3f));
+  REQUIRE(core::hssToDenseOriginal(Z).norm() == 0.0f);
+  REQUIRE_NOTHROW(Z.validate());
+}
+
+TEST_CASE("hss_build: deterministic and reports progress and timings", "[core]") {
+  const Eigen::MatrixXf B = test::localizedTargets(80, 20, 4);
+  int calls = 0;
+  double last = -1;
+  core::HssBuildTimings tm;
+  const core::HssMatrix H1 = core::buildHss(B, plainOptions(1e-3f, core::BandedMode::All), [&](const std::string& s, double f) {
+    ++calls;
+    REQUIRE((s == "hss" || s == "banded"));
+    REQUIRE(f >= 0.0);
+    REQUIRE(f <= 1.0);
+    last = f;
+  }, &tm);
+  const core::HssMatrix H2 = core::buildHss(B, plainOptions(1e-3f, core::BandedMode::All));
+  REQUIRE(calls > 2);
+  REQUIRE(last == 1.0);
+  REQUIRE(tm.hssSeconds >= 0);
+  REQUIRE(tm.normFrobenius == Approx(B.cast<double>().norm()));
+  REQUIRE(H1.arenaFloats() == H2.arenaFloats());
+  REQUIRE(std::equal(H1.arena(), H1.arena() + H1.arenaFloats(), H2.arena()));
+}
