@@ -1,0 +1,102 @@
+// headless_render_test.cpp — `faceplay --headless` end to end (EGL, no window): the demo rig at two poses matches
+// the golden PNGs (tests/app/golden, made by this program: see docs/player.md to regenerate) within a tolerance,
+// the two poses differ, the demo clip is the default, --bench-frames prints every stage, and bad input exits
+// nonzero with a message on stderr.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "app_test_rig.h"
+#include "app_test_util.h"
+#include "core/hss_blob.h"
+#include "core/hss_build.h"
+#include "core/rig_io.h"
+#include "render/image.h"
+#include "test_paths.h"
+
+using namespace fplay;
+
+namespace {
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+// Tolerance for "same image": llvmpipe vs another rasterizer may differ along silhouettes.
+constexpr double kMaxMeanAbs = 2.5;
+constexpr double kMaxFractionDiffering = 0.02;
+}  // namespace
+
+TEST_CASE("headless_render: demo rig poses match the goldens and differ from each other", "[app]") {
+  const std::string dir = test::tmpDir("headless_golden");
+  std::vector<render::Image> renders;
+  for (const std::string pose : {"neutral", "expression"}) {
+    const std::string out = dir + "/" + pose + ".png";
+    const std::string args = "--headless --pose \"" + test::goldenDir() + "/pose_" + pose + ".json\" -o \"" + out +
+                             "\" --size 256x256";
+    const int rc = test::runFaceplay(args, dir + "/" + pose + ".log");
+    INFO(slurp(dir + "/" + pose + ".log"));
+    REQUIRE(rc == 0);
+    const render::Image img = render::loadPng(out);
+    const render::Image golden = render::loadPng(test::goldenDir() + "/demo_" + pose + "_256.png");
+    const render::ImageDiff d = render::compareImages(golden, img, 24);
+    CAPTURE(pose, d.meanAbs, d.fractionDiffering);
+    REQUIRE(d.meanAbs <= kMaxMeanAbs);
+    REQUIRE(d.fractionDiffering <= kMaxFractionDiffering);
+    renders.push_back(img);
+  }
+  // the expression visibly changes the face: far more pixels change than the golden tolerance allows
+  const render::ImageDiff between = render::compareImages(renders[0], renders[1], 8);
+  CAPTURE(between.meanAbs, between.fractionDiffering);
+  REQUIRE(between.fractionDiffering > 2 * kMaxFractionDiffering);
+}
+
+TEST_CASE("headless_render: no pose plays the rig's own clip, at its midpoint by default", "[app]") {
+  const std::string dir = test::tmpDir("headless_clip");
+  REQUIRE(test::runFaceplay("--headless --demo-small -o " + dir + "/mid.png --size 96x96", dir + "/a.log") == 0);
+  REQUIRE(test::runFaceplay("--headless --demo-small --time 4.0 -o " + dir + "/t4.png --size 96x96", dir + "/b.log") == 0);
+  REQUIRE(test::runFaceplay("--headless --demo-small --time 3 -o " + dir + "/t3.png --size 96x96", dir + "/c.log") == 0);
+  const render::Image mid = render::loadPng(dir + "/mid.png");
+  REQUIRE(render::compareImages(mid, render::loadPng(dir + "/t4.png")).meanAbs == 0.0);  // demo clip: 0..8 s
+  REQUIRE(render::compareImages(mid, render::loadPng(dir + "/t3.png"), 8).fractionDiffering > 0.001);
+}
+
+TEST_CASE("headless_render: --bench-frames prints every stage and fps; --heatmap reports the error", "[app]") {
+  const std::string dir = test::tmpDir("headless_bench");
+  REQUIRE(test::runFaceplay("--headless --demo-small --bench-frames 5 --size 64x64", dir + "/bench.log") == 0);
+  const std::string log = slurp(dir + "/bench.log");
+  for (const char* stage : {"weights", "matvec", "lbs", "normals", "upload", "draw", "total", "fps:"})
+    REQUIRE_THAT(log, Catch::Contains(stage));
+  REQUIRE_THAT(log, Catch::Contains("5 frames"));
+  REQUIRE(test::runFaceplay("--headless --demo-small --repr vblock-fp16 --heatmap -o " + dir + "/h.png --size 64x64",
+                            dir + "/heat.log") == 0);
+  REQUIRE_THAT(slurp(dir + "/heat.log"), Catch::Contains("heatmap: max |o - o_dense| = "));
+}
+
+TEST_CASE("headless_render: bad input exits nonzero with the reason on stderr", "[app]") {
+  const std::string dir = test::tmpDir("headless_errors");
+  REQUIRE(test::runFaceplay("--headless --demo-small --pose /nonexistent/p.json -o " + dir + "/x.png", dir + "/1.log") == 1);
+  REQUIRE_THAT(slurp(dir + "/1.log"), Catch::Contains("/nonexistent/p.json"));
+  REQUIRE(test::runFaceplay("--headless --demo-small --repr nope -o " + dir + "/x.png", dir + "/2.log") == 1);
+  REQUIRE_THAT(slurp(dir + "/2.log"), Catch::Contains("\"nope\""));
+  REQUIRE(test::runFaceplay("--headless --size 0x5 -o " + dir + "/x.png", dir + "/3.log") == 2);
+  REQUIRE(test::runFaceplay("/nonexistent/rig.glb --headless -o " + dir + "/x.png", dir + "/4.log") == 1);
+  REQUIRE_THAT(slurp(dir + "/4.log"), Catch::Contains("/nonexistent/rig.glb"));
+  REQUIRE_FALSE(std::filesystem::exists(dir + "/x.png"));
+
+  // a blob made for another rig
+  const core::Rig rig = test::tinyRig();
+  core::saveRig(rig, dir + "/tiny.glb");
+  core::Rig other = rig;
+  other.B(0, 1) = 0.75f;
+  core::saveHssBlob(dir + "/other.hss", core::buildHss(other.B), core::HssOptions(), core::fingerprint(other));
+  REQUIRE(test::runFaceplay(dir + "/tiny.glb " + dir + "/other.hss --headless -o " + dir + "/y.png", dir + "/5.log") == 1);
+  REQUIRE_THAT(slurp(dir + "/5.log"), Catch::Contains("made for another rig"));
+  // the matching blob loads and renders with --repr hss
+  core::saveHssBlob(dir + "/tiny.hss", core::buildHss(rig.B), core::HssOptions(), core::fingerprint(rig));
+  const int rc = test::runFaceplay(dir + "/tiny.glb --headless --repr hss -o " + dir + "/z.png --size 32x32", dir + "/6.log");
+  INFO(slurp(dir + "/6.log"));
+  REQUIRE(rc == 0);
+}
