@@ -88,7 +88,12 @@ JawFitReport fitJaw(Rig& rig, const JawFitOptions& options) {
     Eigen::AngleAxisd aa(R);
     // (I − R) pivot = t, least squares; the pivot closest to cp along the (singular) hinge direction.
     const Mat3 A = Mat3::Identity() - R;
-    const Vec3 pivot = cp + A.jacobiSvd(Eigen::ComputeFullU | Eigen::ComputeFullV).solve(t - A * cp);
+    // A has rank 2 (its null space is the axis): a relative threshold keeps the pseudo-inverse from dividing by
+    // the rounding-level third singular value; then take the point of the line closest to cp.
+    Eigen::JacobiSVD<Mat3> svdA(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    svdA.setThreshold(1e-6);
+    Vec3 pivot = cp + svdA.solve(t - A * cp);
+    pivot -= (pivot - cp).dot(aa.axis()) * aa.axis();
     jaw.pivot = pivot.cast<float>();
     jaw.openAxis = aa.axis().cast<float>();
     jaw.openAngle = static_cast<float>(aa.angle());
