@@ -19,7 +19,9 @@ MeshRenderer::~MeshRenderer() = default;
 
 void MeshRenderer::draw(const VertexBuffers& mesh, const OrbitCamera& camera, int width, int height,
                         const DrawOptions& o) const {
-  glViewport(0, 0, width, height);
+  glViewport(o.viewportX, o.viewportY, width, height);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(o.viewportX, o.viewportY, width, height);
   glClearColor(o.background.x(), o.background.y(), o.background.z(), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);

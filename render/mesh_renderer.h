@@ -20,6 +20,7 @@ struct DrawOptions {
   Eigen::Vector3f baseColor = Eigen::Vector3f(0.78f, 0.66f, 0.58f);
   Eigen::Vector3f wireColor = Eigen::Vector3f(0.08f, 0.08f, 0.1f);
   Eigen::Vector3f background = Eigen::Vector3f(0.22f, 0.23f, 0.26f);
+  int viewportX = 0, viewportY = 0;  ///< lower-left corner of the drawn rectangle in the framebuffer (GL pixels)
 };
 
 class ShaderProgram;
@@ -29,7 +30,7 @@ class MeshRenderer {
   /// Compiles the shaders (needs a current GL 3.3 core context). Throws GlError.
   MeshRenderer();
   ~MeshRenderer();
-  /// Clears the bound framebuffer's viewport (width x height pixels) and draws the mesh.
+  /// Clears the rectangle (viewportX, viewportY, width, height) of the bound framebuffer and draws the mesh in it.
   void draw(const VertexBuffers& mesh, const OrbitCamera& camera, int width, int height,
             const DrawOptions& options = DrawOptions()) const;
 

@@ -71,7 +71,14 @@ void actionRedo(AppContext& c);
 void actionTogglePlay(AppContext& c);
 void reportError(AppContext& c, const std::string& message);
 
-// [SECTION] panels — one file each (panel_*.cpp)
+// [SECTION] panels — one file each (panel_*.cpp). Default layout (first frame; no imgui.ini is kept): primaries on
+// the left, stats / secondaries / pose on the right (kRightColumnWidth), timeline along the bottom.
+constexpr float kRightColumnWidth = 350.0f;
+constexpr float kLeftColumnWidth = 300.0f;
+constexpr float kTimelineHeight = 190.0f;
+/// Top of the area below the main menu bar, in screen pixels.
+float layoutTop();
+
 void drawMenuBar(AppContext& c);
 void drawPrimariesPanel(AppContext& c);
 void drawSecondariesPanel(AppContext& c);

@@ -282,7 +282,23 @@ int runWindow(const AppOptions& o, std::ostream& err) {
       draw.mode = c.ui.heatmap ? render::ShadingMode::Heatmap : render::ShadingMode::Lit;
       draw.heatMax = c.ui.heatMax;
       glBindFramebuffer(GL_FRAMEBUFFER, 0);
-      if (mesh && renderer) renderer->draw(*mesh, c.camera, fbw, fbh, draw);
+      glViewport(0, 0, fbw, fbh);
+      glClearColor(draw.background.x(), draw.background.y(), draw.background.z(), 1.0f);
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      {
+        // the 3D view sits between the side panels and above the timeline (framebuffer pixels)
+        int winw = 1, winh = 1;
+        glfwGetWindowSize(window, &winw, &winh);
+        const float sx = float(fbw) / float(std::max(winw, 1)), sy = float(fbh) / float(std::max(winh, 1));
+        const int left = int((kLeftColumnWidth + 12) * sx), right = int((kRightColumnWidth + 12) * sx);
+        const int bottom = int((kTimelineHeight + 12) * sy), top = int(24 * sy);
+        const bool roomy = fbw - left - right > fbw / 4 && fbh - bottom - top > fbh / 4;
+        draw.viewportX = roomy ? left : 0;
+        draw.viewportY = roomy ? bottom : 0;
+        const int vw = roomy ? fbw - left - right : fbw, vh = roomy ? fbh - bottom - top : fbh;
+        ws.fbHeight = std::max(vh, 1);
+        if (mesh && renderer) renderer->draw(*mesh, c.camera, vw, vh, draw);
+      }
       t.draw = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - td).count();
       c.ui.stats.add(t, dt * 1000.0);
 

@@ -8,6 +8,8 @@
 
 namespace fplay::app {
 
+float layoutTop() { return ImGui::GetMainViewport()->Pos.y + ImGui::GetFrameHeight() + 6.0f; }
+
 void drawMenuBar(AppContext& c) {
   if (!ImGui::BeginMainMenuBar()) return;
   if (ImGui::BeginMenu("File")) {

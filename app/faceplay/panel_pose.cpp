@@ -2,6 +2,7 @@
 #include <imgui.h>
 
 #include <cstring>
+#include <string>
 
 #include "app/faceplay/app_context.h"
 
@@ -9,15 +10,19 @@ namespace fplay::app {
 
 void drawPosePanel(AppContext& c) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x - 306, vp->WorkPos.y + vp->WorkSize.y - 214),
+  ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + vp->Size.x - kRightColumnWidth - 6, vp->Pos.y + vp->Size.y - 106),
                           ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(300, 0), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(kRightColumnWidth, 100), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Pose")) {
     ImGui::End();
     return;
   }
   static char path[1024] = {};
-  if (!path[0]) std::strncpy(path, c.ui.lastPosePath.c_str(), sizeof path - 1);
+  static std::string shown;
+  if (shown != c.ui.lastPosePath) {  // follow saves / loads made elsewhere (menu, script)
+    shown = c.ui.lastPosePath;
+    std::strncpy(path, shown.c_str(), sizeof path - 1);
+  }
   ImGui::SetNextItemWidth(-1);
   ImGui::InputText("##posepath", path, sizeof path);
   if (ImGui::Button("Save pose")) actionSavePose(c, path);

@@ -28,8 +28,10 @@ bool matches(const std::string& name, const char* query) {
 
 void drawPrimariesPanel(AppContext& c) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + 6, vp->WorkPos.y + 6), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(300, vp->WorkSize.y - 220), ImGuiCond_FirstUseEver);
+  const float top = layoutTop();
+  ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + 6, top), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(kLeftColumnWidth, vp->Pos.y + vp->Size.y - top - kTimelineHeight - 12),
+                           ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Primaries")) {
     ImGui::End();
     return;

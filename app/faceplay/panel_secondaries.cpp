@@ -8,8 +8,9 @@ namespace fplay::app {
 
 void drawSecondariesPanel(AppContext& c) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x - 306, vp->WorkPos.y + 300), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(300, vp->WorkSize.y - 520), ImGuiCond_FirstUseEver);
+  const float top = layoutTop() + 356;
+  ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + vp->Size.x - kRightColumnWidth - 6, top), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(kRightColumnWidth, vp->Pos.y + vp->Size.y - top - 112), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Secondaries")) {
     ImGui::End();
     return;

@@ -24,8 +24,8 @@ std::string bytesText(std::size_t b) {
 
 void drawStatsPanel(AppContext& c) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x - 306, vp->WorkPos.y + 6), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(300, 288), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + vp->Size.x - kRightColumnWidth - 6, layoutTop()), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(kRightColumnWidth, 350), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Stats")) {
     ImGui::End();
     return;
@@ -48,8 +48,12 @@ void drawStatsPanel(AppContext& c) {
   }
   const Playback& p = c.session.playback();
   if (p.framesDropped() > 0)
-    ImGui::TextColored(ImVec4(1, 0.5f, 0.3f, 1), "dropped %lld of %lld frames (evaluation can't keep up)",
-                       p.framesDropped(), p.framesDropped() + p.framesShown());
+  {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.5f, 0.3f, 1));
+    ImGui::TextWrapped("dropped %lld of %lld frames at %.0f Hz: evaluation can't keep up", p.framesDropped(),
+                       p.framesDropped() + p.framesShown(), p.targetFps);
+    ImGui::PopStyleColor();
+  }
   else
     ImGui::TextDisabled("no dropped frames");
 
@@ -80,7 +84,7 @@ void drawStatsPanel(AppContext& c) {
 void drawHeatmapLegend(AppContext& c) {
   if (!c.ui.heatmap) return;
   const ImGuiViewport* vp = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + 312, vp->WorkPos.y + 6), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + kLeftColumnWidth + 12, layoutTop()), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(250, 0), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Heatmap legend")) {
     ImGui::End();

@@ -11,8 +11,8 @@ namespace fplay::app {
 
 void drawTimelinePanel(AppContext& c) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + 6, vp->WorkPos.y + vp->WorkSize.y - 208), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(vp->WorkSize.x - 318, 202), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + 6, vp->Pos.y + vp->Size.y - kTimelineHeight - 6), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(vp->Size.x - kRightColumnWidth - 18, kTimelineHeight), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Timeline")) {
     ImGui::End();
     return;
