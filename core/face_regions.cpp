@@ -54,14 +54,19 @@ std::vector<int> faceRegions(const Eigen::MatrixXf& B, const std::vector<std::st
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
     const FaceRegion c = targetRegion(targetNames[j]);
     if (c == FaceRegion::Rest) continue;
-    for (Eigen::Index v = 0; v < nv; ++v)
-      motion(v, static_cast<int>(c)) += static_cast<double>(B.block<3, 1>(3 * v, j).norm());
+    double peak = 0;
+    for (Eigen::Index v = 0; v < nv; ++v) peak = std::max(peak, static_cast<double>(B.block<3, 1>(3 * v, j).norm()));
+    if (!(peak > eps)) continue;
+    for (Eigen::Index v = 0; v < nv; ++v) {
+      const double a = static_cast<double>(B.block<3, 1>(3 * v, j).norm());
+      if (a > eps) motion(v, static_cast<int>(c)) = std::max(motion(v, static_cast<int>(c)), a / peak);
+    }
   }
   std::vector<int> region(static_cast<std::size_t>(nv), static_cast<int>(FaceRegion::Rest));
   for (Eigen::Index v = 0; v < nv; ++v) {
     Eigen::Index c = 0;
     const double m = motion.row(v).maxCoeff(&c);
-    if (m > eps) region[v] = static_cast<int>(c);
+    if (m > 0.0) region[v] = static_cast<int>(c);
   }
   return region;
 }

@@ -7,9 +7,11 @@
 //   nose   nose, sneer
 //   mouth  mouth, jaw, lip, cheek, puff, smile, frown, pucker, funnel, dimple, press, roll, shrug, stretch, tongue
 //   none   anything else (moves vertices but votes for no region)
-// Vertex v's motion toward class c: m_c(v) = Σ_{targets j of class c} ‖B(3v..3v+2, j)‖.
-// region(v) = argmax_{c ∈ {eyes, nose, mouth}} m_c(v) (ties: eyes < nose < mouth order), or Rest when that
-// maximum is <= eps (no classified target moves v, including vertices moved by no target at all).
+// Vertex v's motion toward class c, relative to each target's own peak (so a class with many targets, such as
+// mouth with its correctives, does not swallow the nose):
+//   m_c(v) = max_{targets j of class c} a_jv / max_u a_ju,   a_jv = ‖B(3v..3v+2, j)‖ (entries a_jv <= eps ignored)
+// region(v) = argmax_{c ∈ {eyes, nose, mouth}} m_c(v) (ties: eyes < nose < mouth order), or Rest when no
+// classified target moves v by more than eps (including vertices moved by no target at all).
 // Cost O(3V·T).
 #pragma once
 #include <Eigen/Core>

@@ -34,18 +34,26 @@ struct RowTask {
 
 }  // namespace
 
-PcaFactor truncatedPca(const Eigen::MatrixXf& A, float tau) {
-  checkTau(tau, "truncatedPca");
-  checkFinite(A, "truncatedPca");
+namespace {
+
+/// The Gram eigen-decomposition of A and the rank choice shared by truncatedPca and pcaTruncationRank.
+struct GramSpectrum {
+  bool tall = true;
+  Eigen::Index p = 0, k = 0;
+  std::vector<double> lambda;  ///< descending, clamped >= 0
+  double relativeError = 0.0;
+  Eigen::MatrixXd vectors;     ///< p x p eigenvectors, ascending order (Eigen's)
+};
+
+GramSpectrum gramSpectrum(const Eigen::MatrixXf& A, float tau) {
   const Eigen::Index m = A.rows(), n = A.cols();
-  PcaFactor f;
-  f.U.resize(m, 0);
-  f.C.resize(0, n);
-  if (m == 0 || n == 0) return f;
-  const bool tall = m >= n;
-  const Eigen::Index p = tall ? n : m;
+  GramSpectrum g;
+  g.tall = m >= n;
+  g.p = g.tall ? n : m;
+  const Eigen::Index p = g.p;
+  if (m == 0 || n == 0) return g;
   Eigen::MatrixXd G = Eigen::MatrixXd::Zero(p, p);
-  if (tall) {
+  if (g.tall) {
     for (Eigen::Index r0 = 0; r0 < m; r0 += kBlock) {
       const Eigen::MatrixXd Ad = A.middleRows(r0, std::min(kBlock, m - r0)).cast<double>();
       G.selfadjointView<Eigen::Lower>().rankUpdate(Ad.transpose());  // G += Adᵀ Ad
@@ -60,21 +68,48 @@ PcaFactor truncatedPca(const Eigen::MatrixXf& A, float tau) {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(G);
   if (es.info() != Eigen::Success) throw InvalidInput("truncatedPca: eigensolver did not converge");
   // Eigen sorts ascending; index descending.
-  std::vector<double> lambda(static_cast<std::size_t>(p));
-  for (Eigen::Index i = 0; i < p; ++i) lambda[i] = std::max(0.0, es.eigenvalues()[p - 1 - i]);
+  g.lambda.resize(static_cast<std::size_t>(p));
+  for (Eigen::Index i = 0; i < p; ++i) g.lambda[i] = std::max(0.0, es.eigenvalues()[p - 1 - i]);
   std::vector<double> tail(static_cast<std::size_t>(p) + 1, 0.0);  // tail[k] = Σ_{i>=k} λ_i
-  for (Eigen::Index i = p - 1; i >= 0; --i) tail[i] = tail[i + 1] + lambda[i];
+  for (Eigen::Index i = p - 1; i >= 0; --i) tail[i] = tail[i + 1] + g.lambda[i];
   const double total = tail[0];
-  if (total <= 0.0) return f;
+  if (total <= 0.0) return g;
   Eigen::Index k = 0;
   while (k < p && std::sqrt(tail[k] / total) > static_cast<double>(tau)) ++k;
-  while (k > 0 && lambda[k - 1] <= 0.0) --k;  // never keep a zero component (its 1/σ is undefined)
-  f.relativeError = std::sqrt(tail[k] / total);
+  while (k > 0 && g.lambda[k - 1] <= 0.0) --k;  // never keep a zero component (its 1/σ is undefined)
+  g.k = k;
+  g.relativeError = std::sqrt(tail[k] / total);
+  g.vectors = es.eigenvectors();
+  return g;
+}
+
+}  // namespace
+
+int pcaTruncationRank(const Eigen::MatrixXf& A, float tau, double* relativeError) {
+  checkTau(tau, "pcaTruncationRank");
+  checkFinite(A, "pcaTruncationRank");
+  const GramSpectrum g = gramSpectrum(A, tau);
+  if (relativeError) *relativeError = g.relativeError;
+  return static_cast<int>(g.k);
+}
+
+PcaFactor truncatedPca(const Eigen::MatrixXf& A, float tau) {
+  checkTau(tau, "truncatedPca");
+  checkFinite(A, "truncatedPca");
+  const Eigen::Index m = A.rows(), n = A.cols();
+  PcaFactor f;
+  f.U.resize(m, 0);
+  f.C.resize(0, n);
+  const GramSpectrum g = gramSpectrum(A, tau);
+  const bool tall = g.tall;
+  const Eigen::Index p = g.p, k = g.k;
+  const std::vector<double>& lambda = g.lambda;
+  f.relativeError = g.relativeError;
   if (k == 0) return f;
   Eigen::MatrixXd Vk(p, k);
   Eigen::VectorXd sigma(k);
   for (Eigen::Index i = 0; i < k; ++i) {
-    Vk.col(i) = es.eigenvectors().col(p - 1 - i);
+    Vk.col(i) = g.vectors.col(p - 1 - i);
     sigma[i] = std::sqrt(lambda[i]);
   }
   if (tall) {  // U = A V_k Σ⁻¹,  C = Σ V_kᵀ

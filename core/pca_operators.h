@@ -34,6 +34,10 @@ struct PcaFactor {
 /// Truncated PCA of any m x T matrix A at tolerance τ in [0, 1) (else InvalidInput). A = 0 gives k = 0.
 PcaFactor truncatedPca(const Eigen::MatrixXf& A, float tau);
 
+/// The rank k truncatedPca(A, τ) keeps, from the Gram eigenvalues alone (no basis is formed); relativeError gets
+/// the predicted ‖A − A_k‖_F/‖A‖_F when non-null. Cost O(m T min(m,T)) + O(min(m,T)³).
+int pcaTruncationRank(const Eigen::MatrixXf& A, float tau, double* relativeError = nullptr);
+
 /// PCA operator, name() "pca". B: 3V x T finite.
 std::unique_ptr<BlendshapeOperator> makePcaOperator(const Eigen::MatrixXf& B, float tau = 1e-2f);
 

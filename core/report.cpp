@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/hss_operator.h"
+#include "core/operator_registry.h"
 #include "core/rig_rules.h"
 
 namespace fplay::core {
@@ -135,6 +137,46 @@ double medianApplyMs(const BlendshapeOperator& M, int runs, double activeFractio
   }
   std::nth_element(ms.begin(), ms.begin() + static_cast<std::ptrdiff_t>(ms.size() / 2), ms.end());
   return ms[ms.size() / 2];
+}
+
+std::vector<TableRow> representationTable(const Rig& rig, const std::vector<const HssMatrix*>& hss,
+                                           const TableOptions& options, const Progress& progress) {
+  if (options.runs < 1) throw InvalidInput("representationTable: runs: expected >= 1, got " + std::to_string(options.runs));
+  std::vector<std::string> names = options.only;
+  if (names.empty())
+    for (const auto& n : operatorNames())
+      if (n.rfind("hss", 0) != 0) names.push_back(n);
+  OperatorOptions oo;
+  oo.pcaTau = options.pcaTau;
+  const double dense = static_cast<double>(rig.B.size()) * sizeof(float);
+  std::vector<TableRow> rows;
+  auto measure = [&](const BlendshapeOperator& op, double buildSeconds) {
+    report(progress, "table: " + op.name(), 0.3);
+    TableRow r;
+    r.name = op.name();
+    r.storageBytes = op.storageBytes();
+    r.fractionOfDense = dense > 0 ? static_cast<double>(r.storageBytes) / dense : 0.0;
+    r.buildSeconds = buildSeconds;
+    r.error = compareToDense(rig, op, options.error);
+    report(progress, "table: " + op.name(), 0.7);
+    r.matvecMs = medianApplyMs(op, options.runs);
+    report(progress, "table: " + op.name(), 1.0);
+    rows.push_back(r);
+  };
+  for (const auto& n : names) {
+    if (n.rfind("hss", 0) == 0) continue;  // HSS rows come from `hss`
+    report(progress, "table: " + n, 0.0);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto op = makeOperator(n, rig, nullptr, oo);
+    measure(*op, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  for (const HssMatrix* H : hss) {
+    if (!H) continue;
+    auto op = makeHssOperator(*H);
+    report(progress, "table: " + op->name(), 0.0);
+    measure(*op, 0.0);
+  }
+  return rows;
 }
 
 }  // namespace fplay::core

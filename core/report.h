@@ -15,7 +15,11 @@
 #include <Eigen/Core>
 #include <string>
 
+#include <vector>
+
 #include "core/blendshape_operator.h"
+#include "core/hss_matrix.h"
+#include "core/progress.h"
 #include "core/rig.h"
 
 namespace fplay::core {
@@ -42,5 +46,29 @@ ErrorReport compareToDense(const Rig& rig, const BlendshapeOperator& M, const Er
 /// Median wall time of `runs` calls of M.apply() (after 2 warm-up calls) on a fixed seeded random w with about
 /// `activeFraction` of the weights nonzero (1 = all), in milliseconds. runs >= 1.
 double medianApplyMs(const BlendshapeOperator& M, int runs, double activeFraction = 1.0, unsigned seed = 1);
+
+/// One row of this rig's version of the paper's Tables 1 and 3: a representation's storage, error and speed.
+struct TableRow {
+  std::string name;
+  std::size_t storageBytes = 0;
+  double fractionOfDense = 0;   ///< storageBytes / (3V·T·4)
+  ErrorReport error;
+  double matvecMs = 0;          ///< median CPU apply() time, all weights nonzero
+  double buildSeconds = 0;      ///< time to build the representation from dense B (HSS: 0, it comes built)
+};
+
+struct TableOptions {
+  int runs = 31;                          ///< apply() calls per timing (median), >= 1
+  float pcaTau = 1e-2f;                   ///< PCA / local PCA τ (paper Table 1)
+  std::vector<std::string> only;          ///< operator names to include (empty = all non-HSS names)
+  ErrorOptions error;
+};
+
+/// Builds every representation of operator_registry.h (or options.only) over rig.B, plus one "hss"/"hss-banded"
+/// row per HssMatrix in `hss`, and measures each. Progress stage "table: <name>". Cost: each representation's
+/// build + compareToDense + runs applies.
+std::vector<TableRow> representationTable(const Rig& rig, const std::vector<const HssMatrix*>& hss,
+                                           const TableOptions& options = TableOptions(),
+                                           const Progress& progress = Progress());
 
 }  // namespace fplay::core

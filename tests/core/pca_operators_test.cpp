@@ -116,14 +116,16 @@ TEST_CASE("face_regions: keywords classify targets, vertices take the region tha
   REQUIRE(core::targetRegion("mouthSmile_L+eyeSquint_L") == core::FaceRegion::Mouth);
   REQUIRE(core::targetRegion("neckStretchy") == core::FaceRegion::Mouth);  // "stretch"
   REQUIRE(core::targetRegion("earWiggle") == core::FaceRegion::Rest);
-  // 4 vertices: moved by eyes, by nose+a little mouth, by an unclassified target only, by nothing
-  Eigen::MatrixXf B = Eigen::MatrixXf::Zero(12, 4);
+  // 5 vertices: moved by eyes, by nose + a little mouth, by an unclassified target only, by nothing, by the
+  // mouth target at its peak (so jawOpen at v1 is 1/4 of its peak: nose wins there)
+  Eigen::MatrixXf B = Eigen::MatrixXf::Zero(15, 4);
   B(0, 0) = 1.0f;              // v0 eyeBlink
   B(4, 1) = 2.0f;              // v1 noseSneer
   B(5, 2) = 0.5f;              // v1 jawOpen (smaller)
   B(7, 3) = 3.0f;              // v2 earWiggle
+  B(13, 2) = 2.0f;             // v4 jawOpen peak
   const std::vector<int> r = core::faceRegions(B, {"eyeBlink_L", "noseSneer_L", "jawOpen", "earWiggle"});
-  REQUIRE(r == std::vector<int>{0, 1, 3, 3});
+  REQUIRE(r == std::vector<int>{0, 1, 3, 3, 2});
   REQUIRE(core::toString(core::FaceRegion::Mouth) == "mouth");
   REQUIRE_THROWS_WITH(core::faceRegions(B, {"a"}), Catch::Contains("expected 4 names") && Catch::Contains("got 1"));
 }
