@@ -23,6 +23,9 @@ bool isBanded(const HssNode& n, char which) { return which == 'U' ? n.uBanded : 
 
 /// Work below this many arena floats runs on one thread (the OpenMP fork costs more than it saves).
 constexpr std::size_t kParallelMinFloats = 1u << 15;
+/// The sweeps run the 2^kCutLevel subtrees below this level in parallel (enough for dynamic load balance on 2-16
+/// threads) and the nodes above it serially.
+constexpr int kCutLevel = 4;
 }  // namespace
 
 // ---- [basis helpers] ------------------------------------------------------------------------------------------
@@ -138,112 +141,148 @@ HssSweepPlan makeSweepPlan(const HssMatrix& H) {
   }
   plan.gSize = g;
   plan.fSize = f;
+  const int cut = std::min(kCutLevel, H.nLevels() - 1);
+  for (int l = 0; l < cut; ++l)
+    for (int id : H.levels[static_cast<std::size_t>(l)]) plan.top.push_back(id);
+  if (H.nLevels() > 0) plan.subtrees = H.levels[static_cast<std::size_t>(cut)];
   return plan;
 }
 
 // ---- [sweeps] -------------------------------------------------------------------------------------------------
+// Parallel layout: the subtrees rooted at the cut level (plan.subtrees) are independent in both sweeps, so each
+// sweep is ONE parallel loop over subtrees (dynamic schedule, no per-level barriers, which cost a scheduler
+// slice each when cores are oversubscribed) plus a short serial pass over the few nodes above the cut.
 
-void upSweep(const HssMatrix& H, const HssSweepPlan& plan, const float* x, int k, float* g) {
-  const int ldg = std::max(plan.gSize, 1);
-  const bool par = H.arenaFloats() * static_cast<std::size_t>(k) >= kParallelMinFloats;
-#pragma omp parallel if (par)
-  for (int l = H.nLevels() - 1; l >= 1; --l) {
-    const std::vector<int>& lev = H.levels[static_cast<std::size_t>(l)];
-    const int nl = static_cast<int>(lev.size());
-#pragma omp for schedule(dynamic, 1)
-    for (int i = 0; i < nl; ++i) {
-      const int id = lev[static_cast<std::size_t>(i)];
-      const HssNode& n = H.nodes[static_cast<std::size_t>(id)];
-      if (n.kv() == 0) continue;
-      float* gk = g + plan.gOffset[static_cast<std::size_t>(id)];
-      if (n.isLeaf())
-        basisApplyT(H, id, 'V', x + n.col0, H.nCols, k, gk, ldg);
+namespace {
+struct SweepCtx {
+  const HssMatrix& H;
+  const HssSweepPlan& plan;
+  const float* x;
+  int k;
+  float* g;
+  float* f;
+  float* y;
+  const int* rowMap;
+  int ldg, ldf;
+};
+
+void upNode(const SweepCtx& c, int id) {
+  const HssNode& n = c.H.nodes[static_cast<std::size_t>(id)];
+  if (n.parent < 0 || n.kv() == 0) return;
+  float* gk = c.g + c.plan.gOffset[static_cast<std::size_t>(id)];
+  if (n.isLeaf())
+    basisApplyT(c.H, id, 'V', c.x + n.col0, c.H.nCols, c.k, gk, c.ldg);
+  else
+    basisApplyT(c.H, id, 'V', c.g + c.plan.gOffset[static_cast<std::size_t>(n.child[0])], c.ldg, c.k, gk, c.ldg);
+}
+
+void upSubtree(const SweepCtx& c, int id) {
+  const HssNode& n = c.H.nodes[static_cast<std::size_t>(id)];
+  if (!n.isLeaf()) {
+    upSubtree(c, n.child[0]);
+    upSubtree(c, n.child[1]);
+  }
+  upNode(c, id);
+}
+
+void downNode(const SweepCtx& c, int id, std::vector<float>& scratch) {
+  const HssMatrix& H = c.H;
+  const int k = c.k, ldf = c.ldf, ldg = c.ldg;
+  const HssNode& n = H.nodes[static_cast<std::size_t>(id)];
+  if (!n.isLeaf()) {
+    const int ia = n.child[0], ib = n.child[1];
+    const HssNode& a = H.nodes[static_cast<std::size_t>(ia)];
+    const HssNode& b = H.nodes[static_cast<std::size_t>(ib)];
+    float* fa = c.f + c.plan.fOffset[static_cast<std::size_t>(ia)];
+    float* fb = c.f + c.plan.fOffset[static_cast<std::size_t>(ib)];
+    const int mu = a.ku() + b.ku();
+    if (mu == 0) return;
+    if (n.parent < 0 || n.ku() == 0)
+      MapM(fa, mu, k, Eigen::OuterStride<>(ldf)).setZero();
+    else
+      basisApply(H, id, 'U', c.f + c.plan.fOffset[static_cast<std::size_t>(id)], ldf, k, fa, ldf);
+    const float* ga = c.g + c.plan.gOffset[static_cast<std::size_t>(ia)];
+    const float* gb = c.g + c.plan.gOffset[static_cast<std::size_t>(ib)];
+    if (!n.B01.empty()) {
+      if (k == 1)
+        Eigen::Map<Eigen::VectorXf>(fa, a.ku()).noalias() += H.map(n.B01) * Eigen::Map<const Eigen::VectorXf>(gb, b.kv());
       else
-        basisApplyT(H, id, 'V', g + plan.gOffset[static_cast<std::size_t>(n.child[0])], ldg, k, gk, ldg);
+        MapM(fa, a.ku(), k, Eigen::OuterStride<>(ldf)).noalias() +=
+            H.map(n.B01) * MapC(gb, b.kv(), k, Eigen::OuterStride<>(ldg));
+    }
+    if (!n.B10.empty()) {
+      if (k == 1)
+        Eigen::Map<Eigen::VectorXf>(fb, b.ku()).noalias() += H.map(n.B10) * Eigen::Map<const Eigen::VectorXf>(ga, a.kv());
+      else
+        MapM(fb, b.ku(), k, Eigen::OuterStride<>(ldf)).noalias() +=
+            H.map(n.B10) * MapC(ga, a.kv(), k, Eigen::OuterStride<>(ldg));
+    }
+    return;
+  }
+  // leaf: y(r_k) = D_k x(c_k) + U_k f_k
+  const int m = n.nRows;
+  scratch.resize(static_cast<std::size_t>(m) * static_cast<std::size_t>(k));
+  float* t = scratch.data();
+  MapM tm(t, m, k, Eigen::OuterStride<>(m));
+  if (n.ku() > 0)
+    basisApply(H, id, 'U', c.f + c.plan.fOffset[static_cast<std::size_t>(id)], ldf, k, t, m);
+  else
+    tm.setZero();
+  if (!n.D.empty()) {
+    if (k == 1)
+      Eigen::Map<Eigen::VectorXf>(t, m).noalias() += H.map(n.D) * Eigen::Map<const Eigen::VectorXf>(c.x + n.col0, n.nCols);
+    else
+      tm.noalias() += H.map(n.D) * MapC(c.x + n.col0, n.nCols, k, Eigen::OuterStride<>(H.nCols));
+  }
+  const int v0 = n.row0 / 3, nv = m / 3;
+  for (int col = 0; col < k; ++col) {
+    float* yc = c.y + static_cast<std::size_t>(col) * static_cast<std::size_t>(H.nRows);
+    const float* tc = t + static_cast<std::size_t>(col) * static_cast<std::size_t>(m);
+    if (!c.rowMap) {
+      std::memcpy(yc + n.row0, tc, sizeof(float) * static_cast<std::size_t>(m));
+    } else {
+      for (int v = 0; v < nv; ++v) {
+        float* dst = yc + 3 * static_cast<std::size_t>(c.rowMap[v0 + v]);
+        dst[0] = tc[3 * v];
+        dst[1] = tc[3 * v + 1];
+        dst[2] = tc[3 * v + 2];
+      }
     }
   }
 }
 
+void downSubtree(const SweepCtx& c, int id, std::vector<float>& scratch) {
+  downNode(c, id, scratch);
+  const HssNode& n = c.H.nodes[static_cast<std::size_t>(id)];
+  if (!n.isLeaf()) {
+    downSubtree(c, n.child[0], scratch);
+    downSubtree(c, n.child[1], scratch);
+  }
+}
+}  // namespace
+
+void upSweep(const HssMatrix& H, const HssSweepPlan& plan, const float* x, int k, float* g) {
+  const SweepCtx c{H, plan, x, k, g, nullptr, nullptr, nullptr, std::max(plan.gSize, 1), std::max(plan.fSize, 1)};
+  const bool par = H.arenaFloats() * static_cast<std::size_t>(k) >= kParallelMinFloats;
+  const int ns = static_cast<int>(plan.subtrees.size());
+#pragma omp parallel for schedule(dynamic, 1) if (par)
+  for (int i = 0; i < ns; ++i) upSubtree(c, plan.subtrees[static_cast<std::size_t>(i)]);
+  for (auto it = plan.top.rbegin(); it != plan.top.rend(); ++it) upNode(c, *it);
+}
+
 void downSweep(const HssMatrix& H, const HssSweepPlan& plan, const float* x, const float* g, int k, float* f,
                float* y, const int* rowMap) {
-  const int ldg = std::max(plan.gSize, 1);
-  const int ldf = std::max(plan.fSize, 1);
+  const SweepCtx c{H, plan, x, k, const_cast<float*>(g), f, y, rowMap, std::max(plan.gSize, 1), std::max(plan.fSize, 1)};
   const bool par = H.arenaFloats() * static_cast<std::size_t>(k) >= kParallelMinFloats;
-#pragma omp parallel if (par)
   {
-    std::vector<float> scratch(static_cast<std::size_t>(plan.maxLeafRows) * static_cast<std::size_t>(k));
-    for (int l = 0; l < H.nLevels(); ++l) {
-      const std::vector<int>& lev = H.levels[static_cast<std::size_t>(l)];
-      const int nl = static_cast<int>(lev.size());
-#pragma omp for schedule(dynamic, 1)
-      for (int i = 0; i < nl; ++i) {
-        const int id = lev[static_cast<std::size_t>(i)];
-        const HssNode& n = H.nodes[static_cast<std::size_t>(id)];
-        if (!n.isLeaf()) {
-          const int ia = n.child[0], ib = n.child[1];
-          const HssNode& a = H.nodes[static_cast<std::size_t>(ia)];
-          const HssNode& b = H.nodes[static_cast<std::size_t>(ib)];
-          float* fa = f + plan.fOffset[static_cast<std::size_t>(ia)];
-          float* fb = f + plan.fOffset[static_cast<std::size_t>(ib)];
-          const int mu = a.ku() + b.ku();
-          if (mu == 0) continue;
-          if (n.parent < 0 || n.ku() == 0) {
-            MapM(fa, mu, k, Eigen::OuterStride<>(ldf)).setZero();
-          } else {
-            basisApply(H, id, 'U', f + plan.fOffset[static_cast<std::size_t>(id)], ldf, k, fa, ldf);
-          }
-          const float* ga = g + plan.gOffset[static_cast<std::size_t>(ia)];
-          const float* gb = g + plan.gOffset[static_cast<std::size_t>(ib)];
-          if (!n.B01.empty()) {
-            if (k == 1)
-              Eigen::Map<Eigen::VectorXf>(fa, a.ku()).noalias() +=
-                  H.map(n.B01) * Eigen::Map<const Eigen::VectorXf>(gb, b.kv());
-            else
-              MapM(fa, a.ku(), k, Eigen::OuterStride<>(ldf)).noalias() +=
-                  H.map(n.B01) * MapC(gb, b.kv(), k, Eigen::OuterStride<>(ldg));
-          }
-          if (!n.B10.empty()) {
-            if (k == 1)
-              Eigen::Map<Eigen::VectorXf>(fb, b.ku()).noalias() +=
-                  H.map(n.B10) * Eigen::Map<const Eigen::VectorXf>(ga, a.kv());
-            else
-              MapM(fb, b.ku(), k, Eigen::OuterStride<>(ldf)).noalias() +=
-                  H.map(n.B10) * MapC(ga, a.kv(), k, Eigen::OuterStride<>(ldg));
-          }
-          continue;
-        }
-        // leaf: y(r_k) = D_k x(c_k) + U_k f_k
-        const int m = n.nRows;
-        float* t = scratch.data();
-        MapM tm(t, m, k, Eigen::OuterStride<>(m));
-        if (n.ku() > 0)
-          basisApply(H, id, 'U', f + plan.fOffset[static_cast<std::size_t>(id)], ldf, k, t, m);
-        else
-          tm.setZero();
-        if (!n.D.empty()) {
-          if (k == 1)
-            Eigen::Map<Eigen::VectorXf>(t, m).noalias() +=
-                H.map(n.D) * Eigen::Map<const Eigen::VectorXf>(x + n.col0, n.nCols);
-          else
-            tm.noalias() += H.map(n.D) * MapC(x + n.col0, n.nCols, k, Eigen::OuterStride<>(H.nCols));
-        }
-        const int v0 = n.row0 / 3, nv = m / 3;
-        for (int c = 0; c < k; ++c) {
-          float* yc = y + static_cast<std::size_t>(c) * static_cast<std::size_t>(H.nRows);
-          const float* tc = t + static_cast<std::size_t>(c) * static_cast<std::size_t>(m);
-          if (!rowMap) {
-            std::memcpy(yc + n.row0, tc, sizeof(float) * static_cast<std::size_t>(m));
-          } else {
-            for (int v = 0; v < nv; ++v) {
-              float* dst = yc + 3 * static_cast<std::size_t>(rowMap[v0 + v]);
-              dst[0] = tc[3 * v];
-              dst[1] = tc[3 * v + 1];
-              dst[2] = tc[3 * v + 2];
-            }
-          }
-        }
-      }
-    }
+    thread_local std::vector<float> scratch;
+    for (int id : plan.top) downNode(c, id, scratch);
+  }
+  const int ns = static_cast<int>(plan.subtrees.size());
+#pragma omp parallel for schedule(dynamic, 1) if (par)
+  for (int i = 0; i < ns; ++i) {
+    thread_local std::vector<float> scratch;
+    downSubtree(c, plan.subtrees[static_cast<std::size_t>(i)], scratch);
   }
 }
 

@@ -13,7 +13,8 @@
 // [g_a; g_b] is one strided block).
 //
 // Cost: ~2 flops per stored generator float per vector (the HSS storage, hss_matrix.h storageBytes()); memory
-// traffic is the arena once per call. Nodes of a level run in parallel (OpenMP); levels are sequential.
+// traffic is the arena once per call. Parallelism (paper 3.3): the independent subtrees below a cut level run as
+// OpenMP tasks of one parallel loop per sweep (no per-level barriers); the few nodes above the cut run serially.
 #pragma once
 #include <Eigen/Core>
 #include <vector>
@@ -30,6 +31,8 @@ struct HssSweepPlan {
   int gSize = 0;             ///< Σ kv over nodes
   int fSize = 0;             ///< Σ ku over nodes
   int maxLeafRows = 0;       ///< largest leaf nRows (per-thread scratch for the leaf output)
+  std::vector<int> top;      ///< nodes above the cut level, breadth-first (run serially)
+  std::vector<int> subtrees; ///< roots of the subtrees at the cut level (run in parallel, one task each)
 };
 HssSweepPlan makeSweepPlan(const HssMatrix& H);
 
