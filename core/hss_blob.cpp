@@ -241,7 +241,7 @@ void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& 
   h.u32(rig.nVertices);
   h.u32(rig.nTargets);
   h.u64(rig.hash);
-  h.u32(0);  // reserved
+  h.f32(options.reorder.weightExponent);
   FPLAY_ASSERT(hdr.size() == kSectionTable, "header field layout");
   for (int s = 0; s < kSections; ++s) {
     h.u64(offset[s]);
@@ -342,6 +342,10 @@ HssBlob loadHssBlob(const std::string& path) {
   blob.rig.nVertices = r.u32();
   blob.rig.nTargets = r.u32();
   blob.rig.hash = r.u64();
+  blob.options.reorder.weightExponent = r.f32();
+  if (!(blob.options.reorder.weightExponent > 0.0f && blob.options.reorder.weightExponent <= 4.0f))
+    throw fail("header: reorder weightExponent: expected (0, 4], got " +
+               std::to_string(blob.options.reorder.weightExponent));
   if (blob.H.nRows < 0 || blob.H.nCols < 0 || blob.H.nRows % 3 != 0)
     throw fail("header: matrix size: expected 3V x T, got " + std::to_string(blob.H.nRows) + " x " +
                std::to_string(blob.H.nCols));

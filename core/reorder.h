@@ -23,6 +23,9 @@ struct ReorderOptions {
   int levels = -1;     ///< bisection depth; -1 = the HSS depth hssLevels(V, T) (hss_build.h)
   int maxPasses = 8;   ///< KL passes per bisection (stops early when a pass gains nothing)
   unsigned seed = 1;   ///< deterministic tie-breaking / METIS seed
+  /// Edge weights are A(v,j)^weightExponent; 1 = the paper's |a|. crossingBefore/After are reported for these
+  /// weights. In (0, 4]. (On ICT-FaceKit, 0.5 gave a smaller HSS than both 1 and no reordering: docs/hss-reorder.md.)
+  float weightExponent = 1.0f;
 };
 
 struct Reordering {

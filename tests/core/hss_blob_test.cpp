@@ -114,6 +114,7 @@ core::HssOptions makeOptions() {
   o.reorder.levels = 2;
   o.reorder.maxPasses = 5;
   o.reorder.seed = 77;
+  o.reorder.weightExponent = 0.5f;
   return o;
 }
 
@@ -164,6 +165,7 @@ TEST_CASE("hss_blob: round trip keeps every node field and arena float", "[core]
   CHECK(blob.options.reorder.levels == opt.reorder.levels);
   CHECK(blob.options.reorder.maxPasses == opt.reorder.maxPasses);
   CHECK(blob.options.reorder.seed == opt.reorder.seed);
+  CHECK(blob.options.reorder.weightExponent == opt.reorder.weightExponent);
   CHECK(L.nRows == H.nRows);
   CHECK(L.nCols == H.nCols);
   CHECK(L.tau == H.tau);

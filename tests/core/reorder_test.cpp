@@ -195,6 +195,20 @@ TEST_CASE("reorder: deterministic, default levels, method none, progress", "[cor
   CHECK(core::reorder(A, o).p == identity(500));
 }
 
+TEST_CASE("reorder: weightExponent reorders A^e", "[core]") {
+  const Eigen::MatrixXf A = randomSparse(300, 40, 0.3, 21);
+  core::ReorderOptions o;
+  o.levels = 3;
+  o.weightExponent = 0.5f;
+  const core::Reordering r = core::reorder(A, o);
+  o.weightExponent = 1.0f;
+  const core::Reordering s = core::reorder(A.array().sqrt().matrix(), o);
+  CHECK(r.p == s.p);
+  CHECK(r.q == s.q);
+  CHECK(r.crossingAfter == Approx(s.crossingAfter));
+  CHECK(r.crossingAfter < r.crossingBefore);
+}
+
 TEST_CASE("reorder: degenerate sizes", "[core]") {
   for (auto [V, T] : {std::make_pair(0, 0), std::make_pair(1, 5), std::make_pair(5, 1), std::make_pair(3, 2)}) {
     CAPTURE(V, T);
@@ -246,6 +260,9 @@ TEST_CASE("reorder: rejects bad input", "[core]") {
   o.levels = -2;
   REQUIRE_THROWS_WITH(core::reorder(A, o), Catch::Contains("levels: expected -1 (default) or 0..30, got -2"));
   o.levels = 1;
+  o.weightExponent = 0.0f;
+  REQUIRE_THROWS_WITH(core::reorder(A, o), Catch::Contains("weightExponent: expected (0, 4], got 0"));
+  o.weightExponent = 1.0f;
   o.maxPasses = -1;
   REQUIRE_THROWS_WITH(core::reorder(A, o), Catch::Contains("maxPasses: expected >= 0, got -1"));
   REQUIRE_THROWS_WITH(core::crossingWeight(A, {0, 1, 2}, {0, 1, 2}, 1), Catch::Contains("p: expected 4 entries, got 3"));
