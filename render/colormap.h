@@ -6,9 +6,10 @@
 
 namespace fplay::render {
 
-/// RGB in [0,1] for t in [0,1] (clamped). 0 = dark blue (no error), 1 = dark red (>= legend maximum).
+/// RGB in [0,1] for t in [0,1] (clamped): Turbo over [0.15, 1], so 0 = bright blue (no error), 1 = dark red
+/// (>= the legend maximum); Turbo's dark violet low end is skipped so zero-error skin stays readable.
 inline std::array<float, 3> colormap(float t) {
-  t = std::clamp(t, 0.0f, 1.0f);
+  t = 0.15f + 0.85f * std::clamp(t, 0.0f, 1.0f);
   const float t2 = t * t, t3 = t2 * t, t4 = t2 * t2, t5 = t4 * t;
   auto poly = [&](float c0, float c1, float c2, float c3, float c4, float c5) {
     return std::clamp(c0 + c1 * t + c2 * t2 + c3 * t3 + c4 * t4 + c5 * t5, 0.0f, 1.0f);

@@ -11,7 +11,7 @@ out vec4 fragColor;
 
 // Same polynomial as render/colormap.h (turbo approximation), t in [0,1].
 vec3 colormap(float t) {
-  t = clamp(t, 0.0, 1.0);
+  t = 0.15 + 0.85 * clamp(t, 0.0, 1.0);  // skip Turbo's dark violet end: zero error reads as bright blue
   const vec4 kR = vec4(0.13572138, 4.61539260, -42.66032258, 132.13108234);
   const vec4 kG = vec4(0.09140261, 2.19418839, 4.84296658, -14.18503333);
   const vec4 kB = vec4(0.10667330, 12.64194608, -60.58204836, 110.36276771);
@@ -39,7 +39,11 @@ void main() {
     fragColor = vec4(uBaseColor, 1.0);
   } else if (uMode == 2) {
     float t = uHeatMax > 0.0 ? vScalar / uHeatMax : 0.0;
-    fragColor = vec4(shade(colormap(t)) * 0.85, 1.0);
+    // keep the colours readable: mostly the colour map, lightly modulated by the key light
+    vec3 n = normalize(vViewNormal);
+    if (dot(n, normalize(-vViewPos)) < 0.0) n = -n;
+    float d = max(dot(n, normalize(vec3(0.4, 0.6, 1.0))), 0.0);
+    fragColor = vec4(colormap(t) * (0.55 + 0.45 * d), 1.0);
   } else {
     fragColor = vec4(shade(uBaseColor), 1.0);
   }
