@@ -114,7 +114,10 @@ void drawPopups(AppContext& c) {
     ImGui::PushTextWrapPos(560);
     ImGui::TextUnformatted(c.ui.errors.empty() ? "" : c.ui.errors.front().c_str());
     ImGui::PopTextWrapPos();
-    ImGui::TextDisabled("The current rig was kept.");
+    if (c.ui.errors.size() > 1)
+      ImGui::TextDisabled("The current rig was kept. (%zu more message(s) after this one)", c.ui.errors.size() - 1);
+    else
+      ImGui::TextDisabled("The current rig was kept.");
     if (ImGui::Button("OK", ImVec2(120, 0)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter))) {
       if (!c.ui.errors.empty()) c.ui.errors.pop_front();
       ImGui::CloseCurrentPopup();

@@ -23,7 +23,7 @@ std::size_t nonBackground(const render::Image& img) {
 }
 }  // namespace
 
-TEST_CASE("render_test: mapped vertex buffers are drawn; modes and poses change pixels", "[app]") {
+TEST_CASE("render: mapped vertex buffers are drawn; modes and poses change pixels", "[app]") {
   render::EglContext gl;
   INFO("GL: " << gl.rendererString() << " via " << gl.mode());
   const core::Rig rig = test::tinyRig();
@@ -61,7 +61,7 @@ TEST_CASE("render_test: mapped vertex buffers are drawn; modes and poses change 
   render::glCheck("render_test");
 }
 
-TEST_CASE("render_test: invalid sizes and indices are rejected", "[app]") {
+TEST_CASE("render: invalid sizes and indices are rejected", "[app]") {
   render::EglContext gl;
   REQUIRE_THROWS_WITH(render::OffscreenTarget(0, 10), Catch::Contains("expected 1..16384 x 1..16384, got 0x10"));
   core::Triangles t(1, 3);
