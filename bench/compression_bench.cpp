@@ -1,0 +1,154 @@
+// compression_bench.cpp — every representation of B side by side in one run (the paper's Tables 1–4 on this
+// machine): (a) the ICT rig (57 expressions), (b) ICT expressions + identities (157 columns), (c) the paper-scale
+// SYNTHETIC rig (facepack synth). Storage, relative / max vertex error and CPU matvec time for each; for (c) also
+// the compression time breakdown (reorder / HSS / banded) and the HSS vs dense matvec speedup, checked against the
+// targets HSS+banded <= 8% of dense at relative error <= 0.6%, compression <= 120 s, speedup >= 5x.
+//   fplay_bench_compression_bench [--ict DIR] [--synth paper.glb] [--tau 1e-3] [--runs 21] [--skip-ict] [--json F]
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "core/error.h"
+#include "core/file_io.h"
+#include "core/hss_build.h"
+#include "core/report.h"
+#include "core/rig_io.h"
+#include "core/synth_rig.h"
+
+using namespace fplay;
+
+namespace {
+
+struct Built {
+  core::HssMatrix H;
+  core::HssBuildTimings t;
+  double seconds = 0;
+};
+
+Built buildHss(const core::Rig& rig, float tau, core::BandedMode banded) {
+  core::HssOptions opt;
+  opt.tau = tau;
+  opt.banded = banded;
+  Built b;
+  const auto t0 = std::chrono::steady_clock::now();
+  b.H = core::buildHss(rig.B, opt, {}, &b.t);
+  b.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return b;
+}
+
+nlohmann::json benchRig(const std::string& label, const core::Rig& rig, float tau, int runs, bool checkTargets) {
+  std::printf("\n== (%s) %s%s: B %lld x %lld, dense %.1f MB, block density %.1f%%\n", label.c_str(), rig.name.c_str(),
+              rig.synthetic ? " [SYNTHETIC]" : "", static_cast<long long>(rig.B.rows()),
+              static_cast<long long>(rig.B.cols()), 4.0 * static_cast<double>(rig.B.size()) / 1e6,
+              100.0 * core::blockDensity(rig.B));
+  std::fflush(stdout);
+  const Built plain = buildHss(rig, tau, core::BandedMode::None);
+  const Built banded = buildHss(rig, tau, core::BandedMode::All);
+  core::TableOptions to;
+  to.runs = runs;
+  const auto rows = core::representationTable(rig, {&plain.H, &banded.H}, to);
+  nlohmann::json j;
+  j["rig"] = rig.name;
+  j["synthetic"] = rig.synthetic;
+  j["rows"] = rig.B.rows();
+  j["cols"] = rig.B.cols();
+  std::printf("%-13s %11s %9s %11s %13s %11s\n", "representation", "storage MB", "% dense", "rel. error", "max vtx err",
+              "matvec ms");
+  double denseMs = 0, hssMs = 0, bandedMs = 0, bandedFrac = 0, bandedErr = 0;
+  for (const auto& r : rows) {
+    std::printf("%-13s %11.3f %8.2f%% %11.3e %13.3e %11.3f\n", r.name.c_str(), static_cast<double>(r.storageBytes) / 1e6,
+                100.0 * r.fractionOfDense, r.error.relativeError, r.error.maxVertexError, r.matvecMs);
+    j["representations"].push_back({{"name", r.name}, {"storage_bytes", r.storageBytes},
+                                    {"percent_of_dense", 100.0 * r.fractionOfDense},
+                                    {"relative_error", r.error.relativeError},
+                                    {"max_vertex_error", r.error.maxVertexError}, {"matvec_ms", r.matvecMs}});
+    if (r.name == "dense") denseMs = r.matvecMs;
+    if (r.name == "hss") hssMs = r.matvecMs;
+    if (r.name == "hss-banded") bandedMs = r.matvecMs, bandedFrac = r.fractionOfDense, bandedErr = r.error.relativeError;
+  }
+  for (const auto* b : {&plain, &banded})
+    std::printf("compression %-10s reorder %7.2f s | HSS %7.2f s | banded %6.2f s | total %7.2f s\n",
+                b == &plain ? "(hss)" : "(banded)", b->t.reorderSeconds, b->t.hssSeconds, b->t.bandedSeconds,
+                b->seconds);
+  const double speedup = hssMs > 0 ? denseMs / hssMs : 0, speedupBanded = bandedMs > 0 ? denseMs / bandedMs : 0;
+  std::printf("matvec speedup vs dense GEMV: hss %.2fx, hss-banded %.2fx\n", speedup, speedupBanded);
+  j["compression_seconds"] = {{"reorder", banded.t.reorderSeconds}, {"hss", banded.t.hssSeconds},
+                              {"banded", banded.t.bandedSeconds}, {"total", banded.seconds},
+                              {"total_unbanded", plain.seconds}};
+  j["speedup_hss"] = speedup;
+  j["speedup_hss_banded"] = speedupBanded;
+  if (checkTargets) {
+    auto mark = [](bool ok) { return ok ? "PASS" : "FAIL"; };
+    std::printf("targets: [%s] HSS+banded %.2f%% of dense (<= 8%%) at relative error %.3f%% (<= 0.6%%)\n",
+                mark(bandedFrac <= 0.08 && bandedErr <= 0.006), 100 * bandedFrac, 100 * bandedErr);
+    std::printf("         [%s] compression %.1f s (<= 120 s on 2 cores)\n", mark(banded.seconds <= 120), banded.seconds);
+    std::printf("         [%s] HSS matvec %.2fx faster than dense GEMV (>= 5x)\n", mark(speedup >= 5), speedup);
+  }
+  std::fflush(stdout);
+  return j;
+}
+
+std::string defaultIct() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? "" : (exe.parent_path().parent_path() / "_data/ict/ict-facekit/FaceXModel").string();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"compression_bench: every representation of B on ICT, ICT+identities and the synthetic rig"};
+  std::string ict = defaultIct(), synth, jsonOut;
+  float tau = 1e-3f;
+  int runs = 21;
+  bool skipIct = false;
+  cli.add_option("--ict", ict, "ICT-FaceKit FaceXModel folder");
+  cli.add_option("--synth", synth, "synthetic rig (.glb from facepack synth); default: generate it in-process");
+  cli.add_option("--tau", tau, "HSS tolerance");
+  cli.add_option("--runs", runs, "matvec timing runs (median)");
+  cli.add_flag("--skip-ict", skipIct, "only the synthetic rig");
+  cli.add_option("--json", jsonOut, "also write the figures as JSON");
+  CLI11_PARSE(cli, argc, argv);
+  try {
+    std::printf("compression_bench: %u hardware threads, tau %.0e, PCA tau 1e-2, matvec = median of %d runs\n",
+                std::thread::hardware_concurrency(), tau, runs);
+    nlohmann::json all;
+    core::Rig ictRig;
+    const bool needIct = !skipIct || synth.empty();
+    if (needIct) ictRig = core::loadRig(ict);
+    if (!skipIct) {
+      all["ict"] = benchRig("a", ictRig, tau, runs, false);
+      core::Rig withId = ictRig;
+      withId.name = ictRig.name + "+identities";
+      const Eigen::Index T = ictRig.B.cols(), K = ictRig.identity.I.cols();
+      withId.B.resize(ictRig.B.rows(), T + K);
+      withId.B << ictRig.B, ictRig.identity.I;
+      withId.targetNames.insert(withId.targetNames.end(), ictRig.identity.names.begin(), ictRig.identity.names.end());
+      withId.rules = core::allPrimaryRules(withId.targetNames);
+      withId.jaw = core::JawRig();
+      withId.clips.clear();
+      withId.identity = core::IdentityBasis();
+      all["ict_identities"] = benchRig("b", withId, tau, runs, false);
+    }
+    core::Rig synthRig;
+    if (!synth.empty()) {
+      synthRig = core::loadRig(synth);
+    } else {
+      const auto t0 = std::chrono::steady_clock::now();
+      synthRig = core::makeSynthRig(ictRig);
+      std::printf("\n(generated the synthetic rig in %.1f s)\n",
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    ictRig = core::Rig();
+    all["synthetic"] = benchRig("c", synthRig, tau, runs, true);
+    if (!jsonOut.empty()) core::writeFileAtomic(jsonOut, all.dump(2));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "compression_bench: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

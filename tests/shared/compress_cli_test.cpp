@@ -1,0 +1,140 @@
+// compress_cli_test.cpp — facepack compress / verify / table end to end on a small synthetic rig (a reduced
+// `synth` of a procedural face, written with saveRig): verify --json parses and is within the tolerance,
+// compressing twice gives identical bytes, a corrupted blob makes verify fail naming the problem.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "core/file_io.h"
+#include "core/rig_io.h"
+#include "core/synth_rig.h"
+#include "test_paths.h"
+
+using namespace fplay;
+
+namespace {
+
+core::Rig proceduralFace(int n) {
+  core::Rig rig;
+  rig.name = "cli-face";
+  rig.n.resize(n * n, 3);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const float x = static_cast<float>(i) / (n - 1), y = static_cast<float>(j) / (n - 1);
+      rig.n.row(i * n + j) << x, y, 0.1f * std::sin(3.0f * x) * std::cos(2.0f * y);
+    }
+  rig.triangles.resize(2 * (n - 1) * (n - 1), 3);
+  int t = 0;
+  for (int i = 0; i + 1 < n; ++i)
+    for (int j = 0; j + 1 < n; ++j) {
+      const int a = i * n + j, b = a + n, c = a + 1, d = b + 1;
+      rig.triangles.row(t++) << a, b, d;
+      rig.triangles.row(t++) << a, d, c;
+    }
+  rig.targetNames = {"eyeBlink_L", "eyeBlink_R", "browDown_L", "jawOpen", "mouthSmile_L", "mouthSmile_R",
+                     "noseSneer_L", "cheekPuff_L", "mouthFunnel", "browInnerUp_R"};
+  const int T = static_cast<int>(rig.targetNames.size());
+  rig.B = Eigen::MatrixXf::Zero(3 * n * n, T);
+  for (int k = 0; k < T; ++k) {
+    const float cx = 0.2f + 0.6f * std::fmod(0.37f * k, 1.0f), cy = 0.2f + 0.6f * std::fmod(0.61f * k + 0.1f, 1.0f);
+    for (int v = 0; v < n * n; ++v) {
+      const float d2 = std::pow(rig.n(v, 0) - cx, 2.0f) + std::pow(rig.n(v, 1) - cy, 2.0f);
+      if (d2 < 0.12f) rig.B.block<3, 1>(3 * v, k) = Eigen::Vector3f(0.01f * k, -0.03f, 0.05f) * std::exp(-d2 / 0.03f);
+    }
+  }
+  rig.rules = core::allPrimaryRules(rig.targetNames);
+  return rig;
+}
+
+int run(const std::string& args, const std::string& out) {
+  const std::string cmd = std::string(FPLAY_FACEPACK_EXE) + " " + args + " > " + out + " 2> " + out + ".err";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string slurp(const std::string& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("compress_cli: compress, verify --json, determinism, corruption", "[shared]") {
+  const std::string dir = test::tmpDir("compress_cli");
+  core::SynthOptions so;
+  so.minVertices = 2500;
+  so.correctives = 40;
+  const core::Rig rig = core::makeSynthRig(proceduralFace(40), so);
+  const std::string glb = dir + "/small.glb";
+  core::saveRig(rig, glb);
+
+  REQUIRE(run("compress " + glb + " -t 1e-3 --banded all -q -o " + dir + "/a.hss", dir + "/c1.txt") == 0);
+  REQUIRE(run("compress " + glb + " -t 1e-3 --banded all -q --json -o " + dir + "/b.hss", dir + "/c2.txt") == 0);
+  REQUIRE(core::readFileBytes(dir + "/a.hss") == core::readFileBytes(dir + "/b.hss"));
+  const nlohmann::json c = nlohmann::json::parse(slurp(dir + "/c2.txt"));
+  REQUIRE(c["synthetic"].get<bool>());
+  REQUIRE(c["timing"].contains("reorder_seconds"));
+  REQUIRE(c["blob_bytes"].get<double>() > 0);
+
+  REQUIRE(run("verify " + glb + " " + dir + "/a.hss --json", dir + "/v.txt") == 0);
+  const nlohmann::json v = nlohmann::json::parse(slurp(dir + "/v.txt"));
+  for (const char* k : {"relative_error", "max_vertex_error", "p99_vertex_error", "dense_bytes", "blob_bytes"})
+    REQUIRE(v.contains(k));
+  CAPTURE(v.dump());
+  REQUIRE(v["relative_error"].get<double>() < 1e-2);  // τ = 1e-3 per block, a few levels
+  REQUIRE(v["relative_error"].get<double>() >= 0.0);
+  REQUIRE(v["max_vertex_error"].get<double>() >= v["p99_vertex_error"].get<double>());
+  REQUIRE(v["dense_bytes"].get<double>() == Approx(4.0 * rig.B.size()));
+  REQUIRE(v["synthetic"].get<bool>());
+
+  // corrupt one byte in the middle of the blob
+  std::vector<std::uint8_t> bytes = core::readFileBytes(dir + "/a.hss");
+  bytes[bytes.size() / 2] ^= 0x5a;
+  core::writeFileAtomic(dir + "/bad.hss", bytes);
+  REQUIRE(run("verify " + glb + " " + dir + "/bad.hss --json", dir + "/bad.txt") != 0);
+  const std::string err = slurp(dir + "/bad.txt.err");
+  CAPTURE(err);
+  REQUIRE(err.find("bad.hss") != std::string::npos);
+  // a truncated blob, and a blob for another rig
+  bytes.resize(bytes.size() / 3);
+  core::writeFileAtomic(dir + "/short.hss", bytes);
+  REQUIRE(run("verify " + glb + " " + dir + "/short.hss", dir + "/short.txt") != 0);
+  REQUIRE(slurp(dir + "/short.txt.err").find("short.hss") != std::string::npos);
+}
+
+TEST_CASE("compress_cli: table --json lists every representation", "[shared]") {
+  const std::string dir = test::tmpDir("table_cli");
+  core::SynthOptions so;
+  so.minVertices = 1200;
+  so.correctives = 12;
+  const core::Rig rig = core::makeSynthRig(proceduralFace(30), so);
+  const std::string glb = dir + "/t.glb";
+  core::saveRig(rig, glb);
+  REQUIRE(run("compress " + glb + " -q --banded none -o " + dir + "/t.hss", dir + "/c.txt") == 0);
+  REQUIRE(run("table " + glb + " --hss " + dir + "/t.hss --runs 3 --json", dir + "/t.txt") == 0);
+  const nlohmann::json t = nlohmann::json::parse(slurp(dir + "/t.txt"));
+  REQUIRE(t["synthetic"].get<bool>());
+  std::set<std::string> names;
+  for (const auto& r : t["representations"]) {
+    names.insert(r["name"].get<std::string>());
+    REQUIRE(r["storage_bytes"].get<double>() > 0);
+    REQUIRE(r["matvec_ms"].get<double>() >= 0);
+  }
+  for (const char* n : {"dense", "csr", "vblock", "vblock-fp16", "pca", "local-pca", "active-dense", "hss"})
+    REQUIRE(names.count(n) == 1);
+  for (const auto& r : t["representations"]) {
+    const std::string n = r["name"];
+    if (n == "dense" || n == "csr" || n == "vblock" || n == "active-dense") REQUIRE(r["relative_error"].get<double>() < 1e-6);
+    if (n == "pca" || n == "local-pca") REQUIRE(r["relative_error"].get<double>() <= 1.001e-2);
+  }
+  REQUIRE(run("table " + glb + " --only nosuch", dir + "/bad.txt") != 0);
+  REQUIRE(slurp(dir + "/bad.txt.err").find("expected one of dense, csr") != std::string::npos);
+  REQUIRE(run("compress " + glb + " -o " + dir + "/x.hss --banded sideways", dir + "/bad2.txt") != 0);
+}
