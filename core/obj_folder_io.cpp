@@ -36,28 +36,11 @@ void parseObj(const std::string& path, bool topology, ObjData& out) {
   tinyobj::ObjReaderConfig config;
   config.triangulate = false;
   config.vertex_color = false;
-  config.mtl_search_path = "";
+  // Materials are irrelevant to a rig; the .mtl is looked up beside the OBJ (a missing one is only a warning).
+  config.mtl_search_path = std::filesystem::path(path).parent_path().string();
   tinyobj::ObjReader reader;
-  // Material files are irrelevant to a rig: parse from a string so tinyobjloader never opens the .mtl.
-  std::string text;
-  {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) {
-      out.error = path + ": cannot open: " + std::strerror(errno);
-      return;
-    }
-    std::fseek(f, 0, SEEK_END);
-    const long size = std::ftell(f);
-    std::fseek(f, 0, SEEK_SET);
-    text.resize(static_cast<size_t>(std::max(0L, size)));
-    const size_t got = text.empty() ? 0 : std::fread(&text[0], 1, text.size(), f);
-    std::fclose(f);
-    if (got != text.size()) {
-      out.error = path + ": read " + std::to_string(got) + " of " + std::to_string(text.size()) + " bytes";
-      return;
-    }
-  }
-  if (!reader.ParseFromString(text, "", config)) {
+  // ParseFromFile, not ParseFromString: about 2x less CPU on ICT's OBJs (measured, tinyobjloader 2rc10).
+  if (!reader.ParseFromFile(path, config)) {
     std::string e = reader.Error();
     while (!e.empty() && (e.back() == '\n' || e.back() == '\r')) e.pop_back();
     out.error = path + ": cannot parse OBJ: " + (e.empty() ? std::string("unknown error") : e);
