@@ -26,7 +26,10 @@ inline int runFaceplay(const std::string& args, const std::string& logPath, cons
 /// An Xvfb server on display :N for the test's lifetime (killed by pid in the destructor).
 class Xvfb {
  public:
+  /// Starts on the first display >= `display` that has no X lock file (another server may be running tests too).
   explicit Xvfb(int display) : display_(display) {
+    while (display_ < display + 200 && std::filesystem::exists("/tmp/.X" + std::to_string(display_) + "-lock")) ++display_;
+    display = display_;
     pid_ = fork();
     if (pid_ == 0) {
       const std::string d = ":" + std::to_string(display);
