@@ -8,6 +8,7 @@
 // slowly varying 3D direction, columns in random order. Usage:
 //   fplay_bench_hss --vertices 45000 --targets 720 --tau 1e-3 --reorder kl --banded all --reps 50
 #include <CLI/CLI.hpp>
+#include <omp.h>
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
@@ -116,6 +117,9 @@ int main(int argc, char** argv) {
   std::string reorder = "kl", order = "hilbert";
   std::vector<std::string> bandedList = {"none", "all"};
   unsigned seed = 1;
+  std::vector<int> threadsList;
+  const int maxThreads = omp_get_max_threads();
+  cli.add_option("--threads", threadsList, "also time the HSS matvec with these OpenMP thread counts");
   cli.add_option("--vertices", V, "V (rows = 3V)");
   cli.add_option("--targets", T, "T (columns)");
   cli.add_option("--density", density, "fraction of vertices each target moves");
@@ -168,6 +172,13 @@ int main(int argc, char** argv) {
         errSq += (D.leftCols(k).cast<double>() - B.middleCols(j0, k).cast<double>()).squaredNorm();
       }
       const double hssMs = medianMs(reps, [&] { op->apply(w.data(), dh.data()); });
+      std::string perThreads;
+      for (int nt : threadsList) {
+        omp_set_num_threads(nt);
+        const double ms = medianMs(reps, [&] { op->apply(w.data(), dh.data()); });
+        perThreads += " " + std::to_string(nt) + "T " + std::to_string(ms) + " ms;";
+      }
+      omp_set_num_threads(maxThreads);
       d.noalias() = B * w;
       const double mvErr = (dh - d).norm() / d.norm();
       std::size_t leafD = 0, leafU = 0, leafV = 0, inner = 0;
@@ -183,12 +194,12 @@ int main(int argc, char** argv) {
       std::printf(
           "levels %d (L=%d) banded %-8s tau %.0e | build %.1f s (reorder %.1f, hss %.1f, banded %.1f) | storage %.2f MB "
           "= %.2f%% of dense [leaf D %.2f%% U %.2f%% V %.2f%%, inner %.2f%%] | rel.err %.4f%% (bound %.4f%%) | "
-          "matvec %.3f ms (%.1fx vs GEMV 1 thread, %.1fx vs DenseOperator), rel.err %.2e | max ku %d\n",
+          "matvec %.3f ms (%.1fx vs GEMV 1 thread, %.1fx vs DenseOperator), rel.err %.2e | max ku %d |%s\n",
           levels, H.nLevels() - 1, bm.c_str(), static_cast<double>(tau), total, tm.reorderSeconds, tm.hssSeconds,
           tm.bandedSeconds, sb / 1e6, 100 * sb / denseBytes, 400.0 * static_cast<double>(leafD) / denseBytes,
           400.0 * static_cast<double>(leafU) / denseBytes, 400.0 * static_cast<double>(leafV) / denseBytes,
           400.0 * static_cast<double>(inner) / denseBytes, 100 * std::sqrt(errSq) / normB,
-          100 * tm.discardedFrobenius / tm.normFrobenius, hssMs, gemv1 / hssMs, gemvOmp / hssMs, mvErr, maxKu);
+          100 * tm.discardedFrobenius / tm.normFrobenius, hssMs, gemv1 / hssMs, gemvOmp / hssMs, mvErr, maxKu, perThreads.c_str());
       std::fflush(stdout);
     }
   }
