@@ -13,6 +13,7 @@
 #include <unordered_set>
 
 #include "core/error.h"
+#include "core/finite.h"
 
 namespace fplay::core {
 
@@ -91,7 +92,7 @@ void Clip::validate(const std::string& where) const {
     if (m.rows() != K || m.cols() != C)
       throw InvalidInput(where + ": " + what + ": expected " + std::to_string(K) + " x " + std::to_string(C) +
                          " (keys x channels), got " + std::to_string(m.rows()) + " x " + std::to_string(m.cols()));
-    if (m.allFinite()) return;
+    if (allFinite(m)) return;
     for (int k = 0; k < K; ++k)
       for (int c = 0; c < C; ++c)
         if (!std::isfinite(m(k, c)))

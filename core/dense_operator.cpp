@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/finite.h"
 
 namespace fplay::core {
 
@@ -12,7 +13,7 @@ DenseOperator::DenseOperator(std::shared_ptr<const Eigen::MatrixXf> B) : B_(std:
   if (!B_) throw InvalidInput("DenseOperator: B: expected a matrix, got nullptr");
   if (B_->rows() % 3 != 0)
     throw InvalidInput("DenseOperator: B: expected a multiple of 3 rows (3V), got " + std::to_string(B_->rows()));
-  if (!B_->allFinite()) {
+  if (!allFinite(*B_)) {
     for (Eigen::Index j = 0; j < B_->cols(); ++j)
       for (Eigen::Index r = 0; r < B_->rows(); ++r)
         if (!std::isfinite((*B_)(r, j))) {

@@ -2,6 +2,8 @@
 // Layout: header `Timecode,BlendshapeCount,EyeBlinkLeft,...(52 ARKit names)...,HeadYaw,HeadPitch,HeadRoll,
 // LeftEyeYaw,...`; rows `HH:MM:SS:FF.mmm,<count>,<values>`. Time of a row = its Timecode's wall-clock seconds
 // relative to the first row (HH:MM:SS plus the .mmm fraction; FF is the frame number at the capture rate).
+// Precisely (livelink_csv.cpp, docs/rig-model.md): t = 3600·HH + 60·MM + SS + (FF + 0.mmm) / rate — .mmm is the
+// sub-frame fraction of FF (reading it as milliseconds is not monotonic on real captures); rate from the FF range.
 #pragma once
 #include <string>
 #include <vector>

@@ -6,6 +6,7 @@
 #include <unordered_set>
 
 #include "core/error.h"
+#include "core/finite.h"
 #include "core/rig_rules.h"
 
 namespace fplay::core {
@@ -25,7 +26,7 @@ const char* axisName(Eigen::Index r) { return r % 3 == 0 ? "x" : (r % 3 == 1 ? "
 /// Throws naming the first non-finite entry of a V x 3 (row = vertex) array.
 template <class M>
 void requireFiniteRows(const M& m, const std::string& where, const char* what) {
-  if (m.allFinite()) return;
+  if (allFinite(m)) return;
   for (Eigen::Index i = 0; i < m.rows(); ++i)
     for (Eigen::Index c = 0; c < m.cols(); ++c)
       if (!std::isfinite(m(i, c)))
@@ -76,7 +77,7 @@ void Rig::validate(const std::string& where) const {
   if (static_cast<Eigen::Index>(targetNames.size()) != T)
     throw InvalidInput(where + ": targetNames: expected " + std::to_string(T) + " names (one per column of B), got " +
                        std::to_string(targetNames.size()));
-  if (!B.allFinite()) {
+  if (!allFinite(B)) {
     for (Eigen::Index j = 0; j < T; ++j)
       for (Eigen::Index r = 0; r < B.rows(); ++r)
         if (!std::isfinite(B(r, j)))
@@ -107,11 +108,11 @@ void Rig::validate(const std::string& where) const {
                          std::to_string(jaw.skinWeights.size()));
     for (Eigen::Index v = 0; v < V; ++v) {
       const float s = jaw.skinWeights[v];
-      if (!(s >= 0.0f && s <= 1.0f))
+      if (!std::isfinite(s) || s < 0.0f || s > 1.0f)
         throw InvalidInput(where + ": jaw skin weight of vertex " + std::to_string(v) + ": expected a value in [0,1], got " +
                            fmtValue(s));
     }
-    if (!jaw.pivot.allFinite())
+    if (!allFinite(jaw.pivot))
       throw InvalidInput(where + ": jaw pivot: expected finite values, got (" + fmtValue(jaw.pivot.x()) + ", " +
                          fmtValue(jaw.pivot.y()) + ", " + fmtValue(jaw.pivot.z()) + ")");
     struct Dir {
@@ -149,7 +150,7 @@ void Rig::validate(const std::string& where) const {
     if (identity.I.cols() != static_cast<Eigen::Index>(identity.names.size()))
       throw InvalidInput(where + ": identity basis: expected " + std::to_string(identity.names.size()) +
                          " columns (one per mode name), got " + std::to_string(identity.I.cols()));
-    if (!identity.I.allFinite()) {
+    if (!allFinite(identity.I)) {
       for (Eigen::Index k = 0; k < identity.I.cols(); ++k)
         for (Eigen::Index r = 0; r < identity.I.rows(); ++r)
           if (!std::isfinite(identity.I(r, k)))

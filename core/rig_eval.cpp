@@ -34,7 +34,7 @@ void vertexNormals(const Positions& P, const Triangles& tris, Positions& N) {
 #pragma omp parallel for schedule(static) if (V > 16384)
   for (Eigen::Index v = 0; v < V; ++v) {
     const float len = N.row(v).norm();
-    if (len > 0.0f && std::isfinite(len))
+    if (std::isfinite(len) && len > 0.0f)
       N.row(v) /= len;
     else
       N.row(v) << 0.0f, 0.0f, 1.0f;

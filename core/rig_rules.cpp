@@ -132,7 +132,7 @@ void validateRules(const RigRules& rules, const std::vector<std::string>& target
         break;
       case TargetKind::InBetween:
         checkControl(j, r.control);
-        if (!(r.w0 > 0.0f && r.w0 < 1.0f))
+        if (!std::isfinite(r.w0) || r.w0 <= 0.0f || r.w0 >= 1.0f)
           throw InvalidInput(where + ": " + tname(j) + ": in-between w0 expected in (0,1), got " + fmt(r.w0));
         for (int j2 = 0; j2 < j; ++j2) {
           const TargetRule& o = rules.targets[j2];
