@@ -13,6 +13,7 @@
 #include <xxhash.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <sstream>
@@ -343,7 +344,8 @@ HssBlob loadHssBlob(const std::string& path) {
   blob.rig.nTargets = r.u32();
   blob.rig.hash = r.u64();
   blob.options.reorder.weightExponent = r.f32();
-  if (!(blob.options.reorder.weightExponent > 0.0f && blob.options.reorder.weightExponent <= 4.0f))
+  const float e = blob.options.reorder.weightExponent;
+  if (!std::isfinite(e) || e <= 0.0f || e > 4.0f)  // isfinite first: no NaN compare (FP traps in Debug tests)
     throw fail("header: reorder weightExponent: expected (0, 4], got " +
                std::to_string(blob.options.reorder.weightExponent));
   if (blob.H.nRows < 0 || blob.H.nCols < 0 || blob.H.nRows % 3 != 0)

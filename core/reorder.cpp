@@ -349,7 +349,7 @@ Reordering reorder(const Eigen::MatrixXf& A, const ReorderOptions& options, cons
   checkLevels(options.levels, "reorder", true);
   if (options.maxPasses < 0)
     throw InvalidInput("reorder: maxPasses: expected >= 0, got " + std::to_string(options.maxPasses));
-  if (!(options.weightExponent > 0.0f && options.weightExponent <= 4.0f))
+  if (!std::isfinite(options.weightExponent) || options.weightExponent <= 0.0f || options.weightExponent > 4.0f)
     throw InvalidInput("reorder: weightExponent: expected (0, 4], got " + std::to_string(options.weightExponent));
   if (options.weightExponent != 1.0f) {
     ReorderOptions o = options;
