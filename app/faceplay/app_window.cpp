@@ -237,6 +237,7 @@ int runWindow(const AppOptions& o, std::ostream& err) {
     const auto t0 = std::chrono::steady_clock::now();
     auto prev = t0;
     int framesAfterScript = 0;
+    bool evalFailed = false;
     while (!c.ui.quit && !glfwWindowShouldClose(window)) {
       glfwPollEvents();
       const auto now = std::chrono::steady_clock::now();
@@ -255,6 +256,7 @@ int runWindow(const AppOptions& o, std::ostream& err) {
       FrameTimings t;
       try {
         if (c.rigChanged) {
+          evalFailed = false;
           c.evaluator.reset();
           mesh = std::make_unique<render::VertexBuffers>(c.session.rig().nVertices(), c.session.rig().triangles);
           c.rigChanged = false;
@@ -271,10 +273,17 @@ int runWindow(const AppOptions& o, std::ostream& err) {
           c.ui.frameRequested = false;
         }
         c.evaluator->setHeatmap(c.ui.heatmap);
-        c.evaluator->evaluate(c.session.controls(), *mesh, t);
+        if (!evalFailed) c.evaluator->evaluate(c.session.controls(), *mesh, t);
         if (c.ui.heatmap && c.ui.autoHeatMax) c.ui.heatMax = std::max(c.evaluator->maxError(), 1e-6f);
       } catch (const std::exception& e) {
-        reportError(c, e.what());
+        // do not report the same failure every frame: fall back to the dense reference once
+        reportError(c, std::string("evaluation (") + c.session.representation() + "): " + e.what());
+        if (c.session.representation() != "dense") {
+          c.session.setRepresentation("dense");
+          c.evaluatorChanged = true;
+        } else {
+          evalFailed = true;  // dense failed too: stop evaluating until another rig is opened
+        }
       }
 
       const auto td = std::chrono::steady_clock::now();
