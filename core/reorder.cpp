@@ -354,7 +354,9 @@ Reordering reorder(const Eigen::MatrixXf& A, const ReorderOptions& options, cons
   if (options.weightExponent != 1.0f) {
     ReorderOptions o = options;
     o.weightExponent = 1.0f;
-    return reorder(A.array().pow(options.weightExponent).matrix(), o, progress);
+    // scalar pow of positive entries only: Eigen's packet pow goes through log(0) and raises FE_DIVBYZERO
+    const float e = options.weightExponent;
+    return reorder(A.unaryExpr([e](float a) { return a > 0.0f ? std::pow(a, e) : 0.0f; }), o, progress);
   }
   const int V = static_cast<int>(A.rows()), T = static_cast<int>(A.cols());
   const int levels = options.levels < 0 ? hssLevels(V, T) : options.levels;

@@ -2,6 +2,7 @@
 // reference, hidden block structure recovered by KL and METIS, valid permutations, determinism, validation.
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <random>
 #include <vector>
@@ -202,7 +203,9 @@ TEST_CASE("reorder: weightExponent reorders A^e", "[core]") {
   o.weightExponent = 0.5f;
   const core::Reordering r = core::reorder(A, o);
   o.weightExponent = 1.0f;
-  const core::Reordering s = core::reorder(A.array().sqrt().matrix(), o);
+  // scalar sqrt: Eigen's packet sqrt (rsqrt + Newton) computes 0 * inf on zeros, which traps in Debug tests
+  const Eigen::MatrixXf S = A.unaryExpr([](float a) { return std::sqrt(a); });
+  const core::Reordering s = core::reorder(S, o);
   CHECK(r.p == s.p);
   CHECK(r.q == s.q);
   CHECK(r.crossingAfter == Approx(s.crossingAfter));
