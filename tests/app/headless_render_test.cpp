@@ -4,25 +4,26 @@
 // nonzero with a message on stderr.
 #include <catch2/catch.hpp>
 
-#include <fstream>
-#include <sstream>
 
 #include "app_test_rig.h"
 #include "app_test_util.h"
 #include "core/hss_blob.h"
 #include "core/hss_build.h"
 #include "core/rig_io.h"
+#include "core/file_io.h"
 #include "render/image.h"
 #include "test_paths.h"
 
 using namespace fplay;
 
 namespace {
+/// Whole file as text; "" when missing (a test then fails on its content, not on an exception).
 std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  try {
+    return core::readFileText(p);
+  } catch (const std::exception&) {
+    return "";
+  }
 }
 // Tolerance for "same image": llvmpipe vs another rasterizer may differ along silhouettes.
 constexpr double kMaxMeanAbs = 2.5;

@@ -5,8 +5,6 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
-#include <fstream>
-#include <sstream>
 
 #include "app_test_util.h"
 #include "core/demo_rig.h"
@@ -17,11 +15,13 @@
 using namespace fplay;
 
 namespace {
+/// Whole file as text; "" when missing (a test then fails on its content, not on an exception).
 std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  try {
+    return core::readFileText(p);
+  } catch (const std::exception&) {
+    return "";
+  }
 }
 }  // namespace
 

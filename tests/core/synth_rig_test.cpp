@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/rig_rules.h"
 #include "core/synth_rig.h"
+#include "test_grid_mesh.h"
 
 using namespace fplay;
 
@@ -18,20 +19,7 @@ namespace {
 core::Rig gridRig(int n) {
   core::Rig rig;
   rig.name = "grid";
-  rig.n.resize(n * n, 3);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const float x = static_cast<float>(i) / (n - 1), y = static_cast<float>(j) / (n - 1);
-      rig.n.row(i * n + j) << x, y, 0.1f * std::sin(3.0f * x) * std::cos(2.0f * y);
-    }
-  rig.triangles.resize(2 * (n - 1) * (n - 1), 3);
-  int t = 0;
-  for (int i = 0; i + 1 < n; ++i)
-    for (int j = 0; j + 1 < n; ++j) {
-      const int a = i * n + j, b = a + n, c = a + 1, d = b + 1;
-      rig.triangles.row(t++) << a, b, d;
-      rig.triangles.row(t++) << a, d, c;
-    }
+  test::fillGridMesh(rig, n);
   rig.targetNames = {"eyeBlink_L", "browDown_L", "jawOpen", "mouthSmile_L", "noseSneer_L", "jawLeft"};
   const float cx[] = {0.3f, 0.3f, 0.6f, 0.7f, 0.5f, 0.6f}, cy[] = {0.7f, 0.8f, 0.3f, 0.35f, 0.5f, 0.3f};
   rig.B = Eigen::MatrixXf::Zero(3 * n * n, 6);

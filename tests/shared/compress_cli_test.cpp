@@ -13,6 +13,7 @@
 #include "core/file_io.h"
 #include "core/rig_io.h"
 #include "core/synth_rig.h"
+#include "test_grid_mesh.h"
 #include "test_paths.h"
 
 using namespace fplay;
@@ -22,20 +23,7 @@ namespace {
 core::Rig proceduralFace(int n) {
   core::Rig rig;
   rig.name = "cli-face";
-  rig.n.resize(n * n, 3);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const float x = static_cast<float>(i) / (n - 1), y = static_cast<float>(j) / (n - 1);
-      rig.n.row(i * n + j) << x, y, 0.1f * std::sin(3.0f * x) * std::cos(2.0f * y);
-    }
-  rig.triangles.resize(2 * (n - 1) * (n - 1), 3);
-  int t = 0;
-  for (int i = 0; i + 1 < n; ++i)
-    for (int j = 0; j + 1 < n; ++j) {
-      const int a = i * n + j, b = a + n, c = a + 1, d = b + 1;
-      rig.triangles.row(t++) << a, b, d;
-      rig.triangles.row(t++) << a, d, c;
-    }
+  test::fillGridMesh(rig, n);
   rig.targetNames = {"eyeBlink_L", "eyeBlink_R", "browDown_L", "jawOpen", "mouthSmile_L", "mouthSmile_R",
                      "noseSneer_L", "cheekPuff_L", "mouthFunnel", "browInnerUp_R"};
   const int T = static_cast<int>(rig.targetNames.size());
