@@ -48,6 +48,9 @@ if(FPLAY_WERROR)
   target_compile_options(fplay_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-Werror>)
 endif()
 if(FPLAY_SANITIZE)
+  # GCC 12's -Wmaybe-uninitialized gives false positives under -fsanitize=address (seen in libstdc++'s <regex>,
+  # which Catch2's runner includes); the Release build keeps the warning as an error.
+  target_compile_options(fplay_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-Wno-maybe-uninitialized>)
   add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fsanitize=address,undefined> $<$<COMPILE_LANGUAGE:CXX>:-fno-omit-frame-pointer>
                       $<$<COMPILE_LANGUAGE:CXX>:-fno-sanitize-recover=undefined>)
   add_link_options(-fsanitize=address,undefined)
