@@ -6,12 +6,24 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <exception>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <thread>
 
+#include "core/file_io.h"
+
 namespace fplay::test {
+
+/// Whole file as text; "" when missing (a test then fails on its content, not on an exception).
+inline std::string slurp(const std::string& p) {
+  try {
+    return core::readFileText(p);
+  } catch (const std::exception&) {
+    return "";
+  }
+}
 
 inline std::string faceplayExe() { return FPLAY_FACEPLAY_EXE; }
 inline std::string goldenDir() { return FPLAY_GOLDEN_DIR; }

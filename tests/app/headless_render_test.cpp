@@ -17,14 +17,6 @@
 using namespace fplay;
 
 namespace {
-/// Whole file as text; "" when missing (a test then fails on its content, not on an exception).
-std::string slurp(const std::string& p) {
-  try {
-    return core::readFileText(p);
-  } catch (const std::exception&) {
-    return "";
-  }
-}
 // Tolerance for "same image": llvmpipe vs another rasterizer may differ along silhouettes.
 constexpr double kMaxMeanAbs = 2.5;
 constexpr double kMaxFractionDiffering = 0.02;
@@ -38,7 +30,7 @@ TEST_CASE("headless_render: demo rig poses match the goldens and differ from eac
     const std::string args = "--headless --pose \"" + test::goldenDir() + "/pose_" + pose + ".json\" -o \"" + out +
                              "\" --size 256x256";
     const int rc = test::runFaceplay(args, dir + "/" + pose + ".log");
-    INFO(slurp(dir + "/" + pose + ".log"));
+    INFO(test::slurp(dir + "/" + pose + ".log"));
     REQUIRE(rc == 0);
     const render::Image img = render::loadPng(out);
     const render::Image golden = render::loadPng(test::goldenDir() + "/demo_" + pose + "_256.png");
@@ -67,24 +59,24 @@ TEST_CASE("headless_render: no pose plays the rig's own clip, at its midpoint by
 TEST_CASE("headless_render: --bench-frames prints every stage and fps; --heatmap reports the error", "[app]") {
   const std::string dir = test::tmpDir("headless_bench");
   REQUIRE(test::runFaceplay("--headless --demo-small --bench-frames 5 --size 64x64", dir + "/bench.log") == 0);
-  const std::string log = slurp(dir + "/bench.log");
+  const std::string log = test::slurp(dir + "/bench.log");
   for (const char* stage : {"weights", "matvec", "lbs", "normals", "upload", "draw", "total", "fps:"})
     REQUIRE_THAT(log, Catch::Contains(stage));
   REQUIRE_THAT(log, Catch::Contains("5 frames"));
   REQUIRE(test::runFaceplay("--headless --demo-small --repr vblock-fp16 --heatmap -o " + dir + "/h.png --size 64x64",
                             dir + "/heat.log") == 0);
-  REQUIRE_THAT(slurp(dir + "/heat.log"), Catch::Contains("heatmap: max |o - o_dense| = "));
+  REQUIRE_THAT(test::slurp(dir + "/heat.log"), Catch::Contains("heatmap: max |o - o_dense| = "));
 }
 
 TEST_CASE("headless_render: bad input exits nonzero with the reason on stderr", "[app]") {
   const std::string dir = test::tmpDir("headless_errors");
   REQUIRE(test::runFaceplay("--headless --demo-small --pose /nonexistent/p.json -o " + dir + "/x.png", dir + "/1.log") == 1);
-  REQUIRE_THAT(slurp(dir + "/1.log"), Catch::Contains("/nonexistent/p.json"));
+  REQUIRE_THAT(test::slurp(dir + "/1.log"), Catch::Contains("/nonexistent/p.json"));
   REQUIRE(test::runFaceplay("--headless --demo-small --repr nope -o " + dir + "/x.png", dir + "/2.log") == 1);
-  REQUIRE_THAT(slurp(dir + "/2.log"), Catch::Contains("\"nope\""));
+  REQUIRE_THAT(test::slurp(dir + "/2.log"), Catch::Contains("\"nope\""));
   REQUIRE(test::runFaceplay("--headless --size 0x5 -o " + dir + "/x.png", dir + "/3.log") == 2);
   REQUIRE(test::runFaceplay("/nonexistent/rig.glb --headless -o " + dir + "/x.png", dir + "/4.log") == 1);
-  REQUIRE_THAT(slurp(dir + "/4.log"), Catch::Contains("/nonexistent/rig.glb"));
+  REQUIRE_THAT(test::slurp(dir + "/4.log"), Catch::Contains("/nonexistent/rig.glb"));
   REQUIRE_FALSE(std::filesystem::exists(dir + "/x.png"));
 
   // a blob made for another rig
@@ -94,10 +86,10 @@ TEST_CASE("headless_render: bad input exits nonzero with the reason on stderr", 
   other.B(0, 1) = 0.75f;
   core::saveHssBlob(dir + "/other.hss", core::buildHss(other.B), core::HssOptions(), core::fingerprint(other));
   REQUIRE(test::runFaceplay(dir + "/tiny.glb " + dir + "/other.hss --headless -o " + dir + "/y.png", dir + "/5.log") == 1);
-  REQUIRE_THAT(slurp(dir + "/5.log"), Catch::Contains("made for another rig"));
+  REQUIRE_THAT(test::slurp(dir + "/5.log"), Catch::Contains("made for another rig"));
   // the matching blob loads and renders with --repr hss
   core::saveHssBlob(dir + "/tiny.hss", core::buildHss(rig.B), core::HssOptions(), core::fingerprint(rig));
   const int rc = test::runFaceplay(dir + "/tiny.glb --headless --repr hss -o " + dir + "/z.png --size 32x32", dir + "/6.log");
-  INFO(slurp(dir + "/6.log"));
+  INFO(test::slurp(dir + "/6.log"));
   REQUIRE(rc == 0);
 }

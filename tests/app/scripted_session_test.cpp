@@ -14,17 +14,6 @@
 
 using namespace fplay;
 
-namespace {
-/// Whole file as text; "" when missing (a test then fails on its content, not on an exception).
-std::string slurp(const std::string& p) {
-  try {
-    return core::readFileText(p);
-  } catch (const std::exception&) {
-    return "";
-  }
-}
-}  // namespace
-
 TEST_CASE("scripted_session: slider, play, save pose, orbit and screenshot in the real window", "[app]") {
   const std::string dir = test::tmpDir("scripted_session");
   test::Xvfb x(60 + static_cast<int>(getpid() % 30));
@@ -44,17 +33,17 @@ TEST_CASE("scripted_session: slider, play, save pose, orbit and screenshot in th
     {"t": 2.1, "do": "screenshot", "path": ")" + dir + R"(/ui.png"},
     {"t": 2.2, "do": "quit"}]})");
   const int rc = test::runFaceplay("--script \"" + script + "\" --size 1280x800", dir + "/run.log", x.env());
-  INFO(slurp(dir + "/run.log"));
+  INFO(test::slurp(dir + "/run.log"));
   REQUIRE(rc == 0);
 
   // the slider moved x
-  const auto s1 = nlohmann::json::parse(slurp(dir + "/after_slider.json"));
+  const auto s1 = nlohmann::json::parse(test::slurp(dir + "/after_slider.json"));
   REQUIRE(s1["controls"]["jawOpen"].get<float>() == Approx(0.6f));
   REQUIRE(s1["time"].get<double>() == Approx(1.0));
   REQUIRE(s1["undo_steps"] == 1);
 
   // the clip played for about a second of wall time, then paused
-  const auto s2 = nlohmann::json::parse(slurp(dir + "/after_play.json"));
+  const auto s2 = nlohmann::json::parse(test::slurp(dir + "/after_play.json"));
   const double t = s2["time"].get<double>();
   CAPTURE(t);
   REQUIRE_FALSE(s2["playing"].get<bool>());
@@ -63,7 +52,7 @@ TEST_CASE("scripted_session: slider, play, save pose, orbit and screenshot in th
   REQUIRE(s2["clip"] == "demo");
 
   // the saved pose: the slider value, and the demo clip's values at the paused playhead for the rest
-  const auto pose = nlohmann::json::parse(slurp(dir + "/pose.json"));
+  const auto pose = nlohmann::json::parse(test::slurp(dir + "/pose.json"));
   REQUIRE(pose["version"] == 1);
   REQUIRE(pose["rig"] == "demo");
   REQUIRE(pose["controls"]["mouthSmile_L"].get<float>() == Approx(0.9f));
@@ -82,7 +71,7 @@ TEST_CASE("scripted_session: slider, play, save pose, orbit and screenshot in th
   REQUIRE(nonzero > 0);  // the clip is doing something at that time, so the comparison is not vacuous
 
   // Alt+LMB drag orbits the camera
-  const auto s3 = nlohmann::json::parse(slurp(dir + "/after_drag.json"));
+  const auto s3 = nlohmann::json::parse(test::slurp(dir + "/after_drag.json"));
   REQUIRE(s3["camera"]["yaw"].get<float>() != 0.0f);
   REQUIRE(s3["camera"]["pitch"].get<float>() != 0.0f);
 
@@ -118,12 +107,12 @@ TEST_CASE("scripted_session: a bad file in the app shows an error and keeps the 
     {"t": 0.4, "do": "dump_state", "path": ")" + dir + R"(/state.json"},
     {"t": 0.5, "do": "screenshot", "path": ")" + dir + R"(/error.png"}]})");
   const int rc = test::runFaceplay("--demo-small --script \"" + script + "\" --size 1024x700", dir + "/run.log", x.env());
-  const std::string log = slurp(dir + "/run.log");
+  const std::string log = test::slurp(dir + "/run.log");
   INFO(log);
   REQUIRE(rc == 3);  // the run finished, but error popups were left open
   REQUIRE_THAT(log, Catch::Contains("broken.glb"));
   REQUIRE_THAT(log, Catch::Contains("/nonexistent/clip.csv"));
-  const auto s = nlohmann::json::parse(slurp(dir + "/state.json"));
+  const auto s = nlohmann::json::parse(test::slurp(dir + "/state.json"));
   REQUIRE(s["controls"]["jawOpen"].get<float>() == Approx(0.5f));  // still the demo rig, still editable
   REQUIRE(s["errors"].size() == 2);
   REQUIRE(render::loadPng(dir + "/error.png").width == 1024);
