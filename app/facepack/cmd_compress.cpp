@@ -21,6 +21,7 @@ struct CompressOptions {
   std::string input, output, banded = "all", reorder = "kl";
   float tau = 1e-3f;
   int levels = -1;
+  float weightExponent = 1.0f;
   bool compareReorder = false, json = false, quiet = false;
 };
 
@@ -52,6 +53,7 @@ void runCompress(const CompressOptions& o) {
   opt.banded = core::parseBandedMode(o.banded);
   opt.reorder.method = core::parseReorderMethod(o.reorder);
   opt.reorder.levels = o.levels;
+  opt.reorder.weightExponent = o.weightExponent;
   const BuildResult main = build(rig, opt, bar);
   core::saveHssBlob(o.output, main.H, opt, core::fingerprint(rig));
   const double dense = static_cast<double>(rig.B.size()) * 4.0;
@@ -124,6 +126,9 @@ const RegisterCommand kCompress{
           ->check(CLI::IsMember({"none", "all", "transfer"}));
       sub.add_option("--reorder", o->reorder, "reordering: kl | metis | none")->check(CLI::IsMember({"kl", "metis", "none"}));
       sub.add_option("--levels", o->levels, "HSS tree depth (-1 = default hssLevels(V, T))");
+      sub.add_option("--weight-exponent", o->weightExponent,
+                     "reorder on |a|^e instead of the paper's |a| (e = 1); stored in the blob header")
+          ->check(CLI::Range(0.0625, 4.0));
       sub.add_flag("--compare-reorder", o->compareReorder, "also build with KL and METIS and report both blob sizes");
       sub.add_flag("--json", o->json, "machine-readable output");
       sub.add_flag("-q,--quiet", o->quiet, "no progress bar");

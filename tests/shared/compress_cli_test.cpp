@@ -12,6 +12,7 @@
 
 #include "core/file_io.h"
 #include "core/rig_io.h"
+#include "core/hss_blob.h"
 #include "core/synth_rig.h"
 #include "test_grid_mesh.h"
 #include "test_paths.h"
@@ -66,6 +67,11 @@ TEST_CASE("compress_cli: compress, verify --json, determinism, corruption", "[sh
   REQUIRE(run("compress " + glb + " -t 1e-3 --banded all -q -o " + dir + "/a.hss", dir + "/c1.txt") == 0);
   REQUIRE(run("compress " + glb + " -t 1e-3 --banded all -q --json -o " + dir + "/b.hss", dir + "/c2.txt") == 0);
   REQUIRE(core::readFileBytes(dir + "/a.hss") == core::readFileBytes(dir + "/b.hss"));
+  // --weight-exponent reaches the reordering and is recorded in the blob header.
+  REQUIRE(run("compress " + glb + " -t 1e-3 -q --weight-exponent 0.5 -o " + dir + "/e.hss", dir + "/ce.txt") == 0);
+  REQUIRE(core::loadHssBlob(dir + "/a.hss").options.reorder.weightExponent == 1.0f);
+  REQUIRE(core::loadHssBlob(dir + "/e.hss").options.reorder.weightExponent == 0.5f);
+  REQUIRE(run("compress " + glb + " -q --weight-exponent 0 -o " + dir + "/z.hss", dir + "/cz.txt") != 0);
   const nlohmann::json c = nlohmann::json::parse(slurp(dir + "/c2.txt"));
   REQUIRE(c["synthetic"].get<bool>());
   REQUIRE(c["timing"].contains("reorder_seconds"));
