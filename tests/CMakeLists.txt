@@ -6,14 +6,13 @@
 #   gpu/    fplay_tests_gpu     CUDA vs CPU reference; exits 77 = SKIPPED without a CUDA device
 find_package(Catch2 2 REQUIRED)
 
-function(fplay_test_group group exe main)
-  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${group}/*_test.cpp)
-  if(NOT _srcs)
-    return()
-  endif()
-  add_executable(${exe} ${main} ${_srcs} ${ARGN})
-  target_include_directories(${exe} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${exe} PRIVATE Catch2::Catch2 fplay_core fplay_warnings nlohmann_json::nlohmann_json)
+# fplay_test_executable(<exe> <label> <main> SOURCES <srcs...> [LIBS <libs...>]): one Catch2 executable with the
+# test-path defines; each source file becomes one CTest entry "<label>.<file>" (filename tag, SKIP_RETURN_CODE 77).
+function(fplay_test_executable exe label main)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${exe} ${main} ${ARG_SOURCES})
+  target_include_directories(${exe} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests)
+  target_link_libraries(${exe} PRIVATE Catch2::Catch2 fplay_core fplay_warnings nlohmann_json::nlohmann_json ${ARG_LIBS})
   target_compile_definitions(${exe} PRIVATE
     FPLAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     FPLAY_BINARY_DIR="${CMAKE_BINARY_DIR}"
@@ -21,11 +20,18 @@ function(fplay_test_group group exe main)
     FPLAY_SHARED_DIR="${FPLAY_SHARED_DIR}"
     FPLAY_ICT_DIR="${FPLAY_ICT_DIR}"
     FPLAY_LIVELINK_DIR="${FPLAY_LIVELINK_DIR}")
-  foreach(_src ${_srcs})
+  foreach(_src ${ARG_SOURCES})
     get_filename_component(_name ${_src} NAME_WE)
-    add_test(NAME ${group}.${_name} COMMAND ${exe} "-#" "[#${_name}]" --warn NoTests)
-    set_tests_properties(${group}.${_name} PROPERTIES LABELS ${group} SKIP_RETURN_CODE 77)
+    add_test(NAME ${label}.${_name} COMMAND ${exe} "-#" "[#${_name}]" --warn NoTests)
+    set_tests_properties(${label}.${_name} PROPERTIES LABELS ${label} SKIP_RETURN_CODE 77)
   endforeach()
+endfunction()
+
+function(fplay_test_group group exe main)
+  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${group}/*_test.cpp)
+  if(_srcs)
+    fplay_test_executable(${exe} ${group} ${main} SOURCES ${_srcs})
+  endif()
 endfunction()
 
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/_test_tmp)

@@ -7,24 +7,11 @@ file(GLOB _app_shared_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shared_
 list(REMOVE_ITEM _app_srcs ${_app_shared_srcs} "")
 
 function(fplay_app_tests exe main)
-  add_executable(${exe} ${main} ${ARGN})
-  target_include_directories(${exe} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests)
-  target_link_libraries(${exe} PRIVATE Catch2::Catch2 fplay_app fplay_warnings nlohmann_json::nlohmann_json)
+  fplay_test_executable(${exe} app ${main} SOURCES ${ARGN} LIBS fplay_app)
   target_compile_definitions(${exe} PRIVATE
-    FPLAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    FPLAY_BINARY_DIR="${CMAKE_BINARY_DIR}"
-    FPLAY_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/_test_tmp"
-    FPLAY_SHARED_DIR="${FPLAY_SHARED_DIR}"
-    FPLAY_ICT_DIR="${FPLAY_ICT_DIR}"
-    FPLAY_LIVELINK_DIR="${FPLAY_LIVELINK_DIR}"
     FPLAY_FACEPLAY_EXE="$<TARGET_FILE:faceplay>"
     FPLAY_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
   add_dependencies(${exe} faceplay)
-  foreach(_src ${ARGN})
-    get_filename_component(_name ${_src} NAME_WE)
-    add_test(NAME app.${_name} COMMAND ${exe} "-#" "[#${_name}]" --warn NoTests)
-    set_tests_properties(app.${_name} PROPERTIES LABELS app SKIP_RETURN_CODE 77)
-  endforeach()
 endfunction()
 
 if(_app_srcs)
