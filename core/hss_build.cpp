@@ -28,11 +28,13 @@ namespace fplay::core {
 
 // ---- [options] ------------------------------------------------------------------------------------------------
 
-int hssLevels(int nVertices, int nTargets) {
+int hssLeafVertices(BandedMode banded) { return banded == BandedMode::All ? 16 : 256; }
+
+int hssLevels(int nVertices, int nTargets, BandedMode banded) {
   if (nVertices < 2 || nTargets < 2) return 0;
+  const int leaf = hssLeafVertices(banded);
   int L = 0;
-  while ((2 << L) <= nTargets) ++L;                      // floor(log2 T)
-  while (L > 1 && (nVertices >> L) < 16) --L;            // leaves keep >= 16 vertices
+  while (L < 30 && (static_cast<long long>(leaf) << (L + 1)) <= nVertices) ++L;  // floor(log2(V / leaf))
   return std::max(L, 1);
 }
 
@@ -203,11 +205,10 @@ void checkInput(const Eigen::MatrixXf& B, const HssOptions& o) {
       if (!std::isfinite(B(i, j)))
         throw InvalidInput("buildHss: B: expected finite values, got " + std::to_string(B(i, j)) + " at row " +
                            std::to_string(i) + ", column " + std::to_string(j));
-  const int V = static_cast<int>(B.rows() / 3), T = static_cast<int>(B.cols());
-  if (o.levels < -1 || o.levels > 30 || (o.levels >= 0 && ((1 << o.levels) > V || (1 << o.levels) > T)))
+  const int V = static_cast<int>(B.rows() / 3);
+  if (o.levels < -1 || o.levels > 30 || (o.levels >= 0 && ((1 << o.levels) > V)))
     throw InvalidInput("buildHss: options.levels: expected -1 or 0.." +
-                       std::to_string(floorLog2(std::min(V, T))) + " (2^L <= min(V, T) = " +
-                       std::to_string(std::min(V, T)) + "), got " + std::to_string(o.levels));
+                       std::to_string(floorLog2(V)) + " (2^L <= V = " + std::to_string(V) + "), got " + std::to_string(o.levels));
 }
 }  // namespace
 
@@ -218,7 +219,7 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
   checkInput(B, options);
   HssBuildTimings tm;
   const int V = static_cast<int>(B.rows() / 3), T = static_cast<int>(B.cols());
-  const int L = options.levels >= 0 ? options.levels : hssLevels(V, T);
+  const int L = options.levels >= 0 ? options.levels : hssLevels(V, T, options.banded);
   const double tau = std::max(static_cast<double>(options.tau), kTauFloor);
 
   HssMatrix H;

@@ -18,13 +18,22 @@ enum class BandedMode { None, All, TransferOnly };  ///< which bases get the ban
 
 struct HssOptions {
   float tau = 1e-3f;                ///< relative truncation tolerance per block (σ_i <= τ σ_1 dropped); >= 0
-  int levels = -1;                  ///< tree depth; -1 = hssLevels(V, T)
+  int levels = -1;                  ///< tree depth; -1 = hssLevels(V, T, banded)
   BandedMode banded = BandedMode::None;
   ReorderOptions reorder;           ///< reordering applied first (method None keeps the input order)
 };
 
-/// Default tree depth: L = floor(log2(T)) capped so that leaves keep >= 16 vertices; >= 1 when T >= 2.
-int hssLevels(int nVertices, int nTargets);
+/// Default tree depth. Leaves are row blocks of about `leafVertices` vertices, L = floor(log2(V / leafVertices)),
+/// 1 <= L with 2^L <= V (0 when V < 2 or T < 2). Columns are split alongside the rows while they last; below
+/// floor(log2 T) levels a node's columns run out and its leaves hold rows only (D_k is |r_k| x 0): the lower
+/// levels then compress the row space alone, as nested bases of every target.
+///   dense bases (None, TransferOnly): leafVertices = 256 — fastest matvec (fewest nodes at full bandwidth)
+///   banded bases (All):               leafVertices = 16  — smallest storage (a banded basis costs n(m − n), so
+///                                     short leaf blocks pay off)
+/// Measured on ICT-FaceKit and the paper-scale synthetic rig: docs/hss.md, "Tree depth".
+int hssLevels(int nVertices, int nTargets, BandedMode banded = BandedMode::None);
+/// Vertices per leaf that hssLevels aims for in each mode.
+int hssLeafVertices(BandedMode banded);
 
 struct HssBuildTimings {
   double reorderSeconds = 0, hssSeconds = 0, bandedSeconds = 0;  ///< the paper's Table 2 columns

@@ -261,28 +261,109 @@ void downSubtree(const SweepCtx& c, int id, std::vector<float>& scratch) {
 }
 }  // namespace
 
+// Top nodes (above the cut) are few but large (the root's couplings and the level 1-3 transfer matrices hold
+// ~10% of the arena): their output rows are split across the team, one omp-for per node, so no core idles there.
+namespace {
+/// Rows [r0, r1) of n items for this thread's share (static chunks, multiples of 8 rows for SIMD alignment).
+void myRows(int n, int& r0, int& r1) {
+  const int t = omp_get_num_threads(), i = omp_get_thread_num();
+  const int chunk = ((n + t - 1) / t + 7) / 8 * 8;
+  r0 = std::min(n, i * chunk);
+  r1 = std::min(n, r0 + chunk);
+}
+
+/// Y(r0:r1, :) (+)= M(r0:r1, :) X for a dense column-major M (m x n).
+void rowsTimes(const Eigen::Map<const Eigen::MatrixXf>& M, int r0, int r1, const float* X, int ldx, int k, float* Y,
+               int ldy, bool accumulate) {
+  if (r1 <= r0) return;
+  MapM y(Y + r0, r1 - r0, k, Eigen::OuterStride<>(ldy));
+  if (M.cols() == 0) {
+    if (!accumulate) y.setZero();
+    return;
+  }
+  MapC x(X, M.cols(), k, Eigen::OuterStride<>(ldx));
+  if (accumulate) y.noalias() += M.middleRows(r0, r1 - r0) * x; else y.noalias() = M.middleRows(r0, r1 - r0) * x;
+}
+
+/// Inside a parallel region: the up-sweep step of top node `id`, g_p = V_pᵀ [g_a; g_b], split by output row.
+void upNodeShared(const SweepCtx& c, int id) {
+  const HssNode& n = c.H.nodes[static_cast<std::size_t>(id)];
+  if (n.parent < 0 || n.kv() == 0) return;
+  if (n.vBanded) {
+#pragma omp single
+    upNode(c, id);
+    return;
+  }
+  int r0 = 0, r1 = 0;
+  myRows(n.kv(), r0, r1);
+  if (r1 > r0) {
+    const Eigen::Map<const Eigen::MatrixXf> Vt = c.H.map(n.V);
+    const float* gab = c.g + c.plan.gOffset[static_cast<std::size_t>(n.child[0])];
+    float* gk = c.g + c.plan.gOffset[static_cast<std::size_t>(id)];
+    MapM(gk + r0, r1 - r0, c.k, Eigen::OuterStride<>(c.ldg)).noalias() =
+        Vt.middleCols(r0, r1 - r0).transpose() * MapC(gab, Vt.rows(), c.k, Eigen::OuterStride<>(c.ldg));
+  }
+#pragma omp barrier
+}
+
+/// Inside a parallel region: the down-sweep step of top (inner) node `id`, split by output row of [f_a; f_b].
+void downNodeShared(const SweepCtx& c, int id) {
+  const HssMatrix& H = c.H;
+  const HssNode& n = H.nodes[static_cast<std::size_t>(id)];
+  const int ia = n.child[0], ib = n.child[1];
+  const HssNode& a = H.nodes[static_cast<std::size_t>(ia)];
+  const HssNode& b = H.nodes[static_cast<std::size_t>(ib)];
+  const int kua = a.ku(), mu = kua + b.ku();
+  if (mu == 0) return;
+  float* fab = c.f + c.plan.fOffset[static_cast<std::size_t>(ia)];  // [f_a; f_b] are adjacent
+  const float* fp = c.f + c.plan.fOffset[static_cast<std::size_t>(id)];
+  const bool noU = n.parent < 0 || n.ku() == 0;
+  if (!noU && n.uBanded) {
+#pragma omp single
+    basisApply(H, id, 'U', fp, c.ldf, c.k, fab, c.ldf);
+  }
+  int r0 = 0, r1 = 0;
+  myRows(mu, r0, r1);
+  if (r1 > r0) {
+    if (noU)
+      MapM(fab + r0, r1 - r0, c.k, Eigen::OuterStride<>(c.ldf)).setZero();
+    else if (!n.uBanded)
+      rowsTimes(H.map(n.U), r0, r1, fp, c.ldf, c.k, fab, c.ldf, false);
+    // f_a += B01 g_b on rows [0, ku_a), f_b += B10 g_a on rows [ku_a, mu)
+    const float* ga = c.g + c.plan.gOffset[static_cast<std::size_t>(ia)];
+    const float* gb = c.g + c.plan.gOffset[static_cast<std::size_t>(ib)];
+    if (!n.B01.empty() && r0 < kua)
+      rowsTimes(H.map(n.B01), r0, std::min(r1, kua), gb, c.ldg, c.k, fab, c.ldf, true);
+    if (!n.B10.empty() && r1 > kua)
+      rowsTimes(H.map(n.B10), std::max(r0, kua) - kua, r1 - kua, ga, c.ldg, c.k, fab + kua, c.ldf, true);
+  }
+#pragma omp barrier
+}
+}  // namespace
+
 void upSweep(const HssMatrix& H, const HssSweepPlan& plan, const float* x, int k, float* g) {
   const SweepCtx c{H, plan, x, k, g, nullptr, nullptr, nullptr, std::max(plan.gSize, 1), std::max(plan.fSize, 1)};
   const bool par = H.arenaFloats() * static_cast<std::size_t>(k) >= kParallelMinFloats;
   const int ns = static_cast<int>(plan.subtrees.size());
-#pragma omp parallel for schedule(dynamic, 1) if (par)
-  for (int i = 0; i < ns; ++i) upSubtree(c, plan.subtrees[static_cast<std::size_t>(i)]);
-  for (auto it = plan.top.rbegin(); it != plan.top.rend(); ++it) upNode(c, *it);
+#pragma omp parallel if (par)
+  {
+#pragma omp for schedule(dynamic, 1)
+    for (int i = 0; i < ns; ++i) upSubtree(c, plan.subtrees[static_cast<std::size_t>(i)]);
+    for (auto it = plan.top.rbegin(); it != plan.top.rend(); ++it) upNodeShared(c, *it);
+  }
 }
 
 void downSweep(const HssMatrix& H, const HssSweepPlan& plan, const float* x, const float* g, int k, float* f,
                float* y, const int* rowMap) {
   const SweepCtx c{H, plan, x, k, const_cast<float*>(g), f, y, rowMap, std::max(plan.gSize, 1), std::max(plan.fSize, 1)};
   const bool par = H.arenaFloats() * static_cast<std::size_t>(k) >= kParallelMinFloats;
-  {
-    thread_local std::vector<float> scratch;
-    for (int id : plan.top) downNode(c, id, scratch);
-  }
   const int ns = static_cast<int>(plan.subtrees.size());
-#pragma omp parallel for schedule(dynamic, 1) if (par)
-  for (int i = 0; i < ns; ++i) {
+#pragma omp parallel if (par)
+  {
+    for (int id : plan.top) downNodeShared(c, id);
     thread_local std::vector<float> scratch;
-    downSubtree(c, plan.subtrees[static_cast<std::size_t>(i)], scratch);
+#pragma omp for schedule(dynamic, 1)
+    for (int i = 0; i < ns; ++i) downSubtree(c, plan.subtrees[static_cast<std::size_t>(i)], scratch);
   }
 }
 

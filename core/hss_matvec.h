@@ -14,7 +14,8 @@
 //
 // Cost: ~2 flops per stored generator float per vector (the HSS storage, hss_matrix.h storageBytes()); memory
 // traffic is the arena once per call. Parallelism (paper 3.3): the independent subtrees below a cut level run as
-// OpenMP tasks of one parallel loop per sweep (no per-level barriers); the few nodes above the cut run serially.
+// OpenMP tasks of one parallel loop per sweep (no per-level barriers); the few large nodes above the cut split
+// their output rows across the team (one barrier per node).
 #pragma once
 #include <Eigen/Core>
 #include <vector>
@@ -31,7 +32,7 @@ struct HssSweepPlan {
   int gSize = 0;             ///< Σ kv over nodes
   int fSize = 0;             ///< Σ ku over nodes
   int maxLeafRows = 0;       ///< largest leaf nRows (per-thread scratch for the leaf output)
-  std::vector<int> top;      ///< nodes above the cut level, breadth-first (run serially)
+  std::vector<int> top;      ///< nodes above the cut level, breadth-first (each split by rows across the team)
   std::vector<int> subtrees; ///< roots of the subtrees at the cut level (run in parallel, one task each)
 };
 HssSweepPlan makeSweepPlan(const HssMatrix& H);

@@ -125,7 +125,7 @@ const RegisterCommand kCompress{
       sub.add_option("--banded", o->banded, "banded Householder form: none | all | transfer")
           ->check(CLI::IsMember({"none", "all", "transfer"}));
       sub.add_option("--reorder", o->reorder, "reordering: kl | metis | none")->check(CLI::IsMember({"kl", "metis", "none"}));
-      sub.add_option("--levels", o->levels, "HSS tree depth (-1 = default hssLevels(V, T))");
+      sub.add_option("--levels", o->levels, "HSS tree depth (-1 = default: leaves of ~256 vertices, ~16 with --banded all)");
       sub.add_option("--weight-exponent", o->weightExponent,
                      "reorder on |a|^e instead of the paper's |a| (e = 1); stored in the blob header")
           ->check(CLI::Range(0.0625, 4.0));

@@ -104,9 +104,10 @@ TEST_CASE("hss_build: tree splits whole vertices by splitPoint and the leaves pa
 
 TEST_CASE("hss_build: banded modes keep the product and trade storage", "[core]") {
   const Eigen::MatrixXf B = test::localizedTargets(200, 48, 21);
-  const core::HssMatrix Hd = core::buildHss(B, plainOptions(1e-3f));
-  const core::HssMatrix Ha = core::buildHss(B, plainOptions(1e-3f, core::BandedMode::All));
-  const core::HssMatrix Ht = core::buildHss(B, plainOptions(1e-3f, core::BandedMode::TransferOnly));
+  // one tree for all three (the default depth differs per mode), so the products must agree
+  const core::HssMatrix Hd = core::buildHss(B, plainOptions(1e-3f, core::BandedMode::None, 3));
+  const core::HssMatrix Ha = core::buildHss(B, plainOptions(1e-3f, core::BandedMode::All, 3));
+  const core::HssMatrix Ht = core::buildHss(B, plainOptions(1e-3f, core::BandedMode::TransferOnly, 3));
   REQUIRE_NOTHROW(Ha.validate());
   REQUIRE_NOTHROW(Ht.validate());
   const Eigen::MatrixXf D = core::hssToDense(Hd);
@@ -123,14 +124,56 @@ TEST_CASE("hss_build: banded modes keep the product and trade storage", "[core]"
   REQUIRE_FALSE(leafBandedT);
 }
 
+TEST_CASE("hss_build: trees deeper than log2(T) give leaves without columns and stay exact", "[core]") {
+  // 2^5 = 32 leaves over 5 columns: 27 leaves hold rows only (D_k is |r_k| x 0, V_k is 0 x 0)
+  const auto banded = GENERATE(core::BandedMode::None, core::BandedMode::All, core::BandedMode::TransferOnly);
+  CAPTURE(core::toString(banded));
+  const Eigen::MatrixXf B = test::localizedTargets(200, 5, 8) + 0.01f * test::randomMatrix(600, 5, 9);
+  const core::HssMatrix H0 = core::buildHss(B, plainOptions(0.0f, banded, 5));
+  REQUIRE_NOTHROW(H0.validate());
+  REQUIRE(H0.nLevels() == 6);
+  int emptyLeaves = 0, cols = 0;
+  for (int id : H0.levels[5]) {
+    const core::HssNode& n = H0.nodes[static_cast<std::size_t>(id)];
+    REQUIRE(n.isLeaf());
+    REQUIRE(n.nRows > 0);
+    emptyLeaves += n.nCols == 0;
+    cols += n.nCols;
+  }
+  REQUIRE(cols == 5);
+  REQUIRE(emptyLeaves == 27);
+  REQUIRE(test::relErr(core::hssToDenseOriginal(H0), B) < 2e-6);
+  // and with truncation the a-posteriori bound of docs/hss.md still holds, with KL reordering too
+  core::HssOptions o = plainOptions(1e-2f, banded, 5);
+  o.reorder.method = core::ReorderMethod::KernighanLin;
+  core::HssBuildTimings tm;
+  const core::HssMatrix H = core::buildHss(B, o, {}, &tm);
+  REQUIRE_NOTHROW(H.validate());
+  const double err = test::relErr(core::hssToDenseOriginal(H), B);
+  CAPTURE(err, tm.discardedFrobenius / tm.normFrobenius);
+  REQUIRE(err <= tm.discardedFrobenius / tm.normFrobenius + 2e-6);
+  REQUIRE(err < 5e-2);
+}
+
 TEST_CASE("hss_build: hssLevels and the banded mode names", "[core]") {
   REQUIRE(core::hssLevels(1, 1) == 0);
   REQUIRE(core::hssLevels(1000, 1) == 0);
   REQUIRE(core::hssLevels(2, 2) == 1);
-  REQUIRE(core::hssLevels(100000, 720) >= 1);
-  REQUIRE((1 << core::hssLevels(100000, 720)) <= 720);
-  REQUIRE((100000 >> core::hssLevels(100000, 720)) >= 16);
   REQUIRE(core::hssLevels(40, 1000) == 1);
+  REQUIRE(core::hssLevels(100000, 720) == 8);                            // floor(log2(100000 / 256))
+  REQUIRE(core::hssLevels(100000, 720, core::BandedMode::All) == 12);   // floor(log2(100000 / 16))
+  REQUIRE(core::hssLevels(100000, 720, core::BandedMode::TransferOnly) == 8);
+  for (auto m : {core::BandedMode::None, core::BandedMode::All, core::BandedMode::TransferOnly})
+    for (int V : {50, 600, 26719, 42000}) {
+      const int L = core::hssLevels(V, 57, m), leaf = core::hssLeafVertices(m);
+      CAPTURE(core::toString(m), V, L);
+      REQUIRE(L >= 1);
+      REQUIRE((1 << L) <= V);
+      if (V >= 2 * leaf) {
+        REQUIRE((V >> L) >= leaf);        // leaves keep about leafVertices vertices ...
+        REQUIRE((V >> (L + 1)) < leaf);   // ... and one level more would halve that
+      }
+    }
   for (auto m : {core::BandedMode::None, core::BandedMode::All, core::BandedMode::TransferOnly})
     REQUIRE(core::parseBandedMode(core::toString(m)) == m);
   REQUIRE_THROWS_WITH(core::parseBandedMode("sometimes"), Catch::Contains("none, all, transfer") && Catch::Contains("sometimes"));

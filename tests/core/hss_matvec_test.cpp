@@ -77,9 +77,11 @@ TEST_CASE("hss_matvec: constant input and zero input", "[core]") {
 TEST_CASE("hss_matvec: banded and dense forms give the same product", "[core]") {
   const int V = GENERATE(40, 257);
   const Eigen::MatrixXf B = test::localizedTargets(V, 30, 8);
-  const core::HssMatrix Hd = build(B, 1e-3f, core::BandedMode::None);
-  const core::HssMatrix Hb = build(B, 1e-3f, core::BandedMode::All);
-  const core::HssMatrix Ht = build(B, 1e-3f, core::BandedMode::TransferOnly);
+  // one tree for all three forms (the default depth differs per mode)
+  const int L = core::hssLevels(V, 30);
+  const core::HssMatrix Hd = build(B, 1e-3f, core::BandedMode::None, L + 1);
+  const core::HssMatrix Hb = build(B, 1e-3f, core::BandedMode::All, L + 1);
+  const core::HssMatrix Ht = build(B, 1e-3f, core::BandedMode::TransferOnly, L + 1);
   const Eigen::MatrixXf X = test::randomMatrix(30, 4, 3);
   Eigen::MatrixXf Yd(Hd.nRows, 4), Yb(Hd.nRows, 4), Yt(Hd.nRows, 4);
   core::hssMatvec(Hd, X.data(), 4, Yd.data());

@@ -83,6 +83,7 @@ TEST_CASE("hss_operator: name says whether any basis is banded; concurrent appli
   const Eigen::MatrixXf B = test::localizedTargets(120, 16, 5);
   core::HssOptions o;
   o.reorder.method = core::ReorderMethod::None;
+  o.levels = 3;  // inner nodes below the root, so TransferOnly has bases to band
   const auto dense = core::makeHssOperator(core::buildHss(B, o));
   o.banded = core::BandedMode::TransferOnly;
   const auto banded = core::makeHssOperator(core::buildHss(B, o));
