@@ -1,0 +1,120 @@
+// frame_gpu.cpp — FrameGpu's host side: validation, the vertex→triangle CSR, one upload of the rig constants, the
+// jaw transform per frame, and the launches (kernels in gpu/frame_gpu.cu; formulas in gpu/frame_gpu.h).
+#include "gpu/frame_gpu.h"
+
+#include <Eigen/Geometry>
+
+#include "core/error.h"
+#include "core/jaw.h"
+#include "gpu/device_buffer.h"
+
+namespace fplay::gpu {
+
+JawAffine jawAffine(const core::JawRig& jaw, const Eigen::VectorXf& x) {
+  JawAffine a;
+  if (!jaw.present) return a;
+  const Eigen::Affine3f T = core::jawTransform(jaw, core::jawParameters(jaw, x));
+  const Eigen::Matrix3f L = T.linear();
+  const Eigen::Vector3f t = T.translation();
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) a.L[3 * i + k] = L(i, k);
+    a.t[i] = t[i];
+  }
+  a.identity = L.isIdentity(0.0f) && t.isZero(0.0f);  // core::applyJawLbs's early return
+  return a;
+}
+
+VertexTriangles vertexTriangles(const core::Triangles& tris, int nVertices) {
+  const int F = static_cast<int>(tris.rows());
+  VertexTriangles c;
+  c.offsets.assign(static_cast<std::size_t>(nVertices) + 1, 0);
+  for (int f = 0; f < F; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int v = tris(f, k);
+      if (v < 0 || v >= nVertices)
+        throw InvalidInput("vertexTriangles: triangle " + std::to_string(f) + ": vertex indices expected 0.." +
+                           std::to_string(nVertices - 1) + ", got (" + std::to_string(tris(f, 0)) + ", " +
+                           std::to_string(tris(f, 1)) + ", " + std::to_string(tris(f, 2)) + ")");
+      ++c.offsets[v + 1];
+    }
+  for (int v = 0; v < nVertices; ++v) c.offsets[v + 1] += c.offsets[v];
+  c.triangles.resize(static_cast<std::size_t>(c.offsets[nVertices]));
+  std::vector<int> next(c.offsets.begin(), c.offsets.end() - 1);
+  for (int f = 0; f < F; ++f)  // increasing f: each vertex's list is sorted, the CPU's accumulation order
+    for (int k = 0; k < 3; ++k) c.triangles[next[tris(f, k)]++] = f;
+  return c;
+}
+
+struct FrameGpu::Impl {
+  FrameGpuOptions options;
+  int V = 0, F = 0;
+  core::JawRig jaw;  ///< host copy: T(x) is computed here each frame
+  DeviceBuffer<float> n, skin, faceNormals;
+  DeviceBuffer<int> tris, offsets, faces;
+};
+
+FrameGpu::FrameGpu(const core::Positions& n, const core::Triangles& triangles, const core::JawRig& jaw,
+                   const FrameGpuOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  if (options.blockSize < 32 || options.blockSize > 1024 || options.blockSize % 32 != 0)
+    throw InvalidInput("FrameGpu: options.blockSize: expected a multiple of 32 in [32, 1024], got " +
+                       std::to_string(options.blockSize));
+  if (n.rows() == 0) throw InvalidInput("FrameGpu: n: expected V > 0 vertices, got 0");
+  m.options = options;
+  m.V = static_cast<int>(n.rows());
+  m.F = static_cast<int>(triangles.rows());
+  const VertexTriangles csr = vertexTriangles(triangles, m.V);
+  if (jaw.present && jaw.skinWeights.size() != m.V)
+    throw InvalidInput("FrameGpu: jaw.skinWeights: expected " + std::to_string(m.V) +
+                       " values (one per vertex), got " + std::to_string(jaw.skinWeights.size()));
+  m.n = uploadBuffer(n.data(), 3 * static_cast<std::size_t>(m.V));
+  m.jaw = jaw;
+  m.jaw.skinWeights.resize(0);  // on the device only
+  if (jaw.present) m.skin = uploadBuffer(jaw.skinWeights.data(), static_cast<std::size_t>(m.V));
+  m.tris = uploadBuffer(triangles.data(), 3 * static_cast<std::size_t>(m.F));
+  m.offsets = uploadBuffer(csr.offsets.data(), csr.offsets.size());
+  m.faces = uploadBuffer(csr.triangles.data(), csr.triangles.size());
+  m.faceNormals = DeviceBuffer<float>(3 * static_cast<std::size_t>(m.F));
+}
+
+FrameGpu::FrameGpu(const core::Rig& rig, const FrameGpuOptions& options)
+    : FrameGpu(rig.n, rig.triangles, rig.jaw, options) {}
+
+FrameGpu::~FrameGpu() = default;
+
+int FrameGpu::nVertices() const { return impl_->V; }
+int FrameGpu::nTriangles() const { return impl_->F; }
+const FrameGpuOptions& FrameGpu::options() const { return impl_->options; }
+const float* FrameGpu::neutral() const { return impl_->n.data(); }
+std::size_t FrameGpu::deviceBytes() const {
+  const Impl& m = *impl_;
+  return m.n.bytes() + m.skin.bytes() + m.faceNormals.bytes() + m.tris.bytes() + m.offsets.bytes() + m.faces.bytes();
+}
+
+void FrameGpu::jawLbs(const float* dP, const Eigen::VectorXf& x, float* dO, cudaStream_t stream) const {
+  jawLbs(dP, jawAffine(impl_->jaw, x), dO, stream);
+}
+
+void FrameGpu::jawLbs(const float* dP, const JawAffine& T, float* dO, cudaStream_t stream) const {
+  const Impl& m = *impl_;
+  if (!m.jaw.present || T.identity) {  // o = p
+    if (dO != dP)
+      FPLAY_CUDA_CHECK(cudaMemcpyAsync(dO, dP, 3 * sizeof(float) * m.V, cudaMemcpyDeviceToDevice, stream));
+    return;
+  }
+  kernels::jawLbs(dP, m.skin.data(), T, dO, m.V, m.options.blockSize, stream);
+}
+
+void FrameGpu::normals(const float* dO, float* dN, cudaStream_t stream) {
+  Impl& m = *impl_;
+  kernels::faceNormals(dO, m.tris.data(), m.F, m.faceNormals.data(), m.options.blockSize, stream);
+  kernels::vertexNormals(m.faceNormals.data(), m.offsets.data(), m.faces.data(), m.V, dN, m.options.blockSize, stream);
+}
+
+void FrameGpu::evaluate(const float* dP, const Eigen::VectorXf& x, float* dO, float* dN, cudaStream_t stream) {
+  jawLbs(dP, x, dO, stream);
+  normals(dO, dN, stream);
+}
+
+}  // namespace fplay::gpu

@@ -1,0 +1,26 @@
+// frame_gpu_kernels.h — host launchers of the frame kernels (gpu/frame_gpu.cu), plain pointers and PODs only so
+// that host code compiled without nvcc (gpu/frame_gpu.cpp) can call them. Formulas: gpu/frame_gpu.h.
+#pragma once
+#include <cuda_runtime.h>
+
+namespace fplay::gpu {
+
+/// The jaw transform of one frame, [L | t] with L row-major: T p = L p + t. identity: no jaw, or T(x) = I exactly
+/// (the CPU skips LBS then, and so does the GPU).
+struct JawAffine {
+  float L[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  float t[3] = {0, 0, 0};
+  bool identity = true;
+};
+
+namespace kernels {
+/// o_v = p_v + s_v (L p_v + t − p_v) for v < V (o may equal p). One thread per vertex.
+void jawLbs(const float* p, const float* s, const JawAffine& T, float* o, int V, int blockSize, cudaStream_t stream);
+/// m_f = (o_b − o_a) × (o_c − o_a) for f < F; tris: F x 3 vertex indices. One thread per triangle.
+void faceNormals(const float* o, const int* tris, int F, float* m, int blockSize, cudaStream_t stream);
+/// N_v = normalize(Σ_{i in [offsets[v], offsets[v+1])} m_{faces[i]}), (0,0,1) when zero or not finite.
+void vertexNormals(const float* m, const int* offsets, const int* faces, int V, float* N, int blockSize,
+                   cudaStream_t stream);
+}  // namespace kernels
+
+}  // namespace fplay::gpu
