@@ -48,6 +48,7 @@ struct AppContext {
   PlayerSession session;
   UiState ui;
   std::unique_ptr<FrameEvaluator> evaluator;
+  std::string device = "auto";  ///< --device (evaluator_device.h); set to "cpu" after a CUDA evaluation failure
   render::OrbitCamera camera;
   /// Set by the window: rebuild vertex buffers + evaluator after the rig or representation changed.
   bool rigChanged = true, evaluatorChanged = true;

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <regex>
 
+#include "app/faceplay/evaluator_device.h"
+
 namespace fplay::app {
 
 ParsedArgs parseAppOptions(int argc, char** argv) {
@@ -24,6 +26,9 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
   cli.add_option("-o,--output", o.outPath, "output PNG (headless)");
   auto* sizeOpt = cli.add_option("--size", size, "image / window size WxH (default 512x512 headless, 1280x800 window)");
   cli.add_option("--repr", o.representation, "representation: dense, csr, vblock, vblock-fp16, active-dense, hss, hss-banded");
+  cli.add_option("--device", o.device,
+                 "evaluate on: cpu, cuda (dense / hss / hss-banded on the GPU), auto (cuda when a device is present)")
+      ->check(CLI::IsMember(deviceChoices()));
   cli.add_option("--bench-frames", o.benchFrames, "headless: evaluate+draw N frames and print per-stage times")
       ->check(CLI::NonNegativeNumber);
   cli.add_flag("--heatmap", o.heatmap, "error heatmap (distance to the dense result)");

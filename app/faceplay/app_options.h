@@ -1,7 +1,7 @@
 // app_options.h — faceplay's command line (CLI11) parsed into AppOptions; main.cpp turns it into a run.
 //   faceplay [rig.glb|folder] [rig.hss]
 //   faceplay --headless (--pose p.json | --clip c.csv [--time 1.5]) -o out.png [--size WxH] [--repr NAME]
-//            [--bench-frames N] [--heatmap] [--wireframe]
+//            [--bench-frames N] [--heatmap] [--wireframe] [--device cpu|cuda|auto]
 //   faceplay --script events.json [rig] ...       (windowed, replays timed input events; tests run it under Xvfb)
 #pragma once
 #include <optional>
@@ -18,6 +18,7 @@ struct AppOptions {
   int width = 1280, height = 800;  ///< window size, or the --size of a headless render
   bool sizeGiven = false;
   std::string representation = "dense";
+  std::string device = "auto";  ///< --device: cpu | cuda | auto (app/faceplay/evaluator_device.h)
   int benchFrames = 0;
   bool heatmap = false, wireframe = false;
   std::string scriptPath;

@@ -16,6 +16,7 @@
 #include <memory>
 
 #include "app/faceplay/app_context.h"
+#include "app/faceplay/evaluator_device.h"
 #include "app/faceplay/headless.h"
 #include "app/faceplay/script.h"
 #include "app/faceplay/viewport_input.h"
@@ -182,6 +183,7 @@ int runWindow(const AppOptions& o, std::ostream& err) {
   }
   c.ui.draw.wireframe = o.wireframe;
   c.ui.heatmap = o.heatmap;
+  c.device = o.device;
 
   glfwSetErrorCallback([](int code, const char* msg) { (void)code; (void)msg; });
   if (!glfwInit()) {
@@ -254,6 +256,7 @@ int runWindow(const AppOptions& o, std::ostream& err) {
       c.session.tick(dt);
 
       FrameTimings t;
+      bool creatingCuda = false;
       try {
         if (c.rigChanged) {
           evalFailed = false;
@@ -263,9 +266,14 @@ int runWindow(const AppOptions& o, std::ostream& err) {
           c.evaluatorChanged = true;
         }
         if (c.evaluatorChanged) {
-          auto& reps = c.session.representations();
-          c.evaluator = std::make_unique<CpuFrameEvaluator>(c.session.rig(), reps.get(c.session.representation()),
-                                                            &reps.dense());
+          std::string note;
+          c.evaluator.reset();  // a CUDA evaluator unregisters the VBOs before another registers them
+          c.session.representations().get(c.session.representation());  // a build failure is not a CUDA one
+          creatingCuda = wantsCuda(c.device, c.session.representation());
+          c.evaluator = makeFrameEvaluator(c.device, c.session.rig(), c.session.representations(),
+                                           c.session.representation(), &note);
+          if (!note.empty()) c.ui.status = note;
+          creatingCuda = false;
           c.evaluatorChanged = false;
         }
         if (c.ui.frameRequested) {
@@ -276,9 +284,17 @@ int runWindow(const AppOptions& o, std::ostream& err) {
         if (!evalFailed) c.evaluator->evaluate(c.session.controls(), *mesh, t);
         if (c.ui.heatmap && c.ui.autoHeatMax) c.ui.heatMax = std::max(c.evaluator->maxError(), 1e-6f);
       } catch (const std::exception& e) {
-        // do not report the same failure every frame: fall back to the dense reference once
-        reportError(c, std::string("evaluation (") + c.session.representation() + "): " + e.what());
-        if (c.session.representation() != "dense") {
+        // do not report the same failure every frame: a CUDA failure falls back to the CPU once, a CPU failure to
+        // the dense reference once
+        const bool onCuda = creatingCuda || (c.evaluator && c.evaluator->device().rfind("CUDA", 0) == 0);
+        creatingCuda = false;
+        reportError(c, std::string("evaluation (") + c.session.representation() + (onCuda ? ", CUDA" : "") +
+                           "): " + e.what() + (onCuda ? " — continuing on the CPU" : ""));
+        if (onCuda) {
+          c.device = "cpu";
+          c.evaluator.reset();
+          c.evaluatorChanged = true;
+        } else if (c.session.representation() != "dense") {
           c.session.setRepresentation("dense");
           c.evaluatorChanged = true;
         } else {

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <numeric>
 
+#include "app/faceplay/evaluator_device.h"
 #include "render/egl_context.h"
 #include "render/mesh_renderer.h"
 #include "render/offscreen_target.h"
@@ -63,8 +64,11 @@ int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
     render::VertexBuffers mesh(rig.nVertices(), rig.triangles);
     render::MeshRenderer renderer;
     const render::OrbitCamera camera = defaultCamera(rig);
-    const auto& reps = session.representations();
-    CpuFrameEvaluator evaluator(rig, session.representations().get(session.representation()), &reps.dense());
+    std::string note;
+    const std::unique_ptr<FrameEvaluator> ev =
+        makeFrameEvaluator(o.device, rig, session.representations(), session.representation(), &note);
+    if (!note.empty()) err << "faceplay: warning: " << note << "\n";
+    FrameEvaluator& evaluator = *ev;
     evaluator.setHeatmap(o.heatmap);
     render::DrawOptions draw;
     draw.wireframe = o.wireframe;
@@ -102,7 +106,7 @@ int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
       char line[160];
       out << "faceplay bench: rig \"" << rig.name << "\"" << (rig.synthetic ? " (synthetic)" : "") << " V="
           << rig.nVertices() << " T=" << rig.nTargets() << " F=" << rig.nTriangles() << ", repr "
-          << evaluator.representation() << " on " << evaluator.device() << ", " << o.width << "x" << o.height << ", "
+          << evaluator.representation() << " on " << evaluator.device() << " (--device " << o.device << "), " << o.width << "x" << o.height << ", "
           << o.benchFrames << " frames" << (clip ? " of clip \"" + clip->name + "\"" : std::string(" (rest pose)"))
           << ", GL " << gl.rendererString() << " (" << gl.mode() << ")\n";
       std::snprintf(line, sizeof line, "%-8s %10s %10s\n", "stage", "median_ms", "mean_ms");

@@ -68,7 +68,7 @@ void drawStatsPanel(AppContext& c) {
   const std::size_t curBytes = reps.get(cur).storageBytes();
   ImGui::Text("memory %s vs dense %s (%.1f%%)", bytesText(curBytes).c_str(), bytesText(denseBytes).c_str(),
               100.0 * double(curBytes) / double(std::max<std::size_t>(denseBytes, 1)));
-  if (c.evaluator) ImGui::Text("device: %s", c.evaluator->device().c_str());
+  if (c.evaluator) ImGui::TextWrapped("device: %s", c.evaluator->device().c_str());
   const std::string origin = reps.origin(cur);
   if (!origin.empty()) ImGui::TextDisabled("%s", origin.c_str());
 

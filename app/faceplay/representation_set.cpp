@@ -36,6 +36,12 @@ std::string RepresentationSet::origin(const std::string& name) const {
   return built(name) ? "built in-process (default options)" : "built on first use";
 }
 
+const core::HssMatrix* RepresentationSet::hssMatrix(const std::string& name) const {
+  if (name != "hss" && name != "hss-banded") return nullptr;
+  if (blob_ && name == blobName_) return &blob_->H;
+  return static_cast<const core::HssMatrix*>(builtHss_[name == "hss" ? 0 : 1].get());
+}
+
 const core::BlendshapeOperator& RepresentationSet::get(const std::string& name, const core::Progress& progress) {
   auto it = ops_.find(name);
   if (it != ops_.end()) return *it->second;

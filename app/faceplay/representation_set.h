@@ -3,7 +3,7 @@
 //   csr, vblock, vblock-fp16, pca, local-pca, active-dense (core/operator_registry.h: makeOperator)
 //   hss, hss-banded: from the .hss blob beside the rig when it exists (core/hss_blob.h, fingerprint-checked), else
 //   built in-process with default HssOptions (core/hss_build.h; BandedMode::All for hss-banded)
-// All run on the CPU now; a GPU evaluator (gpu/) will add "<name>@cuda" entries.
+// All are CPU operators; app/faceplay/cuda_frame_evaluator.h runs dense, hss and hss-banded on a CUDA device.
 #pragma once
 #include <map>
 #include <memory>
@@ -16,6 +16,7 @@
 
 namespace fplay::core {
 struct HssBlob;
+class HssMatrix;
 }
 
 namespace fplay::app {
@@ -38,6 +39,9 @@ class RepresentationSet {
   const core::BlendshapeOperator& get(const std::string& name, const core::Progress& progress = core::Progress());
   bool built(const std::string& name) const { return ops_.count(name) != 0; }
   const core::BlendshapeOperator& dense() const { return *ops_.at("dense"); }
+  /// The HSS matrix behind "hss" / "hss-banded" once get(name) has built or loaded it (the CUDA evaluator uploads
+  /// it), else null. Valid as long as the set and that operator live.
+  const core::HssMatrix* hssMatrix(const std::string& name) const;
   /// "blob <path>" / "built in-process" / "" for non-HSS representations.
   std::string origin(const std::string& name) const;
 

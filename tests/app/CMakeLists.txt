@@ -1,10 +1,13 @@
-# tests/app: the player (session logic, renderer, headless CLI, scripted window under Xvfb). Two executables:
+# tests/app: the player (session logic, renderer, headless CLI, scripted window under Xvfb). Three executables:
 #   fplay_tests_app          no data; headless renders through EGL (Mesa llvmpipe here), Xvfb for window tests
 #   fplay_tests_app_shared   reads ../shared (ICT-FaceKit + Live Link CSVs); exits 77 = SKIPPED when absent
+#   fplay_tests_app_gpu      gpu_*_test.cpp: the CUDA evaluator (FPLAY_HAVE_CUDA builds); exits 77 = SKIPPED without
+#                            a CUDA device; labels "app" and "gpu"
 # Each *_test.cpp is one CTest entry (filename tag), like tests/CMakeLists.txt's groups.
 file(GLOB _app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 file(GLOB _app_shared_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shared_*_test.cpp)
-list(REMOVE_ITEM _app_srcs ${_app_shared_srcs} "")
+file(GLOB _app_gpu_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu_*_test.cpp)
+list(REMOVE_ITEM _app_srcs ${_app_shared_srcs} ${_app_gpu_srcs} "")
 
 function(fplay_app_tests exe main)
   fplay_test_executable(${exe} app ${main} SOURCES ${ARGN} LIBS fplay_app)
@@ -19,4 +22,11 @@ if(_app_srcs)
 endif()
 if(_app_shared_srcs)
   fplay_app_tests(fplay_tests_app_shared ${CMAKE_SOURCE_DIR}/tests/main_shared.cpp ${_app_shared_srcs})
+endif()
+if(_app_gpu_srcs AND FPLAY_HAVE_CUDA)
+  fplay_app_tests(fplay_tests_app_gpu ${CMAKE_SOURCE_DIR}/tests/main_gpu.cpp ${_app_gpu_srcs})
+  foreach(_src ${_app_gpu_srcs})
+    get_filename_component(_name ${_src} NAME_WE)
+    set_property(TEST app.${_name} APPEND PROPERTY LABELS gpu)
+  endforeach()
 endif()

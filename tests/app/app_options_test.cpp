@@ -33,6 +33,10 @@ TEST_CASE("app_options: positional rig and blob, headless defaults", "[app]") {
   REQUIRE(r.options.width == 256);
   REQUIRE(r.options.height == 128);
   REQUIRE_FALSE(r.options.time);
+  REQUIRE(r.options.device == "auto");
+  r = parse({"--headless", "--bench-frames", "5", "--device", "cuda"});
+  REQUIRE_FALSE(r.exitCode);
+  REQUIRE(r.options.device == "cuda");
 }
 
 TEST_CASE("app_options: usage errors exit 2 naming the option", "[app]") {
@@ -51,6 +55,9 @@ TEST_CASE("app_options: usage errors exit 2 naming the option", "[app]") {
   r = parse({"--headless", "-o", "o.png", "--script", "s.json"});
   REQUIRE(r.exitCode.value() == 2);
   REQUIRE_THAT(r.message, Catch::Contains("--script drives the windowed app"));
+  r = parse({"--device", "gpu"});
+  REQUIRE(r.exitCode.value() == 2);
+  REQUIRE_THAT(r.message, Catch::Contains("--device") && Catch::Contains("gpu"));
   r = parse({"--help"});
   REQUIRE(r.exitCode.value() == 0);
   REQUIRE_THAT(r.message, Catch::Contains("--headless"));
