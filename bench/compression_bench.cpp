@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "bench/bench_paths.h"
 #include "core/file_io.h"
 #include "core/hss_build.h"
 #include "core/report.h"
@@ -92,17 +93,11 @@ nlohmann::json benchRig(const std::string& label, const core::Rig& rig, float ta
   return j;
 }
 
-std::string defaultIct() {
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? "" : (exe.parent_path().parent_path() / "_data/ict/ict-facekit/FaceXModel").string();
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App cli{"compression_bench: every representation of B on ICT, ICT+identities and the synthetic rig"};
-  std::string ict = defaultIct(), synth, jsonOut;
+  std::string ict = bench::defaultIctDir(), synth, jsonOut;
   float tau = 1e-3f;
   int runs = 21;
   bool skipIct = false;
@@ -134,15 +129,7 @@ int main(int argc, char** argv) {
       withId.identity = core::IdentityBasis();
       all["ict_identities"] = benchRig("b", withId, tau, runs, false);
     }
-    core::Rig synthRig;
-    if (!synth.empty()) {
-      synthRig = core::loadRig(synth);
-    } else {
-      const auto t0 = std::chrono::steady_clock::now();
-      synthRig = core::makeSynthRig(ictRig);
-      std::printf("\n(generated the synthetic rig in %.1f s)\n",
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
+    core::Rig synthRig = bench::loadOrMakeSynthRig(synth, ictRig);
     ictRig = core::Rig();
     all["synthetic"] = benchRig("c", synthRig, tau, runs, true);
     if (!jsonOut.empty()) core::writeFileAtomic(jsonOut, all.dump(2));
