@@ -18,6 +18,9 @@
 #include <vector>
 
 #include <cuda_runtime.h>
+#ifdef FPLAY_HAVE_CUBLAS
+#include <cublas_v2.h>
+#endif
 
 #include "bench/bench_paths.h"
 #include "core/file_io.h"
@@ -48,6 +51,48 @@ double relErr(const std::vector<float>& a, const std::vector<float>& b) {
   const Eigen::VectorXd db = Eigen::Map<const Eigen::VectorXf>(b.data(), n).cast<double>();
   return (da - db).norm() / std::max(db.norm(), 1e-300);
 }
+
+#ifdef FPLAY_HAVE_CUBLAS
+/// cuBLAS SGEMV with DenseGpu's interface: out = base + B w.
+class CublasGemv {
+ public:
+  CublasGemv(const float* B, int rows, int cols) : rows_(rows), cols_(cols), dB_(static_cast<std::size_t>(rows) * cols) {
+    FPLAY_CUDA_CHECK(cudaMemcpy(dB_.p, B, sizeof(float) * rows * static_cast<std::size_t>(cols), cudaMemcpyHostToDevice));
+    FPLAY_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
+    check(cublasCreate(&h_), "cublasCreate");
+    check(cublasSetStream(h_, stream_), "cublasSetStream");
+  }
+  ~CublasGemv() {
+    cublasDestroy(h_);
+    cudaStreamDestroy(stream_);
+  }
+  void apply(const float* dW, float* dOut, const float* dBase) {
+    const float one = 1.0f, zero = 0.0f;
+    if (dBase) FPLAY_CUDA_CHECK(cudaMemcpyAsync(dOut, dBase, sizeof(float) * rows_, cudaMemcpyDeviceToDevice, stream_));
+    check(cublasSgemv(h_, CUBLAS_OP_N, rows_, cols_, &one, dB_.p, rows_, dW, 1, dBase ? &one : &zero, dOut, 1),
+          "cublasSgemv");
+  }
+  void applyHost(const float* w, float* out, const float* base) {
+    DeviceVec dW(static_cast<std::size_t>(cols_)), dOut(static_cast<std::size_t>(rows_)), dBase(static_cast<std::size_t>(rows_));
+    FPLAY_CUDA_CHECK(cudaMemcpy(dW.p, w, sizeof(float) * cols_, cudaMemcpyHostToDevice));
+    FPLAY_CUDA_CHECK(cudaMemcpy(dBase.p, base, sizeof(float) * rows_, cudaMemcpyHostToDevice));
+    apply(dW.p, dOut.p, dBase.p);
+    synchronize();
+    FPLAY_CUDA_CHECK(cudaMemcpy(out, dOut.p, sizeof(float) * rows_, cudaMemcpyDeviceToHost));
+  }
+  cudaStream_t stream() const { return stream_; }
+  void synchronize() const { FPLAY_CUDA_CHECK(cudaStreamSynchronize(stream_)); }
+
+ private:
+  static void check(cublasStatus_t st, const char* call) {
+    if (st != CUBLAS_STATUS_SUCCESS) throw std::runtime_error(std::string(call) + " failed: status " + std::to_string(st));
+  }
+  int rows_, cols_;
+  DeviceVec dB_;
+  cudaStream_t stream_ = nullptr;
+  cublasHandle_t h_ = nullptr;
+};
+#endif
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -112,13 +157,15 @@ nlohmann::json benchRig(const std::string& label, const core::Rig& rig, float ta
                    {"hss_rel_error", refErr}, {"hot_ms", hot}, {"cold_ms", cold}});
   };
   const double denseMb = 4.0 * R * static_cast<double>(T) / 1e6;
+#ifdef FPLAY_HAVE_CUBLAS
   {
-    gpu::DenseGpu cublas(rig.B.data(), R, T, true);
-    row("dense " + cublas.method(), cublas, denseMb, 0, 0.0);
+    CublasGemv cublas(rig.B.data(), R, T);
+    row("dense cuBLAS sgemv", cublas, denseMb, 0, 0.0);
   }
+#endif
   {
-    gpu::DenseGpu own(rig.B.data(), R, T, false);
-    row("dense " + own.method(), own, denseMb, 0, 0.0);
+    gpu::DenseGpu own(rig.B.data(), R, T);
+    row("dense fplay kernel", own, denseMb, 0, 0.0);
   }
   for (core::BandedMode m : {core::BandedMode::None, core::BandedMode::All}) {
     core::HssOptions o;

@@ -90,6 +90,7 @@ Eigen::MatrixXd keptEigenvectors(const Eigen::MatrixXd& G, double tau, Discard& 
 
 Eigen::MatrixXd gram(const Eigen::MatrixXd& X) {  // Xᵀ X
   Eigen::MatrixXd G = Eigen::MatrixXd::Zero(X.cols(), X.cols());
+  if (X.size() == 0) return G;  // leaves without columns (trees deeper than log2 T); Eigen's rankUpdate needs data
   G.selfadjointView<Eigen::Lower>().rankUpdate(X.transpose());
   return G.selfadjointView<Eigen::Lower>();
 }

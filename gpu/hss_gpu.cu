@@ -12,9 +12,6 @@
 #include "core/hss_matvec.h"
 #include "gpu/cuda_check.h"
 
-#ifdef FPLAY_HAVE_CUBLAS
-#include <cublas_v2.h>
-#endif
 
 namespace fplay::gpu {
 
@@ -612,31 +609,15 @@ void HssGpu::applyHost(const float* w, float* out, const float* base) {
 
 struct DenseGpu::Impl {
   int rows = 0, cols = 0;
-  bool cublas = false;
   float* B = nullptr;
   cudaStream_t stream = nullptr;
-#ifdef FPLAY_HAVE_CUBLAS
-  cublasHandle_t handle = nullptr;
-#endif
   ~Impl() {
-#ifdef FPLAY_HAVE_CUBLAS
-    if (handle) cublasDestroy(handle);
-#endif
     cudaFree(B);
     if (stream) cudaStreamDestroy(stream);
   }
 };
 
-namespace {
-#ifdef FPLAY_HAVE_CUBLAS
-void cublasCheck(cublasStatus_t st, const char* call) {
-  if (st != CUBLAS_STATUS_SUCCESS)
-    throw std::runtime_error(std::string("cuBLAS error in ") + call + ": status " + std::to_string(static_cast<int>(st)));
-}
-#endif
-}  // namespace
-
-DenseGpu::DenseGpu(const float* B, int rows, int cols, bool preferCublas) : impl_(std::make_unique<Impl>()) {
+DenseGpu::DenseGpu(const float* B, int rows, int cols) : impl_(std::make_unique<Impl>()) {
   if (rows < 0 || cols < 0)
     throw std::invalid_argument("DenseGpu: matrix size: expected rows, cols >= 0, got " + std::to_string(rows) + " x " +
                                 std::to_string(cols));
@@ -647,16 +628,6 @@ DenseGpu::DenseGpu(const float* B, int rows, int cols, bool preferCublas) : impl
   const std::size_t n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
   FPLAY_CUDA_CHECK(cudaMalloc(&s.B, floats(std::max<std::size_t>(n, 1))));
   if (n) FPLAY_CUDA_CHECK(cudaMemcpy(s.B, B, floats(n), cudaMemcpyHostToDevice));
-#ifdef FPLAY_HAVE_CUBLAS
-  if (preferCublas) {
-    s.cublas = true;
-    cublasCheck(cublasCreate(&s.handle), "cublasCreate");
-    cublasCheck(cublasSetStream(s.handle, s.stream), "cublasSetStream");
-    cublasCheck(cublasSetPointerMode(s.handle, CUBLAS_POINTER_MODE_HOST), "cublasSetPointerMode");
-  }
-#else
-  (void)preferCublas;
-#endif
 }
 
 DenseGpu::~DenseGpu() = default;
@@ -665,26 +636,9 @@ int DenseGpu::nCols() const { return impl_->cols; }
 cudaStream_t DenseGpu::stream() const { return impl_->stream; }
 void DenseGpu::synchronize() const { FPLAY_CUDA_CHECK(cudaStreamSynchronize(impl_->stream)); }
 
-std::string DenseGpu::method() const { return impl_->cublas ? "cuBLAS sgemv" : "fplay gemv kernel"; }
-
 void DenseGpu::apply(const float* dW, float* dOut, const float* dBase) {
   Impl& s = *impl_;
   if (s.rows == 0) return;
-#ifdef FPLAY_HAVE_CUBLAS
-  if (s.cublas) {
-    const float one = 1.0f, zero = 0.0f;
-    if (dBase)
-      FPLAY_CUDA_CHECK(cudaMemcpyAsync(dOut, dBase, floats(static_cast<std::size_t>(s.rows)), cudaMemcpyDeviceToDevice,
-                                       s.stream));
-    else if (s.cols == 0)
-      FPLAY_CUDA_CHECK(cudaMemsetAsync(dOut, 0, floats(static_cast<std::size_t>(s.rows)), s.stream));
-    if (s.cols > 0)
-      cublasCheck(cublasSgemv(s.handle, CUBLAS_OP_N, s.rows, s.cols, &one, s.B, s.rows, dW, 1, dBase ? &one : &zero,
-                              dOut, 1),
-                  "cublasSgemv");
-    return;
-  }
-#endif
   const int threads = 256, blocks = (s.rows + threads - 1) / threads;
   denseGemvKernel<<<blocks, threads, floats(static_cast<std::size_t>(std::max(s.cols, 1))), s.stream>>>(
       s.B, s.rows, s.cols, dW, dBase, dOut);

@@ -61,18 +61,18 @@ class HssGpu {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Dense baseline out = base + B·w on the device: cuBLAS SGEMV (when the build has cuBLAS and preferCublas), else
-/// FacePlay's kernel (one thread per row, column-major B read coalesced, w in shared memory). B: 3V x T column-major
-/// (host), uploaded once. Throws std::invalid_argument for negative sizes, std::runtime_error for CUDA failures.
+/// Dense baseline out = base + B·w on the device: one thread per row, column-major B read coalesced, w in shared
+/// memory (fplay_bench_gpu_matvec also times cuBLAS SGEMV; this kernel measured a little faster on an H100, and it
+/// keeps cuBLAS's ~0.5 GB of libraries out of the player). B: 3V x T column-major (host), uploaded once. Throws
+/// std::invalid_argument for negative sizes, std::runtime_error for CUDA failures.
 class DenseGpu {
  public:
-  DenseGpu(const float* B, int rows, int cols, bool preferCublas = true);
+  DenseGpu(const float* B, int rows, int cols);
   ~DenseGpu();
   DenseGpu(const DenseGpu&) = delete;
   DenseGpu& operator=(const DenseGpu&) = delete;
   int nRows() const;
   int nCols() const;
-  std::string method() const;  ///< "cuBLAS sgemv" or "fplay gemv kernel" (what apply() runs)
   void apply(const float* dW, float* dOut, const float* dBase = nullptr);
   void applyHost(const float* w, float* out, const float* base = nullptr);
   cudaStream_t stream() const;

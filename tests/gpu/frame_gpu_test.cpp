@@ -153,7 +153,7 @@ core::Rig gridRig(int n, int T, unsigned seed) {
   core::JawRig& jaw = rig.jaw;
   jaw.present = true;
   jaw.pivot = Eigen::Vector3f(0.5f, -0.1f, -0.2f);
-  jaw.openAxis = Eigen::Vector3f(1.0f, 0.1f, 0.0f);
+  jaw.openAxis = Eigen::Vector3f(1.0f, 0.1f, 0.0f).normalized();
   jaw.sideAxis = Eigen::Vector3f::UnitY();
   jaw.forwardDir = Eigen::Vector3f(0.0f, 0.2f, 1.0f).normalized();
   jaw.openAngle = 0.4f;

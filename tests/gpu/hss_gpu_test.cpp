@@ -109,12 +109,9 @@ TEST_CASE("hss_gpu: apply() through the cached CUDA graph matches, also when the
   cudaFree(dOut);
 }
 
-TEST_CASE("hss_gpu: dense baseline (cuBLAS and FacePlay's kernel) matches Eigen", "[gpu]") {
-  const bool cublas = GENERATE(true, false);
+TEST_CASE("hss_gpu: the dense baseline kernel matches Eigen", "[gpu]") {
   const Eigen::MatrixXf B = test::randomMatrix(3 * 517, 45, 7);
-  gpu::DenseGpu dev(B.data(), static_cast<int>(B.rows()), static_cast<int>(B.cols()), cublas);
-  CAPTURE(dev.method());
-  if (!cublas) REQUIRE(dev.method() == "fplay gemv kernel");
+  gpu::DenseGpu dev(B.data(), static_cast<int>(B.rows()), static_cast<int>(B.cols()));
   const std::vector<float> w = randomVector(45, 11), base = randomVector(static_cast<int>(B.rows()), 12);
   const Eigen::VectorXf r = B * Eigen::Map<const Eigen::VectorXf>(w.data(), 45);
   std::vector<float> ref(r.data(), r.data() + r.size()), got(ref.size(), kNaN);
