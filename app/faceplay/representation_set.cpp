@@ -14,7 +14,7 @@ RepresentationSet::RepresentationSet(std::shared_ptr<const core::Rig> rig) : rig
 }
 
 RepresentationSet::~RepresentationSet() {
-  ops_.clear();  // HSS operators share their generators with blob_ / builtHss_: destroy them first
+  ops_.clear();  // HSS operators share their generators with blobs_ / builtHss_: destroy them first
 }
 
 void RepresentationSet::attachBlob(const std::string& path) {
@@ -22,23 +22,25 @@ void RepresentationSet::attachBlob(const std::string& path) {
   const std::string name = blob->options.banded == core::BandedMode::None ? "hss" : "hss-banded";
   auto op = core::makeOperator(name, *rig_, &blob->H);
   ops_.erase(name);
-  blob_ = std::move(blob);
+  blobs_[name] = Attached{std::move(blob), path};
+  builtHss_[name == "hss" ? 0 : 1].reset();
   ops_[name] = std::move(op);
   blobPath_ = path;
-  blobName_ = name;
 }
 
 std::vector<std::string> RepresentationSet::names() const { return core::operatorNames(); }
 
 std::string RepresentationSet::origin(const std::string& name) const {
   if (name != "hss" && name != "hss-banded") return "";
-  if (name == blobName_) return "blob " + blobPath_;
+  const auto b = blobs_.find(name);
+  if (b != blobs_.end()) return "blob " + b->second.path;
   return built(name) ? "built in-process (default options)" : "built on first use";
 }
 
 const core::HssMatrix* RepresentationSet::hssMatrix(const std::string& name) const {
   if (name != "hss" && name != "hss-banded") return nullptr;
-  if (blob_ && name == blobName_) return &blob_->H;
+  const auto b = blobs_.find(name);
+  if (b != blobs_.end()) return &b->second.blob->H;
   return static_cast<const core::HssMatrix*>(builtHss_[name == "hss" ? 0 : 1].get());
 }
 

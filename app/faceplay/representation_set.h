@@ -27,9 +27,11 @@ class RepresentationSet {
   explicit RepresentationSet(std::shared_ptr<const core::Rig> rig);
   ~RepresentationSet();
 
-  /// Loads the .hss blob at path for this rig (loadHssBlobFor). Throws FileError (unreadable, corrupt, made for
-  /// another rig); on failure the set is unchanged.
+  /// Loads the .hss blob at path for this rig (loadHssBlobFor) as "hss" or "hss-banded" (by its banded mode),
+  /// replacing only that name's blob or build. Throws FileError (unreadable, corrupt, made for another rig); on
+  /// failure the set is unchanged.
   void attachBlob(const std::string& path);
+  /// Path of the last attached blob ("" when none).
   const std::string& blobPath() const { return blobPath_; }
 
   /// Every name get() accepts, in menu order.
@@ -48,9 +50,13 @@ class RepresentationSet {
  private:
   std::shared_ptr<const core::Rig> rig_;
   std::map<std::string, std::unique_ptr<core::BlendshapeOperator>> ops_;
-  std::shared_ptr<core::HssBlob> blob_;
+  struct Attached {
+    std::shared_ptr<core::HssBlob> blob;
+    std::string path;
+  };
+  std::map<std::string, Attached> blobs_;  ///< by name: "hss" and "hss-banded" may each come from a blob
   std::shared_ptr<void> builtHss_[2];
-  std::string blobPath_, blobName_;
+  std::string blobPath_;
 };
 
 }  // namespace fplay::app
