@@ -1,4 +1,5 @@
 // app_actions.cpp — the player's edits with error reporting to the UI (a bad file never replaces the current rig).
+#include <cstdio>
 #include <exception>
 
 #include "app/faceplay/app_context.h"
@@ -96,6 +97,34 @@ bool actionSetRepresentation(AppContext& c, const std::string& name) {
     c.session.setRepresentation(name);
     c.evaluatorChanged = true;
     c.ui.status = "representation " + name;
+  });
+}
+
+bool actionChooseRepresentation(AppContext& c, const std::string& name) {
+  const bool hss = name == "hss" || name == "hss-banded";
+  if (!hss || c.session.representations().built(name)) return actionSetRepresentation(c, name);
+  if (c.pendingBuild && c.pendingBuild->name() == name && c.pendingBuild->rig() == &c.session.rig()) return true;
+  return guarded(c, [&] {
+    c.pendingBuild = std::make_unique<BackgroundHssBuild>(c.session.representations().rigPtr(), name);
+    c.ui.status = "building " + name + " in the background";
+  });
+}
+
+bool pollBackgroundBuild(AppContext& c) {
+  if (!c.pendingBuild) return false;
+  if (c.pendingBuild->rig() != &c.session.rig()) {  // the rig was replaced: drop it (its thread ends on its own)
+    c.pendingBuild.reset();
+    return false;
+  }
+  if (!c.pendingBuild->done()) return false;
+  const std::unique_ptr<BackgroundHssBuild> b = std::move(c.pendingBuild);
+  return guarded(c, [&] {
+    c.session.representations().adopt(b->name(), b->result());
+    c.session.setRepresentation(b->name());
+    c.evaluatorChanged = true;
+    char msg[128];
+    std::snprintf(msg, sizeof msg, "representation %s (built in %.1f s)", b->name().c_str(), b->seconds());
+    c.ui.status = msg;
   });
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "app/faceplay/background_build.h"
 #include "app/faceplay/frame_evaluator.h"
 #include "app/faceplay/player_session.h"
 #include "render/camera.h"
@@ -52,6 +53,9 @@ struct AppContext {
   render::OrbitCamera camera;
   /// Set by the window: rebuild vertex buffers + evaluator after the rig or representation changed.
   bool rigChanged = true, evaluatorChanged = true;
+  /// An HSS representation being built off the UI thread (menu / stats panel choice); the window installs it
+  /// when done (pollBackgroundBuild) and the menu bar shows its progress.
+  std::unique_ptr<BackgroundHssBuild> pendingBuild;
 };
 
 // [SECTION] actions — every edit the menus, panels, shortcuts and scripts perform. Errors go to ui.errors (the
@@ -63,6 +67,13 @@ bool actionSavePose(AppContext& c, const std::string& path);
 bool actionLoadPose(AppContext& c, const std::string& path);
 bool actionExportClip(AppContext& c, const std::string& path);
 bool actionSetRepresentation(AppContext& c, const std::string& name);
+/// Interactive form: an HSS representation that is not built yet is built in the background (the current one
+/// stays on screen, a progress bar shows in the menu bar) and switched to when done; others switch at once.
+/// Scripts use actionSetRepresentation (synchronous, so the next command sees the switch).
+bool actionChooseRepresentation(AppContext& c, const std::string& name);
+/// Once per frame: installs and switches to a finished background build (errors go to the popup); a build for a
+/// rig that was replaced meanwhile is dropped at once. Returns true when it switched.
+bool pollBackgroundBuild(AppContext& c);
 /// A whole slider gesture (undo point + value), as a script's "set_slider" does.
 bool actionSetSlider(AppContext& c, const std::string& control, float value);
 bool actionKey(AppContext& c);

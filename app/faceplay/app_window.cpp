@@ -254,6 +254,7 @@ int runWindow(const AppOptions& o, std::ostream& err) {
       if (!script.empty() && nextEvent == script.size() && ++framesAfterScript > 2) c.ui.quit = true;
 
       c.session.tick(dt);
+      pollBackgroundBuild(c);
 
       FrameTimings t;
       bool creatingCuda = false;

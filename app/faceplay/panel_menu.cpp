@@ -2,6 +2,7 @@
 // (no native file dialogs: a modal with a text field), the error modal and the unmapped-channels list.
 #include <imgui.h>
 
+#include <cstdio>
 #include <cstring>
 
 #include "app/faceplay/app_context.h"
@@ -43,10 +44,17 @@ void drawMenuBar(AppContext& c) {
   }
   if (ImGui::BeginMenu("Representation")) {
     for (const auto& n : c.session.representations().names())
-      if (ImGui::MenuItem(n.c_str(), nullptr, n == c.session.representation())) actionSetRepresentation(c, n);
+      if (ImGui::MenuItem(n.c_str(), nullptr, n == c.session.representation())) actionChooseRepresentation(c, n);
     ImGui::EndMenu();
   }
-  if (!c.ui.status.empty()) {
+  if (c.pendingBuild) {  // background HSS build: stage, fraction and elapsed time
+    const auto [stage, f] = c.pendingBuild->progress();
+    char label[96];
+    std::snprintf(label, sizeof label, "%s: %s %.0f%% (%.1f s)", c.pendingBuild->name().c_str(), stage.c_str(),
+                  100.0 * f, c.pendingBuild->seconds());
+    ImGui::SameLine(ImGui::GetWindowWidth() * 0.45f);
+    ImGui::ProgressBar(static_cast<float>(f), ImVec2(ImGui::GetWindowWidth() * 0.25f, 0), label);
+  } else if (!c.ui.status.empty()) {
     ImGui::SameLine(ImGui::GetWindowWidth() - ImGui::CalcTextSize(c.ui.status.c_str()).x - 16);
     ImGui::TextDisabled("%s", c.ui.status.c_str());
   }

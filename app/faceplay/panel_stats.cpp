@@ -61,7 +61,7 @@ void drawStatsPanel(AppContext& c) {
   ImGui::SetNextItemWidth(140);
   if (ImGui::BeginCombo("representation", cur.c_str())) {
     for (const auto& n : reps.names())
-      if (ImGui::Selectable(n.c_str(), n == cur)) actionSetRepresentation(c, n);
+      if (ImGui::Selectable(n.c_str(), n == cur)) actionChooseRepresentation(c, n);
     ImGui::EndCombo();
   }
   const std::size_t denseBytes = reps.dense().storageBytes();

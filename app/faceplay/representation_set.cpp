@@ -44,14 +44,30 @@ const core::HssMatrix* RepresentationSet::hssMatrix(const std::string& name) con
   return static_cast<const core::HssMatrix*>(builtHss_[name == "hss" ? 0 : 1].get());
 }
 
+core::HssOptions RepresentationSet::defaultHssOptions(const std::string& name) {
+  if (name != "hss" && name != "hss-banded")
+    throw InvalidInput("HSS representation: expected \"hss\" or \"hss-banded\", got \"" + name + "\"");
+  core::HssOptions o;
+  o.banded = name == "hss" ? core::BandedMode::None : core::BandedMode::All;
+  return o;
+}
+
+void RepresentationSet::adopt(const std::string& name, std::shared_ptr<core::HssMatrix> H) {
+  defaultHssOptions(name);  // validates the name
+  if (!H) throw InvalidInput("adopt " + name + ": no HSS matrix");
+  auto op = core::makeOperator(name, *rig_, H.get());  // checks size and banded-ness against the name
+  ops_.erase(name);
+  blobs_.erase(name);
+  builtHss_[name == "hss" ? 0 : 1] = std::move(H);
+  ops_[name] = std::move(op);
+}
+
 const core::BlendshapeOperator& RepresentationSet::get(const std::string& name, const core::Progress& progress) {
   auto it = ops_.find(name);
   if (it != ops_.end()) return *it->second;
   std::unique_ptr<core::BlendshapeOperator> op;
   if (name == "hss" || name == "hss-banded") {
-    core::HssOptions o;
-    o.banded = name == "hss" ? core::BandedMode::None : core::BandedMode::All;
-    auto H = std::make_shared<core::HssMatrix>(core::buildHss(rig_->B, o, progress));
+    auto H = std::make_shared<core::HssMatrix>(core::buildHss(rig_->B, defaultHssOptions(name), progress));
     op = core::makeOperator(name, *rig_, H.get());
     builtHss_[name == "hss" ? 0 : 1] = H;
   } else {

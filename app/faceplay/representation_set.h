@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/blendshape_operator.h"
+#include "core/hss_build.h"
 #include "core/progress.h"
 #include "core/rig.h"
 
@@ -46,6 +47,13 @@ class RepresentationSet {
   const core::HssMatrix* hssMatrix(const std::string& name) const;
   /// "blob <path>" / "built in-process" / "" for non-HSS representations.
   std::string origin(const std::string& name) const;
+  /// The options get() builds "hss" / "hss-banded" with (default τ and depth; BandedMode::All for hss-banded).
+  /// InvalidInput for any other name.
+  static core::HssOptions defaultHssOptions(const std::string& name);
+  /// Installs an HssMatrix built elsewhere (background_build.h) as "hss" / "hss-banded", replacing that name's
+  /// blob or build. InvalidInput when the name is not an HSS one or H's size or banded-ness does not fit.
+  void adopt(const std::string& name, std::shared_ptr<core::HssMatrix> H);
+  const std::shared_ptr<const core::Rig>& rigPtr() const { return rig_; }
 
  private:
   std::shared_ptr<const core::Rig> rig_;

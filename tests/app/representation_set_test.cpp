@@ -1,8 +1,12 @@
 // representation_set_test.cpp — app::RepresentationSet: blobs attach per name ("hss" and "hss-banded" side by
-// side), lazy builds, origins and the HssMatrix the CUDA evaluator uploads.
+// side), lazy builds, origins and the HssMatrix the CUDA evaluator uploads; app::BackgroundHssBuild + adopt().
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
+#include <thread>
 
+#include "app/faceplay/app_context.h"
+#include "app/faceplay/background_build.h"
 #include "app/faceplay/representation_set.h"
 #include "app_test_rig.h"
 #include "core/hss_blob.h"
@@ -11,11 +15,18 @@
 
 using namespace fplay;
 
-TEST_CASE("representation_set: an hss and an hss-banded blob stay attached side by side", "[app]") {
+namespace {
+/// The tiny grid rig with every vertex moving in every target, so HSS bases are non-empty (and can be banded).
+std::shared_ptr<const core::Rig> movingRig() {
   core::Rig r = test::tinyRig();
-  for (Eigen::Index j = 0; j < r.B.cols(); ++j)  // every vertex moves: non-empty bases to band
+  for (Eigen::Index j = 0; j < r.B.cols(); ++j)
     for (Eigen::Index i = 0; i < r.B.rows(); ++i) r.B(i, j) = 0.1f * std::sin(1.0f + 0.7f * i + 1.9f * j);
-  const auto rig = std::make_shared<const core::Rig>(std::move(r));
+  return std::make_shared<const core::Rig>(std::move(r));
+}
+}  // namespace
+
+TEST_CASE("representation_set: an hss and an hss-banded blob stay attached side by side", "[app]") {
+  const auto rig = movingRig();
   const std::string dir = test::tmpDir("representation_set");
   const std::string plainPath = dir + "/plain.hss", bandedPath = dir + "/banded.hss";
   for (core::BandedMode m : {core::BandedMode::None, core::BandedMode::All}) {
@@ -52,4 +63,67 @@ TEST_CASE("representation_set: an hss and an hss-banded blob stay attached side 
   }
   REQUIRE(reps.hssMatrix("dense") == nullptr);
   REQUIRE(reps.origin("dense").empty());
+}
+
+TEST_CASE("background_build: builds off the calling thread, reports progress, and adopt() installs it", "[app]") {
+  const auto rig = movingRig();
+  app::RepresentationSet reps(rig);
+  app::BackgroundHssBuild b(rig, "hss-banded");
+  REQUIRE(b.name() == "hss-banded");
+  REQUIRE(b.rig() == rig.get());
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!b.done()) {
+    REQUIRE(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const auto [stage, f] = b.progress();
+  REQUIRE(stage != "starting");  // the build reported at least once
+  REQUIRE(f == Approx(1.0));
+  REQUIRE(b.seconds() >= 0.0);
+  const std::shared_ptr<core::HssMatrix> H = b.result();
+  REQUIRE(H);
+  REQUIRE_FALSE(reps.built("hss-banded"));
+  reps.adopt("hss-banded", H);
+  REQUIRE(reps.built("hss-banded"));
+  REQUIRE(reps.hssMatrix("hss-banded") == H.get());
+  REQUIRE(reps.origin("hss-banded") == "built in-process (default options)");
+  // a dense-basis matrix cannot be installed as hss-banded, and only HSS names are accepted
+  const auto plain = std::make_shared<core::HssMatrix>(
+      core::buildHss(rig->B, app::RepresentationSet::defaultHssOptions("hss")));
+  REQUIRE_THROWS_WITH(reps.adopt("hss-banded", plain), Catch::Contains("hss-banded"));
+  REQUIRE(reps.hssMatrix("hss-banded") == H.get());  // unchanged after the refused adopt
+  REQUIRE_THROWS_WITH(app::BackgroundHssBuild(rig, "pca"), Catch::Contains("\"pca\""));
+  REQUIRE_THROWS_WITH(reps.adopt("csr", H), Catch::Contains("\"csr\""));
+}
+
+TEST_CASE("background_build: choosing an unbuilt HSS representation keeps the current one until the build is done",
+          "[app]") {
+  app::AppContext c;
+  c.session.openRig(core::Rig(*movingRig()), "moving");
+  c.evaluatorChanged = false;
+  REQUIRE(app::actionChooseRepresentation(c, "hss"));
+  REQUIRE(c.pendingBuild);
+  REQUIRE(c.session.representation() == "dense");  // still drawing the old one
+  REQUIRE(app::actionChooseRepresentation(c, "hss"));  // choosing it again does not start a second build
+  const auto t0 = std::chrono::steady_clock::now();
+  bool switched = false;
+  while (!switched) {
+    REQUIRE(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60));
+    switched = app::pollBackgroundBuild(c);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  REQUIRE_FALSE(c.pendingBuild);
+  REQUIRE(c.session.representation() == "hss");
+  REQUIRE(c.evaluatorChanged);
+  REQUIRE_THAT(c.ui.status, Catch::Contains("built in"));
+  REQUIRE(app::actionChooseRepresentation(c, "csr"));  // non-HSS names switch at once
+  REQUIRE(c.session.representation() == "csr");
+  REQUIRE_FALSE(c.pendingBuild);
+  // a build for a rig that was replaced meanwhile is dropped
+  REQUIRE(app::actionChooseRepresentation(c, "hss-banded"));
+  c.session.openRig(core::Rig(*movingRig()), "moving again");
+  REQUIRE_FALSE(app::pollBackgroundBuild(c));
+  REQUIRE_FALSE(c.pendingBuild);
+  REQUIRE(c.session.representation() == "dense");
+  REQUIRE_FALSE(c.session.representations().built("hss-banded"));
 }
