@@ -125,4 +125,34 @@ void HssMatrix::validate() const {
   }
 }
 
+std::vector<HssLevelStats> levelStats(const HssMatrix& H) {
+  std::vector<HssLevelStats> out(H.levels.size());
+  for (std::size_t l = 0; l < H.levels.size(); ++l) {
+    HssLevelStats& st = out[l];
+    st.level = static_cast<int>(l);
+    for (int id : H.levels[l]) {
+      const HssNode& n = H.nodes[static_cast<std::size_t>(id)];
+      ++st.nodes;
+      if (n.isLeaf()) {
+        ++st.leaves;
+        st.emptyLeaves += n.nCols == 0;
+      }
+      st.dFloats += n.D.size();
+      st.bFloats += n.B01.size() + n.B10.size();
+      st.uFloats += n.uBanded ? n.Ub.v.size() + n.Ub.tau.size() : n.U.size();
+      st.vFloats += n.vBanded ? n.Vb.v.size() + n.Vb.tau.size() : n.V.size();
+      st.bandedBases += static_cast<int>(n.uBanded) + static_cast<int>(n.vBanded);
+      st.avgKu += n.ku();
+      st.avgKv += n.kv();
+    }
+    if (l > 0 && st.nodes > 0) {
+      st.avgKu /= st.nodes;
+      st.avgKv /= st.nodes;
+    } else {
+      st.avgKu = st.avgKv = 0;  // the root has no bases
+    }
+  }
+  return out;
+}
+
 }  // namespace fplay::core

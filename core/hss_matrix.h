@@ -126,4 +126,18 @@ class HssMatrix {
   std::size_t arenaFloats_ = 0;
 };
 
+/// Per level of H: where its storage goes (facepack info on a .hss, docs/hss.md "Tree depth").
+struct HssLevelStats {
+  int level = 0;
+  int nodes = 0;
+  int leaves = 0;
+  int emptyLeaves = 0;           ///< leaves without columns (trees deeper than log2 T)
+  double avgKu = 0, avgKv = 0;   ///< mean rank of the nodes' row / column bases (non-root)
+  std::size_t dFloats = 0, uFloats = 0, vFloats = 0, bFloats = 0;  ///< D; U or banded U; V or banded V; B01 + B10
+  int bandedBases = 0;           ///< bases stored in banded Householder form
+  std::size_t floats() const { return dFloats + uFloats + vFloats + bFloats; }
+};
+/// One entry per level, root first. Σ floats()·4 + (|p| + |q|)·4 = storageBytes().
+std::vector<HssLevelStats> levelStats(const HssMatrix& H);
+
 }  // namespace fplay::core

@@ -1,11 +1,14 @@
-// cmd_info.cpp — `facepack info <rig> [--json]`: sizes, target kinds, density of B, jaw, identity and clips.
+// cmd_info.cpp — `facepack info <rig> [--json]`: sizes, target kinds, density of B, jaw, identity and clips;
+// `facepack info <blob.hss> [--json]`: header, options, fingerprint and the storage of each tree level.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "app/facepack/command_registry.h"
 #include "app/facepack/progress_bar.h"
+#include "core/hss_blob.h"
 #include "core/rig_io.h"
 
 namespace fplay::app {
@@ -72,7 +75,59 @@ nlohmann::json rigInfo(const core::Rig& rig) {
   return j;
 }
 
+/// `facepack info rig.hss`: the blob's header, options, rig fingerprint and where its storage goes per level.
+void runBlobInfo(const InfoOptions& o) {
+  const core::HssBlob b = core::loadHssBlob(o.input);  // validates everything (checksums, node table)
+  const core::HssMatrix& H = b.H;
+  const std::vector<core::HssLevelStats> st = core::levelStats(H);
+  const double payload = static_cast<double>(H.storageBytes());
+  const double dense = 4.0 * static_cast<double>(H.nRows) * static_cast<double>(H.nCols);
+  const double file = static_cast<double>(std::filesystem::file_size(o.input));
+  nlohmann::json j;
+  j["version"] = b.version;
+  j["rows"] = H.nRows;
+  j["cols"] = H.nCols;
+  j["fingerprint"] = {{"vertices", b.rig.nVertices}, {"targets", b.rig.nTargets}, {"hash", b.rig.hash}};
+  j["tau"] = H.tau;
+  j["banded"] = core::toString(b.options.banded);
+  j["reorder"] = core::toString(b.options.reorder.method);
+  j["weight_exponent"] = b.options.reorder.weightExponent;
+  j["levels"] = H.nLevels() - 1;
+  j["nodes"] = H.nodes.size();
+  j["payload_bytes"] = H.storageBytes();
+  j["file_bytes"] = static_cast<std::uint64_t>(file);
+  j["dense_bytes"] = static_cast<std::uint64_t>(dense);
+  nlohmann::json lv = nlohmann::json::array();
+  for (const auto& s : st)
+    lv.push_back({{"level", s.level}, {"nodes", s.nodes}, {"leaves", s.leaves}, {"leaves_without_columns", s.emptyLeaves},
+                  {"avg_ku", s.avgKu}, {"avg_kv", s.avgKv}, {"D_floats", s.dFloats}, {"U_floats", s.uFloats},
+                  {"V_floats", s.vFloats}, {"B_floats", s.bFloats}, {"banded_bases", s.bandedBases}});
+  j["per_level"] = lv;
+  if (o.json) {
+    std::printf("%s\n", j.dump(2).c_str());
+    return;
+  }
+  std::printf("blob           %s (.hss version %u)\n", o.input.c_str(), b.version);
+  std::printf("made for       V = %u vertices, T = %u targets, rig hash %016llx\n", b.rig.nVertices, b.rig.nTargets,
+              static_cast<unsigned long long>(b.rig.hash));
+  std::printf("options        tau %.1e, reorder %s (weight exponent %g), banded %s, %d levels, %zu nodes\n", H.tau,
+              core::toString(b.options.reorder.method).c_str(), b.options.reorder.weightExponent,
+              core::toString(b.options.banded).c_str(), H.nLevels() - 1, H.nodes.size());
+  std::printf("storage        %.2f MB = %.2f%% of dense %.2f MB (file %.2f MB with the node table)\n", payload / 1e6,
+              100.0 * payload / dense, dense / 1e6, file / 1e6);
+  std::printf("%5s %6s %7s %8s %8s %9s %9s %9s %9s %7s %7s\n", "level", "nodes", "leaves", "avg ku", "avg kv", "D MB",
+              "U MB", "V MB", "B MB", "% blob", "banded");
+  for (const auto& s : st)
+    std::printf("%5d %6d %7d %8.1f %8.1f %9.3f %9.3f %9.3f %9.3f %6.1f%% %7d\n", s.level, s.nodes, s.leaves, s.avgKu,
+                s.avgKv, 4e-6 * s.dFloats, 4e-6 * s.uFloats, 4e-6 * s.vFloats, 4e-6 * s.bFloats,
+                100.0 * 4.0 * static_cast<double>(s.floats()) / payload, s.bandedBases);
+  if (!st.empty() && st.back().emptyLeaves > 0)
+    std::printf("(%d of %d leaves hold rows only: the tree is deeper than log2 T, docs/hss.md \"Tree\")\n",
+                st.back().emptyLeaves, st.back().leaves);
+}
+
 void runInfo(const InfoOptions& o) {
+  if (std::filesystem::path(o.input).extension() == ".hss") return runBlobInfo(o);
   ProgressBar bar(o.quiet || o.json);
   const core::Rig rig = core::loadRig(o.input, bar.callback());
   bar.finish();
@@ -109,10 +164,10 @@ void runInfo(const InfoOptions& o) {
                 c.duration(), interpolationName(c.interpolation));
 }
 
-const RegisterCommand kInfo{"info", "Describe a rig: sizes, target kinds, density of B, jaw, identity, clips",
+const RegisterCommand kInfo{"info", "Describe a rig (sizes, target kinds, density of B, jaw, identity, clips) or a .hss blob (options, storage per level)",
                             [](CLI::App& sub) {
                               auto o = std::make_shared<InfoOptions>();
-                              sub.add_option("rig", o->input, "rig (.glb/.gltf or OBJ folder)")->required();
+                              sub.add_option("rig", o->input, "rig (.glb/.gltf or OBJ folder) or .hss blob")->required();
                               sub.add_flag("--json", o->json, "machine-readable output");
                               sub.add_flag("-q,--quiet", o->quiet, "no progress bar");
                               sub.callback([o] { runInfo(*o); });

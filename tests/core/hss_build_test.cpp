@@ -230,3 +230,32 @@ TEST_CASE("hss_build: deterministic and reports progress and timings", "[core]")
   REQUIRE(H1.arenaFloats() == H2.arenaFloats());
   REQUIRE(std::equal(H1.arena(), H1.arena() + H1.arenaFloats(), H2.arena()));
 }
+
+TEST_CASE("hss_build: levelStats accounts for every stored float, level by level", "[core]") {
+  const auto banded = GENERATE(core::BandedMode::None, core::BandedMode::All);
+  const Eigen::MatrixXf B = test::localizedTargets(200, 5, 8);
+  const core::HssMatrix H = core::buildHss(B, plainOptions(1e-3f, banded, 5));  // 27 leaves without columns
+  const std::vector<core::HssLevelStats> st = core::levelStats(H);
+  REQUIRE(st.size() == 6);
+  std::size_t floats = 0;
+  int banded_ = 0;
+  for (int l = 0; l < 6; ++l) {
+    CAPTURE(l);
+    REQUIRE(st[static_cast<std::size_t>(l)].level == l);
+    REQUIRE(st[static_cast<std::size_t>(l)].nodes == (1 << l));
+    floats += st[static_cast<std::size_t>(l)].floats();
+    banded_ += st[static_cast<std::size_t>(l)].bandedBases;
+  }
+  REQUIRE(st[5].leaves == 32);
+  REQUIRE(st[5].emptyLeaves == 27);
+  REQUIRE(st[0].leaves == 0);
+  REQUIRE(st[0].avgKu == 0.0);
+  REQUIRE(st[5].avgKu > 0.0);
+  std::size_t d = 0;
+  for (int id : H.levels[5]) d += static_cast<std::size_t>(H.nodes[static_cast<std::size_t>(id)].nRows) *
+                                  static_cast<std::size_t>(H.nodes[static_cast<std::size_t>(id)].nCols);
+  REQUIRE(st[5].dFloats == d);
+  REQUIRE(st[4].dFloats == 0);  // D only at the leaves
+  REQUIRE(floats * sizeof(float) + (H.p.size() + H.q.size()) * sizeof(std::int32_t) == H.storageBytes());
+  REQUIRE((banded_ > 0) == (banded == core::BandedMode::All));
+}

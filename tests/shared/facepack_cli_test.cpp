@@ -81,6 +81,32 @@ TEST_CASE("facepack_cli: import ICT (jaw fitted by default) with a Live Link cli
   REQUIRE(csv.code == 0);
   const auto j2 = nlohmann::json::parse(facepack("info \"" + dir + "/two.glb\" --json", dir).out);
   REQUIRE(j2["clips"].size() == 2);
+
+  // info on a .hss blob: header, options, and the storage of each level adding up to the payload
+  const Result comp = facepack("compress \"" + dir + "/ict.glb\" --banded all -q -o \"" + dir + "/ict.hss\"", dir);
+  INFO(comp.err);
+  REQUIRE(comp.code == 0);
+  const Result bi = facepack("info \"" + dir + "/ict.hss\" --json", dir);
+  INFO(bi.err);
+  REQUIRE(bi.code == 0);
+  const auto jb = nlohmann::json::parse(bi.out);
+  REQUIRE(jb["fingerprint"]["vertices"] == 26719);
+  REQUIRE(jb["fingerprint"]["targets"] == 57);
+  REQUIRE(jb["banded"] == "all");
+  REQUIRE(jb["reorder"] == "kl");
+  REQUIRE(jb["levels"] == 10);  // default depth for banded bases: leaves of ~16 vertices
+  REQUIRE(jb["per_level"].size() == 11);
+  std::uint64_t floats = 0;
+  for (const auto& l : jb["per_level"])
+    floats += l["D_floats"].get<std::uint64_t>() + l["U_floats"].get<std::uint64_t>() +
+              l["V_floats"].get<std::uint64_t>() + l["B_floats"].get<std::uint64_t>();
+  REQUIRE(4 * floats + 4ull * (26719 + 57) == jb["payload_bytes"].get<std::uint64_t>());
+  REQUIRE(jb["payload_bytes"].get<std::uint64_t>() < jb["file_bytes"].get<std::uint64_t>());
+  REQUIRE(jb["per_level"][10]["leaves_without_columns"].get<int>() > 0);
+  const Result bt = facepack("info \"" + dir + "/ict.hss\"", dir);
+  REQUIRE(bt.code == 0);
+  REQUIRE(bt.out.find("% of dense") != std::string::npos);
+  REQUIRE(bt.out.find("hold rows only") != std::string::npos);
 }
 
 TEST_CASE("facepack_cli: bad input exits nonzero with a message naming the file and the value", "[shared]") {
