@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 
 #include "core/error.h"
@@ -137,6 +138,23 @@ CudaFrameEvaluator::CudaFrameEvaluator(const core::Rig& rig, const core::Blendsh
       throw InvalidInput("CudaFrameEvaluator: " + name + " matrix: expected " + std::to_string(3 * V) + " x " +
                          std::to_string(T) + ", got " + std::to_string(m.hss->nRows()) + " x " +
                          std::to_string(m.hss->nCols()));
+  }
+  // Self-check before first use: the device product must match the CPU operator (the reference its kernels are
+  // tested against) on a fixed, fully populated w. A mismatch is an error, so --device auto falls back to the CPU.
+  {
+    Eigen::VectorXf w(T);
+    for (int j = 0; j < T; ++j) w[j] = 0.3f + 0.6f * std::abs(std::sin(1.3f * static_cast<float>(j) + 0.2f));
+    Eigen::VectorXf cpu(3 * static_cast<Eigen::Index>(V)), dev(3 * static_cast<Eigen::Index>(V));
+    M.apply(w.data(), cpu.data());
+    if (m.dense)
+      m.dense->applyHost(w.data(), dev.data());
+    else
+      m.hss->applyHost(w.data(), dev.data());
+    const double ref = cpu.cast<double>().norm();
+    const double err = (dev.cast<double>() - cpu.cast<double>()).norm() / std::max(ref, 1e-30);
+    if (!(err <= 1e-4))
+      throw std::runtime_error("CudaFrameEvaluator: self-check: the device " + name + " product differs from the CPU's by " +
+                               std::to_string(err) + " (relative; expected <= 1e-4)");
   }
   m.frame = std::make_unique<gpu::FrameGpu>(rig);
   m.hW = gpu::PinnedBuffer<float>(static_cast<std::size_t>(std::max(T, 1)));
