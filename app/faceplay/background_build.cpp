@@ -2,6 +2,7 @@
 #include "app/faceplay/background_build.h"
 
 #include <chrono>
+#include <condition_variable>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -11,6 +12,19 @@
 #include "core/hss_build.h"
 
 namespace fplay::app {
+
+namespace {
+std::mutex gLiveMutex;
+std::condition_variable gLiveDone;
+int gLive = 0;  ///< build threads still running
+}  // namespace
+
+int waitForBackgroundBuilds() {
+  std::unique_lock<std::mutex> lock(gLiveMutex);
+  const int running = gLive;
+  gLiveDone.wait(lock, [] { return gLive == 0; });
+  return running;
+}
 
 struct BackgroundHssBuild::State {
   mutable std::mutex m;
@@ -26,6 +40,10 @@ BackgroundHssBuild::BackgroundHssBuild(std::shared_ptr<const core::Rig> rig, con
     : s_(std::make_shared<State>()), rig_(std::move(rig)), name_(name) {
   const core::HssOptions o = RepresentationSet::defaultHssOptions(name);  // InvalidInput for other names
   if (!rig_) throw InvalidInput("background build: no rig");
+  {
+    const std::lock_guard<std::mutex> lock(gLiveMutex);
+    ++gLive;
+  }
   std::thread([s = s_, rig = rig_, o] {
     std::shared_ptr<core::HssMatrix> H;
     std::exception_ptr err;
@@ -38,11 +56,15 @@ BackgroundHssBuild::BackgroundHssBuild(std::shared_ptr<const core::Rig> rig, con
     } catch (...) {
       err = std::current_exception();
     }
-    const std::lock_guard<std::mutex> lock(s->m);
-    s->H = std::move(H);
-    s->error = err;
-    s->t1 = std::chrono::steady_clock::now();
-    s->done = true;
+    {
+      const std::lock_guard<std::mutex> lock(s->m);
+      s->H = std::move(H);
+      s->error = err;
+      s->t1 = std::chrono::steady_clock::now();
+      s->done = true;
+    }
+    const std::lock_guard<std::mutex> lock(gLiveMutex);
+    if (--gLive == 0) gLiveDone.notify_all();
   }).detach();
 }
 

@@ -3,6 +3,7 @@
 // hss, banded) and fraction. The window polls done() each frame and installs the result with
 // RepresentationSet::adopt(); a build whose rig was replaced meanwhile is dropped. Not cancellable (buildHss has
 // no cancellation point); destroying the handle does not wait: the thread owns the rig and its state until it ends.
+// The window calls waitForBackgroundBuilds() before it returns, so no build thread outlives the program's exit.
 #pragma once
 #include <memory>
 #include <string>
@@ -36,5 +37,9 @@ class BackgroundHssBuild {
   std::shared_ptr<const core::Rig> rig_;
   std::string name_;
 };
+
+/// Blocks until every build thread started by BackgroundHssBuild (dropped ones too) has ended; returns how many were
+/// still running when called.
+int waitForBackgroundBuilds();
 
 }  // namespace fplay::app

@@ -126,4 +126,6 @@ TEST_CASE("background_build: choosing an unbuilt HSS representation keeps the cu
   REQUIRE_FALSE(c.pendingBuild);
   REQUIRE(c.session.representation() == "dense");
   REQUIRE_FALSE(c.session.representations().built("hss-banded"));
+  app::waitForBackgroundBuilds();  // the dropped build's thread has ended after this
+  REQUIRE(app::waitForBackgroundBuilds() == 0);
 }
