@@ -13,7 +13,7 @@
 #include <thread>
 
 #include "core/error.h"
-#include "bench/bench_paths.h"
+#include "bench/bench_inputs.h"
 #include "core/file_io.h"
 #include "core/hss_build.h"
 #include "core/report.h"

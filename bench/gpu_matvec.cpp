@@ -22,7 +22,7 @@
 #include <cublas_v2.h>
 #endif
 
-#include "bench/bench_paths.h"
+#include "bench/bench_inputs.h"
 #include "core/file_io.h"
 #include "core/hss_build.h"
 #include "core/hss_operator.h"

@@ -91,95 +91,61 @@ __device__ __forceinline__ float rowDot(const float* __restrict__ M, long long l
   return a0 + a1;
 }
 
-/// Up-sweep of one level: g_k = V_kᵀ (leaf: (Q w)(c_k), inner: [g_a; g_b]). Dynamic shared: vRows floats.
-__global__ void upLevelKernel(const GNode* __restrict__ nodes, const int* __restrict__ ids,
-                              const float* __restrict__ arena, const float* __restrict__ w,
-                              const int* __restrict__ q, float* __restrict__ g) {
+// Node-per-block kernels for the nodes whose basis is banded (the launch plan sends only those here): the basis is
+// applied in shared memory one reflector after the other; the dense parts of such a node (couplings, D) follow.
+
+/// Up-sweep, banded V_k: g_k = V_kᵀ (leaf: (Q w)(c_k), inner: [g_a; g_b]). Dynamic shared: vRows floats.
+__global__ void upBandedKernel(const GNode* __restrict__ nodes, const int* __restrict__ ids,
+                               const float* __restrict__ arena, const float* __restrict__ w,
+                               const int* __restrict__ q, float* __restrict__ g) {
   extern __shared__ float sh[];
   __shared__ float red[32];
   const GNode n = nodes[ids[blockIdx.x]];
-  if (!(n.flags & kHasV)) return;
   const int m = n.vRows;
   const bool leaf = n.gChild < 0;
   for (int i = threadIdx.x; i < m; i += blockDim.x) sh[i] = leaf ? w[q[n.col0 + i]] : g[n.gChild + i];
   __syncthreads();
-  if (n.flags & kVBanded) {
-    bandedApplyTShared(m, n.kv, arena + n.V, arena + n.Vtau, sh, red);
-    for (int j = threadIdx.x; j < n.kv; j += blockDim.x) g[n.gOff + j] = sh[j];
-    return;
-  }
-  // one warp per output column j of V (column-major: column j is contiguous)
-  const int lane = threadIdx.x & 31, warp = threadIdx.x >> 5, nw = blockDim.x >> 5;
-  const float* V = arena + n.V;
-  for (int j = warp; j < n.kv; j += nw) {
-    const float* col = V + static_cast<long long>(j) * m;
-    float s = 0.0f;
-    for (int i = lane; i < m; i += 32) s = fmaf(__ldg(col + i), sh[i], s);
-    for (int o = 16; o > 0; o >>= 1) s += __shfl_xor_sync(0xffffffffu, s, o);
-    if (lane == 0) g[n.gOff + j] = s;
-  }
+  bandedApplyTShared(m, n.kv, arena + n.V, arena + n.Vtau, sh, red);
+  for (int j = threadIdx.x; j < n.kv; j += blockDim.x) g[n.gOff + j] = sh[j];
 }
 
-/// Down-sweep of one level of inner nodes: [f_a; f_b] = U_p f_p + [B01 g_b; B10 g_a]. Dynamic shared: uRows... see
-/// launch (max over the level of max(mu, ku) + kvA + kvB floats).
-__global__ void downLevelKernel(const GNode* __restrict__ nodes, const int* __restrict__ ids,
-                                const float* __restrict__ arena, const float* __restrict__ g, float* __restrict__ f) {
+/// Down-sweep, banded U_p: [f_a; f_b] = G_p f_p + [B01 g_b; B10 g_a]. Dynamic shared: mu + kvA + kvB floats.
+__global__ void downBandedKernel(const GNode* __restrict__ nodes, const int* __restrict__ ids,
+                                 const float* __restrict__ arena, const float* __restrict__ g, float* __restrict__ f) {
   extern __shared__ float sh[];
   __shared__ float red[32];
   const GNode n = nodes[ids[blockIdx.x]];
   const int mu = n.kuA + n.kuB;
-  if (mu == 0) return;
-  const bool hasU = n.flags & kHasU, banded = n.flags & kUBanded;
-  float* y = sh;                                  // banded: mu floats; dense: f_p (ku floats)
-  float* ga = sh + (banded ? mu : max(n.ku, 0));  // kvA floats, then g_b (kvB floats)
+  float* y = sh;       // mu floats: [f_p; 0] → G f_p
+  float* ga = y + mu;  // kvA floats, then g_b (kvB floats)
   float* gb = ga + n.kvA;
-  const int kIn = banded ? mu : (hasU ? n.ku : 0);
-  for (int i = threadIdx.x; i < kIn; i += blockDim.x)
-    y[i] = banded ? (i < n.ku ? f[n.fOff + i] : 0.0f) : f[n.fOff + i];
+  for (int i = threadIdx.x; i < mu; i += blockDim.x) y[i] = i < n.ku ? f[n.fOff + i] : 0.0f;
   for (int i = threadIdx.x; i < n.kvA + n.kvB; i += blockDim.x) ga[i] = g[n.gChild + i];  // [g_a; g_b] adjacent
   __syncthreads();
-  if (hasU && banded) bandedApplyShared(mu, n.ku, arena + n.U, arena + n.Utau, y, red);
-  const float* U = arena + n.U;
-  const float* B01 = arena + n.B01;
-  const float* B10 = arena + n.B10;
-  for (int r = threadIdx.x; r < mu; r += blockDim.x) {
-    float acc = 0.0f;
-    if (hasU) acc = banded ? y[r] : rowDot(U, mu, r, n.ku, y);
-    if (r < n.kuA) {
-      if (n.kvB > 0) acc += rowDot(B01, n.kuA, r, n.kvB, gb);
-    } else if (n.kvA > 0) {
-      acc += rowDot(B10, n.kuB, r - n.kuA, n.kvA, ga);
-    }
-    f[n.fChild + r] = acc;
-  }
+  bandedApplyShared(mu, n.ku, arena + n.U, arena + n.Utau, y, red);
+  for (int r = threadIdx.x; r < mu; r += blockDim.x)
+    f[n.fChild + r] = y[r] + (r < n.kuA ? rowDot(arena + n.B01, n.kuA, r, n.kvB, gb)
+                                        : rowDot(arena + n.B10, n.kuB, r - n.kuA, n.kvA, ga));
 }
 
-/// Leaves: out(P r_k) = base(P r_k) + D_k (Q w)(c_k) + U_k f_k. Dynamic shared: max(uRows, ku) + nCols floats.
-__global__ void leafKernel(const GNode* __restrict__ nodes, const int* __restrict__ ids,
-                           const float* __restrict__ arena, const float* __restrict__ w, const int* __restrict__ q,
-                           const int* __restrict__ p, const float* __restrict__ f, const float* __restrict__ base,
-                           float* __restrict__ out) {
+/// Leaves with a banded U_k: out(P r_k) = base(P r_k) + D_k (Q w)(c_k) + G_k f_k. Dynamic shared: uRows + nCols.
+__global__ void leafBandedKernel(const GNode* __restrict__ nodes, const int* __restrict__ ids,
+                                 const float* __restrict__ arena, const float* __restrict__ w,
+                                 const int* __restrict__ q, const int* __restrict__ p, const float* __restrict__ f,
+                                 const float* __restrict__ base, float* __restrict__ out) {
   extern __shared__ float sh[];
   __shared__ float red[32];
   const GNode n = nodes[ids[blockIdx.x]];
   const int m = n.nRows;
-  const bool hasU = n.flags & kHasU, banded = n.flags & kUBanded;
-  float* y = sh;                                       // banded: uRows floats; dense: f_k (ku floats)
-  float* xk = sh + (banded ? n.uRows : max(n.ku, 0));  // (Q w)(c_k)
-  const int kIn = !hasU ? 0 : (banded ? n.uRows : n.ku);
-  for (int i = threadIdx.x; i < kIn; i += blockDim.x)
-    y[i] = banded ? (i < n.ku ? f[n.fOff + i] : 0.0f) : f[n.fOff + i];
+  float* y = sh;             // uRows (= nRows) floats: [f_k; 0] → G f_k
+  float* xk = y + n.uRows;   // (Q w)(c_k)
+  for (int i = threadIdx.x; i < n.uRows; i += blockDim.x) y[i] = i < n.ku ? f[n.fOff + i] : 0.0f;
   for (int j = threadIdx.x; j < n.nCols; j += blockDim.x) xk[j] = w[q[n.col0 + j]];
   __syncthreads();
-  if (hasU && banded) bandedApplyShared(n.uRows, n.ku, arena + n.U, arena + n.Utau, y, red);
-  const float* U = arena + n.U;
-  const float* D = arena + n.D;
+  bandedApplyShared(n.uRows, n.ku, arena + n.U, arena + n.Utau, y, red);
   for (int r = threadIdx.x; r < m; r += blockDim.x) {
-    float acc = 0.0f;
-    if (hasU) acc = banded ? y[r] : rowDot(U, m, r, n.ku, y);
-    if (n.nCols > 0) acc += rowDot(D, m, r, n.nCols, xk);
-    const int v = n.row0 / 3 + r / 3;
-    const long long o = 3LL * p[v] + r % 3;
+    const float acc = y[r] + rowDot(arena + n.D, m, r, n.nCols, xk);
+    const long long o = 3LL * p[n.row0 / 3 + r / 3] + r % 3;
     out[o] = base ? base[o] + acc : acc;
   }
 }
@@ -349,19 +315,19 @@ struct HssGpu::Impl {
           upTiledKernel<<<L.count, kTileThreads, 0, stream>>>(it, nodes, arena, dW, q, g);
           break;
         case Launch::UpBanded:
-          upLevelKernel<<<L.count, L.threads, L.shared, stream>>>(nodes, id, arena, dW, q, g);
+          upBandedKernel<<<L.count, L.threads, L.shared, stream>>>(nodes, id, arena, dW, q, g);
           break;
         case Launch::DownTiled:
           downTiledKernel<<<L.count, kTileThreads, 0, stream>>>(it, nodes, arena, g, f);
           break;
         case Launch::DownBanded:
-          downLevelKernel<<<L.count, L.threads, L.shared, stream>>>(nodes, id, arena, g, f);
+          downBandedKernel<<<L.count, L.threads, L.shared, stream>>>(nodes, id, arena, g, f);
           break;
         case Launch::LeafTiled:
           leafTiledKernel<<<L.count, kTileThreads, 0, stream>>>(it, nodes, arena, dW, q, p, f, dBase, dOut);
           break;
         case Launch::LeafBanded:
-          leafKernel<<<L.count, L.threads, L.shared, stream>>>(nodes, id, arena, dW, q, p, f, dBase, dOut);
+          leafBandedKernel<<<L.count, L.threads, L.shared, stream>>>(nodes, id, arena, dW, q, p, f, dBase, dOut);
           break;
       }
       FPLAY_CUDA_CHECK_LAUNCH();
@@ -503,9 +469,9 @@ HssGpu::HssGpu(const core::HssMatrix& H, bool expandBanded) : impl_(std::make_un
   }
   if (maxShared > 48 * 1024) {
     const int bytes = static_cast<int>(maxShared);
-    FPLAY_CUDA_CHECK(cudaFuncSetAttribute(upLevelKernel, cudaFuncAttributeMaxDynamicSharedMemorySize, bytes));
-    FPLAY_CUDA_CHECK(cudaFuncSetAttribute(downLevelKernel, cudaFuncAttributeMaxDynamicSharedMemorySize, bytes));
-    FPLAY_CUDA_CHECK(cudaFuncSetAttribute(leafKernel, cudaFuncAttributeMaxDynamicSharedMemorySize, bytes));
+    FPLAY_CUDA_CHECK(cudaFuncSetAttribute(upBandedKernel, cudaFuncAttributeMaxDynamicSharedMemorySize, bytes));
+    FPLAY_CUDA_CHECK(cudaFuncSetAttribute(downBandedKernel, cudaFuncAttributeMaxDynamicSharedMemorySize, bytes));
+    FPLAY_CUDA_CHECK(cudaFuncSetAttribute(leafBandedKernel, cudaFuncAttributeMaxDynamicSharedMemorySize, bytes));
   }
   FPLAY_CUDA_CHECK(cudaStreamCreateWithFlags(&s.stream, cudaStreamNonBlocking));
   auto upload = [&](auto*& dst, const auto* src, std::size_t count) {

@@ -1,4 +1,4 @@
-// bench_paths.h — where the benchmarks find their default inputs.
+// bench_inputs.h — the benchmarks' default inputs: the extracted ICT folder and the paper-scale synthetic rig.
 #pragma once
 #include <chrono>
 #include <cstdio>
