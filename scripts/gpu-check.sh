@@ -22,4 +22,14 @@ grep -E "tests passed|Failed|FAILED|SKIPPED|Not Run" "$OUT/ctest.log" | head -30
 if ((bench)); then
   build/device/bench/fplay_bench_gpu_matvec --json "$OUT/gpu_matvec.json" "$@" 2>&1 | tee "$OUT/gpu_matvec.log"
 fi
+# Out-of-bounds and race checks of every GPU test (compute-sanitizer ships with the CUDA toolkit there).
+san=$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2>/dev/null || true)
+if [[ -n $san ]]; then
+  for tool in memcheck racecheck; do
+    timeout 120 "$san" --tool "$tool" --error-exitcode 9 build/device/tests/gpu/fplay_tests_gpu >"$OUT/sanitizer-$tool.log" 2>&1
+    echo "compute-sanitizer $tool: exit $? ($(grep -c 'ERROR SUMMARY: 0 errors' "$OUT/sanitizer-$tool.log") clean summaries)"
+  done
+else
+  echo "compute-sanitizer: not found"
+fi
 exit $rc
