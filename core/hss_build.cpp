@@ -189,6 +189,17 @@ Eigen::MatrixXd colsOutside(const Eigen::MatrixXd& X, int c0, int nc) {
   return Y;
 }
 
+/// fn(i) for i in [0, n) over the OpenMP team, one item at a time (dynamic schedule). Once `cancel` is set the
+/// remaining items are skipped; nothing throws for it inside the region: the caller polls throwIfCancelled after.
+template <class F>
+void parallelItems(int n, const CancelToken* cancel, F&& fn) {
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int i = 0; i < n; ++i) {
+    if (cancel && cancel->cancelled()) continue;
+    fn(i);
+  }
+}
+
 int floorLog2(int n) {
   int L = 0;
   while (L < 30 && (2 << L) <= n) ++L;
@@ -216,7 +227,7 @@ void checkInput(const Eigen::MatrixXf& B, const HssOptions& o) {
 // ---- [compression] --------------------------------------------------------------------------------------------
 
 HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Progress& progress,
-                   HssBuildTimings* timings) {
+                   HssBuildTimings* timings, const CancelToken* cancel) {
   checkInput(B, options);
   HssBuildTimings tm;
   const int V = static_cast<int>(B.rows() / 3), T = static_cast<int>(B.cols());
@@ -233,7 +244,7 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
   if (options.reorder.method != ReorderMethod::None) {
     ReorderOptions ro = options.reorder;
     if (ro.levels < 0) ro.levels = L;
-    Reordering r = reorder(blockNorms(B), ro, progress);
+    Reordering r = reorder(blockNorms(B), ro, progress, cancel);
     H.p = std::move(r.p);
     H.q = std::move(r.q);
   } else {
@@ -247,6 +258,7 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
   tm.reorderSeconds = secondsSince(t0);
 
   // HSS
+  throwIfCancelled(cancel, "hss");
   t0 = Clock::now();
   report(progress, "hss", 0.0);
   Eigen::MatrixXf A(3 * V, T);  // permuted B
@@ -268,11 +280,11 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
   }
 
   for (int l = L; l >= 1; --l) {
+    throwIfCancelled(cancel, "hss");
     const std::vector<int>& lev = H.levels[static_cast<std::size_t>(l)];
     const int nl = static_cast<int>(lev.size());
     // U side
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int i = 0; i < nl; ++i) {
+    parallelItems(nl, cancel, [&](int i) {
       const int id = lev[static_cast<std::size_t>(i)];
       const HssNode& n = node(id);
       Work& w = work(id);
@@ -288,10 +300,10 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
         w.U = leftBasis(colsOutside(S, n.col0, n.nCols), tau, w.du);
         w.Ut = w.U.transpose() * S;
       }
-    }
+    });
+    throwIfCancelled(cancel, "hss");
     // V side
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int i = 0; i < nl; ++i) {
+    parallelItems(nl, cancel, [&](int i) {
       const int id = lev[static_cast<std::size_t>(i)];
       const HssNode& n = node(id);
       Work& w = work(id);
@@ -327,15 +339,15 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
         w.Vhat.topRows(na.nCols).noalias() = a.Vhat * w.V.topRows(ka);
         w.Vhat.bottomRows(n.nCols - na.nCols).noalias() = b.Vhat * w.V.bottomRows(kb);
       }
-    }
+    });
+    throwIfCancelled(cancel, "hss");
     // couplings of the parents (level l-1): B01 = Ũ_a(:, c_b) V̂_b, B10 = Ũ_b(:, c_a) V̂_a
     const std::vector<int>& up = H.levels[static_cast<std::size_t>(l) - 1];
     const int nu = static_cast<int>(up.size());
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int i = 0; i < nu; ++i) {
+    parallelItems(nu, cancel, [&](int i) {
       const int id = up[static_cast<std::size_t>(i)];
       const HssNode& n = node(id);
-      if (n.isLeaf()) continue;
+      if (n.isLeaf()) return;
       const HssNode& na = node(n.child[0]);
       const HssNode& nb = node(n.child[1]);
       Work& w = work(id);
@@ -343,7 +355,8 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
       const Work& b = work(n.child[1]);
       w.B01 = a.Ut.middleCols(nb.col0, nb.nCols) * b.Vhat;
       w.B10 = b.Ut.middleCols(na.col0, na.nCols) * a.Vhat;
-    }
+    });
+    throwIfCancelled(cancel, "hss");
     // children of level l are done: free their projections
     if (l < L)
       for (int id : H.levels[static_cast<std::size_t>(l) + 1]) {
@@ -376,13 +389,13 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
   if (options.banded != BandedMode::None) {
     report(progress, "banded", 0.0);
     for (int l = L; l >= 1; --l) {
+      throwIfCancelled(cancel, "banded");
       const std::vector<int>& lev = H.levels[static_cast<std::size_t>(l)];
       const int nl = static_cast<int>(lev.size());
-#pragma omp parallel for schedule(dynamic, 1)
-      for (int i = 0; i < nl; ++i) {
+      parallelItems(nl, cancel, [&](int i) {
         const int id = lev[static_cast<std::size_t>(i)];
         const HssNode& n = node(id);
-        if (options.banded == BandedMode::TransferOnly && n.isLeaf()) continue;
+        if (options.banded == BandedMode::TransferOnly && n.isLeaf()) return;
         Work& w = work(id);
         if (w.U.cols() > 0) {
           w.Uf = bandedHouseholder(w.U.cast<float>());
@@ -392,15 +405,15 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
           w.Vf = bandedHouseholder(w.V.cast<float>());
           w.vBanded = true;
         }
-      }
+      });
+      throwIfCancelled(cancel, "banded");
       // absorb C into the parents (sequential per parent: two children share one parent)
       const std::vector<int>& up = H.levels[static_cast<std::size_t>(l) - 1];
       const int nu = static_cast<int>(up.size());
-#pragma omp parallel for schedule(dynamic, 1)
-      for (int i = 0; i < nu; ++i) {
+      parallelItems(nu, cancel, [&](int i) {
         const int pid = up[static_cast<std::size_t>(i)];
         const HssNode& pn = node(pid);
-        if (pn.isLeaf()) continue;
+        if (pn.isLeaf()) return;
         Work& p = work(pid);
         const Work& a = work(pn.child[0]);
         const Work& b = work(pn.child[1]);
@@ -425,7 +438,8 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
           p.B01 = p.B01 * C.transpose();
           if (p.V.size()) p.V.bottomRows(b.V.cols()) = C * p.V.bottomRows(b.V.cols());
         }
-      }
+      });
+      throwIfCancelled(cancel, "banded");
       report(progress, "banded", static_cast<double>(L - l + 1) / static_cast<double>(L));
     }
   }

@@ -45,9 +45,13 @@ struct HssBuildTimings {
   int maxDropped = 0;             ///< most singular values dropped by any one compression
 };
 
-/// Builds PHQ ≈ B. B: 3V x T (finite, else InvalidInput). Deterministic.
+/// Builds PHQ ≈ B. B: 3V x T (finite, else InvalidInput). Deterministic. `cancel` (optional) is polled by the
+/// reordering (reorder.h), between tree levels of the HSS and banded stages and before each node's work inside a
+/// level; a cancelled build throws Cancelled naming the stage ("reorder", "hss", "banded"), never from inside an
+/// OpenMP region. An uncancelled build is the same with or without a token.
 HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options = HssOptions(),
-                   const Progress& progress = Progress(), HssBuildTimings* timings = nullptr);
+                   const Progress& progress = Progress(), HssBuildTimings* timings = nullptr,
+                   const CancelToken* cancel = nullptr);
 
 BandedMode parseBandedMode(const std::string& name);  ///< "none" | "all" | "transfer"
 std::string toString(BandedMode m);

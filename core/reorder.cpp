@@ -254,8 +254,10 @@ double klPass(const MapCM& Ab, const Eigen::MatrixXf& At, std::vector<std::uint8
 }
 
 // KL refinement of the input-order split (side 0 = the first splitPoint(n) items), up to maxPasses passes; a pass
-// is kept only when the exact cut decreases.
-void klBisect(const MapCM& Ab, int maxPasses, std::vector<std::uint8_t>& rs, std::vector<std::uint8_t>& cs) {
+// is kept only when the exact cut decreases. Stops between passes once `cancel` is set (runs inside OpenMP tasks:
+// never throws for it; the caller does, after the parallel region).
+void klBisect(const MapCM& Ab, int maxPasses, const CancelToken* cancel, std::vector<std::uint8_t>& rs,
+              std::vector<std::uint8_t>& cs) {
   const int nr = static_cast<int>(Ab.rows()), nc = static_cast<int>(Ab.cols());
   rs.assign(static_cast<std::size_t>(nr), 1);
   cs.assign(static_cast<std::size_t>(nc), 1);
@@ -265,6 +267,7 @@ void klBisect(const MapCM& Ab, int maxPasses, std::vector<std::uint8_t>& rs, std
   const Eigen::MatrixXf At = Ab.transpose();
   double cut = bisectionCut(Ab, rs, cs);
   for (int pass = 0; pass < maxPasses && cut > 0.0; ++pass) {
+    if (cancel && cancel->cancelled()) break;
     const std::vector<std::uint8_t> rs0 = rs, cs0 = cs;
     if (klPass(Ab, At, rs, cs) <= 0.0) break;
     const double after = bisectionCut(Ab, rs, cs);
@@ -286,17 +289,20 @@ struct Driver {
   std::vector<int>& p;
   std::vector<int>& q;
   const Progress& progress;
+  const CancelToken* cancel;
   double totalWork, doneWork = 0.0;
 
-  // Ab: the block of rows p[r0 .. r0+nr) and columns q[c0 .. c0+nc) (already in that local order).
+  // Ab: the block of rows p[r0 .. r0+nr) and columns q[c0 .. c0+nc) (already in that local order). Runs inside the
+  // OpenMP region: a cancelled run returns early (reorder() throws after the region).
   void run(const MapCM& Ab, int r0, int c0, int depth) {
     const int nr = static_cast<int>(Ab.rows()), nc = static_cast<int>(Ab.cols());
     if (depth >= levels || (nr <= 1 && nc <= 1)) return;
+    if (cancel && cancel->cancelled()) return;
     std::vector<std::uint8_t> rs, cs;
     if (opt.method == ReorderMethod::Metis)
       detail::metisBisect(Ab, opt.seed, rs, cs);
     else
-      klBisect(Ab, opt.maxPasses, rs, cs);
+      klBisect(Ab, opt.maxPasses, cancel, rs, cs);
     // Stable partition: side-0 items first, each side in its previous relative order.
     std::vector<int> lr, lc;  // local indices in new order
     lr.reserve(static_cast<std::size_t>(nr));
@@ -344,7 +350,8 @@ struct Driver {
 
 }  // namespace
 
-Reordering reorder(const Eigen::MatrixXf& A, const ReorderOptions& options, const Progress& progress) {
+Reordering reorder(const Eigen::MatrixXf& A, const ReorderOptions& options, const Progress& progress,
+                   const CancelToken* cancel) {
   checkWeights(A, "reorder");
   checkLevels(options.levels, "reorder", true);
   if (options.maxPasses < 0)
@@ -356,8 +363,9 @@ Reordering reorder(const Eigen::MatrixXf& A, const ReorderOptions& options, cons
     o.weightExponent = 1.0f;
     // scalar pow of positive entries only: Eigen's packet pow goes through log(0) and raises FE_DIVBYZERO
     const float e = options.weightExponent;
-    return reorder(A.unaryExpr([e](float a) { return a > 0.0f ? std::pow(a, e) : 0.0f; }), o, progress);
+    return reorder(A.unaryExpr([e](float a) { return a > 0.0f ? std::pow(a, e) : 0.0f; }), o, progress, cancel);
   }
+  throwIfCancelled(cancel, "reorder");
   const int V = static_cast<int>(A.rows()), T = static_cast<int>(A.cols());
   const int levels = options.levels < 0 ? hssLevels(V, T) : options.levels;
   Reordering out;
@@ -368,10 +376,11 @@ Reordering reorder(const Eigen::MatrixXf& A, const ReorderOptions& options, cons
   out.crossingBefore = crossingWeight(A, out.p, out.q, levels);
   if (options.method != ReorderMethod::None && V > 0 && T > 0) {
     const double total = std::max(1.0, 2.0 * V * static_cast<double>(T));
-    Driver d{options, levels, out.p, out.q, progress, total};
+    Driver d{options, levels, out.p, out.q, progress, cancel, total};
 #pragma omp parallel
 #pragma omp single
     d.run(A, 0, 0, 0);
+    throwIfCancelled(cancel, "reorder");
   }
   report(progress, "reorder", 1.0);
   out.crossingAfter = crossingWeight(A, out.p, out.q, levels);

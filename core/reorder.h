@@ -51,9 +51,10 @@ double crossingWeight(const Eigen::MatrixXf& A, const std::vector<int>& p, const
 /// Reorders A (V x T block norms). Deterministic for given options (independent of the OpenMP thread count: the
 /// two halves of each bisection recurse as OpenMP tasks). `progress` calls are serialized but may come from
 /// OpenMP worker threads. Cost per KL pass O(n_r n_c) per block, < 2VT per pass over the whole recursion
-/// (docs/hss-reorder.md).
+/// (docs/hss-reorder.md). `cancel` (optional) is polled before every bisection and between KL passes; once it is
+/// set the remaining bisections are skipped and reorder throws Cancelled("reorder") after its parallel region.
 Reordering reorder(const Eigen::MatrixXf& A, const ReorderOptions& options = ReorderOptions(),
-                   const Progress& progress = Progress());
+                   const Progress& progress = Progress(), const CancelToken* cancel = nullptr);
 
 ReorderMethod parseReorderMethod(const std::string& name);  ///< "none" | "kl" | "metis"; else InvalidInput listing them
 std::string toString(ReorderMethod m);

@@ -1,12 +1,15 @@
 // hss_build_test.cpp — buildHss (core/hss_build.h): exactness at τ = 0, the documented error bound (docs/hss.md),
 // tree structure, banded modes and input validation.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "core/error.h"
 #include "core/hss_build.h"
 #include "core/hss_to_dense.h"
+#include "core/progress.h"
 #include "hss_test_matrices.h"
 
 using namespace fplay;
@@ -258,4 +261,49 @@ TEST_CASE("hss_build: levelStats accounts for every stored float, level by level
   REQUIRE(st[4].dFloats == 0);  // D only at the leaves
   REQUIRE(floats * sizeof(float) + (H.p.size() + H.q.size()) * sizeof(std::int32_t) == H.storageBytes());
   REQUIRE((banded_ > 0) == (banded == core::BandedMode::All));
+}
+
+namespace {
+bool sameHss(const core::HssMatrix& a, const core::HssMatrix& b) {
+  if (a.p != b.p || a.q != b.q || a.nodes.size() != b.nodes.size() || a.levels != b.levels) return false;
+  if (a.arenaFloats() != b.arenaFloats() || !std::equal(a.arena(), a.arena() + a.arenaFloats(), b.arena())) return false;
+  for (std::size_t k = 0; k < a.nodes.size(); ++k) {
+    const core::HssNode &x = a.nodes[k], &y = b.nodes[k];
+    if (x.row0 != y.row0 || x.nRows != y.nRows || x.col0 != y.col0 || x.nCols != y.nCols || x.ku() != y.ku() ||
+        x.kv() != y.kv() || x.uBanded != y.uBanded || x.vBanded != y.vBanded || x.D.offset != y.D.offset)
+      return false;
+  }
+  return true;
+}
+}  // namespace
+
+TEST_CASE("hss_build: a cancelled build throws Cancelled at the next safe point; an uncancelled token changes nothing",
+          "[core]") {
+  const Eigen::MatrixXf B = test::localizedTargets(300, 40, 6);
+  core::HssOptions o = plainOptions(1e-3f, core::BandedMode::All, 4);
+  o.reorder.method = core::ReorderMethod::KernighanLin;
+
+  core::CancelToken before;
+  before.cancel();
+  REQUIRE_THROWS_WITH(core::buildHss(B, o, {}, nullptr, &before), Catch::Contains("cancelled during reorder"));
+  REQUIRE_THROWS_WITH(core::buildHss(B, plainOptions(1e-3f), {}, nullptr, &before), Catch::Contains("cancelled during hss"));
+
+  // cancelled from a progress report: the build stops before its next report (no level runs after the token is set)
+  for (const std::string stage : {"hss", "banded"}) {
+    CAPTURE(stage);
+    core::CancelToken token;
+    int after = 0;
+    const auto cancelAt = [&](const std::string& s, double f) {
+      if (token.cancelled()) ++after;
+      if (s == stage && f == 0.0) token.cancel();
+    };
+    REQUIRE_THROWS_WITH(core::buildHss(B, o, cancelAt, nullptr, &token), Catch::Contains("cancelled during " + stage));
+    CHECK(token.cancelled());
+    CHECK(after == 0);
+  }
+
+  core::CancelToken idle;
+  const core::HssMatrix a = core::buildHss(B, o, {}, nullptr, &idle), b = core::buildHss(B, o);
+  REQUIRE(a.arenaFloats() > 0);
+  CHECK(sameHss(a, b));
 }

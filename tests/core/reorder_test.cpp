@@ -1,6 +1,8 @@
 // reorder_test.cpp — recursive row–column bisection (core/reorder.h): crossing weight against a brute-force
 // reference, hidden block structure recovered by KL and METIS, valid permutations, determinism, validation.
 #include <catch2/catch.hpp>
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -9,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/hss_build.h"
+#include "core/progress.h"
 #include "core/reorder.h"
 #include "core/reorder_metis.h"
 
@@ -276,4 +279,44 @@ TEST_CASE("reorder: rejects bad input", "[core]") {
   CHECK(core::parseReorderMethod("metis") == core::ReorderMethod::Metis);
   CHECK(core::toString(core::parseReorderMethod("kl")) == "kl");
   REQUIRE_THROWS_WITH(core::blockNorms(Eigen::MatrixXf::Zero(4, 2)), Catch::Contains("a multiple of 3), got 4"));
+}
+
+TEST_CASE("reorder: a cancelled reordering throws Cancelled promptly; an uncancelled token changes nothing", "[core]") {
+  const Eigen::MatrixXf A = randomSparse(700, 60, 0.3, 13);
+  const auto method = GENERATE(core::ReorderMethod::KernighanLin, core::ReorderMethod::Metis);
+  CAPTURE(core::toString(method));
+  core::ReorderOptions o;
+  o.method = method;
+  o.levels = 5;  // 31 bisections
+
+  core::CancelToken before;
+  before.cancel();
+  int calls = 0;
+  REQUIRE_THROWS_AS(core::reorder(A, o, [&](const std::string&, double) { ++calls; }, &before), core::Cancelled);
+  CHECK(calls == 0);
+  REQUIRE_THROWS_WITH(core::reorder(A, o, {}, &before), Catch::Contains("cancelled during reorder"));
+
+  // cancelled from the first progress report (one bisection done): only bisections already running on other
+  // threads may still finish and report; none starts after the token is set
+  core::CancelToken during;
+  int after = -1;
+  REQUIRE_THROWS_AS(core::reorder(A, o,
+                                  [&](const std::string&, double) {
+                                    if (after >= 0) ++after;
+                                    if (!during.cancelled()) {
+                                      during.cancel();
+                                      after = 0;
+                                    }
+                                  },
+                                  &during),
+                    core::Cancelled);
+  CHECK(after >= 0);
+  CHECK(after < omp_get_max_threads());
+
+  core::CancelToken idle;
+  const core::Reordering a = core::reorder(A, o, {}, &idle), b = core::reorder(A, o);
+  CHECK(a.p == b.p);
+  CHECK(a.q == b.q);
+  CHECK(a.crossingAfter == b.crossingAfter);
+  CHECK(a.crossingBefore == b.crossingBefore);
 }
