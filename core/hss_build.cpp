@@ -28,14 +28,10 @@ namespace fplay::core {
 
 // ---- [options] ------------------------------------------------------------------------------------------------
 
-int hssLeafVertices(BandedMode banded) { return banded == BandedMode::All ? 16 : 256; }
+int hssLeafVertices(BandedMode banded) { return banded == BandedMode::All ? kBandedLeafVertices : kDenseLeafVertices; }
 
 int hssLevels(int nVertices, int nTargets, BandedMode banded) {
-  if (nVertices < 2 || nTargets < 2) return 0;
-  const int leaf = hssLeafVertices(banded);
-  int L = 0;
-  while (L < 30 && (static_cast<long long>(leaf) << (L + 1)) <= nVertices) ++L;  // floor(log2(V / leaf))
-  return std::max(L, 1);
+  return defaultTreeLevels(nVertices, nTargets, hssLeafVertices(banded));
 }
 
 BandedMode parseBandedMode(const std::string& name) {
@@ -124,41 +120,12 @@ Eigen::MatrixXd leftBasisSparseRows(const Eigen::MatrixXd& X, double tau, Discar
 
 // ---- [tree] ---------------------------------------------------------------------------------------------------
 
-/// Balanced tree in breadth-first order (levels contiguous, siblings adjacent), splits by splitPoint().
+/// H's nodes and levels from the balanced cluster tree of its 3V x T rows and columns (whole vertices).
 void makeTree(HssMatrix& H, int L) {
-  H.nodes.clear();
-  H.levels.assign(static_cast<std::size_t>(L) + 1, {});
-  HssNode root;
-  root.row0 = 0;
-  root.nRows = H.nRows;
-  root.col0 = 0;
-  root.nCols = H.nCols;
-  H.nodes.push_back(root);
-  H.levels[0].push_back(0);
-  for (int l = 0; l < L; ++l) {
-    for (int id : H.levels[static_cast<std::size_t>(l)]) {
-      const HssNode n = H.nodes[static_cast<std::size_t>(id)];
-      const int nv0 = splitPoint(n.nRows / 3), nc0 = splitPoint(n.nCols);
-      HssNode a, b;
-      a.parent = b.parent = id;
-      a.level = b.level = l + 1;
-      a.row0 = n.row0;
-      a.nRows = 3 * nv0;
-      b.row0 = n.row0 + a.nRows;
-      b.nRows = n.nRows - a.nRows;
-      a.col0 = n.col0;
-      a.nCols = nc0;
-      b.col0 = n.col0 + nc0;
-      b.nCols = n.nCols - nc0;
-      const int ia = static_cast<int>(H.nodes.size());
-      H.nodes[static_cast<std::size_t>(id)].child[0] = ia;
-      H.nodes[static_cast<std::size_t>(id)].child[1] = ia + 1;
-      H.nodes.push_back(a);
-      H.nodes.push_back(b);
-      H.levels[static_cast<std::size_t>(l) + 1].push_back(ia);
-      H.levels[static_cast<std::size_t>(l) + 1].push_back(ia + 1);
-    }
-  }
+  const ClusterTree tree = ClusterTree::balanced(H.nRows, H.nCols, L, 3);
+  H.nodes.assign(static_cast<std::size_t>(tree.nNodes()), HssNode());
+  for (int id = 0; id < tree.nNodes(); ++id) static_cast<ClusterNode&>(H.nodes[static_cast<std::size_t>(id)]) = tree.node(id);
+  H.levels = tree.levels();
 }
 
 /// Generators of one node while building (double precision; written to the arena at the end).

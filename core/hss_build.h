@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "core/cluster_tree.h"
 #include "core/hss_matrix.h"
 #include "core/progress.h"
 #include "core/reorder.h"
@@ -23,16 +24,14 @@ struct HssOptions {
   ReorderOptions reorder;           ///< reordering applied first (method None keeps the input order)
 };
 
-/// Default tree depth. Leaves are row blocks of about `leafVertices` vertices, L = floor(log2(V / leafVertices)),
-/// 1 <= L with 2^L <= V (0 when V < 2 or T < 2). Columns are split alongside the rows while they last; below
-/// floor(log2 T) levels a node's columns run out and its leaves hold rows only (D_k is |r_k| x 0): the lower
-/// levels then compress the row space alone, as nested bases of every target.
-///   dense bases (None, TransferOnly): leafVertices = 256 — fastest matvec (fewest nodes at full bandwidth)
-///   banded bases (All):               leafVertices = 16  — smallest storage (a banded basis costs n(m − n), so
-///                                     short leaf blocks pay off)
+/// Default tree depth for a banded mode: defaultTreeLevels(V, T, hssLeafVertices(banded)) (cluster_tree.h), i.e.
+/// leaves of about hssLeafVertices vertices, 1 <= L with 2^L <= V (0 when V < 2 or T < 2). Columns are split
+/// alongside the rows while they last; below floor(log2 T) levels a node's columns run out and its leaves hold rows
+/// only (D_k is |r_k| x 0): the lower levels then compress the row space alone, as nested bases of every target.
 /// Measured on ICT-FaceKit and the paper-scale synthetic rig: docs/hss.md, "Tree depth".
 int hssLevels(int nVertices, int nTargets, BandedMode banded = BandedMode::None);
-/// Vertices per leaf that hssLevels aims for in each mode.
+/// Vertices per leaf that hssLevels aims for: kDenseLeafVertices = 256 for dense bases (None, TransferOnly: fastest
+/// matvec), kBandedLeafVertices = 16 for banded bases (All: smallest storage).
 int hssLeafVertices(BandedMode banded);
 
 struct HssBuildTimings {

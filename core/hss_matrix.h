@@ -3,10 +3,10 @@
 //   B ≈ P · H · Q        P: vertex permutation (3x3 identity blocks), Q: column permutation
 //   (Q w)_j = w[q[j]]    (P y) rows of original vertex p[i] = rows of permuted vertex i of y
 //
-// Tree: a binary tree whose leaves partition the permuted rows into consecutive row blocks r_k (whole vertices,
-// i.e. multiples of 3 rows) and the permuted columns into the same number of column blocks c_k. Block (r_k, c_k)
-// plays the diagonal. Every node k covers r_k / c_k = the union of its children's ranges. Each node has 0 or 2
-// children.
+// Tree: the cluster tree of cluster_tree.h over the permuted scalar rows (rowsPerItem 3: whole vertices) and
+// columns: its leaves partition the rows into consecutive row blocks r_k and the columns into the same number of
+// column blocks c_k; block (r_k, c_k) plays the diagonal. Every node k covers r_k / c_k = the union of its children's
+// ranges. Each node has 0 or 2 children. An HssNode is its ClusterNode plus the generators.
 //
 // Generators (the paper's notation, which stacks Chandrasekaran's R_a;R_b into the parent's U and W_a;W_b into V):
 //   leaf k:   D   = H(r_k, c_k)                      |r_k| x |c_k|
@@ -40,6 +40,8 @@
 #include <memory>
 #include <vector>
 
+#include "core/cluster_tree.h"
+
 namespace fplay::core {
 
 /// A dense column-major block in the arena: rows x cols floats starting at arena()[offset].
@@ -61,15 +63,10 @@ struct BandedBlock {
   bool empty() const { return n == 0; }
 };
 
-/// One node of H. Leaves use D, U, V; inner nodes use B01, B10, U, V. A basis is dense (U / V) or banded
-/// (Ub / Vb): uBanded / vBanded say which.
-struct HssNode {
-  int child[2] = {-1, -1};
-  int parent = -1;
-  int level = 0;            ///< root = 0
-  int row0 = 0, nRows = 0;  ///< scalar rows of the permuted matrix (row0 and nRows are multiples of 3)
-  int col0 = 0, nCols = 0;  ///< permuted columns
-
+/// One node of H: its place in the cluster tree (child, parent, level; row0 / nRows: scalar rows of the permuted
+/// matrix, multiples of 3; col0 / nCols: permuted columns) and its generators. Leaves use D, U, V; inner nodes use
+/// B01, B10, U, V. A basis is dense (U / V) or banded (Ub / Vb): uBanded / vBanded say which.
+struct HssNode : ClusterNode {
   Block D;                  ///< leaf: nRows x nCols
   Block U;                  ///< leaf: nRows x ku; inner: (ku_a + ku_b) x ku; root: empty
   Block V;                  ///< leaf: nCols x kv; inner: (kv_a + kv_b) x kv; root: empty
@@ -78,7 +75,6 @@ struct HssNode {
   BandedBlock Ub, Vb;       ///< banded replacements of U / V
   bool uBanded = false, vBanded = false;
 
-  bool isLeaf() const { return child[0] < 0; }
   int ku() const { return uBanded ? Ub.n : U.cols; }  ///< rank of this node's row basis
   int kv() const { return vBanded ? Vb.n : V.cols; }  ///< rank of this node's column basis
 };

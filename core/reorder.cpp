@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "core/cluster_tree.h"
 #include "core/error.h"
-#include "core/hss_build.h"
 #include "core/reorder_metis.h"
 
 namespace fplay::core {
@@ -68,10 +68,13 @@ void checkLevels(int levels, const char* fn, bool allowDefault) {
                        "0..30, got " + std::to_string(levels));
 }
 
-double crossingRec(const Eigen::MatrixXf& A, const std::vector<int>& p, const std::vector<int>& q, int r0, int nr,
-                   int c0, int nc, int depth, int levels) {
-  if (depth >= levels || (nr <= 1 && nc <= 1)) return 0.0;
-  const int h = splitPoint(nr), w = splitPoint(nc);
+// Σ over the inner nodes of the subtree at `id` of the crossing weight of the node's split (in the order p, q).
+double crossingRec(const Eigen::MatrixXf& A, const std::vector<int>& p, const std::vector<int>& q,
+                   const ClusterTree& tree, int id) {
+  const ClusterNode& n = tree.node(id);
+  if (n.isLeaf()) return 0.0;
+  const ClusterNode& first = tree.node(n.child[0]);
+  const int r0 = n.row0, nr = n.nRows, c0 = n.col0, nc = n.nCols, h = first.nRows, w = first.nCols;
   double e = 0.0;
   for (int c = c0 + w; c < c0 + nc; ++c) {  // A(R1, C2)
     const float* col = A.data() + static_cast<Eigen::Index>(q[static_cast<std::size_t>(c)]) * A.rows();
@@ -81,8 +84,11 @@ double crossingRec(const Eigen::MatrixXf& A, const std::vector<int>& p, const st
     const float* col = A.data() + static_cast<Eigen::Index>(q[static_cast<std::size_t>(c)]) * A.rows();
     for (int r = r0 + h; r < r0 + nr; ++r) e += std::fabs(col[p[static_cast<std::size_t>(r)]]);
   }
-  return e + crossingRec(A, p, q, r0, h, c0, w, depth + 1, levels) +
-         crossingRec(A, p, q, r0 + h, nr - h, c0 + w, nc - w, depth + 1, levels);
+  return e + crossingRec(A, p, q, tree, n.child[0]) + crossingRec(A, p, q, tree, n.child[1]);
+}
+
+ClusterTree bisectionTree(const Eigen::MatrixXf& A, int levels) {
+  return ClusterTree::balanced(static_cast<int>(A.rows()), static_cast<int>(A.cols()), levels);
 }
 
 }  // namespace
@@ -91,7 +97,7 @@ double crossingWeight(const Eigen::MatrixXf& A, const std::vector<int>& p, const
   checkPermutation(p, A.rows(), "crossingWeight", "p");
   checkPermutation(q, A.cols(), "crossingWeight", "q");
   checkLevels(levels, "crossingWeight", false);
-  return crossingRec(A, p, q, 0, static_cast<int>(A.rows()), 0, static_cast<int>(A.cols()), 0, levels);
+  return crossingRec(A, p, q, bisectionTree(A, levels), 0);
 }
 
 ReorderMethod parseReorderMethod(const std::string& name) {
@@ -129,6 +135,9 @@ std::string toString(ReorderMethod m) {
 namespace {
 
 constexpr float kNegInf = -std::numeric_limits<float>::infinity();
+/// A bisection whose block has more entries than this hands its children to OpenMP tasks (smaller ones recurse in
+/// the current task: a task costs more than bisecting a small block).
+constexpr double kTaskMinEntries = 65536.0;
 
 // Argmax of gain[i] over the unlocked items i on each side (ties → lowest index).
 class MaxTracker {
@@ -285,19 +294,21 @@ void klBisect(const MapCM& Ab, int maxPasses, const CancelToken* cancel, std::ve
 
 struct Driver {
   const ReorderOptions& opt;
-  int levels;
+  const ClusterTree& tree;
   std::vector<int>& p;
   std::vector<int>& q;
   const Progress& progress;
   const CancelToken* cancel;
   double totalWork, doneWork = 0.0;
 
-  // Ab: the block of rows p[r0 .. r0+nr) and columns q[c0 .. c0+nc) (already in that local order). Runs inside the
-  // OpenMP region: a cancelled run returns early (reorder() throws after the region).
-  void run(const MapCM& Ab, int r0, int c0, int depth) {
-    const int nr = static_cast<int>(Ab.rows()), nc = static_cast<int>(Ab.cols());
-    if (depth >= levels || (nr <= 1 && nc <= 1)) return;
+  // Bisects inner node `id`: Ab is its block, rows p[row0 .. row0+nRows) and columns q[col0 .. col0+nCols) (already
+  // in that local order); its children get the first tree.child(id, 0)'s sizes. Runs inside the OpenMP region: a
+  // cancelled run returns early (reorder() throws after the region).
+  void run(const MapCM& Ab, int id) {
+    const ClusterNode& n = tree.node(id);
+    if (n.isLeaf()) return;
     if (cancel && cancel->cancelled()) return;
+    const int nr = n.nRows, nc = n.nCols, r0 = n.row0, c0 = n.col0;
     std::vector<std::uint8_t> rs, cs;
     if (opt.method == ReorderMethod::Metis)
       detail::metisBisect(Ab, opt.seed, rs, cs);
@@ -313,7 +324,8 @@ struct Driver {
       for (int c = 0; c < nc; ++c)
         if (cs[static_cast<std::size_t>(c)] == s) lc.push_back(c);
     }
-    const int h = splitPoint(nr), w = splitPoint(nc);
+    const ClusterNode& first = tree.node(n.child[0]);
+    const int h = first.nRows, w = first.nCols;
     FPLAY_ASSERT(static_cast<int>(std::count(rs.begin(), rs.end(), 0)) == h, "bisection must keep splitPoint(n_r) rows on side 0");
     FPLAY_ASSERT(static_cast<int>(std::count(cs.begin(), cs.end(), 0)) == w, "bisection must keep splitPoint(n_c) columns on side 0");
     {
@@ -327,21 +339,23 @@ struct Driver {
       doneWork += static_cast<double>(nr) * nc;
       report(progress, "reorder", std::min(1.0, doneWork / totalWork));
     }
-    if (depth + 1 >= levels) return;
     // The two children are independent and write disjoint ranges of p and q: OpenMP tasks (the result does not
     // depend on the thread count). Small blocks stay in the current task.
-    const bool big = static_cast<double>(nr) * nc > 65536.0;
+    const bool big = static_cast<double>(nr) * nc > kTaskMinEntries;
     for (int s = 0; s < 2; ++s) {
-#pragma omp task default(shared) firstprivate(s) if (big)
+      const int cid = n.child[s];
+      if (tree.node(cid).isLeaf()) continue;
+#pragma omp task default(shared) firstprivate(cid) if (big)
       {
-        const int a = s ? h : 0, na = s ? nr - h : h, b = s ? w : 0, nb = s ? nc - w : w;
+        const ClusterNode& c = tree.node(cid);
+        const int a = c.row0 - r0, na = c.nRows, b = c.col0 - c0, nb = c.nCols;
         Eigen::MatrixXf child(na, nb);
         for (int j = 0; j < nb; ++j) {
           const float* src = Ab.data() + static_cast<Eigen::Index>(lc[static_cast<std::size_t>(b + j)]) * Ab.outerStride();
           float* dst = child.data() + static_cast<Eigen::Index>(j) * na;
           for (int i = 0; i < na; ++i) dst[i] = src[lr[static_cast<std::size_t>(a + i)]];
         }
-        run(child, r0 + a, c0 + b, depth + 1);
+        run(child, cid);
       }
     }
 #pragma omp taskwait
@@ -367,23 +381,23 @@ Reordering reorder(const Eigen::MatrixXf& A, const ReorderOptions& options, cons
   }
   throwIfCancelled(cancel, "reorder");
   const int V = static_cast<int>(A.rows()), T = static_cast<int>(A.cols());
-  const int levels = options.levels < 0 ? hssLevels(V, T) : options.levels;
+  const ClusterTree tree = bisectionTree(A, options.levels < 0 ? defaultTreeLevels(V, T) : options.levels);
   Reordering out;
   out.p.resize(static_cast<std::size_t>(V));
   out.q.resize(static_cast<std::size_t>(T));
   for (int i = 0; i < V; ++i) out.p[static_cast<std::size_t>(i)] = i;
   for (int j = 0; j < T; ++j) out.q[static_cast<std::size_t>(j)] = j;
-  out.crossingBefore = crossingWeight(A, out.p, out.q, levels);
+  out.crossingBefore = crossingRec(A, out.p, out.q, tree, 0);
   if (options.method != ReorderMethod::None && V > 0 && T > 0) {
     const double total = std::max(1.0, 2.0 * V * static_cast<double>(T));
-    Driver d{options, levels, out.p, out.q, progress, cancel, total};
+    Driver d{options, tree, out.p, out.q, progress, cancel, total};
 #pragma omp parallel
 #pragma omp single
-    d.run(A, 0, 0, 0);
+    d.run(A, 0);
     throwIfCancelled(cancel, "reorder");
   }
   report(progress, "reorder", 1.0);
-  out.crossingAfter = crossingWeight(A, out.p, out.q, levels);
+  out.crossingAfter = crossingRec(A, out.p, out.q, tree, 0);
   if (out.crossingAfter > out.crossingBefore) {  // each bisection only improves its own level; never return worse
     std::iota(out.p.begin(), out.p.end(), 0);
     std::iota(out.q.begin(), out.q.end(), 0);

@@ -4,7 +4,9 @@
 // permutation q by recursive simultaneous bisection. Each bisection splits the current rows R and columns C into
 // equal halves R = R1 ⊔ R2, C = C1 ⊔ C2 minimizing the crossing weight
 //   E = Σ |A(R1, C2)| + Σ |A(R2, C1)|
-// then recurses into the diagonal blocks (R1, C1) and (R2, C2), down to `levels` levels (the HSS tree depth).
+// then recurses into the diagonal blocks (R1, C1) and (R2, C2), down to `levels` levels (the HSS tree depth). The
+// bisections are the inner nodes of ClusterTree::balanced(V, T, levels) (cluster_tree.h): its split rule
+// splitPoint fixes |R1| and |C1|, the reordering chooses which rows and columns go there.
 // Methods: Kernighan–Lin generalized to one set of rows and columns (row–row or column–column swaps only, lazy
 // gain ordering, best-prefix rule) and METIS (multilevel balanced min-cut on the bipartite row–column graph).
 #pragma once
@@ -12,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cluster_tree.h"
 #include "core/progress.h"
 
 namespace fplay::core {
@@ -20,7 +23,7 @@ enum class ReorderMethod { None, KernighanLin, Metis };
 
 struct ReorderOptions {
   ReorderMethod method = ReorderMethod::KernighanLin;
-  int levels = -1;     ///< bisection depth; -1 = the HSS depth hssLevels(V, T) (hss_build.h)
+  int levels = -1;     ///< bisection depth; -1 = defaultTreeLevels(V, T) (cluster_tree.h: leaves of ~256 vertices)
   int maxPasses = 8;   ///< KL passes per bisection (stops early when a pass gains nothing)
   unsigned seed = 1;   ///< deterministic tie-breaking / METIS seed
   /// Edge weights are A(v,j)^weightExponent; 1 = the paper's |a|. crossingBefore/After are reported for these
@@ -34,12 +37,6 @@ struct Reordering {
   double crossingBefore = 0.0;  ///< Σ over all bisection levels of E in the input order (same tree split)
   double crossingAfter = 0.0;   ///< same, after reordering
 };
-
-/// The one split rule shared by reorder(), crossingWeight() and the HSS tree (hss_build.cpp): a range of n items
-/// (vertices of a node's row range, or columns of its column range) splits into a first half (child(0)) of
-/// splitPoint(n) = floor(n / 2) items and a second half (child(1)) of n - splitPoint(n) items. Recursing this on
-/// rows and columns independently for `levels` levels gives the 2^levels leaf blocks (r_k, c_k).
-inline int splitPoint(int n) { return n / 2; }
 
 /// A(v,j) = ‖B(3v..3v+2, j)‖: V x T. B is 3V x T.
 Eigen::MatrixXf blockNorms(const Eigen::MatrixXf& B);

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "core/reorder.h"
+#include "core/cluster_tree.h"
 
 namespace fplay::core::detail {
 
