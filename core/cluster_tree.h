@@ -57,8 +57,8 @@ class ClusterTree {
 
   int nNodes() const { return static_cast<int>(nodes_.size()); }
   const ClusterNode& node(int id) const { return nodes_[static_cast<std::size_t>(id)]; }
-  /// Node id of child i (0 or 1) of node id; -1 for a leaf.
-  int child(int id, int i) const { return node(id).child[i]; }
+  /// Child i (0 or 1) of inner node id.
+  const ClusterNode& child(int id, int i) const { return node(node(id).child[i]); }
   const ClusterNode& root() const { return nodes_.front(); }
   /// Depth + 1 (a single leaf: 1).
   int nLevels() const { return static_cast<int>(levels_.size()); }
@@ -81,7 +81,9 @@ class ClusterTree {
 template <class F>
 void forEachNode(const std::vector<int>& ids, const CancelToken* cancel, F&& fn) {
   const int n = static_cast<int>(ids.size());
+#ifdef _OPENMP  // also included by translation units built without OpenMP (nvcc's gpu/): those never call it
 #pragma omp parallel for schedule(dynamic, 1)
+#endif
   for (int i = 0; i < n; ++i) {
     if (cancel && cancel->cancelled()) continue;
     fn(ids[static_cast<std::size_t>(i)]);

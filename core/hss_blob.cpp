@@ -168,8 +168,7 @@ void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& 
     throw InvalidInput(path + ": fingerprint: expected V=" + std::to_string(H.nRows / 3) + ", T=" +
                        std::to_string(H.nCols) + " (the HssMatrix's), got V=" + std::to_string(rig.nVertices) +
                        ", T=" + std::to_string(rig.nTargets));
-  bool anyBanded = false;
-  for (const HssNode& n : H.nodes) anyBanded = anyBanded || n.uBanded || n.vBanded;
+  const bool anyBanded = H.anyBanded();
 
   // Section sizes and offsets.
   std::size_t size[kSections] = {H.p.size() * 4, H.q.size() * 4, H.nodes.size() * kNodeRecord, H.arenaFloats() * 4};
@@ -400,7 +399,6 @@ HssBlob loadHssBlob(const std::string& path) {
   // node table
   blob.H.nodes.resize(nNodes);
   Reader nr(base + off[2], static_cast<std::size_t>(sz[2]));
-  bool anyBanded = false;
   for (std::uint32_t k = 0; k < nNodes; ++k) {
     HssNode& n = blob.H.nodes[k];
     n.child[0] = nr.i32();
@@ -417,7 +415,6 @@ HssBlob loadHssBlob(const std::string& path) {
       throw fail("inconsistent node table: node " + std::to_string(k) + ": unknown flags " + std::to_string(nf));
     n.uBanded = nf & kNodeUBanded;
     n.vBanded = nf & kNodeVBanded;
-    anyBanded = anyBanded || n.uBanded || n.vBanded;
     n.D = nr.block();
     n.U = nr.block();
     n.V = nr.block();
@@ -432,11 +429,11 @@ HssBlob loadHssBlob(const std::string& path) {
       throw fail("inconsistent node table: node 0 (root): expected parent -1 and level 0, got parent " +
                  std::to_string(n.parent) + " and level " + std::to_string(n.level));
     if (k > 0 && (n.parent < 0 || static_cast<std::uint32_t>(n.parent) >= k ||
-                  blob.H.nodes[static_cast<std::size_t>(n.parent)].level + 1 != n.level))
+                  blob.H.node(n.parent).level + 1 != n.level))
       throw fail("inconsistent node table: node " + std::to_string(k) + ": parent " + std::to_string(n.parent) +
                  " must precede it and sit one level up");
   }
-  if (anyBanded != static_cast<bool>(flags & kFlagBanded))
+  if (blob.H.anyBanded() != static_cast<bool>(flags & kFlagBanded))
     throw fail("inconsistent node table: header banded flag does not match the nodes");
   blob.H.levels.assign(nLevels, {});
   for (std::uint32_t k = 0; k < nNodes; ++k)

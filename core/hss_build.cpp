@@ -124,7 +124,7 @@ Eigen::MatrixXd leftBasisSparseRows(const Eigen::MatrixXd& X, double tau, Discar
 void makeTree(HssMatrix& H, int L) {
   const ClusterTree tree = ClusterTree::balanced(H.nRows, H.nCols, L, 3);
   H.nodes.assign(static_cast<std::size_t>(tree.nNodes()), HssNode());
-  for (int id = 0; id < tree.nNodes(); ++id) static_cast<ClusterNode&>(H.nodes[static_cast<std::size_t>(id)]) = tree.node(id);
+  for (int id = 0; id < tree.nNodes(); ++id) static_cast<ClusterNode&>(H.node(id)) = tree.node(id);
   H.levels = tree.levels();
 }
 
@@ -238,7 +238,7 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
   makeTree(H, L);
   const int nn = static_cast<int>(H.nodes.size());
   std::vector<Work> W(static_cast<std::size_t>(nn));
-  auto node = [&](int id) -> const HssNode& { return H.nodes[static_cast<std::size_t>(id)]; };
+  auto node = [&](int id) -> const HssNode& { return H.node(id); };
   auto work = [&](int id) -> Work& { return W[static_cast<std::size_t>(id)]; };
 
   for (int id : H.levels[static_cast<std::size_t>(L)]) {  // leaf D blocks
@@ -423,7 +423,7 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
   H.reserveArena(total);
   for (int id = 0; id < nn; ++id) {
     Work& w = work(id);
-    HssNode& n = H.nodes[static_cast<std::size_t>(id)];
+    HssNode& n = H.node(id);
     const bool isRoot = id == 0;
     if (n.isLeaf()) n.D = H.append(w.D);
     if (!isRoot) {

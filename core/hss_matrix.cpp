@@ -41,6 +41,12 @@ void HssMatrix::adoptArena(std::shared_ptr<const void> keepAlive, const float* d
   arenaFloats_ = nFloats;
 }
 
+bool HssMatrix::anyBanded() const {
+  for (const HssNode& n : nodes)
+    if (n.uBanded || n.vBanded) return true;
+  return false;
+}
+
 std::size_t HssMatrix::storageBytes() const {
   std::size_t floats = 0;
   for (const HssNode& n : nodes) {
@@ -131,7 +137,7 @@ std::vector<HssLevelStats> levelStats(const HssMatrix& H) {
     HssLevelStats& st = out[l];
     st.level = static_cast<int>(l);
     for (int id : H.levels[l]) {
-      const HssNode& n = H.nodes[static_cast<std::size_t>(id)];
+      const HssNode& n = H.node(id);
       ++st.nodes;
       if (n.isLeaf()) {
         ++st.leaves;

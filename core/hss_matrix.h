@@ -93,6 +93,12 @@ class HssMatrix {
 
   const HssNode& root() const { return nodes[0]; }
   int nLevels() const { return static_cast<int>(levels.size()); }
+  const HssNode& node(int id) const { return nodes[static_cast<std::size_t>(id)]; }
+  HssNode& node(int id) { return nodes[static_cast<std::size_t>(id)]; }
+  /// Child i (0 or 1) of inner node id.
+  const HssNode& child(int id, int i) const { return node(node(id).child[i]); }
+  /// Whether any node's U or V is stored in banded Householder form.
+  bool anyBanded() const;
 
   // ---- arena ------------------------------------------------------------------------------------------------
   const float* arena() const { return arena_; }

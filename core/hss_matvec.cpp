@@ -32,7 +32,7 @@ constexpr int kCutLevel = 4;
 
 void basisApply(const HssMatrix& H, int node, char which, const float* X, int ldx, int k, float* Y, int ldy,
                 bool accumulate) {
-  const HssNode& n = H.nodes[static_cast<std::size_t>(node)];
+  const HssNode& n = H.node(node);
   if (!isBanded(n, which)) {
     const Block& b = denseBasis(n, which);
     if (b.rows == 0 || k == 0) return;
@@ -72,7 +72,7 @@ void basisApply(const HssMatrix& H, int node, char which, const float* X, int ld
 
 void basisApplyT(const HssMatrix& H, int node, char which, const float* X, int ldx, int k, float* Y, int ldy,
                  bool accumulate) {
-  const HssNode& n = H.nodes[static_cast<std::size_t>(node)];
+  const HssNode& n = H.node(node);
   if (!isBanded(n, which)) {
     const Block& b = denseBasis(n, which);
     if (b.cols == 0 || k == 0) return;
@@ -107,7 +107,7 @@ void basisApplyT(const HssMatrix& H, int node, char which, const float* X, int l
 }
 
 Eigen::MatrixXf basisDense(const HssMatrix& H, int node, char which) {
-  const HssNode& n = H.nodes[static_cast<std::size_t>(node)];
+  const HssNode& n = H.node(node);
   if (!isBanded(n, which)) return H.map(denseBasis(n, which));
   const BandedBlock& b = bandedBasis(n, which);
   Eigen::MatrixXf I = Eigen::MatrixXf::Identity(b.n, b.n);
@@ -130,8 +130,8 @@ HssSweepPlan makeSweepPlan(const HssMatrix& H) {
       plan.maxLeafRows = std::max(plan.maxLeafRows, n.nRows);
       continue;
     }
-    const HssNode& a = H.nodes[static_cast<std::size_t>(n.child[0])];
-    const HssNode& b = H.nodes[static_cast<std::size_t>(n.child[1])];
+    const HssNode& a = H.node(n.child[0]);
+    const HssNode& b = H.node(n.child[1]);
     plan.gOffset[static_cast<std::size_t>(n.child[0])] = g;
     plan.gOffset[static_cast<std::size_t>(n.child[1])] = g + a.kv();
     g += a.kv() + b.kv();
@@ -167,7 +167,7 @@ struct SweepCtx {
 };
 
 void upNode(const SweepCtx& c, int id) {
-  const HssNode& n = c.H.nodes[static_cast<std::size_t>(id)];
+  const HssNode& n = c.H.node(id);
   if (n.parent < 0 || n.kv() == 0) return;
   float* gk = c.g + c.plan.gOffset[static_cast<std::size_t>(id)];
   if (n.isLeaf())
@@ -177,7 +177,7 @@ void upNode(const SweepCtx& c, int id) {
 }
 
 void upSubtree(const SweepCtx& c, int id) {
-  const HssNode& n = c.H.nodes[static_cast<std::size_t>(id)];
+  const HssNode& n = c.H.node(id);
   if (!n.isLeaf()) {
     upSubtree(c, n.child[0]);
     upSubtree(c, n.child[1]);
@@ -188,11 +188,11 @@ void upSubtree(const SweepCtx& c, int id) {
 void downNode(const SweepCtx& c, int id, std::vector<float>& scratch) {
   const HssMatrix& H = c.H;
   const int k = c.k, ldf = c.ldf, ldg = c.ldg;
-  const HssNode& n = H.nodes[static_cast<std::size_t>(id)];
+  const HssNode& n = H.node(id);
   if (!n.isLeaf()) {
     const int ia = n.child[0], ib = n.child[1];
-    const HssNode& a = H.nodes[static_cast<std::size_t>(ia)];
-    const HssNode& b = H.nodes[static_cast<std::size_t>(ib)];
+    const HssNode& a = H.node(ia);
+    const HssNode& b = H.node(ib);
     float* fa = c.f + c.plan.fOffset[static_cast<std::size_t>(ia)];
     float* fb = c.f + c.plan.fOffset[static_cast<std::size_t>(ib)];
     const int mu = a.ku() + b.ku();
@@ -253,7 +253,7 @@ void downNode(const SweepCtx& c, int id, std::vector<float>& scratch) {
 
 void downSubtree(const SweepCtx& c, int id, std::vector<float>& scratch) {
   downNode(c, id, scratch);
-  const HssNode& n = c.H.nodes[static_cast<std::size_t>(id)];
+  const HssNode& n = c.H.node(id);
   if (!n.isLeaf()) {
     downSubtree(c, n.child[0], scratch);
     downSubtree(c, n.child[1], scratch);
@@ -287,7 +287,7 @@ void rowsTimes(const Eigen::Map<const Eigen::MatrixXf>& M, int r0, int r1, const
 
 /// Inside a parallel region: the up-sweep step of top node `id`, g_p = V_pᵀ [g_a; g_b], split by output row.
 void upNodeShared(const SweepCtx& c, int id) {
-  const HssNode& n = c.H.nodes[static_cast<std::size_t>(id)];
+  const HssNode& n = c.H.node(id);
   if (n.parent < 0 || n.kv() == 0) return;
   if (n.vBanded) {
 #pragma omp single
@@ -309,10 +309,10 @@ void upNodeShared(const SweepCtx& c, int id) {
 /// Inside a parallel region: the down-sweep step of top (inner) node `id`, split by output row of [f_a; f_b].
 void downNodeShared(const SweepCtx& c, int id) {
   const HssMatrix& H = c.H;
-  const HssNode& n = H.nodes[static_cast<std::size_t>(id)];
+  const HssNode& n = H.node(id);
   const int ia = n.child[0], ib = n.child[1];
-  const HssNode& a = H.nodes[static_cast<std::size_t>(ia)];
-  const HssNode& b = H.nodes[static_cast<std::size_t>(ib)];
+  const HssNode& a = H.node(ia);
+  const HssNode& b = H.node(ib);
   const int kua = a.ku(), mu = kua + b.ku();
   if (mu == 0) return;
   float* fab = c.f + c.plan.fOffset[static_cast<std::size_t>(ia)];  // [f_a; f_b] are adjacent
@@ -382,7 +382,7 @@ namespace {
 /// out(S, c_b) = (V̂_b Mt)ᵀ where Mt is kv_b x |S| and V̂_b is node b's full column basis.
 void expandV(const HssMatrix& H, int b, const Eigen::MatrixXf& Mt, const std::vector<int>& outRows,
              Eigen::MatrixXf& out) {
-  const HssNode& n = H.nodes[static_cast<std::size_t>(b)];
+  const HssNode& n = H.node(b);
   if (n.kv() == 0) return;
   const int s = static_cast<int>(Mt.cols());
   const int m = n.vBanded ? n.Vb.m : n.V.rows;
@@ -392,7 +392,7 @@ void expandV(const HssMatrix& H, int b, const Eigen::MatrixXf& Mt, const std::ve
     for (int i = 0; i < s; ++i) out.block(outRows[static_cast<std::size_t>(i)], n.col0, 1, n.nCols) += N.col(i).transpose();
     return;
   }
-  const int kc = H.nodes[static_cast<std::size_t>(n.child[0])].kv();
+  const int kc = H.node(n.child[0]).kv();
   expandV(H, n.child[0], N.topRows(kc), outRows, out);
   expandV(H, n.child[1], N.bottomRows(m - kc), outRows, out);
 }
@@ -411,9 +411,9 @@ Eigen::MatrixXf hssRows(const HssMatrix& H, const std::vector<int>& vertices) {
   for (std::size_t i = 0; i < vertices.size(); ++i) {
     const int row = 3 * vertices[i];
     int k = 0;
-    while (!H.nodes[static_cast<std::size_t>(k)].isLeaf()) {
-      const HssNode& n = H.nodes[static_cast<std::size_t>(k)];
-      const HssNode& a = H.nodes[static_cast<std::size_t>(n.child[0])];
+    while (!H.node(k).isLeaf()) {
+      const HssNode& n = H.node(k);
+      const HssNode& a = H.node(n.child[0]);
       k = row < a.row0 + a.nRows ? n.child[0] : n.child[1];
     }
     byLeaf[static_cast<std::size_t>(k)].push_back(static_cast<int>(i));
@@ -439,9 +439,9 @@ Eigen::MatrixXf hssRows(const HssMatrix& H, const std::vector<int>& vertices) {
     Eigen::MatrixXf Zt(n.ku(), s);
     basisApplyT(H, static_cast<int>(leaf), 'U', E.data(), n.nRows, s, Zt.data(), n.ku());
     int a = static_cast<int>(leaf);
-    while (H.nodes[static_cast<std::size_t>(a)].parent >= 0 && Zt.rows() > 0) {
-      const int p = H.nodes[static_cast<std::size_t>(a)].parent;
-      const HssNode& pn = H.nodes[static_cast<std::size_t>(p)];
+    while (H.node(a).parent >= 0 && Zt.rows() > 0) {
+      const int p = H.node(a).parent;
+      const HssNode& pn = H.node(p);
       const bool first = pn.child[0] == a;
       const int b = first ? pn.child[1] : pn.child[0];
       const Block& Bab = first ? pn.B01 : pn.B10;
@@ -450,8 +450,8 @@ Eigen::MatrixXf hssRows(const HssMatrix& H, const std::vector<int>& vertices) {
         expandV(H, b, Mt, outRows, out);
       }
       if (pn.parent < 0 || pn.ku() == 0) break;
-      const int kua = H.nodes[static_cast<std::size_t>(pn.child[0])].ku();
-      const int kub = H.nodes[static_cast<std::size_t>(pn.child[1])].ku();
+      const int kua = H.node(pn.child[0]).ku();
+      const int kub = H.node(pn.child[1]).ku();
       Eigen::MatrixXf X = Eigen::MatrixXf::Zero(kua + kub, s);
       X.middleRows(first ? 0 : kua, Zt.rows()) = Zt;
       Eigen::MatrixXf Zp(pn.ku(), s);

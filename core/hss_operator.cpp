@@ -14,8 +14,7 @@ class HssOperator final : public BlendshapeOperator {
  public:
   explicit HssOperator(const HssMatrix& H) : H_(H), plan_(makeSweepPlan(H)) {
     H_.validate();
-    banded_ = false;
-    for (const HssNode& n : H_.nodes) banded_ = banded_ || n.uBanded || n.vBanded;
+    banded_ = H_.anyBanded();
     pinv_.resize(H_.p.size());
     for (std::size_t i = 0; i < H_.p.size(); ++i) pinv_[static_cast<std::size_t>(H_.p[i])] = static_cast<int>(i);
   }

@@ -6,7 +6,7 @@
 namespace fplay::core {
 
 Eigen::MatrixXf hssFullBasis(const HssMatrix& H, int node, char which) {
-  const HssNode& n = H.nodes[static_cast<std::size_t>(node)];
+  const HssNode& n = H.node(node);
   const Eigen::MatrixXf M = basisDense(H, node, which);
   if (n.isLeaf()) return M;
   const Eigen::MatrixXf A = hssFullBasis(H, n.child[0], which);
@@ -19,13 +19,13 @@ Eigen::MatrixXf hssFullBasis(const HssMatrix& H, int node, char which) {
 
 namespace {
 void assemble(const HssMatrix& H, int k, Eigen::MatrixXf& out) {
-  const HssNode& n = H.nodes[static_cast<std::size_t>(k)];
+  const HssNode& n = H.node(k);
   if (n.isLeaf()) {
     out.block(n.row0, n.col0, n.nRows, n.nCols) = H.map(n.D);
     return;
   }
-  const HssNode& a = H.nodes[static_cast<std::size_t>(n.child[0])];
-  const HssNode& b = H.nodes[static_cast<std::size_t>(n.child[1])];
+  const HssNode& a = H.node(n.child[0]);
+  const HssNode& b = H.node(n.child[1]);
   assemble(H, n.child[0], out);
   assemble(H, n.child[1], out);
   const Eigen::MatrixXf Ua = hssFullBasis(H, n.child[0], 'U'), Ub = hssFullBasis(H, n.child[1], 'U');

@@ -374,8 +374,8 @@ HssGpu::HssGpu(const core::HssMatrix& H, bool expandBanded) : impl_(std::make_un
     if (n.isLeaf()) {
       d.D = static_cast<long long>(n.D.offset);
     } else {
-      const core::HssNode& a = H.nodes[static_cast<std::size_t>(n.child[0])];
-      const core::HssNode& b = H.nodes[static_cast<std::size_t>(n.child[1])];
+      const core::HssNode& a = H.node(n.child[0]);
+      const core::HssNode& b = H.node(n.child[1]);
       d.kuA = a.ku();
       d.kuB = b.ku();
       d.kvA = a.kv();

@@ -43,16 +43,16 @@ int checkTree(const core::ClusterTree& t, int nRows, int nCols, int rowsPerItem)
     REQUIRE(n.row0 % rowsPerItem == 0);
     if (n.isLeaf()) {
       REQUIRE(n.child[1] == -1);
-      REQUIRE(t.child(id, 0) == -1);
       ++leaves;
       for (int r = n.row0; r < n.row0 + n.nRows; ++r) ++rowLeaf[static_cast<std::size_t>(r)];
       for (int c = n.col0; c < n.col0 + n.nCols; ++c) ++colLeaf[static_cast<std::size_t>(c)];
       continue;
     }
-    const int a = t.child(id, 0), b = t.child(id, 1);
+    const int a = n.child[0], b = n.child[1];
     REQUIRE(a > id);
     REQUIRE(b == a + 1);  // siblings adjacent
-    const core::ClusterNode &A = t.node(a), &B = t.node(b);
+    const core::ClusterNode &A = t.child(id, 0), &B = t.child(id, 1);
+    REQUIRE(&A == &t.node(a));
     REQUIRE(A.parent == id);
     REQUIRE(B.parent == id);
     REQUIRE(A.level == n.level + 1);

@@ -80,7 +80,7 @@ TEST_CASE("hss_build: tree splits whole vertices by splitPoint and the leaves pa
   REQUIRE(H.levels[3].size() == 8);
   int rows = 0, cols = 0;
   for (int id : H.levels[3]) {
-    const core::HssNode& n = H.nodes[static_cast<std::size_t>(id)];
+    const core::HssNode& n = H.node(id);
     REQUIRE(n.isLeaf());
     REQUIRE(n.row0 == rows);
     REQUIRE(n.col0 == cols);
@@ -93,8 +93,8 @@ TEST_CASE("hss_build: tree splits whole vertices by splitPoint and the leaves pa
   REQUIRE(rows == B.rows());
   REQUIRE(cols == B.cols());
   const core::HssNode& root = H.root();
-  REQUIRE(H.nodes[static_cast<std::size_t>(root.child[0])].nRows == 3 * core::splitPoint(45));
-  REQUIRE(H.nodes[static_cast<std::size_t>(root.child[0])].nCols == core::splitPoint(13));
+  REQUIRE(H.node(root.child[0]).nRows == 3 * core::splitPoint(45));
+  REQUIRE(H.node(root.child[0]).nCols == core::splitPoint(13));
   // bases are orthonormal
   for (std::size_t k = 1; k < H.nodes.size(); ++k) {
     const Eigen::MatrixXf U = core::hssFullBasis(H, static_cast<int>(k), 'U');
@@ -137,7 +137,7 @@ TEST_CASE("hss_build: trees deeper than log2(T) give leaves without columns and 
   REQUIRE(H0.nLevels() == 6);
   int emptyLeaves = 0, cols = 0;
   for (int id : H0.levels[5]) {
-    const core::HssNode& n = H0.nodes[static_cast<std::size_t>(id)];
+    const core::HssNode& n = H0.node(id);
     REQUIRE(n.isLeaf());
     REQUIRE(n.nRows > 0);
     emptyLeaves += n.nCols == 0;
@@ -255,8 +255,8 @@ TEST_CASE("hss_build: levelStats accounts for every stored float, level by level
   REQUIRE(st[0].avgKu == 0.0);
   REQUIRE(st[5].avgKu > 0.0);
   std::size_t d = 0;
-  for (int id : H.levels[5]) d += static_cast<std::size_t>(H.nodes[static_cast<std::size_t>(id)].nRows) *
-                                  static_cast<std::size_t>(H.nodes[static_cast<std::size_t>(id)].nCols);
+  for (int id : H.levels[5]) d += static_cast<std::size_t>(H.node(id).nRows) *
+                                  static_cast<std::size_t>(H.node(id).nCols);
   REQUIRE(st[5].dFloats == d);
   REQUIRE(st[4].dFloats == 0);  // D only at the leaves
   REQUIRE(floats * sizeof(float) + (H.p.size() + H.q.size()) * sizeof(std::int32_t) == H.storageBytes());

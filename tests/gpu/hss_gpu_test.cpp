@@ -57,10 +57,8 @@ TEST_CASE("hss_gpu: the device sweeps match the CPU sweeps", "[gpu]") {
   const core::HssMatrix H = build(B, 1e-3f, banded, L);
   const auto cpu = core::makeHssOperator(H);
   gpu::HssGpu dev(H, expand);
-  bool anyBanded = false;
-  for (const core::HssNode& n : H.nodes) anyBanded = anyBanded || n.uBanded || n.vBanded;
-  REQUIRE(dev.banded() == anyBanded);
-  if (banded == core::BandedMode::All && H.nLevels() > 1) REQUIRE(anyBanded);
+  REQUIRE(dev.banded() == H.anyBanded());
+  if (banded == core::BandedMode::All && H.nLevels() > 1) REQUIRE(H.anyBanded());
   REQUIRE(dev.nRows() == 3 * V);
   REQUIRE(dev.nCols() == T);
   REQUIRE(dev.deviceBytes() >= H.arenaFloats() * sizeof(float));
