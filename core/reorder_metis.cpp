@@ -112,8 +112,14 @@ void metisBisect(const Eigen::Ref<const Eigen::MatrixXf>& Ab, unsigned seed, std
   // (measured on the 45k x 720, 30%-dense benchmark; docs/benchmarks.md).
   options[METIS_OPTION_CTYPE] = METIS_CTYPE_RM;
   idx_t nvtx = nv;
-  const int rc = METIS_PartGraphRecursive(&nvtx, &ncon, xadj.data(), adjncy.data(), vwgt.data(), nullptr,
-                                          adjwgt.data(), &nparts, nullptr, nullptr, options, &objval, part.data());
+  int rc = METIS_ERROR;
+  // One METIS call at a time: METIS draws from GKlib's process-wide random state (seeded per call from
+  // METIS_OPTION_SEED), so two bisections running at once on OpenMP tasks interleave their draws and the partition
+  // depends on the thread timing. Serialized, each call sees only its own seed (the result no longer depends on the
+  // thread count); the graph building and rebalancing around it stay parallel.
+#pragma omp critical(fplay_metis)
+  rc = METIS_PartGraphRecursive(&nvtx, &ncon, xadj.data(), adjncy.data(), vwgt.data(), nullptr, adjwgt.data(),
+                                &nparts, nullptr, nullptr, options, &objval, part.data());
   if (rc == METIS_OK) {
     for (int r = 0; r < nr; ++r) rowSide[static_cast<std::size_t>(r)] = part[static_cast<std::size_t>(r)] ? 1 : 0;
     for (int c = 0; c < nc; ++c) colSide[static_cast<std::size_t>(c)] = part[static_cast<std::size_t>(nr + c)] ? 1 : 0;

@@ -17,7 +17,8 @@
 namespace fplay::core::detail {
 
 /// Ab: n_r x n_c non-negative block weights. Writes side 0/1 for every row and column, with exactly
-/// splitPoint(n_r) rows and splitPoint(n_c) columns on side 0 (cluster_tree.h). Deterministic for a given seed.
+/// splitPoint(n_r) rows and splitPoint(n_c) columns on side 0 (cluster_tree.h). Deterministic for a given seed,
+/// also when called from several threads at once (the METIS call itself is serialized).
 /// If METIS reports an error the input-order split is kept (still exactly balanced).
 void metisBisect(const Eigen::Ref<const Eigen::MatrixXf>& Ab, unsigned seed, std::vector<std::uint8_t>& rowSide,
                  std::vector<std::uint8_t>& colSide);

@@ -320,3 +320,22 @@ TEST_CASE("reorder: a cancelled reordering throws Cancelled promptly; an uncance
   CHECK(a.crossingAfter == b.crossingAfter);
   CHECK(a.crossingBefore == b.crossingBefore);
 }
+
+TEST_CASE("reorder: METIS gives the same permutations on one thread and on all", "[core]") {
+  // Bisections run as OpenMP tasks; METIS's random state is process-wide, so concurrent calls must not interleave.
+  const Eigen::MatrixXf A = randomSparse(1500, 96, 0.3, 17);
+  core::ReorderOptions o;
+  o.method = core::ReorderMethod::Metis;
+  o.levels = 5;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const core::Reordering one = core::reorder(A, o);
+  omp_set_num_threads(std::max(threads, 4));  // oversubscribed on small machines: more interleaving
+  for (int run = 0; run < 3; ++run) {
+    CAPTURE(run);
+    const core::Reordering all = core::reorder(A, o);
+    CHECK(all.p == one.p);
+    CHECK(all.q == one.q);
+  }
+  omp_set_num_threads(threads);
+}
