@@ -1,6 +1,6 @@
 // hss_build.cpp — dense B → HSS with nested bases (paper 3.2; Xia et al. 2010 "compress block rows, then the
 // block columns of what the row bases see"), then the optional banded Householder form (Irving 2011).
-// Index: [options] [truncated bases] [tree] [compression] [banded] [arena]
+// Index: [options] [truncated bases] [tree] [steps] [buildHss]
 //
 // Per level l = L..1 (all nodes of a level in parallel):
 //   U side  leaf k:  U_k = left basis of A(r_k, ~c_k);                Ũ_k = U_kᵀ A(r_k, :)          (ku_k x T)
@@ -12,17 +12,15 @@
 // matrix on the smaller side (SelfAdjointEigenSolver), made orthonormal by a QR when taken from the wide side.
 #include "core/hss_build.h"
 
-#include <omp.h>
-
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <string>
 
 #include "core/banded_householder.h"
 #include "core/error.h"
+#include "core/stopwatch.h"
 
 namespace fplay::core {
 
@@ -51,9 +49,6 @@ std::string toString(BandedMode m) {
 }
 
 namespace {
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
 constexpr double kTauFloor = 1.0 / 8388608.0;  // 2^-23: below float resolution of σ_1
 
 /// What one truncated compression discarded.
@@ -156,17 +151,6 @@ Eigen::MatrixXd colsOutside(const Eigen::MatrixXd& X, int c0, int nc) {
   return Y;
 }
 
-/// fn(i) for i in [0, n) over the OpenMP team, one item at a time (dynamic schedule). Once `cancel` is set the
-/// remaining items are skipped; nothing throws for it inside the region: the caller polls throwIfCancelled after.
-template <class F>
-void parallelItems(int n, const CancelToken* cancel, F&& fn) {
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int i = 0; i < n; ++i) {
-    if (cancel && cancel->cancelled()) continue;
-    fn(i);
-  }
-}
-
 int floorLog2(int n) {
   int L = 0;
   while (L < 30 && (2 << L) <= n) ++L;
@@ -189,25 +173,204 @@ void checkInput(const Eigen::MatrixXf& B, const HssOptions& o) {
     throw InvalidInput("buildHss: options.levels: expected -1 or 0.." +
                        std::to_string(floorLog2(V)) + " (2^L <= V = " + std::to_string(V) + "), got " + std::to_string(o.levels));
 }
-}  // namespace
 
-// ---- [compression] --------------------------------------------------------------------------------------------
+// ---- [steps] --------------------------------------------------------------------------------------------------
+// buildHss = reorderedPermutations → permutedMatrix → makeTree → per level L..1 {rowBasis, columnBasis,
+// couplings} → (bandedForm per level: bandedBases, absorbRotations) → writeArena. The per-node steps read the
+// children's Work and write their own node's, so every level is one forEachNode (cluster_tree.h).
 
-HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Progress& progress,
-                   HssBuildTimings* timings, const CancelToken* cancel) {
-  checkInput(B, options);
-  HssBuildTimings tm;
-  const int V = static_cast<int>(B.rows() / 3), T = static_cast<int>(B.cols());
-  const int L = options.levels >= 0 ? options.levels : hssLevels(V, T, options.banded);
-  const double tau = std::max(static_cast<double>(options.tau), kTauFloor);
+/// The build state: the permuted matrix A (3V x T), the tree (in H) and one Work per node.
+struct Builder {
+  const Eigen::MatrixXf& A;
+  HssMatrix& H;
+  double tau;
+  std::vector<Work> W;
 
-  HssMatrix H;
-  H.nRows = 3 * V;
-  H.nCols = T;
-  H.tau = options.tau;
+  Builder(const Eigen::MatrixXf& a, HssMatrix& h, double t) : A(a), H(h), tau(t), W(h.nodes.size()) {}
+  Work& work(int id) { return W[static_cast<std::size_t>(id)]; }
 
-  // reorder
-  auto t0 = Clock::now();
+  /// Leaf D_k = A(r_k, c_k).
+  void diagonalBlock(int id) {
+    const HssNode& n = H.node(id);
+    work(id).D = A.block(n.row0, n.col0, n.nRows, n.nCols);
+  }
+
+  /// U side. Leaf k: U_k = left basis of A(r_k, ~c_k), Ũ_k = U_kᵀ A(r_k, :); inner p: U_p = left basis of
+  /// [Ũ_a; Ũ_b](:, ~c_p), Ũ_p = U_pᵀ [Ũ_a; Ũ_b].
+  void rowBasis(int id) {
+    const HssNode& n = H.node(id);
+    Work& w = work(id);
+    if (n.isLeaf()) {
+      w.U = leftBasisSparseRows(rowBlockOutside(A, n.row0, n.nRows, n.col0, n.nCols), tau, w.du);
+      w.Ut = w.U.transpose() * A.middleRows(n.row0, n.nRows).cast<double>();
+      return;
+    }
+    const Work& a = work(n.child[0]);
+    const Work& b = work(n.child[1]);
+    Eigen::MatrixXd S(a.Ut.rows() + b.Ut.rows(), H.nCols);
+    S.topRows(a.Ut.rows()) = a.Ut;
+    S.bottomRows(b.Ut.rows()) = b.Ut;
+    w.U = leftBasis(colsOutside(S, n.col0, n.nCols), tau, w.du);
+    w.Ut = w.U.transpose() * S;
+  }
+
+  /// V side. Leaf k: V_k = right basis of A(~r_k, c_k) (exact: |c_k| is small); inner p of level l: V_p = right basis
+  /// of Z = [Ũ_j(:, c_p) for the other nodes j of level l] · diag(V̂_a, V̂_b), V̂_p = diag(V̂_a, V̂_b) V_p.
+  void columnBasis(int id, const std::vector<int>& level) {
+    const HssNode& n = H.node(id);
+    Work& w = work(id);
+    if (n.isLeaf()) {
+      const int R = H.nRows;
+      Eigen::MatrixXd X(R - n.nRows, n.nCols);
+      X.topRows(n.row0) = A.block(0, n.col0, n.row0, n.nCols).cast<double>();
+      X.bottomRows(R - n.row0 - n.nRows) = A.block(n.row0 + n.nRows, n.col0, R - n.row0 - n.nRows, n.nCols).cast<double>();
+      w.V = keptEigenvectors(gram(X), tau, w.dv);
+      w.Vhat = w.V;
+      return;
+    }
+    const Work& a = work(n.child[0]);
+    const Work& b = work(n.child[1]);
+    const HssNode& na = H.child(id, 0);
+    const Eigen::Index ka = a.Vhat.cols(), kb = b.Vhat.cols();
+    Eigen::Index rowsZ = 0;
+    for (int j : level)
+      if (j != id) rowsZ += work(j).Ut.rows();
+    Eigen::MatrixXd Z(rowsZ, ka + kb);
+    Eigen::Index r = 0;
+    for (int j : level) {
+      if (j == id) continue;
+      const Eigen::MatrixXd& Uj = work(j).Ut;
+      const Eigen::Index kj = Uj.rows();
+      if (kj == 0) continue;
+      Z.block(r, 0, kj, ka).noalias() = Uj.middleCols(na.col0, na.nCols) * a.Vhat;
+      Z.block(r, ka, kj, kb).noalias() = Uj.middleCols(na.col0 + na.nCols, n.nCols - na.nCols) * b.Vhat;
+      r += kj;
+    }
+    w.V = keptEigenvectors(gram(Z), tau, w.dv);
+    w.Vhat.resize(n.nCols, w.V.cols());
+    w.Vhat.topRows(na.nCols).noalias() = a.Vhat * w.V.topRows(ka);
+    w.Vhat.bottomRows(n.nCols - na.nCols).noalias() = b.Vhat * w.V.bottomRows(kb);
+  }
+
+  /// Inner p: B01 = Ũ_a(:, c_b) V̂_b, B10 = Ũ_b(:, c_a) V̂_a.
+  void couplings(int id) {
+    const HssNode& n = H.node(id);
+    if (n.isLeaf()) return;
+    const HssNode& na = H.child(id, 0);
+    const HssNode& nb = H.child(id, 1);
+    Work& w = work(id);
+    const Work& a = work(n.child[0]);
+    const Work& b = work(n.child[1]);
+    w.B01 = a.Ut.middleCols(nb.col0, nb.nCols) * b.Vhat;
+    w.B10 = b.Ut.middleCols(na.col0, na.nCols) * a.Vhat;
+  }
+
+  /// The projections Ũ, V̂ of the nodes of `level` (no longer needed once their parents are done).
+  void freeProjections(const std::vector<int>& level) {
+    for (int id : level) {
+      work(id).Ut.resize(0, 0);
+      work(id).Vhat.resize(0, 0);
+    }
+  }
+
+  /// Σ dropped σ² and the largest number dropped by one compression, over all nodes.
+  void discarded(HssBuildTimings& tm) const {
+    double disc = 0;
+    for (const Work& w : W) {
+      disc += w.du.energy + w.dv.energy;
+      tm.maxDropped = std::max({tm.maxDropped, w.du.count, w.dv.count});
+    }
+    tm.discardedFrobenius = std::sqrt(disc);
+  }
+
+  /// Node id's U_k = G C and V_k = G C in banded Householder form (non-empty bases only).
+  void bandedBases(int id) {
+    Work& w = work(id);
+    if (w.U.cols() > 0) {
+      w.Uf = bandedHouseholder(w.U.cast<float>());
+      w.uBanded = true;
+    }
+    if (w.V.cols() > 0) {
+      w.Vf = bandedHouseholder(w.V.cast<float>());
+      w.vBanded = true;
+    }
+  }
+
+  /// The children's rotations C move into inner node pid: a banded U_k = G_k C_k puts C_k on the rows of what
+  /// multiplies U_k's coefficients (the parent's transfer rows R_k ← C_k R_k and the coupling rows B01 ← C_a B01,
+  /// B10 ← C_b B10); a banded V_k = G_k C_k gives g_k = C_kᵀ G_kᵀ x, so W_k ← C_k W_k and the coupling columns
+  /// B01 ← B01 C_bᵀ, B10 ← B10 C_aᵀ. Children are converted before their parent, so the parent factors its
+  /// already-updated transfer matrix.
+  void absorbRotations(int pid) {
+    const HssNode& pn = H.node(pid);
+    if (pn.isLeaf()) return;
+    Work& p = work(pid);
+    const Work& a = work(pn.child[0]);
+    const Work& b = work(pn.child[1]);
+    const Eigen::Index kua = a.U.cols(), kva = a.V.cols();
+    if (a.uBanded) {
+      const Eigen::MatrixXd C = a.Uf.C.cast<double>();
+      p.B01 = C * p.B01;
+      if (p.U.size()) p.U.topRows(kua) = C * p.U.topRows(kua);
+    }
+    if (b.uBanded) {
+      const Eigen::MatrixXd C = b.Uf.C.cast<double>();
+      p.B10 = C * p.B10;
+      if (p.U.size()) p.U.bottomRows(b.U.cols()) = C * p.U.bottomRows(b.U.cols());
+    }
+    if (a.vBanded) {
+      const Eigen::MatrixXd C = a.Vf.C.cast<double>();
+      p.B10 = p.B10 * C.transpose();
+      if (p.V.size()) p.V.topRows(kva) = C * p.V.topRows(kva);
+    }
+    if (b.vBanded) {
+      const Eigen::MatrixXd C = b.Vf.C.cast<double>();
+      p.B01 = p.B01 * C.transpose();
+      if (p.V.size()) p.V.bottomRows(b.V.cols()) = C * p.V.bottomRows(b.V.cols());
+    }
+  }
+
+  /// The generators in float into H's arena: node order (breadth first); within a node D, U, V, B01, B10, so a
+  /// leaf's D and U are adjacent. Frees each Work once written.
+  void writeArena() {
+    std::size_t total = 0;
+    for (const Work& w : W) {
+      total += static_cast<std::size_t>(w.D.size() + w.B01.size() + w.B10.size());
+      total += w.uBanded ? static_cast<std::size_t>(w.Uf.v.size() + w.Uf.tau.size()) : static_cast<std::size_t>(w.U.size());
+      total += w.vBanded ? static_cast<std::size_t>(w.Vf.v.size() + w.Vf.tau.size()) : static_cast<std::size_t>(w.V.size());
+    }
+    H.reserveArena(total);
+    for (int id = 0; id < static_cast<int>(W.size()); ++id) {
+      Work& w = work(id);
+      HssNode& n = H.node(id);
+      if (n.isLeaf()) n.D = H.append(w.D);
+      if (n.parent >= 0) {  // the root has no bases
+        if (w.uBanded) {
+          n.Ub = appendBanded(H, w.Uf);
+          n.uBanded = true;
+        } else {
+          n.U = H.append(w.U.cast<float>());
+        }
+        if (w.vBanded) {
+          n.Vb = appendBanded(H, w.Vf);
+          n.vBanded = true;
+        } else {
+          n.V = H.append(w.V.cast<float>());
+        }
+      }
+      if (!n.isLeaf()) {
+        n.B01 = H.append(w.B01.cast<float>());
+        n.B10 = H.append(w.B10.cast<float>());
+      }
+      w = Work();
+    }
+  }
+};
+
+/// p, q of the reordering of B's block norms (ReorderOptions.levels -1 → the tree depth L), or the identity.
+void reorderedPermutations(const Eigen::MatrixXf& B, const HssOptions& options, int L, HssMatrix& H,
+                           const Progress& progress, const CancelToken* cancel) {
+  const int V = H.nRows / 3, T = H.nCols;
   if (options.reorder.method != ReorderMethod::None) {
     ReorderOptions ro = options.reorder;
     if (ro.levels < 0) ro.levels = L;
@@ -222,230 +385,95 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
   }
   if (static_cast<int>(H.p.size()) != V || static_cast<int>(H.q.size()) != T)
     throw AssertionError("buildHss: reorder returned permutations of the wrong size");
-  tm.reorderSeconds = secondsSince(t0);
+}
 
-  // HSS
-  throwIfCancelled(cancel, "hss");
-  t0 = Clock::now();
-  report(progress, "hss", 0.0);
-  Eigen::MatrixXf A(3 * V, T);  // permuted B
+/// A = Pᵀ B Qᵀ: row block i of A = vertex p[i] of B, column j = column q[j].
+Eigen::MatrixXf permutedMatrix(const Eigen::MatrixXf& B, const std::vector<int>& p, const std::vector<int>& q) {
+  const int V = static_cast<int>(p.size()), T = static_cast<int>(q.size());
+  Eigen::MatrixXf A(3 * V, T);
 #pragma omp parallel for schedule(static)
   for (int j = 0; j < T; ++j)
     for (int i = 0; i < V; ++i)
-      A.block<3, 1>(3 * i, j) = B.block<3, 1>(3 * H.p[static_cast<std::size_t>(i)], H.q[static_cast<std::size_t>(j)]);
-  tm.normFrobenius = static_cast<double>(A.cast<double>().norm());
+      A.block<3, 1>(3 * i, j) = B.block<3, 1>(3 * p[static_cast<std::size_t>(i)], q[static_cast<std::size_t>(j)]);
+  return A;
+}
 
-  makeTree(H, L);
-  const int nn = static_cast<int>(H.nodes.size());
-  std::vector<Work> W(static_cast<std::size_t>(nn));
-  auto node = [&](int id) -> const HssNode& { return H.node(id); };
-  auto work = [&](int id) -> Work& { return W[static_cast<std::size_t>(id)]; };
-
-  for (int id : H.levels[static_cast<std::size_t>(L)]) {  // leaf D blocks
-    const HssNode& n = node(id);
-    work(id).D = A.block(n.row0, n.col0, n.nRows, n.nCols);
-  }
-
+/// Per level l = L..1 (all nodes of a level in parallel): the row bases, the column bases, then the couplings of
+/// the parents (level l-1); the children's projections are freed once their parents are done.
+void compressLevels(Builder& b, const Progress& progress, const CancelToken* cancel) {
+  const HssMatrix& H = b.H;
+  const int L = H.nLevels() - 1;
+  for (int id : H.levels[static_cast<std::size_t>(L)]) b.diagonalBlock(id);
   for (int l = L; l >= 1; --l) {
+    const std::vector<int>& level = H.levels[static_cast<std::size_t>(l)];
+    forEachNode(level, cancel, [&](int id) { b.rowBasis(id); });
     throwIfCancelled(cancel, "hss");
-    const std::vector<int>& lev = H.levels[static_cast<std::size_t>(l)];
-    const int nl = static_cast<int>(lev.size());
-    // U side
-    parallelItems(nl, cancel, [&](int i) {
-      const int id = lev[static_cast<std::size_t>(i)];
-      const HssNode& n = node(id);
-      Work& w = work(id);
-      if (n.isLeaf()) {
-        w.U = leftBasisSparseRows(rowBlockOutside(A, n.row0, n.nRows, n.col0, n.nCols), tau, w.du);
-        w.Ut = w.U.transpose() * A.middleRows(n.row0, n.nRows).cast<double>();
-      } else {
-        const Work& a = work(n.child[0]);
-        const Work& b = work(n.child[1]);
-        Eigen::MatrixXd S(a.Ut.rows() + b.Ut.rows(), T);
-        S.topRows(a.Ut.rows()) = a.Ut;
-        S.bottomRows(b.Ut.rows()) = b.Ut;
-        w.U = leftBasis(colsOutside(S, n.col0, n.nCols), tau, w.du);
-        w.Ut = w.U.transpose() * S;
-      }
-    });
+    forEachNode(level, cancel, [&](int id) { b.columnBasis(id, level); });
     throwIfCancelled(cancel, "hss");
-    // V side
-    parallelItems(nl, cancel, [&](int i) {
-      const int id = lev[static_cast<std::size_t>(i)];
-      const HssNode& n = node(id);
-      Work& w = work(id);
-      if (n.isLeaf()) {
-        Eigen::MatrixXd X(3 * V - n.nRows, n.nCols);
-        X.topRows(n.row0) = A.block(0, n.col0, n.row0, n.nCols).cast<double>();
-        X.bottomRows(3 * V - n.row0 - n.nRows) =
-            A.block(n.row0 + n.nRows, n.col0, 3 * V - n.row0 - n.nRows, n.nCols).cast<double>();
-        w.V = keptEigenvectors(gram(X), tau, w.dv);
-        w.Vhat = w.V;
-      } else {
-        const Work& a = work(n.child[0]);
-        const Work& b = work(n.child[1]);
-        const HssNode& na = node(n.child[0]);
-        const Eigen::Index ka = a.Vhat.cols(), kb = b.Vhat.cols();
-        // C = diag(V̂_a, V̂_b); Z = [Ũ_j(:, c_p) for j ≠ p] C
-        Eigen::Index rowsZ = 0;
-        for (int j : lev)
-          if (j != id) rowsZ += work(j).Ut.rows();
-        Eigen::MatrixXd Z(rowsZ, ka + kb);
-        Eigen::Index r = 0;
-        for (int j : lev) {
-          if (j == id) continue;
-          const Eigen::MatrixXd& Uj = work(j).Ut;
-          const Eigen::Index kj = Uj.rows();
-          if (kj == 0) continue;
-          Z.block(r, 0, kj, ka).noalias() = Uj.middleCols(na.col0, na.nCols) * a.Vhat;
-          Z.block(r, ka, kj, kb).noalias() = Uj.middleCols(na.col0 + na.nCols, n.nCols - na.nCols) * b.Vhat;
-          r += kj;
-        }
-        w.V = keptEigenvectors(gram(Z), tau, w.dv);
-        w.Vhat.resize(n.nCols, w.V.cols());
-        w.Vhat.topRows(na.nCols).noalias() = a.Vhat * w.V.topRows(ka);
-        w.Vhat.bottomRows(n.nCols - na.nCols).noalias() = b.Vhat * w.V.bottomRows(kb);
-      }
-    });
+    forEachNode(H.levels[static_cast<std::size_t>(l) - 1], cancel, [&](int id) { b.couplings(id); });
     throwIfCancelled(cancel, "hss");
-    // couplings of the parents (level l-1): B01 = Ũ_a(:, c_b) V̂_b, B10 = Ũ_b(:, c_a) V̂_a
-    const std::vector<int>& up = H.levels[static_cast<std::size_t>(l) - 1];
-    const int nu = static_cast<int>(up.size());
-    parallelItems(nu, cancel, [&](int i) {
-      const int id = up[static_cast<std::size_t>(i)];
-      const HssNode& n = node(id);
-      if (n.isLeaf()) return;
-      const HssNode& na = node(n.child[0]);
-      const HssNode& nb = node(n.child[1]);
-      Work& w = work(id);
-      const Work& a = work(n.child[0]);
-      const Work& b = work(n.child[1]);
-      w.B01 = a.Ut.middleCols(nb.col0, nb.nCols) * b.Vhat;
-      w.B10 = b.Ut.middleCols(na.col0, na.nCols) * a.Vhat;
-    });
-    throwIfCancelled(cancel, "hss");
-    // children of level l are done: free their projections
-    if (l < L)
-      for (int id : H.levels[static_cast<std::size_t>(l) + 1]) {
-        work(id).Ut.resize(0, 0);
-        work(id).Vhat.resize(0, 0);
-      }
+    if (l < L) b.freeProjections(H.levels[static_cast<std::size_t>(l) + 1]);
     report(progress, "hss", static_cast<double>(L - l + 1) / static_cast<double>(L + 1));
   }
-  if (L == 0) work(0).D = A;
+  if (L == 0) b.work(0).D = b.A;
+  for (int l = 0; l <= L; ++l) b.freeProjections(H.levels[static_cast<std::size_t>(l)]);
+}
+
+/// Per level l = L..1: the banded forms of the level's bases (leaves skipped for TransferOnly), then their
+/// rotations absorbed into the parents.
+void bandedForm(Builder& b, BandedMode mode, const Progress& progress, const CancelToken* cancel) {
+  const HssMatrix& H = b.H;
+  const int L = H.nLevels() - 1;
+  report(progress, "banded", 0.0);
+  for (int l = L; l >= 1; --l) {
+    throwIfCancelled(cancel, "banded");
+    forEachNode(H.levels[static_cast<std::size_t>(l)], cancel, [&](int id) {
+      if (mode == BandedMode::TransferOnly && H.node(id).isLeaf()) return;
+      b.bandedBases(id);
+    });
+    throwIfCancelled(cancel, "banded");
+    forEachNode(H.levels[static_cast<std::size_t>(l) - 1], cancel, [&](int id) { b.absorbRotations(id); });
+    throwIfCancelled(cancel, "banded");
+    report(progress, "banded", static_cast<double>(L - l + 1) / static_cast<double>(L));
+  }
+}
+
+}  // namespace
+
+// ---- [buildHss] -----------------------------------------------------------------------------------------------
+
+HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Progress& progress,
+                   HssBuildTimings* timings, const CancelToken* cancel) {
+  checkInput(B, options);
+  HssBuildTimings tm;
+  const int V = static_cast<int>(B.rows() / 3), T = static_cast<int>(B.cols());
+  const int L = options.levels >= 0 ? options.levels : hssLevels(V, T, options.banded);
+
+  HssMatrix H;
+  H.nRows = 3 * V;
+  H.nCols = T;
+  H.tau = options.tau;
+
+  Stopwatch stage;
+  reorderedPermutations(B, options, L, H, progress, cancel);
+  tm.reorderSeconds = stage.lap() * 1e-3;
+
+  throwIfCancelled(cancel, "hss");
+  report(progress, "hss", 0.0);
+  Eigen::MatrixXf A = permutedMatrix(B, H.p, H.q);
+  tm.normFrobenius = static_cast<double>(A.cast<double>().norm());
+  makeTree(H, L);
+  Builder b(A, H, std::max(static_cast<double>(options.tau), kTauFloor));
+  compressLevels(b, progress, cancel);
   A.resize(0, 0);
-  for (Work& w : W) {
-    w.Ut.resize(0, 0);
-    w.Vhat.resize(0, 0);
-  }
-  double disc = 0;
-  for (const Work& w : W) {
-    disc += w.du.energy + w.dv.energy;
-    tm.maxDropped = std::max({tm.maxDropped, w.du.count, w.dv.count});
-  }
-  tm.discardedFrobenius = std::sqrt(disc);
+  b.discarded(tm);
   report(progress, "hss", 1.0);
-  tm.hssSeconds = secondsSince(t0);
+  tm.hssSeconds = stage.lap() * 1e-3;
 
-  // ---- [banded] -----------------------------------------------------------------------------------------------
-  // U_k = G_k C_k: the matvec uses G_k where it used U_k, so C_k moves into what multiplies U_k's coefficients:
-  //   the parent's transfer rows for k (R_k ← C_k R_k) and the coupling rows (B01 ← C_a B01 / B10 ← C_b B10).
-  // V_k = G_k C_k: g_k = C_kᵀ G_kᵀ x, so W_k ← C_k W_k and the coupling columns (B01 ← B01 C_bᵀ, B10 ← B10 C_aᵀ).
-  // Children are converted before their parent, so the parent factors its already-updated transfer matrix.
-  t0 = Clock::now();
-  if (options.banded != BandedMode::None) {
-    report(progress, "banded", 0.0);
-    for (int l = L; l >= 1; --l) {
-      throwIfCancelled(cancel, "banded");
-      const std::vector<int>& lev = H.levels[static_cast<std::size_t>(l)];
-      const int nl = static_cast<int>(lev.size());
-      parallelItems(nl, cancel, [&](int i) {
-        const int id = lev[static_cast<std::size_t>(i)];
-        const HssNode& n = node(id);
-        if (options.banded == BandedMode::TransferOnly && n.isLeaf()) return;
-        Work& w = work(id);
-        if (w.U.cols() > 0) {
-          w.Uf = bandedHouseholder(w.U.cast<float>());
-          w.uBanded = true;
-        }
-        if (w.V.cols() > 0) {
-          w.Vf = bandedHouseholder(w.V.cast<float>());
-          w.vBanded = true;
-        }
-      });
-      throwIfCancelled(cancel, "banded");
-      // absorb C into the parents (sequential per parent: two children share one parent)
-      const std::vector<int>& up = H.levels[static_cast<std::size_t>(l) - 1];
-      const int nu = static_cast<int>(up.size());
-      parallelItems(nu, cancel, [&](int i) {
-        const int pid = up[static_cast<std::size_t>(i)];
-        const HssNode& pn = node(pid);
-        if (pn.isLeaf()) return;
-        Work& p = work(pid);
-        const Work& a = work(pn.child[0]);
-        const Work& b = work(pn.child[1]);
-        const Eigen::Index kua = a.U.cols(), kva = a.V.cols();
-        if (a.uBanded) {
-          const Eigen::MatrixXd C = a.Uf.C.cast<double>();
-          p.B01 = C * p.B01;
-          if (p.U.size()) p.U.topRows(kua) = C * p.U.topRows(kua);
-        }
-        if (b.uBanded) {
-          const Eigen::MatrixXd C = b.Uf.C.cast<double>();
-          p.B10 = C * p.B10;
-          if (p.U.size()) p.U.bottomRows(b.U.cols()) = C * p.U.bottomRows(b.U.cols());
-        }
-        if (a.vBanded) {
-          const Eigen::MatrixXd C = a.Vf.C.cast<double>();
-          p.B10 = p.B10 * C.transpose();
-          if (p.V.size()) p.V.topRows(kva) = C * p.V.topRows(kva);
-        }
-        if (b.vBanded) {
-          const Eigen::MatrixXd C = b.Vf.C.cast<double>();
-          p.B01 = p.B01 * C.transpose();
-          if (p.V.size()) p.V.bottomRows(b.V.cols()) = C * p.V.bottomRows(b.V.cols());
-        }
-      });
-      throwIfCancelled(cancel, "banded");
-      report(progress, "banded", static_cast<double>(L - l + 1) / static_cast<double>(L));
-    }
-  }
-  tm.bandedSeconds = secondsSince(t0);
+  if (options.banded != BandedMode::None) bandedForm(b, options.banded, progress, cancel);
+  tm.bandedSeconds = stage.lap() * 1e-3;
 
-  // ---- [arena] ------------------------------------------------------------------------------------------------
-  // Node order (breadth-first); within a node D, U, V, B01, B10, so a leaf's D and U are adjacent.
-  std::size_t total = 0;
-  for (const Work& w : W) {
-    total += static_cast<std::size_t>(w.D.size() + w.B01.size() + w.B10.size());
-    total += w.uBanded ? static_cast<std::size_t>(w.Uf.v.size() + w.Uf.tau.size()) : static_cast<std::size_t>(w.U.size());
-    total += w.vBanded ? static_cast<std::size_t>(w.Vf.v.size() + w.Vf.tau.size()) : static_cast<std::size_t>(w.V.size());
-  }
-  H.reserveArena(total);
-  for (int id = 0; id < nn; ++id) {
-    Work& w = work(id);
-    HssNode& n = H.node(id);
-    const bool isRoot = id == 0;
-    if (n.isLeaf()) n.D = H.append(w.D);
-    if (!isRoot) {
-      if (w.uBanded) {
-        n.Ub = appendBanded(H, w.Uf);
-        n.uBanded = true;
-      } else {
-        n.U = H.append(w.U.cast<float>());
-      }
-      if (w.vBanded) {
-        n.Vb = appendBanded(H, w.Vf);
-        n.vBanded = true;
-      } else {
-        n.V = H.append(w.V.cast<float>());
-      }
-    }
-    if (!n.isLeaf()) {
-      n.B01 = H.append(w.B01.cast<float>());
-      n.B10 = H.append(w.B10.cast<float>());
-    }
-    w = Work();
-  }
+  b.writeArena();
   H.validate();
   if (timings) *timings = tm;
   return H;
