@@ -204,6 +204,27 @@ struct Swap {
   int a, b;  // a was on side 0, b on side 1
 };
 
+/// One vertex type (rows or columns) during a pass: σ, side, locks, gains and their tracker.
+struct PassItems {
+  Eigen::VectorXf& sigma;
+  std::vector<std::uint8_t>& side;
+  std::vector<std::uint8_t>& locked;
+  Eigen::VectorXf& gain;
+  MaxTracker& tracker;
+};
+
+/// Items a (side 0) and b (side 1) of `mine` change sides and are locked. M(:, i) holds item i's edge weights to
+/// the other type (Aᵀ for rows, A for columns), so the other type's gains change by 2 σ_o (M(:, a) − M(:, b)).
+void swapPair(PassItems& mine, PassItems& other, const MapCM& M, int a, int b) {
+  other.gain.array() += 2.0f * other.sigma.array() * (M.col(a) - M.col(b)).array();
+  mine.locked[static_cast<std::size_t>(a)] = mine.locked[static_cast<std::size_t>(b)] = 1;
+  mine.side[static_cast<std::size_t>(a)] = 1, mine.side[static_cast<std::size_t>(b)] = 0;
+  mine.sigma[a] = -1.0f, mine.sigma[b] = 1.0f;
+  mine.tracker.rebuildItem(a);
+  mine.tracker.rebuildItem(b);
+  other.tracker.rebuildAll();
+}
+
 // One KL pass from the sides in rs/cs. Leaves rs/cs at the best prefix of the greedy swap sequence. Returns the
 // predicted gain of that prefix (0 when no prefix helps: sides unchanged).
 double klPass(const MapCM& Ab, const Eigen::MatrixXf& At, std::vector<std::uint8_t>& rs, std::vector<std::uint8_t>& cs) {
@@ -217,6 +238,7 @@ double klPass(const MapCM& Ab, const Eigen::MatrixXf& At, std::vector<std::uint8
   MaxTracker tr(nr, gr.data(), rs.data(), lr.data()), tc(nc, gc.data(), cs.data(), lc.data());
   tr.rebuildAll();
   tc.rebuildAll();
+  PassItems rows{sr, rs, lr, gr, tr}, cols{sc, cs, lc, gc, tc};
 
   std::vector<Swap> seq;
   seq.reserve(static_cast<std::size_t>(nr / 2 + nc / 2 + 2));
@@ -228,25 +250,12 @@ double klPass(const MapCM& Ab, const Eigen::MatrixXf& At, std::vector<std::uint8
     if (!haveRow && !haveCol) break;
     const double rowGain = haveRow ? static_cast<double>(gr[r0]) + gr[r1] : -1e300;
     const double colGain = haveCol ? static_cast<double>(gc[c0]) + gc[c1] : -1e300;
-    if (rowGain >= colGain) {
-      // rows r0 (σ=+1) and r1 (σ=−1) change sides: g_c += 2 σ_c (a_r0c − a_r1c)
-      gc.array() += 2.0f * sc.array() * (At.col(r0) - At.col(r1)).array();
-      lr[static_cast<std::size_t>(r0)] = lr[static_cast<std::size_t>(r1)] = 1;
-      rs[static_cast<std::size_t>(r0)] = 1, rs[static_cast<std::size_t>(r1)] = 0;
-      sr[r0] = -1.0f, sr[r1] = 1.0f;
-      tr.rebuildItem(r0);
-      tr.rebuildItem(r1);
-      tc.rebuildAll();
+    if (rowGain >= colGain) {  // rows r0 (σ=+1) and r1 (σ=−1) change sides: g_c += 2 σ_c (a_r0c − a_r1c)
+      swapPair(rows, cols, At, r0, r1);
       seq.push_back({true, r0, r1});
       cum += rowGain;
     } else {
-      gr.array() += 2.0f * sr.array() * (Ab.col(c0) - Ab.col(c1)).array();
-      lc[static_cast<std::size_t>(c0)] = lc[static_cast<std::size_t>(c1)] = 1;
-      cs[static_cast<std::size_t>(c0)] = 1, cs[static_cast<std::size_t>(c1)] = 0;
-      sc[c0] = -1.0f, sc[c1] = 1.0f;
-      tc.rebuildItem(c0);
-      tc.rebuildItem(c1);
-      tr.rebuildAll();
+      swapPair(cols, rows, Ab, c0, c1);
       seq.push_back({false, c0, c1});
       cum += colGain;
     }
