@@ -16,12 +16,15 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/text.h"
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the .hss format is little-endian; add byte swapping");
 static_assert(sizeof(float) == 4, "float32 expected");
@@ -123,9 +126,25 @@ std::string hex64(std::uint64_t h) {
   return os.str();
 }
 
-std::uint32_t bandedCode(BandedMode m) { return m == BandedMode::None ? 0u : m == BandedMode::All ? 1u : 2u; }
-std::uint32_t methodCode(ReorderMethod m) {
-  return m == ReorderMethod::None ? 0u : m == ReorderMethod::KernighanLin ? 1u : 2u;
+// The header stores BandedMode and ReorderMethod as their position in the enum's name table (hss_build.h,
+// reorder.h): none/all/transfer = 0/1/2, none/kl/metis = 0/1/2.
+template <class E, std::size_t N>
+std::uint32_t enumCode(const EnumName<E> (&table)[N], E value) {
+  for (std::size_t i = 0; i < N; ++i)
+    if (table[i].value == value) return static_cast<std::uint32_t>(i);
+  FPLAY_ASSERT(false, "enum value missing from its name table");
+  return 0;
+}
+/// The enum stored as `code`; an empty optional for a code outside the table.
+template <class E, std::size_t N>
+std::optional<E> enumFromCode(const EnumName<E> (&table)[N], std::uint32_t code) {
+  if (code >= N) return std::nullopt;
+  return table[code].value;
+}
+/// "0..2 (none, all, transfer)": the valid codes of a table, for error messages.
+template <class E, std::size_t N>
+std::string codeRange(const EnumName<E> (&table)[N]) {
+  return "0.." + std::to_string(N - 1) + " (" + listNames(enumNames(table)) + ")";
 }
 
 }  // namespace
@@ -229,8 +248,8 @@ void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& 
   h.f32(H.tau);
   h.f32(options.tau);
   h.i32(options.levels);
-  h.u32(bandedCode(options.banded));
-  h.u32(methodCode(options.reorder.method));
+  h.u32(enumCode(kBandedModeNames, options.banded));
+  h.u32(enumCode(kReorderMethodNames, options.reorder.method));
   h.i32(options.reorder.levels);
   h.i32(options.reorder.maxPasses);
   h.u32(options.reorder.seed);
@@ -328,11 +347,14 @@ HssBlob loadHssBlob(const std::string& path) {
   blob.options.tau = r.f32();
   blob.options.levels = r.i32();
   const std::uint32_t banded = r.u32(), method = r.u32();
-  if (banded > 2) throw fail("header: banded mode: expected 0..2 (none, all, transfer), got " + std::to_string(banded));
-  if (method > 2) throw fail("header: reorder method: expected 0..2 (none, kl, metis), got " + std::to_string(method));
-  blob.options.banded = banded == 0 ? BandedMode::None : banded == 1 ? BandedMode::All : BandedMode::TransferOnly;
-  blob.options.reorder.method =
-      method == 0 ? ReorderMethod::None : method == 1 ? ReorderMethod::KernighanLin : ReorderMethod::Metis;
+  const std::optional<BandedMode> bandedMode = enumFromCode(kBandedModeNames, banded);
+  const std::optional<ReorderMethod> reorderMethod = enumFromCode(kReorderMethodNames, method);
+  if (!bandedMode)
+    throw fail("header: banded mode: expected " + codeRange(kBandedModeNames) + ", got " + std::to_string(banded));
+  if (!reorderMethod)
+    throw fail("header: reorder method: expected " + codeRange(kReorderMethodNames) + ", got " + std::to_string(method));
+  blob.options.banded = *bandedMode;
+  blob.options.reorder.method = *reorderMethod;
   blob.options.reorder.levels = r.i32();
   blob.options.reorder.maxPasses = r.i32();
   blob.options.reorder.seed = r.u32();

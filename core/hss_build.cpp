@@ -32,21 +32,8 @@ int hssLevels(int nVertices, int nTargets, BandedMode banded) {
   return defaultTreeLevels(nVertices, nTargets, hssLeafVertices(banded));
 }
 
-BandedMode parseBandedMode(const std::string& name) {
-  if (name == "none") return BandedMode::None;
-  if (name == "all") return BandedMode::All;
-  if (name == "transfer") return BandedMode::TransferOnly;
-  throw InvalidInput("banded mode: expected one of none, all, transfer; got '" + name + "'");
-}
-
-std::string toString(BandedMode m) {
-  switch (m) {
-    case BandedMode::None: return "none";
-    case BandedMode::All: return "all";
-    case BandedMode::TransferOnly: return "transfer";
-  }
-  return "none";
-}
+BandedMode parseBandedMode(const std::string& name) { return parseEnum(kBandedModeNames, name, "banded mode"); }
+std::string toString(BandedMode m) { return enumName(kBandedModeNames, m); }
 
 namespace {
 constexpr double kTauFloor = 1.0 / 8388608.0;  // 2^-23: below float resolution of σ_1

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/cluster_tree.h"
+#include "core/enum_names.h"
 #include "core/hss_matrix.h"
 #include "core/progress.h"
 #include "core/reorder.h"
@@ -16,6 +17,9 @@
 namespace fplay::core {
 
 enum class BandedMode { None, All, TransferOnly };  ///< which bases get the banded Householder form
+/// The one name table of BandedMode: CLI values, reports, and (by position: 0, 1, 2) the .hss header's code.
+inline constexpr EnumName<BandedMode> kBandedModeNames[] = {
+    {BandedMode::None, "none"}, {BandedMode::All, "all"}, {BandedMode::TransferOnly, "transfer"}};
 
 struct HssOptions {
   float tau = 1e-3f;                ///< relative truncation tolerance per block (σ_i <= τ σ_1 dropped); >= 0
@@ -52,7 +56,8 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options = HssOpti
                    const Progress& progress = Progress(), HssBuildTimings* timings = nullptr,
                    const CancelToken* cancel = nullptr);
 
-BandedMode parseBandedMode(const std::string& name);  ///< "none" | "all" | "transfer"
+/// "none" | "all" | "transfer" (kBandedModeNames); else InvalidInput listing them.
+BandedMode parseBandedMode(const std::string& name);
 std::string toString(BandedMode m);
 
 }  // namespace fplay::core

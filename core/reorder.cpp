@@ -100,21 +100,8 @@ double crossingWeight(const Eigen::MatrixXf& A, const std::vector<int>& p, const
   return crossingRec(A, p, q, bisectionTree(A, levels), 0);
 }
 
-ReorderMethod parseReorderMethod(const std::string& name) {
-  if (name == "none") return ReorderMethod::None;
-  if (name == "kl") return ReorderMethod::KernighanLin;
-  if (name == "metis") return ReorderMethod::Metis;
-  throw InvalidInput("reorder method: expected one of none, kl, metis, got '" + name + "'");
-}
-
-std::string toString(ReorderMethod m) {
-  switch (m) {
-    case ReorderMethod::None: return "none";
-    case ReorderMethod::KernighanLin: return "kl";
-    case ReorderMethod::Metis: return "metis";
-  }
-  return "?";
-}
+ReorderMethod parseReorderMethod(const std::string& name) { return parseEnum(kReorderMethodNames, name, "reorder method"); }
+std::string toString(ReorderMethod m) { return enumName(kReorderMethodNames, m); }
 
 // =================================================================================================================
 // [SECTION] KL bisection

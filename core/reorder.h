@@ -15,11 +15,15 @@
 #include <vector>
 
 #include "core/cluster_tree.h"
+#include "core/enum_names.h"
 #include "core/progress.h"
 
 namespace fplay::core {
 
 enum class ReorderMethod { None, KernighanLin, Metis };
+/// The one name table of ReorderMethod: CLI values, reports, and (by position: 0, 1, 2) the .hss header's code.
+inline constexpr EnumName<ReorderMethod> kReorderMethodNames[] = {
+    {ReorderMethod::None, "none"}, {ReorderMethod::KernighanLin, "kl"}, {ReorderMethod::Metis, "metis"}};
 
 struct ReorderOptions {
   ReorderMethod method = ReorderMethod::KernighanLin;
@@ -53,7 +57,8 @@ double crossingWeight(const Eigen::MatrixXf& A, const std::vector<int>& p, const
 Reordering reorder(const Eigen::MatrixXf& A, const ReorderOptions& options = ReorderOptions(),
                    const Progress& progress = Progress(), const CancelToken* cancel = nullptr);
 
-ReorderMethod parseReorderMethod(const std::string& name);  ///< "none" | "kl" | "metis"; else InvalidInput listing them
+/// "none" | "kl" | "metis" (kReorderMethodNames); else InvalidInput listing them.
+ReorderMethod parseReorderMethod(const std::string& name);
 std::string toString(ReorderMethod m);
 
 }  // namespace fplay::core

@@ -123,8 +123,9 @@ const RegisterCommand kCompress{
       sub.add_option("-o,--output", o->output, "output .hss blob")->required();
       sub.add_option("-t,--tau", o->tau, "relative truncation tolerance per block (paper: 1e-3)")->check(CLI::Range(0.0, 1.0));
       sub.add_option("--banded", o->banded, "banded Householder form: none | all | transfer")
-          ->check(CLI::IsMember({"none", "all", "transfer"}));
-      sub.add_option("--reorder", o->reorder, "reordering: kl | metis | none")->check(CLI::IsMember({"kl", "metis", "none"}));
+          ->check(CLI::IsMember(core::enumNames(core::kBandedModeNames)));
+      sub.add_option("--reorder", o->reorder, "reordering: kl | metis | none")
+          ->check(CLI::IsMember(core::enumNames(core::kReorderMethodNames)));
       sub.add_option("--levels", o->levels, "HSS tree depth (-1 = default: leaves of ~256 vertices, ~16 with --banded all)");
       sub.add_option("--weight-exponent", o->weightExponent,
                      "reorder on |a|^e instead of the paper's |a| (e = 1); stored in the blob header")

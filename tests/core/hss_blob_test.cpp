@@ -322,6 +322,17 @@ TEST_CASE("hss_blob: truncated, corrupted and foreign files are refused with the
     fixChecksums(b);
     REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("node 1: parent 5 must precede it"));
   }
+  SECTION("header codes outside the banded mode and reorder method name tables") {
+    std::vector<std::uint8_t> b = bytes;
+    const std::uint32_t code = 3;
+    std::memcpy(b.data() + 32, &code, 4);  // banded mode
+    fixChecksums(b);
+    REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("header: banded mode: expected 0..2 (none, all, transfer), got 3"));
+    b = bytes;
+    std::memcpy(b.data() + 36, &code, 4);  // reorder method
+    fixChecksums(b);
+    REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("header: reorder method: expected 0..2 (none, kl, metis), got 3"));
+  }
   SECTION("made for another rig") {
     CHECK_NOTHROW(core::loadHssBlobFor(good, rig));
     core::Rig other = rig;
