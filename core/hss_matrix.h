@@ -63,6 +63,9 @@ struct BandedBlock {
   bool empty() const { return n == 0; }
 };
 
+/// Which basis of a node: its row basis U (ku columns) or its column basis V (kv columns).
+enum class Basis { U, V };
+
 /// One node of H: its place in the cluster tree (child, parent, level; row0 / nRows: scalar rows of the permuted
 /// matrix, multiples of 3; col0 / nCols: permuted columns) and its generators. Leaves use D, U, V; inner nodes use
 /// B01, B10, U, V. A basis is dense (U / V) or banded (Ub / Vb): uBanded / vBanded say which.
@@ -77,6 +80,13 @@ struct HssNode : ClusterNode {
 
   int ku() const { return uBanded ? Ub.n : U.cols; }  ///< rank of this node's row basis
   int kv() const { return vBanded ? Vb.n : V.cols; }  ///< rank of this node's column basis
+
+  bool banded(Basis b) const { return b == Basis::U ? uBanded : vBanded; }
+  const Block& dense(Basis b) const { return b == Basis::U ? U : V; }              ///< when !banded(b)
+  const BandedBlock& bandedForm(Basis b) const { return b == Basis::U ? Ub : Vb; }  ///< when banded(b)
+  int rank(Basis b) const { return b == Basis::U ? ku() : kv(); }
+  /// Rows m of the basis (leaf U: nRows, leaf V: nCols, inner: the children's ranks stacked).
+  int basisRows(Basis b) const { return banded(b) ? bandedForm(b).m : dense(b).rows; }
 };
 
 /// H plus the permutations. nodes[0] is the root; children come after their parent; levels[l] lists the node

@@ -1,5 +1,5 @@
 // hss_matvec.cpp — up/down sweeps of y = H x (dense and banded bases), batched, and row extraction.
-// Index: [basis helpers] [plan] [sweeps] [row extraction]
+// Index: [basis helpers] [plan] [node steps] [sweeps] [row extraction]
 #include "core/hss_matvec.h"
 
 #include <omp.h>
@@ -17,102 +17,81 @@ namespace {
 using MapC = Eigen::Map<const Eigen::MatrixXf, 0, Eigen::OuterStride<>>;
 using MapM = Eigen::Map<Eigen::MatrixXf, 0, Eigen::OuterStride<>>;
 
-const Block& denseBasis(const HssNode& n, char which) { return which == 'U' ? n.U : n.V; }
-const BandedBlock& bandedBasis(const HssNode& n, char which) { return which == 'U' ? n.Ub : n.Vb; }
-bool isBanded(const HssNode& n, char which) { return which == 'U' ? n.uBanded : n.vBanded; }
-
 /// Work below this many arena floats runs on one thread (the OpenMP fork costs more than it saves).
 constexpr std::size_t kParallelMinFloats = 1u << 15;
 /// The sweeps run the 2^kCutLevel subtrees below this level in parallel (enough for dynamic load balance on 2-16
 /// threads) and the nodes above it serially.
 constexpr int kCutLevel = 4;
+
+/// Rows [r0, r1) of op(M) X into Y (overwritten, or += when accumulate) for a dense column-major M (m x n): op = N
+/// takes rows r0..r1 of M, op = T columns r0..r1 of M (as rows of Mᵀ). X: n x k (op = N) or m x k (op = T), leading
+/// dimension ldx; Y: the full output with leading dimension ldy (rows r0..r1 are written). One GEMV when k == 1.
+void rowsTimes(const Eigen::Map<const Eigen::MatrixXf>& M, Trans op, int r0, int r1, const float* X, int ldx, int k,
+               float* Y, int ldy, bool accumulate) {
+  const int outRows = op == Trans::N ? static_cast<int>(M.rows()) : static_cast<int>(M.cols());
+  const int inRows = op == Trans::N ? static_cast<int>(M.cols()) : static_cast<int>(M.rows());
+  if (r1 <= r0 || k == 0) return;
+  MapM y(Y + r0, r1 - r0, k, Eigen::OuterStride<>(ldy));
+  if (inRows == 0) {
+    if (!accumulate) y.setZero();
+    return;
+  }
+  const bool whole = r0 == 0 && r1 == outRows;
+  auto product = [&](const auto& Mop) {  // Mop: the r1 - r0 rows of op(M)
+    if (k == 1) {
+      Eigen::Map<Eigen::VectorXf> yv(Y + r0, r1 - r0);
+      Eigen::Map<const Eigen::VectorXf> xv(X, inRows);
+      if (accumulate) yv.noalias() += Mop * xv; else yv.noalias() = Mop * xv;
+    } else {
+      MapC x(X, inRows, k, Eigen::OuterStride<>(ldx));
+      if (accumulate) y.noalias() += Mop * x; else y.noalias() = Mop * x;
+    }
+  };
+  if (op == Trans::N) {
+    if (whole) product(M); else product(M.middleRows(r0, r1 - r0));
+  } else {
+    if (whole) product(M.transpose()); else product(M.middleCols(r0, r1 - r0).transpose());
+  }
+}
 }  // namespace
 
 // ---- [basis helpers] ------------------------------------------------------------------------------------------
 
-void basisApply(const HssMatrix& H, int node, char which, const float* X, int ldx, int k, float* Y, int ldy,
-                bool accumulate) {
+void basisApply(const HssMatrix& H, int node, Basis which, Trans op, const float* X, int ldx, int k, float* Y,
+                int ldy, bool accumulate) {
   const HssNode& n = H.node(node);
-  if (!isBanded(n, which)) {
-    const Block& b = denseBasis(n, which);
-    if (b.rows == 0 || k == 0) return;
-    MapM y(Y, b.rows, k, Eigen::OuterStride<>(ldy));
-    if (b.cols == 0) {
-      if (!accumulate) y.setZero();
-      return;
-    }
-    const Eigen::Map<const Eigen::MatrixXf> m = H.map(b);
-    MapC x(X, b.cols, k, Eigen::OuterStride<>(ldx));
-    if (k == 1) {
-      Eigen::Map<Eigen::VectorXf> yv(Y, b.rows);
-      Eigen::Map<const Eigen::VectorXf> xv(X, b.cols);
-      if (accumulate) yv.noalias() += m * xv; else yv.noalias() = m * xv;
-    } else {
-      if (accumulate) y.noalias() += m * x; else y.noalias() = m * x;
-    }
+  if (!n.banded(which)) {
+    const Block& b = n.dense(which);
+    rowsTimes(H.map(b), op, 0, op == Trans::N ? b.rows : b.cols, X, ldx, k, Y, ldy, accumulate);
     return;
   }
-  const BandedBlock& b = bandedBasis(n, which);
-  if (b.m == 0 || k == 0) return;
-  const float* v = H.arena() + b.v.offset;
-  const float* tau = H.arena() + b.tau.offset;
-  if (!accumulate) {
-    for (int c = 0; c < k; ++c)
-      bandedApply(b.m, b.n, v, tau, X + static_cast<std::size_t>(c) * ldx, Y + static_cast<std::size_t>(c) * ldy);
-    return;
-  }
-  thread_local std::vector<float> tmp;
-  tmp.resize(static_cast<std::size_t>(b.m));
-  for (int c = 0; c < k; ++c) {
-    bandedApply(b.m, b.n, v, tau, X + static_cast<std::size_t>(c) * ldx, tmp.data());
-    float* yc = Y + static_cast<std::size_t>(c) * ldy;
-    for (int i = 0; i < b.m; ++i) yc[i] += tmp[static_cast<std::size_t>(i)];
-  }
-}
-
-void basisApplyT(const HssMatrix& H, int node, char which, const float* X, int ldx, int k, float* Y, int ldy,
-                 bool accumulate) {
-  const HssNode& n = H.node(node);
-  if (!isBanded(n, which)) {
-    const Block& b = denseBasis(n, which);
-    if (b.cols == 0 || k == 0) return;
-    MapM y(Y, b.cols, k, Eigen::OuterStride<>(ldy));
-    if (b.rows == 0) {
-      if (!accumulate) y.setZero();
-      return;
-    }
-    const Eigen::Map<const Eigen::MatrixXf> m = H.map(b);
-    MapC x(X, b.rows, k, Eigen::OuterStride<>(ldx));
-    if (k == 1) {
-      Eigen::Map<Eigen::VectorXf> yv(Y, b.cols);
-      Eigen::Map<const Eigen::VectorXf> xv(X, b.rows);
-      if (accumulate) yv.noalias() += m.transpose() * xv; else yv.noalias() = m.transpose() * xv;
-    } else {
-      if (accumulate) y.noalias() += m.transpose() * x; else y.noalias() = m.transpose() * x;
-    }
-    return;
-  }
-  const BandedBlock& b = bandedBasis(n, which);
-  if (b.n == 0 || k == 0) return;
+  const BandedBlock& b = n.bandedForm(which);
+  const int outRows = op == Trans::N ? b.m : b.n;
+  if (outRows == 0 || k == 0) return;
   const float* v = H.arena() + b.v.offset;
   const float* tau = H.arena() + b.tau.offset;
   thread_local std::vector<float> tmp;
-  tmp.resize(static_cast<std::size_t>(b.n));
+  if (accumulate) tmp.resize(static_cast<std::size_t>(outRows));
   for (int c = 0; c < k; ++c) {
+    const float* xc = X + static_cast<std::size_t>(c) * ldx;
     float* yc = Y + static_cast<std::size_t>(c) * ldy;
-    bandedApplyT(b.m, b.n, v, tau, X + static_cast<std::size_t>(c) * ldx, accumulate ? tmp.data() : yc);
+    float* dst = accumulate ? tmp.data() : yc;
+    if (op == Trans::N)
+      bandedApply(b.m, b.n, v, tau, xc, dst);
+    else
+      bandedApplyT(b.m, b.n, v, tau, xc, dst);
     if (accumulate)
-      for (int i = 0; i < b.n; ++i) yc[i] += tmp[static_cast<std::size_t>(i)];
+      for (int i = 0; i < outRows; ++i) yc[i] += tmp[static_cast<std::size_t>(i)];
   }
 }
 
-Eigen::MatrixXf basisDense(const HssMatrix& H, int node, char which) {
+Eigen::MatrixXf basisDense(const HssMatrix& H, int node, Basis which) {
   const HssNode& n = H.node(node);
-  if (!isBanded(n, which)) return H.map(denseBasis(n, which));
-  const BandedBlock& b = bandedBasis(n, which);
+  if (!n.banded(which)) return H.map(n.dense(which));
+  const BandedBlock& b = n.bandedForm(which);
   Eigen::MatrixXf I = Eigen::MatrixXf::Identity(b.n, b.n);
   Eigen::MatrixXf out(b.m, b.n);
-  basisApply(H, node, which, I.data(), b.n, b.n, out.data(), b.m);
+  basisApply(H, node, which, Trans::N, I.data(), b.n, b.n, out.data(), b.m);
   return out;
 }
 
@@ -148,10 +127,9 @@ HssSweepPlan makeSweepPlan(const HssMatrix& H) {
   return plan;
 }
 
-// ---- [sweeps] -------------------------------------------------------------------------------------------------
-// Parallel layout: the subtrees rooted at the cut level (plan.subtrees) are independent in both sweeps, so each
-// sweep is ONE parallel loop over subtrees (dynamic schedule, no per-level barriers, which cost a scheduler
-// slice each when cores are oversubscribed) plus a short serial pass over the few nodes above the cut.
+// ---- [node steps] ---------------------------------------------------------------------------------------------
+// One function per sweep step, over a range of its output rows: the subtree walks ask for all rows, the nodes
+// above the cut for this thread's share.
 
 namespace {
 struct SweepCtx {
@@ -164,76 +142,62 @@ struct SweepCtx {
   float* y;
   const int* rowMap;
   int ldg, ldf;
+  float* gOf(int id) const { return g + plan.gOffset[static_cast<std::size_t>(id)]; }
+  float* fOf(int id) const { return f + plan.fOffset[static_cast<std::size_t>(id)]; }
 };
 
-void upNode(const SweepCtx& c, int id) {
+/// Rows [r0, r1) of node id's up-sweep output g_k = V_kᵀ x(c_k) (leaf) or g_p = V_pᵀ [g_a; g_b] (inner). A banded
+/// V is one reflector chain: the range that starts at row 0 computes all kv rows, any other range none.
+void upRows(const SweepCtx& c, int id, int r0, int r1) {
   const HssNode& n = c.H.node(id);
-  if (n.parent < 0 || n.kv() == 0) return;
-  float* gk = c.g + c.plan.gOffset[static_cast<std::size_t>(id)];
-  if (n.isLeaf())
-    basisApplyT(c.H, id, 'V', c.x + n.col0, c.H.nCols, c.k, gk, c.ldg);
-  else
-    basisApplyT(c.H, id, 'V', c.g + c.plan.gOffset[static_cast<std::size_t>(n.child[0])], c.ldg, c.k, gk, c.ldg);
-}
-
-void upSubtree(const SweepCtx& c, int id) {
-  const HssNode& n = c.H.node(id);
-  if (!n.isLeaf()) {
-    upSubtree(c, n.child[0]);
-    upSubtree(c, n.child[1]);
-  }
-  upNode(c, id);
-}
-
-void downNode(const SweepCtx& c, int id, std::vector<float>& scratch) {
-  const HssMatrix& H = c.H;
-  const int k = c.k, ldf = c.ldf, ldg = c.ldg;
-  const HssNode& n = H.node(id);
-  if (!n.isLeaf()) {
-    const int ia = n.child[0], ib = n.child[1];
-    const HssNode& a = H.node(ia);
-    const HssNode& b = H.node(ib);
-    float* fa = c.f + c.plan.fOffset[static_cast<std::size_t>(ia)];
-    float* fb = c.f + c.plan.fOffset[static_cast<std::size_t>(ib)];
-    const int mu = a.ku() + b.ku();
-    if (mu == 0) return;
-    if (n.parent < 0 || n.ku() == 0)
-      MapM(fa, mu, k, Eigen::OuterStride<>(ldf)).setZero();
-    else
-      basisApply(H, id, 'U', c.f + c.plan.fOffset[static_cast<std::size_t>(id)], ldf, k, fa, ldf);
-    const float* ga = c.g + c.plan.gOffset[static_cast<std::size_t>(ia)];
-    const float* gb = c.g + c.plan.gOffset[static_cast<std::size_t>(ib)];
-    if (!n.B01.empty()) {
-      if (k == 1)
-        Eigen::Map<Eigen::VectorXf>(fa, a.ku()).noalias() += H.map(n.B01) * Eigen::Map<const Eigen::VectorXf>(gb, b.kv());
-      else
-        MapM(fa, a.ku(), k, Eigen::OuterStride<>(ldf)).noalias() +=
-            H.map(n.B01) * MapC(gb, b.kv(), k, Eigen::OuterStride<>(ldg));
-    }
-    if (!n.B10.empty()) {
-      if (k == 1)
-        Eigen::Map<Eigen::VectorXf>(fb, b.ku()).noalias() += H.map(n.B10) * Eigen::Map<const Eigen::VectorXf>(ga, a.kv());
-      else
-        MapM(fb, b.ku(), k, Eigen::OuterStride<>(ldf)).noalias() +=
-            H.map(n.B10) * MapC(ga, a.kv(), k, Eigen::OuterStride<>(ldg));
-    }
+  if (n.parent < 0 || n.kv() == 0 || r1 <= r0) return;  // the root has no V
+  const float* in = n.isLeaf() ? c.x + n.col0 : c.gOf(n.child[0]);  // [g_a; g_b] are adjacent
+  const int ldin = n.isLeaf() ? c.H.nCols : c.ldg;
+  if (n.vBanded) {
+    if (r0 == 0) basisApply(c.H, id, Basis::V, Trans::T, in, ldin, c.k, c.gOf(id), c.ldg);
     return;
   }
-  // leaf: y(r_k) = D_k x(c_k) + U_k f_k
-  const int m = n.nRows;
+  rowsTimes(c.H.map(n.V), Trans::T, r0, r1, in, ldin, c.k, c.gOf(id), c.ldg, false);
+}
+
+/// Rows [r0, r1) of inner node id's down-sweep output [f_a; f_b] = U_p f_p + [B01 g_b; B10 g_a] (mu = ku_a + ku_b
+/// rows; U_p f_p = 0 at the root and for ku_p = 0). withTransfer = false: the rows already hold U_p f_p (a banded
+/// U_p, applied whole by the caller) and only the couplings are added. A banded U_p with withTransfer is applied
+/// whole, so the range must then be [0, mu).
+void downRows(const SweepCtx& c, int id, int r0, int r1, bool withTransfer) {
+  const HssMatrix& H = c.H;
+  const HssNode& n = H.node(id);
+  if (r1 <= r0) return;
+  const int kua = H.child(id, 0).ku();
+  float* fab = c.fOf(n.child[0]);  // [f_a; f_b] are adjacent
+  if (withTransfer) {
+    if (n.parent < 0 || n.ku() == 0)
+      MapM(fab + r0, r1 - r0, c.k, Eigen::OuterStride<>(c.ldf)).setZero();
+    else if (n.uBanded)
+      basisApply(H, id, Basis::U, Trans::N, c.fOf(id), c.ldf, c.k, fab, c.ldf);
+    else
+      rowsTimes(H.map(n.U), Trans::N, r0, r1, c.fOf(id), c.ldf, c.k, fab, c.ldf, false);
+  }
+  // f_a += B01 g_b on rows [0, ku_a), f_b += B10 g_a on rows [ku_a, mu)
+  if (!n.B01.empty() && r0 < kua)
+    rowsTimes(H.map(n.B01), Trans::N, r0, std::min(r1, kua), c.gOf(n.child[1]), c.ldg, c.k, fab, c.ldf, true);
+  if (!n.B10.empty() && r1 > kua)
+    rowsTimes(H.map(n.B10), Trans::N, std::max(r0, kua) - kua, r1 - kua, c.gOf(n.child[0]), c.ldg, c.k, fab + kua,
+              c.ldf, true);
+}
+
+/// Leaf k: y(r_k) = D_k x(c_k) + U_k f_k, through `scratch` (P applied on the way out when rowMap is set).
+void leafRows(const SweepCtx& c, int id, std::vector<float>& scratch) {
+  const HssMatrix& H = c.H;
+  const HssNode& n = H.node(id);
+  const int m = n.nRows, k = c.k;
   scratch.resize(static_cast<std::size_t>(m) * static_cast<std::size_t>(k));
   float* t = scratch.data();
-  MapM tm(t, m, k, Eigen::OuterStride<>(m));
   if (n.ku() > 0)
-    basisApply(H, id, 'U', c.f + c.plan.fOffset[static_cast<std::size_t>(id)], ldf, k, t, m);
+    basisApply(H, id, Basis::U, Trans::N, c.fOf(id), c.ldf, k, t, m);
   else
-    tm.setZero();
-  if (!n.D.empty()) {
-    if (k == 1)
-      Eigen::Map<Eigen::VectorXf>(t, m).noalias() += H.map(n.D) * Eigen::Map<const Eigen::VectorXf>(c.x + n.col0, n.nCols);
-    else
-      tm.noalias() += H.map(n.D) * MapC(c.x + n.col0, n.nCols, k, Eigen::OuterStride<>(H.nCols));
-  }
+    MapM(t, m, k, Eigen::OuterStride<>(m)).setZero();
+  if (!n.D.empty()) rowsTimes(H.map(n.D), Trans::N, 0, m, c.x + n.col0, H.nCols, k, t, m, true);
   const int v0 = n.row0 / 3, nv = m / 3;
   for (int col = 0; col < k; ++col) {
     float* yc = c.y + static_cast<std::size_t>(col) * static_cast<std::size_t>(H.nRows);
@@ -251,19 +215,31 @@ void downNode(const SweepCtx& c, int id, std::vector<float>& scratch) {
   }
 }
 
-void downSubtree(const SweepCtx& c, int id, std::vector<float>& scratch) {
-  downNode(c, id, scratch);
+int downOutputRows(const HssMatrix& H, int id) { return H.child(id, 0).ku() + H.child(id, 1).ku(); }
+
+void upSubtree(const SweepCtx& c, int id) {
   const HssNode& n = c.H.node(id);
   if (!n.isLeaf()) {
-    downSubtree(c, n.child[0], scratch);
-    downSubtree(c, n.child[1], scratch);
+    upSubtree(c, n.child[0]);
+    upSubtree(c, n.child[1]);
   }
+  upRows(c, id, 0, n.kv());
 }
-}  // namespace
+
+void downSubtree(const SweepCtx& c, int id, std::vector<float>& scratch) {
+  const HssNode& n = c.H.node(id);
+  if (n.isLeaf()) {
+    leafRows(c, id, scratch);
+    return;
+  }
+  downRows(c, id, 0, downOutputRows(c.H, id), true);
+  downSubtree(c, n.child[0], scratch);
+  downSubtree(c, n.child[1], scratch);
+}
 
 // Top nodes (above the cut) are few but large (the root's couplings and the level 1-3 transfer matrices hold
-// ~10% of the arena): their output rows are split across the team, one omp-for per node, so no core idles there.
-namespace {
+// ~10% of the arena): their output rows are split across the team, one barrier per node, so no core idles there.
+
 /// Rows [r0, r1) of n items for this thread's share (static chunks, multiples of 8 rows for SIMD alignment).
 void myRows(int n, int& r0, int& r1) {
   const int t = omp_get_num_threads(), i = omp_get_thread_num();
@@ -271,75 +247,13 @@ void myRows(int n, int& r0, int& r1) {
   r0 = std::min(n, i * chunk);
   r1 = std::min(n, r0 + chunk);
 }
-
-/// Y(r0:r1, :) (+)= M(r0:r1, :) X for a dense column-major M (m x n).
-void rowsTimes(const Eigen::Map<const Eigen::MatrixXf>& M, int r0, int r1, const float* X, int ldx, int k, float* Y,
-               int ldy, bool accumulate) {
-  if (r1 <= r0) return;
-  MapM y(Y + r0, r1 - r0, k, Eigen::OuterStride<>(ldy));
-  if (M.cols() == 0) {
-    if (!accumulate) y.setZero();
-    return;
-  }
-  MapC x(X, M.cols(), k, Eigen::OuterStride<>(ldx));
-  if (accumulate) y.noalias() += M.middleRows(r0, r1 - r0) * x; else y.noalias() = M.middleRows(r0, r1 - r0) * x;
-}
-
-/// Inside a parallel region: the up-sweep step of top node `id`, g_p = V_pᵀ [g_a; g_b], split by output row.
-void upNodeShared(const SweepCtx& c, int id) {
-  const HssNode& n = c.H.node(id);
-  if (n.parent < 0 || n.kv() == 0) return;
-  if (n.vBanded) {
-#pragma omp single
-    upNode(c, id);
-    return;
-  }
-  int r0 = 0, r1 = 0;
-  myRows(n.kv(), r0, r1);
-  if (r1 > r0) {
-    const Eigen::Map<const Eigen::MatrixXf> Vt = c.H.map(n.V);
-    const float* gab = c.g + c.plan.gOffset[static_cast<std::size_t>(n.child[0])];
-    float* gk = c.g + c.plan.gOffset[static_cast<std::size_t>(id)];
-    MapM(gk + r0, r1 - r0, c.k, Eigen::OuterStride<>(c.ldg)).noalias() =
-        Vt.middleCols(r0, r1 - r0).transpose() * MapC(gab, Vt.rows(), c.k, Eigen::OuterStride<>(c.ldg));
-  }
-#pragma omp barrier
-}
-
-/// Inside a parallel region: the down-sweep step of top (inner) node `id`, split by output row of [f_a; f_b].
-void downNodeShared(const SweepCtx& c, int id) {
-  const HssMatrix& H = c.H;
-  const HssNode& n = H.node(id);
-  const int ia = n.child[0], ib = n.child[1];
-  const HssNode& a = H.node(ia);
-  const HssNode& b = H.node(ib);
-  const int kua = a.ku(), mu = kua + b.ku();
-  if (mu == 0) return;
-  float* fab = c.f + c.plan.fOffset[static_cast<std::size_t>(ia)];  // [f_a; f_b] are adjacent
-  const float* fp = c.f + c.plan.fOffset[static_cast<std::size_t>(id)];
-  const bool noU = n.parent < 0 || n.ku() == 0;
-  if (!noU && n.uBanded) {
-#pragma omp single
-    basisApply(H, id, 'U', fp, c.ldf, c.k, fab, c.ldf);
-  }
-  int r0 = 0, r1 = 0;
-  myRows(mu, r0, r1);
-  if (r1 > r0) {
-    if (noU)
-      MapM(fab + r0, r1 - r0, c.k, Eigen::OuterStride<>(c.ldf)).setZero();
-    else if (!n.uBanded)
-      rowsTimes(H.map(n.U), r0, r1, fp, c.ldf, c.k, fab, c.ldf, false);
-    // f_a += B01 g_b on rows [0, ku_a), f_b += B10 g_a on rows [ku_a, mu)
-    const float* ga = c.g + c.plan.gOffset[static_cast<std::size_t>(ia)];
-    const float* gb = c.g + c.plan.gOffset[static_cast<std::size_t>(ib)];
-    if (!n.B01.empty() && r0 < kua)
-      rowsTimes(H.map(n.B01), r0, std::min(r1, kua), gb, c.ldg, c.k, fab, c.ldf, true);
-    if (!n.B10.empty() && r1 > kua)
-      rowsTimes(H.map(n.B10), std::max(r0, kua) - kua, r1 - kua, ga, c.ldg, c.k, fab + kua, c.ldf, true);
-  }
-#pragma omp barrier
-}
 }  // namespace
+
+// ---- [sweeps] -------------------------------------------------------------------------------------------------
+// Parallel layout: the subtrees rooted at the cut level (plan.subtrees) are independent in both sweeps, so each
+// sweep is ONE parallel loop over subtrees (dynamic schedule, no per-level barriers, which cost a scheduler
+// slice each when cores are oversubscribed) plus a short pass over the few nodes above the cut, each split by rows
+// across the team (upRows / downRows on this thread's share).
 
 void upSweep(const HssMatrix& H, const HssSweepPlan& plan, const float* x, int k, float* g) {
   const SweepCtx c{H, plan, x, k, g, nullptr, nullptr, nullptr, std::max(plan.gSize, 1), std::max(plan.fSize, 1)};
@@ -349,7 +263,14 @@ void upSweep(const HssMatrix& H, const HssSweepPlan& plan, const float* x, int k
   {
 #pragma omp for schedule(dynamic, 1)
     for (int i = 0; i < ns; ++i) upSubtree(c, plan.subtrees[static_cast<std::size_t>(i)]);
-    for (auto it = plan.top.rbegin(); it != plan.top.rend(); ++it) upNodeShared(c, *it);
+    for (auto it = plan.top.rbegin(); it != plan.top.rend(); ++it) {
+      const HssNode& n = H.node(*it);
+      if (n.parent < 0 || n.kv() == 0) continue;  // same for every thread: no barrier needed
+      int r0 = 0, r1 = 0;
+      myRows(n.kv(), r0, r1);
+      upRows(c, *it, r0, r1);
+#pragma omp barrier
+    }
   }
 }
 
@@ -360,7 +281,20 @@ void downSweep(const HssMatrix& H, const HssSweepPlan& plan, const float* x, con
   const int ns = static_cast<int>(plan.subtrees.size());
 #pragma omp parallel if (par)
   {
-    for (int id : plan.top) downNodeShared(c, id);
+    for (int id : plan.top) {
+      const HssNode& n = H.node(id);
+      const int mu = downOutputRows(H, id);
+      if (mu == 0) continue;  // same for every thread
+      const bool bandedTransfer = n.parent >= 0 && n.ku() > 0 && n.uBanded;
+      if (bandedTransfer) {  // one reflector chain over all mu rows, before the rows are shared out
+#pragma omp single
+        basisApply(H, id, Basis::U, Trans::N, c.fOf(id), c.ldf, k, c.fOf(n.child[0]), c.ldf);
+      }
+      int r0 = 0, r1 = 0;
+      myRows(mu, r0, r1);
+      downRows(c, id, r0, r1, !bandedTransfer);
+#pragma omp barrier
+    }
     thread_local std::vector<float> scratch;
 #pragma omp for schedule(dynamic, 1)
     for (int i = 0; i < ns; ++i) downSubtree(c, plan.subtrees[static_cast<std::size_t>(i)], scratch);
@@ -387,7 +321,7 @@ void expandV(const HssMatrix& H, int b, const Eigen::MatrixXf& Mt, const std::ve
   const int s = static_cast<int>(Mt.cols());
   const int m = n.vBanded ? n.Vb.m : n.V.rows;
   Eigen::MatrixXf N(m, s);
-  basisApply(H, b, 'V', Mt.data(), static_cast<int>(Mt.rows()), s, N.data(), m);
+  basisApply(H, b, Basis::V, Trans::N, Mt.data(), static_cast<int>(Mt.rows()), s, N.data(), m);
   if (n.isLeaf()) {
     for (int i = 0; i < s; ++i) out.block(outRows[static_cast<std::size_t>(i)], n.col0, 1, n.nCols) += N.col(i).transpose();
     return;
@@ -437,7 +371,7 @@ Eigen::MatrixXf hssRows(const HssMatrix& H, const std::vector<int>& vertices) {
     Eigen::MatrixXf E = Eigen::MatrixXf::Zero(n.nRows, s);
     for (int i = 0; i < s; ++i) E(localRows[i], i) = 1.0f;
     Eigen::MatrixXf Zt(n.ku(), s);
-    basisApplyT(H, static_cast<int>(leaf), 'U', E.data(), n.nRows, s, Zt.data(), n.ku());
+    basisApply(H, static_cast<int>(leaf), Basis::U, Trans::T, E.data(), n.nRows, s, Zt.data(), n.ku());
     int a = static_cast<int>(leaf);
     while (H.node(a).parent >= 0 && Zt.rows() > 0) {
       const int p = H.node(a).parent;
@@ -455,7 +389,7 @@ Eigen::MatrixXf hssRows(const HssMatrix& H, const std::vector<int>& vertices) {
       Eigen::MatrixXf X = Eigen::MatrixXf::Zero(kua + kub, s);
       X.middleRows(first ? 0 : kua, Zt.rows()) = Zt;
       Eigen::MatrixXf Zp(pn.ku(), s);
-      basisApplyT(H, p, 'U', X.data(), kua + kub, s, Zp.data(), pn.ku());
+      basisApply(H, p, Basis::U, Trans::T, X.data(), kua + kub, s, Zp.data(), pn.ku());
       Zt.swap(Zp);
       a = p;
     }

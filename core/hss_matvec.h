@@ -1,5 +1,5 @@
 // hss_matvec.h — y = H x for an HssMatrix as an upward then a downward sweep (paper 3.3; Chandrasekaran et al.
-// 2004), the CPU reference for gpu/hss_matvec.cu, plus the extraction of chosen rows of H without densifying.
+// 2004), the CPU reference for gpu/hss_gpu.cu (HssGpu), plus the extraction of chosen rows of H without densifying.
 //
 // All functions here work in PERMUTED coordinates (the rows / columns of H, see hss_matrix.h); hss_operator.h adds
 // P and Q. With g_k (kv_k values) and f_k (ku_k values) per node:
@@ -57,14 +57,15 @@ Eigen::MatrixXf hssRows(const HssMatrix& H, const std::vector<int>& vertices);
 
 // ---- basis helpers (dense or banded), shared with hss_to_dense and hss_build ----------------------------------
 
-/// Y = M X for node `node`'s U (which = 'U') or V (which = 'V'), dense or banded. M is m x n (n = rank).
-/// X: n x k with leading dimension ldx; Y: m x k with leading dimension ldy (overwritten). accumulate: Y += M X.
-void basisApply(const HssMatrix& H, int node, char which, const float* X, int ldx, int k, float* Y, int ldy,
-                bool accumulate = false);
-/// Y = Mᵀ X. X: m x k (ldx), Y: n x k (ldy), overwritten (or += when accumulate).
-void basisApplyT(const HssMatrix& H, int node, char which, const float* X, int ldx, int k, float* Y, int ldy,
-                 bool accumulate = false);
+/// op(M) = M or Mᵀ (STRUMPACK's Trans::N / Trans::T).
+enum class Trans { N, T };
+
+/// Y = op(M) X for node `node`'s basis M (Basis::U or Basis::V, dense or banded; m x n, n = its rank). op = N: X is
+/// n x k (leading dimension ldx), Y is m x k (ldy); op = T: X is m x k, Y is n x k. Y is overwritten, or
+/// accumulated (Y += op(M) X). A banded basis is applied as its reflector chain (banded_householder.h).
+void basisApply(const HssMatrix& H, int node, Basis which, Trans op, const float* X, int ldx, int k, float* Y,
+                int ldy, bool accumulate = false);
 /// The dense m x n matrix of node's U or V (materializes a banded basis). For tests and hss_to_dense.
-Eigen::MatrixXf basisDense(const HssMatrix& H, int node, char which);
+Eigen::MatrixXf basisDense(const HssMatrix& H, int node, Basis which);
 
 }  // namespace fplay::core

@@ -5,7 +5,7 @@
 
 namespace fplay::core {
 
-Eigen::MatrixXf hssFullBasis(const HssMatrix& H, int node, char which) {
+Eigen::MatrixXf hssFullBasis(const HssMatrix& H, int node, Basis which) {
   const HssNode& n = H.node(node);
   const Eigen::MatrixXf M = basisDense(H, node, which);
   if (n.isLeaf()) return M;
@@ -28,8 +28,8 @@ void assemble(const HssMatrix& H, int k, Eigen::MatrixXf& out) {
   const HssNode& b = H.node(n.child[1]);
   assemble(H, n.child[0], out);
   assemble(H, n.child[1], out);
-  const Eigen::MatrixXf Ua = hssFullBasis(H, n.child[0], 'U'), Ub = hssFullBasis(H, n.child[1], 'U');
-  const Eigen::MatrixXf Va = hssFullBasis(H, n.child[0], 'V'), Vb = hssFullBasis(H, n.child[1], 'V');
+  const Eigen::MatrixXf Ua = hssFullBasis(H, n.child[0], Basis::U), Ub = hssFullBasis(H, n.child[1], Basis::U);
+  const Eigen::MatrixXf Va = hssFullBasis(H, n.child[0], Basis::V), Vb = hssFullBasis(H, n.child[1], Basis::V);
   out.block(a.row0, b.col0, a.nRows, b.nCols) = Ua * H.map(n.B01) * Vb.transpose();
   out.block(b.row0, a.col0, b.nRows, a.nCols) = Ub * H.map(n.B10) * Va.transpose();
 }

@@ -17,7 +17,7 @@ Eigen::MatrixXf hssToDense(const HssMatrix& H);
 /// P·H·Q in the original row/column order, directly comparable with the B it was built from: 3V x T.
 Eigen::MatrixXf hssToDenseOriginal(const HssMatrix& H);
 
-/// The full row basis Û_k (|r_k| x ku_k) or column basis V̂_k (|c_k| x kv_k) of node k (which = 'U' / 'V').
-Eigen::MatrixXf hssFullBasis(const HssMatrix& H, int node, char which);
+/// The full row basis Û_k (|r_k| x ku_k, which = Basis::U) or column basis V̂_k (|c_k| x kv_k, Basis::V) of node k.
+Eigen::MatrixXf hssFullBasis(const HssMatrix& H, int node, Basis which);
 
 }  // namespace fplay::core

@@ -386,17 +386,17 @@ HssGpu::HssGpu(const core::HssMatrix& H, bool expandBanded) : impl_(std::make_un
       d.B10 = static_cast<long long>(n.B10.offset);
     }
     // expandBanded: a banded basis is uploaded as its dense G (m x n, the same matrix the sweeps apply)
-    auto expand = [&](char which) {
+    auto expand = [&](core::Basis which) {
       const Eigen::MatrixXf G = core::basisDense(H, static_cast<int>(k), which);
       const long long off = static_cast<long long>(H.arenaFloats() + extra.size());
       extra.insert(extra.end(), G.data(), G.data() + G.size());
       return off;
     };
     // one basis (U or V) into the table: dense, banded, or banded expanded to its dense G
-    auto basis = [&](char which, int rank, int hasFlag, int bandedFlag, long long& off, long long& tauOff, int& rows) {
-      const bool isBanded = which == 'U' ? n.uBanded : n.vBanded;
-      const core::BandedBlock& bb = which == 'U' ? n.Ub : n.Vb;
-      const core::Block& db = which == 'U' ? n.U : n.V;
+    auto basis = [&](core::Basis which, int rank, int hasFlag, int bandedFlag, long long& off, long long& tauOff, int& rows) {
+      const bool isBanded = n.banded(which);
+      const core::BandedBlock& bb = n.bandedForm(which);
+      const core::Block& db = n.dense(which);
       if (root || rank <= 0) return;
       d.flags |= hasFlag;
       if (isBanded && expandBanded) {
@@ -412,8 +412,8 @@ HssGpu::HssGpu(const core::HssMatrix& H, bool expandBanded) : impl_(std::make_un
         rows = db.rows;
       }
     };
-    basis('U', d.ku, kHasU, kUBanded, d.U, d.Utau, d.uRows);
-    basis('V', d.kv, kHasV, kVBanded, d.V, d.Vtau, d.vRows);
+    basis(core::Basis::U, d.ku, kHasU, kUBanded, d.U, d.Utau, d.uRows);
+    basis(core::Basis::V, d.kv, kHasV, kVBanded, d.V, d.Vtau, d.vRows);
     s.banded = s.banded || n.uBanded || n.vBanded;
   }
   // launches: per level, the tiled items of the dense generators and the whole nodes with banded ones

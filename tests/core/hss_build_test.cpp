@@ -97,8 +97,8 @@ TEST_CASE("hss_build: tree splits whole vertices by splitPoint and the leaves pa
   REQUIRE(H.node(root.child[0]).nCols == core::splitPoint(13));
   // bases are orthonormal
   for (std::size_t k = 1; k < H.nodes.size(); ++k) {
-    const Eigen::MatrixXf U = core::hssFullBasis(H, static_cast<int>(k), 'U');
-    const Eigen::MatrixXf V = core::hssFullBasis(H, static_cast<int>(k), 'V');
+    const Eigen::MatrixXf U = core::hssFullBasis(H, static_cast<int>(k), core::Basis::U);
+    const Eigen::MatrixXf V = core::hssFullBasis(H, static_cast<int>(k), core::Basis::V);
     CAPTURE(k);
     REQUIRE((U.transpose() * U - Eigen::MatrixXf::Identity(U.cols(), U.cols())).norm() < 1e-4);
     REQUIRE((V.transpose() * V - Eigen::MatrixXf::Identity(V.cols(), V.cols())).norm() < 1e-4);

@@ -97,20 +97,20 @@ TEST_CASE("hss_matvec: basis helpers agree with the materialized bases", "[core]
   const core::HssMatrix H = build(B, 1e-3f, core::BandedMode::All);
   int checked = 0;
   for (std::size_t k = 1; k < H.nodes.size(); ++k) {
-    for (char which : {'U', 'V'}) {
+    for (core::Basis which : {core::Basis::U, core::Basis::V}) {
       const Eigen::MatrixXf M = core::basisDense(H, static_cast<int>(k), which);
       if (M.cols() == 0) continue;
       ++checked;
       const Eigen::MatrixXf X = test::randomMatrix(static_cast<int>(M.cols()), 2, 4);
       const Eigen::MatrixXf Y = test::randomMatrix(static_cast<int>(M.rows()), 2, 5);
       Eigen::MatrixXf out(M.rows(), 2), outT(M.cols(), 2);
-      core::basisApply(H, static_cast<int>(k), which, X.data(), static_cast<int>(X.rows()), 2, out.data(), static_cast<int>(M.rows()));
-      core::basisApplyT(H, static_cast<int>(k), which, Y.data(), static_cast<int>(Y.rows()), 2, outT.data(), static_cast<int>(M.cols()));
+      core::basisApply(H, static_cast<int>(k), which, core::Trans::N, X.data(), static_cast<int>(X.rows()), 2, out.data(), static_cast<int>(M.rows()));
+      core::basisApply(H, static_cast<int>(k), which, core::Trans::T, Y.data(), static_cast<int>(Y.rows()), 2, outT.data(), static_cast<int>(M.cols()));
       REQUIRE(test::relErr(out, M * X) < 1e-5);
       REQUIRE(test::relErr(outT, M.transpose() * Y) < 1e-5);
-      core::basisApply(H, static_cast<int>(k), which, X.data(), static_cast<int>(X.rows()), 2, out.data(), static_cast<int>(M.rows()), true);
+      core::basisApply(H, static_cast<int>(k), which, core::Trans::N, X.data(), static_cast<int>(X.rows()), 2, out.data(), static_cast<int>(M.rows()), true);
       REQUIRE(test::relErr(out, 2 * M * X) < 1e-5);
-      core::basisApplyT(H, static_cast<int>(k), which, Y.data(), static_cast<int>(Y.rows()), 2, outT.data(), static_cast<int>(M.cols()), true);
+      core::basisApply(H, static_cast<int>(k), which, core::Trans::T, Y.data(), static_cast<int>(Y.rows()), 2, outT.data(), static_cast<int>(M.cols()), true);
       REQUIRE(test::relErr(outT, 2 * M.transpose() * Y) < 1e-5);
     }
   }
