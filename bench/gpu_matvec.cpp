@@ -29,6 +29,7 @@
 #include "core/rig_io.h"
 #include "core/synth_rig.h"
 #include "gpu/cuda_check.h"
+#include "gpu/dense_gpu.h"
 #include "gpu/device_info.h"
 #include "gpu/hss_gpu.h"
 
@@ -180,6 +181,7 @@ nlohmann::json benchRig(const std::string& label, const core::Rig& rig, float ta
     for (int i = 0; i < R; ++i) cpu[static_cast<std::size_t>(i)] += base[static_cast<std::size_t>(i)];
     const double hssErr = relErr(cpu, ref);
     gpu::HssGpu dev(H);
+    std::printf("  %s\n", dev.describe().c_str());
     std::vector<float> got(static_cast<std::size_t>(R));
     dev.applyHost(w.data(), got.data(), base.data());
     std::printf("  (HSS %s built in %.1f s on the CPU; frame error vs dense %.3e; GPU vs CPU sweeps %.2e)\n",
@@ -187,7 +189,9 @@ nlohmann::json benchRig(const std::string& label, const core::Rig& rig, float ta
     row(std::string("hss ") + (m == core::BandedMode::None ? "(dense bases)" : "(banded)"), dev,
         static_cast<double>(H.storageBytes()) / 1e6, H.nLevels() - 1, hssErr);
     if (m == core::BandedMode::All) {
-      gpu::HssGpu expanded(H, true);
+      gpu::HssGpuOptions expand;
+      expand.expandBanded = true;
+      gpu::HssGpu expanded(H, expand);
       row("hss (banded, expanded)", expanded, static_cast<double>(expanded.deviceBytes()) / 1e6, H.nLevels() - 1, hssErr);
     }
   }

@@ -1,4 +1,4 @@
-// cuda_frame_evaluator.cpp — w on the CPU, HssGpu / DenseGpu + FrameGpu on the device, results written into the GL
+// cuda_frame_evaluator.cpp — w on the CPU, a gpu::DeviceOperator + FrameGpu on the device, results written into the GL
 // VBOs through CUDA–GL interop (or one device → host copy); see cuda_frame_evaluator.h.
 #include "app/faceplay/cuda_frame_evaluator.h"
 
@@ -17,8 +17,8 @@
 #include "gpu/cuda_check.h"
 #include "gpu/device_buffer.h"
 #include "gpu/device_info.h"
+#include "gpu/device_operator.h"
 #include "gpu/frame_gpu.h"
-#include "gpu/hss_gpu.h"
 
 namespace fplay::app {
 
@@ -41,8 +41,7 @@ struct CudaFrameEvaluator::Impl {
   const core::Rig& rig;
   const core::BlendshapeOperator& M;
   std::string deviceName;
-  std::unique_ptr<gpu::HssGpu> hss;
-  std::unique_ptr<gpu::DenseGpu> dense;
+  std::unique_ptr<gpu::DeviceOperator> op;  ///< M on the device (makeDeviceOperator: HssGpu or DenseGpu)
   std::unique_ptr<gpu::FrameGpu> frame;
   gpu::PinnedBuffer<float> hW;
   gpu::DeviceBuffer<float> dW, dP, dO, dN;  // dO, dN: the host-copy path only (allocated on first use)
@@ -66,13 +65,8 @@ struct CudaFrameEvaluator::Impl {
       if (e) cudaEventDestroy(e);
   }
 
-  cudaStream_t stream() const { return hss ? hss->stream() : dense->stream(); }
-  void matvec() {
-    if (hss)
-      hss->apply(dW.data(), dP.data(), frame->neutral());
-    else
-      dense->apply(dW.data(), dP.data(), frame->neutral());
-  }
+  cudaStream_t stream() const { return op->stream(); }
+  void matvec() { op->apply(dW.data(), dP.data(), frame->neutral()); }
 
   void unregister() {
     for (cudaGraphicsResource_t& r : resources)
@@ -130,15 +124,11 @@ CudaFrameEvaluator::CudaFrameEvaluator(const core::Rig& rig, const core::Blendsh
   Impl& m = *impl_;
   m.deviceName = info.name;
   const int V = rig.nVertices(), T = rig.nTargets();
-  if (name == "dense") {
-    m.dense = std::make_unique<gpu::DenseGpu>(rig.B.data(), static_cast<int>(rig.B.rows()), T);
-  } else {
-    m.hss = std::make_unique<gpu::HssGpu>(*H);
-    if (m.hss->nRows() != 3 * V || m.hss->nCols() != T)
-      throw InvalidInput("CudaFrameEvaluator: " + name + " matrix: expected " + std::to_string(3 * V) + " x " +
-                         std::to_string(T) + ", got " + std::to_string(m.hss->nRows()) + " x " +
-                         std::to_string(m.hss->nCols()));
-  }
+  m.op = gpu::makeDeviceOperator(rig.B, name == "dense" ? nullptr : H);
+  if (m.op->nRows() != 3 * V || m.op->nCols() != T)
+    throw InvalidInput("CudaFrameEvaluator: " + name + " matrix: expected " + std::to_string(3 * V) + " x " +
+                       std::to_string(T) + ", got " + std::to_string(m.op->nRows()) + " x " +
+                       std::to_string(m.op->nCols()));
   // Self-check before first use: the device product must match the CPU operator (the reference its kernels are
   // tested against) on a fixed, fully populated w. A mismatch is an error, so --device auto falls back to the CPU.
   {
@@ -146,10 +136,7 @@ CudaFrameEvaluator::CudaFrameEvaluator(const core::Rig& rig, const core::Blendsh
     for (int j = 0; j < T; ++j) w[j] = 0.3f + 0.6f * std::abs(std::sin(1.3f * static_cast<float>(j) + 0.2f));
     Eigen::VectorXf cpu(3 * static_cast<Eigen::Index>(V)), dev(3 * static_cast<Eigen::Index>(V));
     M.apply(w.data(), cpu.data());
-    if (m.dense)
-      m.dense->applyHost(w.data(), dev.data());
-    else
-      m.hss->applyHost(w.data(), dev.data());
+    m.op->applyHost(w.data(), dev.data());
     const double ref = cpu.cast<double>().norm();
     const double err = (dev.cast<double>() - cpu.cast<double>()).norm() / std::max(ref, 1e-30);
     if (!(err <= 1e-4))

@@ -1,8 +1,8 @@
 // cuda_frame_evaluator.h — FrameEvaluator on a CUDA device (docs/player.md, "Evaluation interface"); built only when
 // FPLAY_HAVE_CUDA. Per frame:
 //   w = f(x)                       CPU (core::activate, as CpuFrameEvaluator), copied to the device (pinned, async)
-//   p = n + M w                    gpu::HssGpu (hss, hss-banded: the representation's HssMatrix) or gpu::DenseGpu
-//                                  (dense: rig.B), base = the device neutral
+//   p = n + M w                    a gpu::DeviceOperator from gpu::makeDeviceOperator: HssGpu (hss, hss-banded: the
+//                                  representation's HssMatrix) or DenseGpu (dense: rig.B), base = the device neutral
 //   o = LBS_jaw(p), N = normals(o) gpu::FrameGpu, written straight into the sink's GL VBOs through CUDA–GL interop:
 //                                  glBuffers() registered once (cudaGraphicsRegisterFlagsWriteDiscard), then per frame
 //                                  cudaGraphicsMapResources → ResourceGetMappedPointer → kernels → Unmap

@@ -19,9 +19,9 @@
 #include "core/rig_eval.h"
 #include "core/rig_rules.h"
 #include "gpu/cuda_check.h"
+#include "gpu/dense_gpu.h"
 #include "gpu/device_buffer.h"
 #include "gpu/frame_gpu.h"
-#include "gpu/hss_gpu.h"
 #include "hss_test_matrices.h"
 #include "test_grid_mesh.h"
 

@@ -10,6 +10,7 @@
 
 #include "core/hss_build.h"
 #include "core/hss_operator.h"
+#include "gpu/dense_gpu.h"
 #include "gpu/hss_gpu.h"
 #include "hss_test_matrices.h"
 
@@ -56,7 +57,9 @@ TEST_CASE("hss_gpu: the device sweeps match the CPU sweeps", "[gpu]") {
   const Eigen::MatrixXf B = test::localizedTargets(V, T, 3) + 0.01f * test::randomMatrix(3 * V, T, 4);
   const core::HssMatrix H = build(B, 1e-3f, banded, L);
   const auto cpu = core::makeHssOperator(H);
-  gpu::HssGpu dev(H, expand);
+  gpu::HssGpuOptions options;
+  options.expandBanded = expand;
+  gpu::HssGpu dev(H, options);
   REQUIRE(dev.banded() == H.anyBanded());
   if (banded == core::BandedMode::All && H.nLevels() > 1) REQUIRE(H.anyBanded());
   REQUIRE(dev.nRows() == 3 * V);

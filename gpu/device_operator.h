@@ -1,0 +1,59 @@
+// device_operator.h — o = base + M w on a CUDA device: the device twin of core::BlendshapeOperator (core/
+// blendshape_operator.h), implemented by HssGpu (M = P·H·Q, gpu/hss_gpu.h) and DenseGpu (M = B, gpu/dense_gpu.h).
+// The player's CUDA evaluator holds one DeviceOperator and never asks which (makeDeviceOperator picks it).
+//
+// Conventions: M is nRows() x nCols() (3V x T); w, out and base are device arrays of float (T, 3V, 3V), base may be
+// null (= 0); out must not alias w or base. Work is enqueued on stream() and apply() returns before it completes.
+// Not thread-safe: one stream and its caches per operator.
+//
+// Batches (crowds: k weight vectors at once) are meant to come as a virtual
+//   applyBatch(const float* d_W, int k, float* d_Out, const float* d_base)
+// with W nCols x k and Out nRows x k column-major (BlendshapeOperator::applyBatch's layout, base added to every
+// column), defaulting to k apply() calls on column offsets; HssGpu would override it with k-wide g / f buffers.
+#pragma once
+#include <cuda_runtime.h>
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "gpu/hss_gpu_plan.h"
+
+namespace fplay::core {
+class HssMatrix;
+}
+
+namespace fplay::gpu {
+
+class DeviceOperator {
+ public:
+  virtual ~DeviceOperator() = default;
+
+  virtual int nRows() const = 0;                 ///< 3V
+  virtual int nCols() const = 0;                 ///< T
+  virtual std::size_t deviceBytes() const = 0;   ///< device memory held
+  virtual std::string describe() const = 0;      ///< what runs, e.g. "hss (tileWarps 8, ...)"
+  virtual cudaStream_t stream() const = 0;
+
+  /// d_out = d_base + M d_w (device pointers; d_base may be null), enqueued on stream().
+  virtual void apply(const float* d_w, float* d_out, const float* d_base = nullptr) = 0;
+  /// The same from host arrays (w: nCols, out and base: nRows floats; base may be null): copies in, runs, copies
+  /// out, synchronizes. For tests, tools and the player's self-check.
+  void applyHost(const float* w, float* out, const float* base = nullptr);
+  /// Waits for the work enqueued on stream().
+  void synchronize() const;
+
+ protected:
+  /// The launches of one product for pointers seen once (applyHost's staging buffers): by default apply();
+  /// HssGpu launches directly instead of capturing a CUDA graph it would never replay.
+  virtual void enqueueOnce(const float* d_w, float* d_out, const float* d_base) { apply(d_w, d_out, d_base); }
+};
+
+/// The device operator of a representation: HssGpu(*H, options) when H is given (hss, hss-banded), else
+/// DenseGpu(B) (dense). B: 3V x T column-major on the host, read only for DenseGpu; H must validate. Throws what the
+/// constructors throw (InvalidInput, std::runtime_error on CUDA failures).
+std::unique_ptr<DeviceOperator> makeDeviceOperator(const Eigen::MatrixXf& B, const core::HssMatrix* H,
+                                                   const HssGpuOptions& options = HssGpuOptions());
+
+}  // namespace fplay::gpu
