@@ -1,7 +1,7 @@
 # gpu/: fplay_gpu_plan — HssGpu's launch plan in plain C++ (hss_gpu_plan.cpp; always built, so tests/core checks
-# it without a GPU) — and, when CUDA is available (FPLAY_WITH_CUDA), fplay_gpu: one .h/.cu pair per device
-# operator or frame stage (hss_gpu, dense_gpu, frame_gpu), the DeviceOperator interface, RAII device buffers,
-# cuda_check.h.
+# it without a GPU) — and, when CUDA is available (FPLAY_WITH_CUDA), fplay_gpu: the device operators behind
+# device_operator.h (hss_gpu, dense_gpu: a .h/.cu pair each), the frame stages (frame_gpu), RAII device buffers,
+# cuda_check.h, device_info.
 add_library(fplay_gpu_plan STATIC ${CMAKE_CURRENT_SOURCE_DIR}/hss_gpu_plan.cpp)
 target_include_directories(fplay_gpu_plan PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(fplay_gpu_plan PUBLIC fplay_core PRIVATE fplay_warnings)
