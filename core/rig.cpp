@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/finite.h"
+#include "core/mesh_topology.h"
 #include "core/rig_rules.h"
 
 namespace fplay::core {
@@ -53,14 +54,7 @@ void Rig::validate(const std::string& where) const {
   if (V == 0) throw InvalidInput(where + ": neutral: expected >= 1 vertex, got 0");
   requireFiniteRows(n, where, "neutral");
 
-  // Triangles.
-  for (Eigen::Index f = 0; f < triangles.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int v = triangles(f, k);
-      if (v < 0 || v >= V)
-        throw InvalidInput(where + ": triangle " + std::to_string(f) + ": vertex index expected 0.." +
-                           std::to_string(V - 1) + ", got " + std::to_string(v));
-    }
+  requireTriangleIndices(triangles, V, where);
 
   // UVs.
   if (uv.rows() != 0) {

@@ -2,7 +2,6 @@
 #include "core/rig_eval.h"
 
 #include <chrono>
-#include <cmath>
 
 #include "core/error.h"
 #include "core/jaw.h"
@@ -14,32 +13,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 }  // namespace
-
-void vertexNormals(const Positions& P, const Triangles& tris, Positions& N) {
-  const Eigen::Index V = P.rows(), F = tris.rows();
-  N.setZero(V, 3);
-  for (Eigen::Index f = 0; f < F; ++f) {
-    const int a = tris(f, 0), b = tris(f, 1), c = tris(f, 2);
-    if (a < 0 || a >= V || b < 0 || b >= V || c < 0 || c >= V)
-      throw InvalidInput("vertexNormals: triangle " + std::to_string(f) + ": vertex indices expected 0.." +
-                         std::to_string(V - 1) + ", got (" + std::to_string(a) + ", " + std::to_string(b) + ", " +
-                         std::to_string(c) + ")");
-    const Eigen::RowVector3f pa = P.row(a);
-    // (p_b - p_a) × (p_c - p_a): length = 2·area, so summing it weights by area.
-    const Eigen::RowVector3f n = (P.row(b) - pa).cross(P.row(c) - pa);
-    N.row(a) += n;
-    N.row(b) += n;
-    N.row(c) += n;
-  }
-#pragma omp parallel for schedule(static) if (V > 16384)
-  for (Eigen::Index v = 0; v < V; ++v) {
-    const float len = N.row(v).norm();
-    if (std::isfinite(len) && len > 0.0f)
-      N.row(v) /= len;
-    else
-      N.row(v) << 0.0f, 0.0f, 1.0f;
-  }
-}
 
 void evaluateFrame(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x, Positions& positions,
                    Positions& normals, EvalTimings* timings) {

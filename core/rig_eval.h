@@ -3,12 +3,13 @@
 //   d = M w                 (any BlendshapeOperator: dense, sparse, HSS, ...)
 //   p = n + d               (V x 3)
 //   o = LBS_jaw(p, x)       (jaw.h)
-//   N = normalize(Σ_faces area-weighted face normals)
+//   N = normalize(Σ_faces area-weighted face normals)   (mesh_topology.h, vertexNormals)
 // The GPU path (gpu/) mirrors every stage; its tests compare against this.
 #pragma once
 #include <Eigen/Core>
 
 #include "core/blendshape_operator.h"
+#include "core/mesh_topology.h"
 #include "core/rig.h"
 
 namespace fplay::core {
@@ -17,9 +18,6 @@ namespace fplay::core {
 struct EvalTimings {
   double weights = 0, matvec = 0, lbs = 0, normals = 0;
 };
-
-/// Area-weighted vertex normals of positions P (V x 3) over triangles; zero-area fans get (0,0,1).
-void vertexNormals(const Positions& P, const Triangles& tris, Positions& N);
 
 /// Evaluates one frame into `positions` and `normals` (resized to V x 3). x: nControls finite values.
 void evaluateFrame(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x, Positions& positions,

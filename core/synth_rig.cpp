@@ -18,6 +18,7 @@
 #include <tuple>
 
 #include "core/error.h"
+#include "core/mesh_topology.h"
 
 namespace fplay::core {
 
@@ -29,11 +30,7 @@ Subdivision subdivideLongestEdges(const Positions& n, const Triangles& triangles
   if (static_cast<int>(splittable.size()) != v0)
     throw InvalidInput("subdivideLongestEdges: splittable: expected " + std::to_string(v0) + " flags, got " +
                        std::to_string(splittable.size()));
-  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
-    for (int k = 0; k < 3; ++k)
-      if (triangles(t, k) < 0 || triangles(t, k) >= v0)
-        throw InvalidInput("subdivideLongestEdges: triangle " + std::to_string(t) + ": vertex index: expected 0.." +
-                           std::to_string(v0 - 1) + ", got " + std::to_string(triangles(t, k)));
+  requireTriangleIndices(triangles, v0, "subdivideLongestEdges");
   std::vector<Eigen::Vector3f> P(static_cast<std::size_t>(v0));
   for (int v = 0; v < v0; ++v) P[v] = n.row(v).transpose();
   std::vector<std::array<int, 3>> tris(static_cast<std::size_t>(triangles.rows()));
@@ -122,15 +119,10 @@ namespace {
 
 // ---- [SECTION] mesh helpers --------------------------------------------------------------------------------------
 
-/// CSR adjacency: for vertex v, items ptr[v] .. ptr[v+1]-1.
-struct Adjacency {
-  std::vector<int> ptr, item;
-};
-
 struct MeshInfo {
-  Adjacency vertTris;            ///< triangles incident to each vertex
-  Adjacency vertEdges;           ///< neighbours (one per edge)
-  std::vector<float> restLen;    ///< parallel to vertEdges.item
+  VertexAdjacency vertTris;      ///< triangles incident to each vertex (mesh_topology.h)
+  VertexAdjacency vertEdges;     ///< neighbours (one per edge)
+  std::vector<float> restLen;    ///< parallel to vertEdges.items
   Eigen::VectorXf triArea0;      ///< neutral triangle areas
   Eigen::VectorXf vertArea0;     ///< A_v(n) = Σ incident areas / 3
   Positions normal0;             ///< neutral vertex normals
@@ -145,52 +137,26 @@ Eigen::Vector3f triNormal(const Positions& P, const Triangles& T, int t) {  // a
 MeshInfo meshInfo(const Positions& n, const Triangles& T) {
   const int V = static_cast<int>(n.rows()), F = static_cast<int>(T.rows());
   MeshInfo mi;
-  mi.vertTris.ptr.assign(V + 1, 0);
-  for (int t = 0; t < F; ++t)
-    for (int k = 0; k < 3; ++k) ++mi.vertTris.ptr[T(t, k) + 1];
-  std::partial_sum(mi.vertTris.ptr.begin(), mi.vertTris.ptr.end(), mi.vertTris.ptr.begin());
-  mi.vertTris.item.resize(3 * static_cast<std::size_t>(F));
-  std::vector<int> fill(mi.vertTris.ptr.begin(), mi.vertTris.ptr.end() - 1);
-  for (int t = 0; t < F; ++t)
-    for (int k = 0; k < 3; ++k) mi.vertTris.item[fill[T(t, k)]++] = t;
-  std::vector<std::vector<int>> nb(V);
-  for (int t = 0; t < F; ++t)
-    for (int k = 0; k < 3; ++k) {
-      nb[T(t, k)].push_back(T(t, (k + 1) % 3));
-      nb[T(t, (k + 1) % 3)].push_back(T(t, k));
-    }
-  mi.vertEdges.ptr.assign(V + 1, 0);
+  mi.vertTris = vertexTriangles(T, V);
+  mi.vertEdges = vertexNeighbours(T, V);
   double lenSum = 0;
   std::size_t lenCount = 0;
-  for (int v = 0; v < V; ++v) {
-    std::sort(nb[v].begin(), nb[v].end());
-    nb[v].erase(std::unique(nb[v].begin(), nb[v].end()), nb[v].end());
-    mi.vertEdges.ptr[v + 1] = mi.vertEdges.ptr[v] + static_cast<int>(nb[v].size());
-    for (int u : nb[v]) {
-      mi.vertEdges.item.push_back(u);
-      const float L = (n.row(v) - n.row(u)).norm();
+  mi.restLen.reserve(mi.vertEdges.items.size());
+  for (int v = 0; v < V; ++v)
+    for (int e = mi.vertEdges.offsets[v]; e < mi.vertEdges.offsets[v + 1]; ++e) {
+      const float L = (n.row(v) - n.row(mi.vertEdges.items[e])).norm();
       mi.restLen.push_back(L);
       lenSum += L;
       ++lenCount;
     }
-  }
   mi.meanEdge = lenCount ? static_cast<float>(lenSum / static_cast<double>(lenCount)) : 1.0f;
   mi.triArea0.resize(F);
   mi.vertArea0 = Eigen::VectorXf::Zero(V);
-  mi.normal0 = Positions::Zero(V, 3);
   for (int t = 0; t < F; ++t) {
-    const Eigen::Vector3f nt = triNormal(n, T, t);
-    mi.triArea0[t] = 0.5f * nt.norm();
-    for (int k = 0; k < 3; ++k) {
-      mi.vertArea0[T(t, k)] += mi.triArea0[t] / 3.0f;
-      mi.normal0.row(T(t, k)) += nt.transpose();
-    }
+    mi.triArea0[t] = 0.5f * triNormal(n, T, t).norm();
+    for (int k = 0; k < 3; ++k) mi.vertArea0[T(t, k)] += mi.triArea0[t] / 3.0f;
   }
-  for (int v = 0; v < V; ++v) {
-    const float l = mi.normal0.row(v).norm();
-    if (l > 0) mi.normal0.row(v) /= l;
-    else mi.normal0.row(v) << 0, 0, 1;
-  }
+  vertexNormals(n, T, mi.normal0);
   return mi;
 }
 
@@ -333,8 +299,8 @@ Eigen::VectorXf correctiveColumn(const std::vector<const float*>& shapes, const 
       const int v = support[s];
       Eigen::Vector3f acc = Eigen::Vector3f::Zero();
       int cnt = 0;
-      for (int e = mi.vertEdges.ptr[v]; e < mi.vertEdges.ptr[v + 1]; ++e) {
-        const Eigen::Vector3f cur = Q.row(v) - Q.row(mi.vertEdges.item[e]);
+      for (int e = mi.vertEdges.offsets[v]; e < mi.vertEdges.offsets[v + 1]; ++e) {
+        const Eigen::Vector3f cur = Q.row(v) - Q.row(mi.vertEdges.items[e]);
         const float L = cur.norm();
         if (L > 0) acc += 0.5f * (mi.restLen[e] - L) / L * cur;
         ++cnt;
@@ -357,8 +323,8 @@ Eigen::VectorXf correctiveColumn(const std::vector<const float*>& shapes, const 
     // area ratio and deformed normal
     float area = 0;
     Eigen::Vector3f nrm = Eigen::Vector3f::Zero();
-    for (int k = mi.vertTris.ptr[v]; k < mi.vertTris.ptr[v + 1]; ++k) {
-      const Eigen::Vector3f nt = triNormal(P, T, mi.vertTris.item[k]);
+    for (int k = mi.vertTris.offsets[v]; k < mi.vertTris.offsets[v + 1]; ++k) {
+      const Eigen::Vector3f nt = triNormal(P, T, mi.vertTris.items[k]);
       area += 0.5f * nt.norm() / 3.0f;
       nrm += nt;
     }

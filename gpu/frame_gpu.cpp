@@ -1,11 +1,13 @@
-// frame_gpu.cpp — FrameGpu's host side: validation, the vertex→triangle CSR, one upload of the rig constants, the
-// jaw transform per frame, and the launches (kernels in gpu/frame_gpu.cu; formulas in gpu/frame_gpu.h).
+// frame_gpu.cpp — FrameGpu's host side: validation, one upload of the rig constants (with the vertex→triangle CSR of
+// core/mesh_topology.h), the jaw transform per frame, and the launches (kernels in gpu/frame_gpu.cu; formulas in
+// gpu/frame_gpu.h).
 #include "gpu/frame_gpu.h"
 
 #include <Eigen/Geometry>
 
 #include "core/error.h"
 #include "core/jaw.h"
+#include "core/mesh_topology.h"
 #include "gpu/device_buffer.h"
 
 namespace fplay::gpu {
@@ -22,27 +24,6 @@ JawAffine jawAffine(const core::JawRig& jaw, const Eigen::VectorXf& x) {
   }
   a.identity = L.isIdentity(0.0f) && t.isZero(0.0f);  // core::applyJawLbs's early return
   return a;
-}
-
-VertexTriangles vertexTriangles(const core::Triangles& tris, int nVertices) {
-  const int F = static_cast<int>(tris.rows());
-  VertexTriangles c;
-  c.offsets.assign(static_cast<std::size_t>(nVertices) + 1, 0);
-  for (int f = 0; f < F; ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int v = tris(f, k);
-      if (v < 0 || v >= nVertices)
-        throw InvalidInput("vertexTriangles: triangle " + std::to_string(f) + ": vertex indices expected 0.." +
-                           std::to_string(nVertices - 1) + ", got (" + std::to_string(tris(f, 0)) + ", " +
-                           std::to_string(tris(f, 1)) + ", " + std::to_string(tris(f, 2)) + ")");
-      ++c.offsets[v + 1];
-    }
-  for (int v = 0; v < nVertices; ++v) c.offsets[v + 1] += c.offsets[v];
-  c.triangles.resize(static_cast<std::size_t>(c.offsets[nVertices]));
-  std::vector<int> next(c.offsets.begin(), c.offsets.end() - 1);
-  for (int f = 0; f < F; ++f)  // increasing f: each vertex's list is sorted, the CPU's accumulation order
-    for (int k = 0; k < 3; ++k) c.triangles[next[tris(f, k)]++] = f;
-  return c;
 }
 
 struct FrameGpu::Impl {
@@ -64,7 +45,8 @@ FrameGpu::FrameGpu(const core::Positions& n, const core::Triangles& triangles, c
   m.options = options;
   m.V = static_cast<int>(n.rows());
   m.F = static_cast<int>(triangles.rows());
-  const VertexTriangles csr = vertexTriangles(triangles, m.V);
+  core::requireTriangleIndices(triangles, m.V, "FrameGpu");
+  const core::VertexAdjacency csr = core::vertexTriangles(triangles, m.V);
   if (jaw.present && jaw.skinWeights.size() != m.V)
     throw InvalidInput("FrameGpu: jaw.skinWeights: expected " + std::to_string(m.V) +
                        " values (one per vertex), got " + std::to_string(jaw.skinWeights.size()));
@@ -74,7 +56,7 @@ FrameGpu::FrameGpu(const core::Positions& n, const core::Triangles& triangles, c
   if (jaw.present) m.skin = uploadBuffer(jaw.skinWeights.data(), static_cast<std::size_t>(m.V));
   m.tris = uploadBuffer(triangles.data(), 3 * static_cast<std::size_t>(m.F));
   m.offsets = uploadBuffer(csr.offsets.data(), csr.offsets.size());
-  m.faces = uploadBuffer(csr.triangles.data(), csr.triangles.size());
+  m.faces = uploadBuffer(csr.items.data(), csr.items.size());
   m.faceNormals = DeviceBuffer<float>(3 * static_cast<std::size_t>(m.F));
 }
 

@@ -7,11 +7,12 @@
 //                                                jaw, x)) computed on the host and passed as kernel arguments;
 //                                                s = jaw skin weights. !jaw.present or T = identity: o = p (a copy)
 //   m_f = (o_b − o_a) × (o_c − o_a)              one thread per triangle f = (a, b, c); |m_f| = 2·area(f)
-//   N_v = Σ_{f ∋ v} m_f / ‖Σ_{f ∋ v} m_f‖₂       one thread per vertex, gathering over the vertex→triangle CSR;
-//                                                (0, 0, 1) when the sum is zero or not finite (zero-area fans)
+//   N_v = Σ_{f ∋ v} m_f / ‖Σ_{f ∋ v} m_f‖₂       one thread per vertex, gathering over the vertex→triangle CSR
+//                                                (core::vertexTriangles); (0, 0, 1) when the sum is zero or not
+//                                                finite (zero-area fans)
 //
-// CPU references: core::applyJawLbs (core/jaw.h), core::vertexNormals (core/rig_eval.h); tests/gpu/frame_gpu_test.cpp
-// compares both on the demo rig and on grid rigs. Determinism: no atomics — each N_v sums its triangles in
+// CPU references: core::applyJawLbs (core/jaw.h), core::vertexNormals (core/mesh_topology.h);
+// tests/gpu/frame_gpu_test.cpp compares both on the demo rig and on grid rigs. Determinism: no atomics — each N_v sums its triangles in
 // increasing index, the order in which the CPU accumulates, so a frame is bit-identical from run to run. The kernels
 // use __fmul_rn / __fadd_rn (no FMA contraction) in the CPU's operation order, so they round like a CPU build that
 // does not contract either (x86-64 without -mfma); tests allow a small tolerance anyway.
@@ -26,7 +27,6 @@
 #include <cstddef>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "core/rig.h"
 #include "gpu/frame_gpu_kernels.h"
@@ -35,15 +35,6 @@ namespace fplay::gpu {
 
 /// core::jawTransform(jaw, core::jawParameters(jaw, x)) as a JawAffine (host). Throws what jawParameters throws.
 JawAffine jawAffine(const core::JawRig& jaw, const Eigen::VectorXf& x);
-
-/// Vertex → incident triangles in CSR form: the triangles of vertex v are triangles[offsets[v] .. offsets[v+1]), in
-/// increasing triangle index (a triangle listing v twice appears twice, as the CPU adds it twice).
-struct VertexTriangles {
-  std::vector<int> offsets;    ///< V + 1
-  std::vector<int> triangles;  ///< 3F
-};
-/// Throws InvalidInput naming the triangle and the index when an index is outside [0, nVertices).
-VertexTriangles vertexTriangles(const core::Triangles& tris, int nVertices);
 
 /// Launch configuration of the frame kernels (one thread per vertex or triangle).
 struct FrameGpuOptions {

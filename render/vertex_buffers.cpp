@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/mesh_topology.h"
 #include "render/gl_check.h"
 
 namespace fplay::render {
@@ -15,14 +16,12 @@ namespace fplay::render {
 VertexBuffers::VertexBuffers(int nVertices, const core::Triangles& triangles)
     : nVertices_(nVertices), nTriangles_(static_cast<int>(triangles.rows())) {
   if (nVertices <= 0) throw InvalidInput("VertexBuffers: nVertices: expected > 0, got " + std::to_string(nVertices));
+  core::requireTriangleIndices(triangles, nVertices, "VertexBuffers");
   std::vector<std::uint64_t> edges;
   edges.reserve(3 * static_cast<std::size_t>(nTriangles_));
   for (int f = 0; f < nTriangles_; ++f)
     for (int k = 0; k < 3; ++k) {
       const int a = triangles(f, k), b = triangles(f, (k + 1) % 3);
-      if (a < 0 || a >= nVertices)
-        throw InvalidInput("VertexBuffers: triangle " + std::to_string(f) + ": vertex index: expected 0.." +
-                           std::to_string(nVertices - 1) + ", got " + std::to_string(a));
       edges.push_back((std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b)));
     }
   std::sort(edges.begin(), edges.end());

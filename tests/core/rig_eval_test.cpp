@@ -1,5 +1,5 @@
-// rig_eval_test.cpp — vertex normals on meshes with hand-computed normals, and evaluateFrame against a direct dense
-// computation o = LBS_jaw(n + B f(x)) written out independently here (rig_eval.h).
+// rig_eval_test.cpp — evaluateFrame against a direct dense computation o = LBS_jaw(n + B f(x)) written out
+// independently here (rig_eval.h). The normals themselves are tested in mesh_topology_test.cpp.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <Eigen/Geometry>
@@ -14,47 +14,6 @@
 using namespace fplay;
 using core::Positions;
 using core::Triangles;
-
-TEST_CASE("rig_eval: area-weighted normals of a corner tetrahedron", "[core]") {
-  // O, X, Y, Z with outward (counter-clockwise seen from outside) faces.
-  Positions P(4, 3);
-  P << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
-  Triangles T(4, 3);
-  T << 0, 2, 1,   // -z, area 1/2
-      0, 1, 3,    // -y, area 1/2
-      0, 3, 2,    // -x, area 1/2
-      1, 2, 3;    // (1,1,1)/√3, area √3/2
-  Positions N;
-  core::vertexNormals(P, T, N);
-  REQUIRE(N.rows() == 4);
-  const float s = 1.0f / std::sqrt(3.0f);
-  CHECK((N.row(0) - Eigen::RowVector3f(-s, -s, -s)).norm() < 1e-6f);
-  // X: ½(-z) + ½(-y) + (√3/2)(1,1,1)/√3 = (½, 0, 0). Unweighted unit normals would give a different direction.
-  CHECK((N.row(1) - Eigen::RowVector3f(1, 0, 0)).norm() < 1e-6f);
-  CHECK((N.row(2) - Eigen::RowVector3f(0, 1, 0)).norm() < 1e-6f);
-  CHECK((N.row(3) - Eigen::RowVector3f(0, 0, 1)).norm() < 1e-6f);
-}
-
-TEST_CASE("rig_eval: flat quad normals, zero-area fans and isolated vertices get +z", "[core]") {
-  Positions P(6, 3);
-  P << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0,  // quad in z = 0
-      5, 5, 5,                               // isolated
-      2, 0, 0;                               // only in a degenerate triangle
-  Triangles T(3, 3);
-  T << 0, 1, 2, 0, 2, 3, 1, 5, 1;
-  Positions N;
-  core::vertexNormals(P, T, N);
-  for (int v = 0; v < 4; ++v) CHECK((N.row(v) - Eigen::RowVector3f(0, 0, 1)).norm() < 1e-6f);
-  CHECK(N.row(4) == Eigen::RowVector3f(0, 0, 1));
-  CHECK(N.row(5) == Eigen::RowVector3f(0, 0, 1));
-  Positions Pflip = P;
-  Pflip.col(0) *= -1;  // mirroring x reverses the winding seen from +z: the normal is -z
-  core::vertexNormals(Pflip, T, N);
-  CHECK((N.row(0) - Eigen::RowVector3f(0, 0, -1)).norm() < 1e-6f);
-  Triangles bad(1, 3);
-  bad << 0, 1, 6;
-  REQUIRE_THROWS_WITH(core::vertexNormals(P, bad, N), Catch::Contains("triangle 0") && Catch::Contains("got (0, 1, 6)"));
-}
 
 namespace {
 core::Rig smallRig(int V, std::mt19937& rng) {

@@ -174,17 +174,6 @@ core::Rig gridRig(int n, int T, unsigned seed) {
 
 // [SECTION] host helpers
 
-TEST_CASE("frame_gpu: vertexTriangles lists each vertex's triangles in increasing order", "[gpu]") {
-  core::Triangles t(3, 3);
-  t << 0, 1, 2, 2, 1, 3, 3, 4, 2;
-  const gpu::VertexTriangles c = gpu::vertexTriangles(t, 6);
-  REQUIRE(c.offsets == std::vector<int>{0, 1, 3, 6, 8, 9, 9});  // vertex 5: no triangle
-  REQUIRE(c.triangles == std::vector<int>{0, 0, 1, 0, 1, 2, 1, 2, 2});
-  t(1, 2) = 6;
-  REQUIRE_THROWS_WITH(gpu::vertexTriangles(t, 6),
-                      Catch::Contains("triangle 1: vertex indices expected 0..5, got (2, 1, 6)"));
-}
-
 TEST_CASE("frame_gpu: jawAffine is core::jawTransform of the jaw parameters", "[gpu]") {
   const core::Rig rig = gridRig(4, 5, 1);
   Eigen::VectorXf x = Eigen::VectorXf::Zero(5);
@@ -214,7 +203,7 @@ TEST_CASE("frame_gpu: bad rig constants and options are rejected naming the fiel
   REQUIRE_THROWS_WITH(gpu::FrameGpu(bad), Catch::Contains("jaw.skinWeights: expected 10 values (one per vertex), got 3"));
   bad = rig;
   bad.triangles(2, 1) = -1;
-  REQUIRE_THROWS_WITH(gpu::FrameGpu(bad), Catch::Contains("triangle 2: vertex indices expected 0..9"));
+  REQUIRE_THROWS_WITH(gpu::FrameGpu(bad), Catch::Contains("triangle 2: vertex index: expected 0..9, got -1"));
   REQUIRE_THROWS_WITH(gpu::FrameGpu(core::Positions(0, 3), core::Triangles(0, 3), core::JawRig()),
                       Catch::Contains("n: expected V > 0 vertices, got 0"));
 }
