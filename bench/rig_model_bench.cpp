@@ -63,12 +63,12 @@ int main(int argc, char** argv) {
   const auto M = makeDenseOperator(rig.B);
   const Clip& clip = rig.clips[0];
   std::vector<double> w, mv, lbs, nrm, total;
-  Positions P, N;
+  Frame frame;
   for (int f = 0; f < frames; ++f) {
     const double t = clip.startTime() + clip.duration() * f / std::max(1, frames - 1);
     const Eigen::VectorXf x = clip.sample(t);
-    EvalTimings et;
-    total.push_back(timeMs([&] { evaluateFrame(rig, *M, x, P, N, &et); }));
+    total.push_back(timeMs([&] { evaluateFrame(rig, *M, x, frame); }));
+    const EvalTimings& et = frame.timings;
     w.push_back(et.weights);
     mv.push_back(et.matvec);
     lbs.push_back(et.lbs);

@@ -1,51 +1,79 @@
-// rig_eval.cpp — CPU reference of one frame (rig_eval.h): w = f(x), d = M w, p = n + d, o = LBS_jaw(p), normals.
+// rig_eval.cpp — CPU reference of one frame (rig_eval.h): w = f(x), d = M w, p = n + d, o = LBS_jaw(p), normals;
+// the positions-only reference and the per-vertex distances of the heatmap.
 #include "core/rig_eval.h"
-
-#include <chrono>
 
 #include "core/error.h"
 #include "core/jaw.h"
 #include "core/rig_rules.h"
+#include "core/stopwatch.h"
 
 namespace fplay::core {
 
 namespace {
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-}  // namespace
-
-void evaluateFrame(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x, Positions& positions,
-                   Positions& normals, EvalTimings* timings) {
+void requireShapes(const char* where, const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x) {
   const Eigen::Index V = rig.nVertices();
   if (M.nRows() != 3 * V || M.nCols() != rig.nTargets())
-    throw InvalidInput("evaluateFrame: operator '" + M.name() + "': expected " + std::to_string(3 * V) + " x " +
-                       std::to_string(rig.nTargets()) + " (3V x T of rig '" + rig.name + "'), got " +
+    throw InvalidInput(std::string(where) + ": operator '" + M.name() + "': expected " + std::to_string(3 * V) +
+                       " x " + std::to_string(rig.nTargets()) + " (3V x T of rig '" + rig.name + "'), got " +
                        std::to_string(M.nRows()) + " x " + std::to_string(M.nCols()));
   if (x.size() != rig.nControls())
-    throw InvalidInput("evaluateFrame: x: expected " + std::to_string(rig.nControls()) + " control values, got " +
-                       std::to_string(x.size()));
-  thread_local Eigen::VectorXf w;
+    throw InvalidInput(std::string(where) + ": x: expected " + std::to_string(rig.nControls()) +
+                       " control values, got " + std::to_string(x.size()));
+}
 
-  auto t0 = Clock::now();
-  activate(rig.rules, x, w);
-  const double tWeights = msSince(t0);
-
-  t0 = Clock::now();
-  positions.resize(V, 3);
+/// o = LBS_jaw(n + M w): the matvec and LBS stages shared by evaluateFrame and evaluatePositions.
+void positionsFromWeights(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x,
+                          const Eigen::VectorXf& w, Positions& positions, EvalTimings& t) {
+  Stopwatch sw;
+  positions.resize(rig.nVertices(), 3);
   // Positions is row-major V x 3: its storage is the xyz-interleaved 3V vector d, B's row layout.
   M.apply(w.data(), positions.data());
   positions += rig.n;
-  const double tMatvec = msSince(t0);
-
-  t0 = Clock::now();
+  t.matvec = sw.lap();
   applyJawLbs(rig.jaw, x, positions);
-  const double tLbs = msSince(t0);
+  t.lbs = sw.lap();
+}
+}  // namespace
 
-  t0 = Clock::now();
-  vertexNormals(positions, rig.triangles, normals);
-  const double tNormals = msSince(t0);
+void evaluateFrame(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x, Frame& frame) {
+  requireShapes("evaluateFrame", rig, M, x);
+  EvalTimings t;
+  Stopwatch sw;
+  activate(rig.rules, x, frame.w);
+  t.weights = sw.ms();
+  positionsFromWeights(rig, M, x, frame.w, frame.positions, t);
+  sw.restart();
+  vertexNormals(frame.positions, rig.triangles, frame.normals);
+  t.normals = sw.ms();
+  frame.timings = t;
+}
 
-  if (timings) *timings = EvalTimings{tWeights, tMatvec, tLbs, tNormals};
+Frame evaluateFrame(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x) {
+  Frame frame;
+  evaluateFrame(rig, M, x, frame);
+  return frame;
+}
+
+void evaluatePositions(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x, const Eigen::VectorXf& w,
+                       Positions& positions, EvalTimings* timings) {
+  requireShapes("evaluatePositions", rig, M, x);
+  if (w.size() != rig.nTargets())
+    throw InvalidInput("evaluatePositions: w: expected " + std::to_string(rig.nTargets()) + " target weights, got " +
+                       std::to_string(w.size()));
+  EvalTimings t;
+  positionsFromWeights(rig, M, x, w, positions, t);
+  if (timings) *timings = t;
+}
+
+float vertexDistances(const Positions& o, const Positions& r, Eigen::VectorXf& e) {
+  if (o.rows() != r.rows())
+    throw InvalidInput("vertexDistances: reference: expected " + std::to_string(o.rows()) + " x 3 positions, got " +
+                       std::to_string(r.rows()) + " x 3");
+  e = (o - r).rowwise().norm();  // sqrt((dx² + dy²) + dz²) per vertex
+  float maxE = 0.0f;
+  for (Eigen::Index v = 0; v < e.size(); ++v)
+    if (e[v] > maxE) maxE = e[v];
+  return maxE;
 }
 
 }  // namespace fplay::core

@@ -1,10 +1,13 @@
-// rig_eval.h — the CPU reference of one frame: o = LBS_jaw(n + M f(x)), then per-vertex normals.
+// rig_eval.h — the CPU reference of one frame: o = LBS_jaw(n + M f(x)), then per-vertex normals, as one result.
 //   w = f(x)                (rig_rules.h)
 //   d = M w                 (any BlendshapeOperator: dense, sparse, HSS, ...)
 //   p = n + d               (V x 3)
 //   o = LBS_jaw(p, x)       (jaw.h)
 //   N = normalize(Σ_faces area-weighted face normals)   (mesh_topology.h, vertexNormals)
-// The GPU path (gpu/) mirrors every stage; its tests compare against this.
+// evaluateFrame fills a Frame {w, o, N, timings} (geometry-central's result struct: nothing is kept in hidden
+// state); evaluatePositions is the positions-only evaluation of a reference frame from weights already known
+// (the heatmap's o_ref = LBS_jaw(n + B w)), and vertexDistances the heatmap itself, e_v = ‖o_v − o_ref,v‖₂.
+// The GPU path (gpu/) mirrors every stage; its tests compare against these.
 #pragma once
 #include <Eigen/Core>
 
@@ -19,8 +22,30 @@ struct EvalTimings {
   double weights = 0, matvec = 0, lbs = 0, normals = 0;
 };
 
-/// Evaluates one frame into `positions` and `normals` (resized to V x 3). x: nControls finite values.
-void evaluateFrame(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x, Positions& positions,
-                   Positions& normals, EvalTimings* timings = nullptr);
+/// One evaluated frame.
+struct Frame {
+  Eigen::VectorXf w;    ///< T target weights f(x)
+  Positions positions;  ///< o, V x 3
+  Positions normals;    ///< N, V x 3
+  EvalTimings timings;  ///< of the evaluation that filled this frame
+};
+
+/// Evaluates one frame into `frame`, reusing its storage (no allocation after the first frame of a size).
+/// x: nControls finite values. Throws InvalidInput when M is not 3V x T of the rig or x has the wrong size, and what
+/// f(x) throws (a non-finite control, naming it). Cost: f(x) O(T) + one M.apply + O(V) LBS + O(V + F) normals.
+void evaluateFrame(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x, Frame& frame);
+/// One-shot form of the above.
+Frame evaluateFrame(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x);
+
+/// Positions only, for weights w = f(x) already computed: o = LBS_jaw(n + M w, x) into `positions` (resized to
+/// V x 3). No f(x), no normals: a reference frame next to one evaluateFrame computed (CpuFrameEvaluator's heatmap).
+/// Throws InvalidInput for a mismatched M, x or w (T values). timings (optional): matvec and lbs; weights and
+/// normals 0.
+void evaluatePositions(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x, const Eigen::VectorXf& w,
+                       Positions& positions, EvalTimings* timings = nullptr);
+
+/// The error heatmap: e_v = ‖o_v − r_v‖₂ (mesh units) for every vertex into e (resized to V); returns max_v e_v
+/// (0 for V = 0; a NaN e_v never wins). o, r: V x 3 (InvalidInput when their sizes differ).
+float vertexDistances(const Positions& o, const Positions& r, Eigen::VectorXf& e);
 
 }  // namespace fplay::core

@@ -3,19 +3,12 @@
 
 #include <omp.h>
 
-#include <chrono>
 #include <cstring>
 
 #include "core/error.h"
-#include "core/rig_rules.h"
+#include "core/stopwatch.h"
 
 namespace fplay::app {
-
-namespace {
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-}  // namespace
 
 CpuFrameEvaluator::CpuFrameEvaluator(const core::Rig& rig, const core::BlendshapeOperator& M,
                                      const core::BlendshapeOperator* reference)
@@ -34,32 +27,28 @@ void CpuFrameEvaluator::evaluate(const Eigen::VectorXf& x, render::VertexSink& s
   if (sink.nVertices() != rig_.nVertices())
     throw InvalidInput("CpuFrameEvaluator: sink: expected " + std::to_string(rig_.nVertices()) + " vertices, got " +
                        std::to_string(sink.nVertices()));
-  core::EvalTimings et;
-  core::evaluateFrame(rig_, M_, x, P_, N_, &et);
-  t.weights = et.weights;
-  t.matvec = et.matvec;
-  t.lbs = et.lbs;
-  t.normals = et.normals;
-  core::activate(rig_.rules, x, w_);  // O(T): the secondaries panel's live activations
+  core::evaluateFrame(rig_, M_, x, frame_);
+  t.weights = frame_.timings.weights;
+  t.matvec = frame_.timings.matvec;
+  t.lbs = frame_.timings.lbs;
+  t.normals = frame_.timings.normals;
 
   t.heatmap = 0.0;
-  const auto th = std::chrono::steady_clock::now();
-  Eigen::VectorXf err;
-  if (heatmap_) {
-    core::evaluateFrame(rig_, *reference_, x, Pref_, Nref_, nullptr);
-    err = (P_ - Pref_).rowwise().norm();
-    maxError_ = err.size() ? err.maxCoeff() : 0.0f;
-    t.heatmap = msSince(th);
+  core::Stopwatch sw;
+  if (heatmap_) {  // o_ref from the frame's own w: positions only
+    core::evaluatePositions(rig_, *reference_, x, frame_.w, oRef_);
+    maxError_ = core::vertexDistances(frame_.positions, oRef_, error_);
+    t.heatmap = sw.lap();
   }
 
-  const auto tu = std::chrono::steady_clock::now();
+  sw.restart();
   const std::size_t bytes = sizeof(float) * 3 * static_cast<std::size_t>(rig_.nVertices());
   render::HostVertexView v = sink.mapHost(heatmap_);
-  std::memcpy(v.positions, P_.data(), bytes);
-  std::memcpy(v.normals, N_.data(), bytes);
-  if (heatmap_ && v.scalars) std::memcpy(v.scalars, err.data(), sizeof(float) * rig_.nVertices());
+  std::memcpy(v.positions, frame_.positions.data(), bytes);
+  std::memcpy(v.normals, frame_.normals.data(), bytes);
+  if (heatmap_ && v.scalars) std::memcpy(v.scalars, error_.data(), sizeof(float) * rig_.nVertices());
   sink.unmapHost();
-  t.upload = msSince(tu);
+  t.upload = sw.ms();
 }
 
 }  // namespace fplay::app

@@ -1,10 +1,11 @@
 // frame_evaluator.h — evaluates one frame o = LBS_jaw(n + M f(x)) and its normals INTO a render::VertexSink, so
 // the renderer draws whatever the evaluator wrote without another copy (docs/player.md, "Evaluation interface").
-//   CpuFrameEvaluator   core::evaluateFrame on the CPU, then writes the mapped GL buffers (VertexSink::mapHost)
-//   (next) a CUDA evaluator takes VertexSink::glBuffers(), registers them with cudaGraphicsGLRegisterBuffer once and
-//   writes positions/normals on the device each frame (cudaGraphicsMapResources → ResourceGetMappedPointer).
+//   CpuFrameEvaluator   core::evaluateFrame on the CPU (one core::Frame), then writes the mapped GL buffers
+//                       (VertexSink::mapHost)
+//   CudaFrameEvaluator  (app/faceplay/cuda_frame_evaluator.h, CUDA builds) the matvec, LBS and normals on the
+//                       device, written into the sink's GL buffers through CUDA–GL interop
 // Heatmap: with a reference operator (dense B), the evaluator also writes per-vertex ‖o − o_ref‖₂ (mesh units) into
-// the sink's scalars, o_ref = LBS_jaw(n + B f(x)).
+// the sink's scalars, o_ref = LBS_jaw(n + B f(x)) (core::evaluatePositions with the frame's w, core::vertexDistances).
 #pragma once
 #include <Eigen/Core>
 #include <string>
@@ -29,7 +30,7 @@ class FrameEvaluator {
  public:
   virtual ~FrameEvaluator() = default;
   virtual std::string representation() const = 0;  ///< the operator's name(), e.g. "hss-banded"
-  virtual std::string device() const = 0;          ///< "CPU (OpenMP, 2 threads)", later "CUDA <device name>"
+  virtual std::string device() const = 0;          ///< "CPU (OpenMP, 2 threads)", "CUDA <device name>"
   /// x: nControls finite values. Writes sink positions + normals (+ scalars when heatmap is on). Throws InvalidInput
   /// when x or the sink's vertex count does not match the rig.
   virtual void evaluate(const Eigen::VectorXf& x, render::VertexSink& sink, FrameTimings& timings) = 0;
@@ -48,13 +49,13 @@ class CpuFrameEvaluator final : public FrameEvaluator {
   std::string representation() const override { return M_.name(); }
   std::string device() const override;
   void evaluate(const Eigen::VectorXf& x, render::VertexSink& sink, FrameTimings& timings) override;
-  const Eigen::VectorXf& weights() const override { return w_; }
+  const Eigen::VectorXf& weights() const override { return frame_.w; }
   void setHeatmap(bool on) override { heatmap_ = on && reference_ != nullptr; }
   float maxError() const override { return maxError_; }
 
   /// The last frame's positions / normals (V x 3), for tests.
-  const core::Positions& positions() const { return P_; }
-  const core::Positions& normals() const { return N_; }
+  const core::Positions& positions() const { return frame_.positions; }
+  const core::Positions& normals() const { return frame_.normals; }
 
  private:
   const core::Rig& rig_;
@@ -62,8 +63,9 @@ class CpuFrameEvaluator final : public FrameEvaluator {
   const core::BlendshapeOperator* reference_;
   bool heatmap_ = false;
   float maxError_ = 0.0f;
-  Eigen::VectorXf w_;
-  core::Positions P_, N_, Pref_, Nref_;
+  core::Frame frame_;      ///< the last frame: w, o, N
+  core::Positions oRef_;   ///< o_ref, positions only (heatmap frames)
+  Eigen::VectorXf error_;  ///< e_v (heatmap frames)
 };
 
 }  // namespace fplay::app

@@ -20,8 +20,8 @@ TEST_CASE("frame_evaluator: CPU evaluator output equals evaluateFrame", "[app]")
   x << 0.5f, 1.0f, 0.6f, 0.2f;
   app::FrameTimings t;
   ev.evaluate(x, sink, t);
-  core::Positions P, N;
-  core::evaluateFrame(rig, *dense, x, P, N);
+  const core::Frame frame = core::evaluateFrame(rig, *dense, x);
+  const core::Positions &P = frame.positions, &N = frame.normals;
   REQUIRE(P.norm() > 0.0f);
   for (int i = 0; i < 3 * rig.nVertices(); ++i) {
     REQUIRE(sink.positions()[i] == P.data()[i]);

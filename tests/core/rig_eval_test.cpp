@@ -1,5 +1,6 @@
 // rig_eval_test.cpp — evaluateFrame against a direct dense computation o = LBS_jaw(n + B f(x)) written out
-// independently here (rig_eval.h). The normals themselves are tested in mesh_topology_test.cpp.
+// independently here, the positions-only reference and the heatmap distances (rig_eval.h). The normals themselves
+// are tested in mesh_topology_test.cpp.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <Eigen/Geometry>
@@ -8,6 +9,7 @@
 
 #include "core/dense_operator.h"
 #include "core/error.h"
+#include "core/jaw.h"
 #include "core/rig_eval.h"
 #include "core/rig_rules.h"
 
@@ -90,9 +92,10 @@ TEST_CASE("rig_eval: evaluateFrame matches a direct dense computation including 
       const float s = rig.jaw.skinWeights[v];
       expect.row(v) = ((1 - s) * p + s * q).transpose();
     }
-    Positions P, N, Nexpect;
-    core::EvalTimings tm;
-    core::evaluateFrame(rig, *M, x, P, N, &tm);
+    const core::Frame frame = core::evaluateFrame(rig, *M, x);
+    const Positions &P = frame.positions, &N = frame.normals;
+    const core::EvalTimings& tm = frame.timings;
+    Positions Nexpect;
     REQUIRE(P.rows() == V);
     REQUIRE(expect.norm() > 0);
     CHECK((P - expect).norm() / expect.norm() < 1e-5f);
@@ -104,24 +107,83 @@ TEST_CASE("rig_eval: evaluateFrame matches a direct dense computation including 
     CHECK(tm.normals >= 0);
   }
   // x = 0: the neutral.
-  Positions P, N;
-  core::evaluateFrame(rig, *M, Eigen::VectorXf::Zero(rig.nControls()), P, N);
-  CHECK(P == rig.n);
+  CHECK(core::evaluateFrame(rig, *M, Eigen::VectorXf::Zero(rig.nControls())).positions == rig.n);
+}
+
+TEST_CASE("rig_eval: the Frame holds f(x); a reused Frame and evaluatePositions give the same o", "[core]") {
+  std::mt19937 rng(55);
+  const core::Rig rig = smallRig(40, rng);
+  const auto M = core::makeDenseOperator(rig.B);
+  const auto coarse = core::makeDenseOperator(0.5f * rig.B);  // a "reference" that differs from M
+  std::uniform_real_distribution<float> U01(0.0f, 1.0f);
+  core::Frame reused;
+  for (int trial = 0; trial < 3; ++trial) {
+    Eigen::VectorXf x(rig.nControls());
+    for (int c = 0; c < x.size(); ++c) x[c] = U01(rng);
+    CAPTURE(trial);
+    core::evaluateFrame(rig, *M, x, reused);
+    const core::Frame once = core::evaluateFrame(rig, *M, x);
+    REQUIRE(once.w == core::activate(rig.rules, x));
+    REQUIRE(reused.w == once.w);
+    REQUIRE(reused.positions == once.positions);
+    REQUIRE(reused.normals == once.normals);
+    REQUIRE(once.normals.rows() == rig.nVertices());
+    // positions only, from the frame's w: the same o without normals; another operator gives its own o
+    Positions o;
+    core::EvalTimings t;
+    t.weights = t.normals = -1.0;
+    core::evaluatePositions(rig, *M, x, once.w, o, &t);
+    REQUIRE(o == once.positions);
+    CHECK(t.weights == 0.0);
+    CHECK(t.normals == 0.0);
+    CHECK(t.matvec >= 0.0);
+    Positions oRef;
+    core::evaluatePositions(rig, *coarse, x, once.w, oRef);
+    Eigen::VectorXf d(3 * rig.nVertices());
+    coarse->apply(once.w.data(), d.data());
+    Positions expect = rig.n + Eigen::Map<const Positions>(d.data(), rig.nVertices(), 3);  // n + B' w, then the jaw
+    core::applyJawLbs(rig.jaw, x, expect);
+    REQUIRE(oRef == expect);
+    REQUIRE(oRef != o);
+  }
+  Positions o;
+  REQUIRE_THROWS_WITH(core::evaluatePositions(rig, *M, Eigen::VectorXf::Zero(rig.nControls()), Eigen::VectorXf::Zero(3), o),
+                      Catch::Contains("evaluatePositions: w: expected 7 target weights, got 3"));
+  REQUIRE_THROWS_WITH(core::evaluatePositions(rig, *M, Eigen::VectorXf::Zero(1), Eigen::VectorXf::Zero(7), o),
+                      Catch::Contains("evaluatePositions: x: expected 6 control values, got 1"));
+}
+
+TEST_CASE("rig_eval: vertexDistances is the per-vertex distance and its maximum", "[core]") {
+  Positions o(3, 3), r(3, 3);
+  o << 0, 0, 0, 1, 2, 2, 5, 5, 5;
+  r << 0, 0, 0, 0, 0, 0, 5, 5, 1;
+  Eigen::VectorXf e;
+  REQUIRE(core::vertexDistances(o, r, e) == 4.0f);
+  REQUIRE(e.size() == 3);
+  CHECK(e[0] == 0.0f);
+  CHECK(e[1] == 3.0f);  // ‖(1, 2, 2)‖
+  CHECK(e[2] == 4.0f);
+  REQUIRE(core::vertexDistances(Positions(0, 3), Positions(0, 3), e) == 0.0f);
+  REQUIRE(e.size() == 0);
+  o(0, 0) = std::nanf("");
+  REQUIRE(core::vertexDistances(o, r, e) == 4.0f);  // a NaN distance never wins
+  REQUIRE(std::isnan(e[0]));
+  REQUIRE_THROWS_WITH(core::vertexDistances(o, Positions(2, 3), e), Catch::Contains("expected 3 x 3 positions, got 2 x 3"));
 }
 
 TEST_CASE("rig_eval: evaluateFrame rejects a mismatched operator or control vector", "[core]") {
   std::mt19937 rng(7);
   const core::Rig rig = smallRig(20, rng);
-  Positions P, N;
+  core::Frame frame;
   const auto wrong = core::makeDenseOperator(Eigen::MatrixXf::Zero(30, rig.nTargets()));
-  REQUIRE_THROWS_WITH(core::evaluateFrame(rig, *wrong, Eigen::VectorXf::Zero(rig.nControls()), P, N),
+  REQUIRE_THROWS_WITH(core::evaluateFrame(rig, *wrong, Eigen::VectorXf::Zero(rig.nControls()), frame),
                       Catch::Contains("operator 'dense'") && Catch::Contains("expected 60 x 7") && Catch::Contains("got 30 x 7"));
   const auto M = core::makeDenseOperator(rig.B);
-  REQUIRE_THROWS_WITH(core::evaluateFrame(rig, *M, Eigen::VectorXf::Zero(2), P, N),
+  REQUIRE_THROWS_WITH(core::evaluateFrame(rig, *M, Eigen::VectorXf::Zero(2), frame),
                       Catch::Contains("x: expected 6 control values, got 2"));
   Eigen::VectorXf x = Eigen::VectorXf::Zero(rig.nControls());
   x[4] = std::nanf("");
-  REQUIRE_THROWS_WITH(core::evaluateFrame(rig, *M, x, P, N), Catch::Contains("smile_L"));
+  REQUIRE_THROWS_WITH(core::evaluateFrame(rig, *M, x, frame), Catch::Contains("smile_L"));
 }
 
 TEST_CASE("rig_eval: the dense operator is B w, batched and row-gathered consistently", "[core]") {

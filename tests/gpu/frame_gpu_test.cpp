@@ -311,8 +311,8 @@ TEST_CASE("frame_gpu: DenseGpu with base = neutral() then FrameGpu equals evalua
     CAPTURE(s);
     const Eigen::VectorXf x = randomControls(rig.nControls(), 500 + s);
     const Eigen::VectorXf w = core::activate(rig.rules, x);
-    core::Positions P, N;
-    core::evaluateFrame(rig, *dense, x, P, N);
+    const core::Frame cpu = core::evaluateFrame(rig, *dense, x);
+    const core::Positions &P = cpu.positions, &N = cpu.normals;
     FPLAY_CUDA_CHECK(cudaMemcpy(dw.data(), w.data(), dw.bytes(), cudaMemcpyHostToDevice));
     d.poison();
     mv.apply(dw.data(), d.p.data(), fg.neutral());
