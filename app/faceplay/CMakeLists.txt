@@ -1,6 +1,6 @@
 # faceplay: the windowed player (GLFW + OpenGL 3.3 core + Dear ImGui) and its headless EGL renderer.
 #   fplay_app   the app logic (session, evaluators, panels, window, headless, scripts) — tests link it; with
-#               FPLAY_HAVE_CUDA also the CUDA evaluator (cuda_frame_evaluator.cpp) and fplay_gpu
+#               FPLAY_HAVE_CUDA also the CUDA evaluator (cuda_frame_evaluator.cpp, cuda_gl_interop.cpp) and fplay_gpu
 #   faceplay    main.cpp only
 # Dear ImGui: Debian's libimgui-dev ships libimgui.a (1.86, same version as /usr/include/imgui) — we link its core
 # (imgui, draw, widgets, tables; it needs libstb, hence pkg-config) and compile the GLFW and OpenGL3 backends from the package's example sources into
@@ -19,8 +19,9 @@ target_link_libraries(fplay_imgui_backends PUBLIC PkgConfig::GLFW3 PkgConfig::IM
 
 file(GLOB FPLAY_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM FPLAY_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-if(NOT FPLAY_HAVE_CUDA)  # the CUDA evaluator (CUDA–GL interop) needs fplay_gpu
-  list(REMOVE_ITEM FPLAY_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cuda_frame_evaluator.cpp)
+if(NOT FPLAY_HAVE_CUDA)  # the CUDA evaluator and its CUDA–GL interop need fplay_gpu
+  list(REMOVE_ITEM FPLAY_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cuda_frame_evaluator.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/cuda_gl_interop.cpp)
 endif()
 add_library(fplay_app STATIC ${FPLAY_APP_SOURCES})
 target_include_directories(fplay_app PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CLI11_INCLUDE_DIR})

@@ -1,19 +1,17 @@
 // cuda_frame_evaluator.cpp — w on the CPU, HssGpu / DenseGpu + FrameGpu on the device, results written into the GL
-// VBOs through CUDA–GL interop (or one device → host copy); see cuda_frame_evaluator.h.
+// VBOs through CUDA–GL interop (cuda_gl_interop.h) or one device → host copy; see cuda_frame_evaluator.h.
 #include "app/faceplay/cuda_frame_evaluator.h"
 
-#include <epoxy/gl.h>  // before cuda_gl_interop.h, which includes <GL/gl.h> (epoxy's guard makes that a no-op)
-
-#include <cuda_gl_interop.h>
 #include <cuda_runtime.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 
+#include "app/faceplay/cuda_gl_interop.h"
 #include "core/error.h"
 #include "core/rig_rules.h"
+#include "core/stopwatch.h"
 #include "gpu/cuda_check.h"
 #include "gpu/device_buffer.h"
 #include "gpu/device_info.h"
@@ -27,10 +25,6 @@ bool cudaRunsRepresentation(const std::string& name) {
 }
 
 namespace {
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 /// Stage boundaries of one frame on the stream: w copied | matvec | LBS | normals | results in the sink.
 enum Stage { kStart, kUploaded, kMatvec, kLbs, kNormals, kDone, kStages };
@@ -49,10 +43,7 @@ struct CudaFrameEvaluator::Impl {
   cudaEvent_t events[kStages] = {};
   Eigen::VectorXf w;
 
-  // CUDA–GL interop: the sink's positions and normals VBOs, registered once per buffer pair
-  render::GlBufferNames registered;
-  cudaGraphicsResource_t resources[2] = {nullptr, nullptr};
-  std::string interopError;  ///< why registration failed (then every frame takes the host copy)
+  CudaGlInterop interop;  ///< the sink's VBOs, registered once per buffer set
 
   CpuFrameEvaluator cpu;  ///< heatmap frames
   bool heatmap = false;
@@ -61,7 +52,6 @@ struct CudaFrameEvaluator::Impl {
   Impl(const core::Rig& r, const core::BlendshapeOperator& m, const core::BlendshapeOperator* reference)
       : rig(r), M(m), cpu(r, m, reference) {}
   ~Impl() {
-    unregister();
     for (cudaEvent_t& e : events)
       if (e) cudaEventDestroy(e);
   }
@@ -72,48 +62,6 @@ struct CudaFrameEvaluator::Impl {
       hss->apply(dW.data(), dP.data(), frame->neutral());
     else
       dense->apply(dW.data(), dP.data(), frame->neutral());
-  }
-
-  void unregister() {
-    for (cudaGraphicsResource_t& r : resources)
-      if (r) {
-        cudaGraphicsUnregisterResource(r);  // destructor path: an error here has nowhere to go
-        r = nullptr;
-      }
-    registered = {};
-  }
-
-  /// Registers the sink's VBOs when they differ from the registered pair; false (with interopError) when CUDA
-  /// cannot register them, e.g. a GL context that is not on the CUDA device.
-  bool registerSink(const render::GlBufferNames& names) {
-    if (!interopError.empty()) return false;
-    if (names.positions == registered.positions && names.normals == registered.normals && resources[0]) return true;
-    unregister();
-    const unsigned bufs[2] = {names.positions, names.normals};
-    for (int i = 0; i < 2; ++i) {
-      const cudaError_t e = cudaGraphicsGLRegisterBuffer(&resources[i], bufs[i], cudaGraphicsRegisterFlagsWriteDiscard);
-      if (e != cudaSuccess) {
-        cudaGetLastError();  // not sticky: clear it so later calls do not report it
-        resources[i] = nullptr;
-        unregister();
-        interopError = std::string("cudaGraphicsGLRegisterBuffer: ") + cudaGetErrorName(e) + ": " +
-                       cudaGetErrorString(e);
-        return false;
-      }
-    }
-    registered = names;
-    return true;
-  }
-
-  float* mappedPointer(cudaGraphicsResource_t r, const char* what) {
-    void* p = nullptr;
-    std::size_t bytes = 0;
-    FPLAY_CUDA_CHECK(cudaGraphicsResourceGetMappedPointer(&p, &bytes, r));
-    const std::size_t need = sizeof(float) * 3 * static_cast<std::size_t>(rig.nVertices());
-    if (bytes < need)
-      throw InvalidInput(std::string("CudaFrameEvaluator: sink ") + what + " buffer: expected >= " +
-                         std::to_string(need) + " bytes, got " + std::to_string(bytes));
-    return static_cast<float*>(p);
   }
 };
 
@@ -171,7 +119,7 @@ std::string CudaFrameEvaluator::device() const {
   const Impl& m = *impl_;
   std::string d = "CUDA " + m.deviceName;
   if (m.heatmap) d += "; heatmap frames on " + m.cpu.device();
-  if (!m.interopError.empty()) d += "; host copy (" + m.interopError + ")";
+  if (!m.interop.error().empty()) d += "; host copy (" + m.interop.error() + ")";
   return d;
 }
 
@@ -199,14 +147,14 @@ void CudaFrameEvaluator::evaluate(const Eigen::VectorXf& x, render::VertexSink& 
     return;
   }
 
-  const auto tw = std::chrono::steady_clock::now();
+  core::Stopwatch sw;
   core::activate(m.rig.rules, x, m.w);
-  t.weights = msSince(tw);
+  t.weights = sw.ms();
   std::memcpy(m.hW.data(), m.w.data(), sizeof(float) * T);
 
   const cudaStream_t s = m.stream();
   const render::GlBufferNames names = sink.glBuffers();
-  const bool interop = names.positions && names.normals && m.registerSink(names);
+  const bool interop = m.interop.attach(names);
   auto enqueueFrame = [&](float* o, float* N) {
     FPLAY_CUDA_CHECK(cudaEventRecord(m.events[kStart], s));
     FPLAY_CUDA_CHECK(cudaMemcpyAsync(m.dW.data(), m.hW.data(), sizeof(float) * T, cudaMemcpyHostToDevice, s));
@@ -220,20 +168,13 @@ void CudaFrameEvaluator::evaluate(const Eigen::VectorXf& x, render::VertexSink& 
   };
   double hostMs = 0.0;  // host calls of the transfer: map + unmap, or unmapHost
   if (interop) {
-    auto t0 = std::chrono::steady_clock::now();
-    FPLAY_CUDA_CHECK(cudaGraphicsMapResources(2, m.resources, s));
-    try {
-      float* o = m.mappedPointer(m.resources[0], "positions");
-      float* N = m.mappedPointer(m.resources[1], "normals");
-      hostMs += msSince(t0);
-      enqueueFrame(o, N);
-    } catch (...) {
-      cudaGraphicsUnmapResources(2, m.resources, s);  // leave the VBOs usable by GL
-      throw;
-    }
-    t0 = std::chrono::steady_clock::now();
-    FPLAY_CUDA_CHECK(cudaGraphicsUnmapResources(2, m.resources, s));  // orders the writes before GL's next use
-    hostMs += msSince(t0);
+    sw.restart();
+    CudaGlInterop::Mapping mapped = m.interop.map(V, false, s);  // unmaps on an exception
+    hostMs += sw.ms();
+    enqueueFrame(mapped.positions, mapped.normals);
+    sw.restart();
+    mapped.unmap();  // orders the writes before GL's next use
+    hostMs += sw.ms();
     FPLAY_CUDA_CHECK(cudaEventRecord(m.events[kDone], s));
     FPLAY_CUDA_CHECK(cudaEventSynchronize(m.events[kDone]));
     m.transfer = "GL interop";
@@ -254,10 +195,10 @@ void CudaFrameEvaluator::evaluate(const Eigen::VectorXf& x, render::VertexSink& 
       sink.unmapHost();
       throw;
     }
-    const auto t0 = std::chrono::steady_clock::now();
+    sw.restart();
     sink.unmapHost();
-    hostMs += msSince(t0);
-    m.transfer = names.positions ? "host copy (" + m.interopError + ")" : "host copy";
+    hostMs += sw.ms();
+    m.transfer = names.positions ? "host copy (" + m.interop.error() + ")" : "host copy";
   }
 
   auto ms = [&](Stage a, Stage b) {

@@ -3,9 +3,8 @@
 //   w = f(x)                       CPU (core::activate, as CpuFrameEvaluator), copied to the device (pinned, async)
 //   p = n + M w                    gpu::HssGpu (hss, hss-banded: the representation's HssMatrix) or gpu::DenseGpu
 //                                  (dense: rig.B), base = the device neutral
-//   o = LBS_jaw(p), N = normals(o) gpu::FrameGpu, written straight into the sink's GL VBOs through CUDA–GL interop:
-//                                  glBuffers() registered once (cudaGraphicsRegisterFlagsWriteDiscard), then per frame
-//                                  cudaGraphicsMapResources → ResourceGetMappedPointer → kernels → Unmap
+//   o = LBS_jaw(p), N = normals(o) gpu::FrameGpu, written straight into the sink's GL VBOs through CUDA–GL interop
+//                                  (cuda_gl_interop.h: glBuffers() registered once, mapped per frame)
 // A sink without GL buffers (render::HostVertexSink), or GL on another device than CUDA's (Mesa llvmpipe on a GPU
 // machine: registration fails), gets o and N through one device → mapHost() copy instead; transfer() says which.
 // Heatmap frames run on the CPU (an internal CpuFrameEvaluator with the same operator and the dense reference);
