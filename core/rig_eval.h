@@ -45,7 +45,8 @@ void evaluatePositions(const Rig& rig, const BlendshapeOperator& M, const Eigen:
                        Positions& positions, EvalTimings* timings = nullptr);
 
 /// The error heatmap: e_v = ‖o_v − r_v‖₂ (mesh units) for every vertex into e (resized to V); returns max_v e_v
-/// (0 for V = 0; a NaN e_v never wins). o, r: V x 3 (InvalidInput when their sizes differ).
+/// (0 for V = 0; a NaN e_v never wins). o, r: V x 3 (InvalidInput when their sizes differ). CPU reference of
+/// gpu::FrameGpu::vertexDistances.
 float vertexDistances(const Positions& o, const Positions& r, Eigen::VectorXf& e);
 
 }  // namespace fplay::core

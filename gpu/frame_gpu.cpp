@@ -94,6 +94,12 @@ void FrameGpu::normals(const float* dO, float* dN, cudaStream_t stream) {
   kernels::vertexNormals(m.faceNormals.data(), m.offsets.data(), m.faces.data(), m.V, dN, m.options.blockSize, stream);
 }
 
+void FrameGpu::vertexDistances(const float* dO, const float* dRef, float* dE, float* dMaxE, cudaStream_t stream) const {
+  const Impl& m = *impl_;
+  kernels::vertexDistances(dO, dRef, m.V, dE, m.options.blockSize, stream);
+  kernels::maxValue(dE, m.V, dMaxE, stream);
+}
+
 void FrameGpu::evaluate(const float* dP, const Eigen::VectorXf& x, float* dO, float* dN, cudaStream_t stream) {
   jawLbs(dP, x, dO, stream);
   normals(dO, dN, stream);

@@ -1,5 +1,5 @@
-// frame_gpu.cu — jaw LBS and area-weighted vertex normals on the device (formulas in gpu/frame_gpu.h; CPU references
-// core::applyJawLbs, core::vertexNormals). Arithmetic uses __fmul_rn / __fadd_rn / __fsub_rn in the CPU's operation
+// frame_gpu.cu — jaw LBS, area-weighted vertex normals and the error heatmap on the device (formulas in
+// gpu/frame_gpu.h; CPU references core::applyJawLbs, core::vertexNormals, core::vertexDistances). Arithmetic uses __fmul_rn / __fadd_rn / __fsub_rn in the CPU's operation
 // order so that no FMA contraction changes the rounding.
 #include "gpu/cuda_check.h"
 #include "gpu/frame_gpu_kernels.h"
@@ -67,6 +67,32 @@ __global__ void vertexNormalsKernel(const float* __restrict__ m, const int* __re
     store3(N, v, Vec3{0.0f, 0.0f, 1.0f});
 }
 
+// e_v = ‖o_v − r_v‖₂; Eigen 3.4 sums a fixed 3-vector as x² + (y² + z²) (core::vertexDistances' rowwise().norm())
+__global__ void vertexDistancesKernel(const float* __restrict__ o, const float* __restrict__ r, int V,
+                                      float* __restrict__ e) {
+  const int v = blockIdx.x * blockDim.x + threadIdx.x;
+  if (v >= V) return;
+  const Vec3 d = sub(load3(o, v), load3(r, v));
+  e[v] = __fsqrt_rn(__fadd_rn(__fmul_rn(d.x, d.x), __fadd_rn(__fmul_rn(d.y, d.y), __fmul_rn(d.z, d.z))));
+}
+
+constexpr int kMaxThreads = 1024;  // maxValueKernel's one block
+
+// One block: each thread takes the max over a strided slice, then a shared-memory tree halves the block. max is
+// exact, so the result does not depend on the order; fmaxf drops NaN like the CPU's `e > max` test.
+__global__ void maxValueKernel(const float* __restrict__ a, int n, float* __restrict__ out) {
+  __shared__ float s[kMaxThreads];
+  float m = 0.0f;
+  for (int i = threadIdx.x; i < n; i += blockDim.x) m = fmaxf(m, a[i]);
+  s[threadIdx.x] = m;
+  __syncthreads();
+  for (int half = blockDim.x / 2; half > 0; half /= 2) {
+    if (threadIdx.x < half) s[threadIdx.x] = fmaxf(s[threadIdx.x], s[threadIdx.x + half]);
+    __syncthreads();
+  }
+  if (threadIdx.x == 0) *out = s[0];
+}
+
 int blocksFor(int n, int blockSize) { return (n + blockSize - 1) / blockSize; }
 
 }  // namespace
@@ -89,6 +115,17 @@ void vertexNormals(const float* m, const int* offsets, const int* faces, int V, 
                    cudaStream_t stream) {
   if (V <= 0) return;
   vertexNormalsKernel<<<blocksFor(V, blockSize), blockSize, 0, stream>>>(m, offsets, faces, V, N);
+  FPLAY_CUDA_CHECK_LAUNCH();
+}
+
+void vertexDistances(const float* o, const float* r, int V, float* e, int blockSize, cudaStream_t stream) {
+  if (V <= 0) return;
+  vertexDistancesKernel<<<blocksFor(V, blockSize), blockSize, 0, stream>>>(o, r, V, e);
+  FPLAY_CUDA_CHECK_LAUNCH();
+}
+
+void maxValue(const float* a, int n, float* out, cudaStream_t stream) {
+  maxValueKernel<<<1, kMaxThreads, 0, stream>>>(a, n < 0 ? 0 : n, out);  // n = 0 still writes *out = 0
   FPLAY_CUDA_CHECK_LAUNCH();
 }
 

@@ -10,15 +10,18 @@
 //   N_v = Σ_{f ∋ v} m_f / ‖Σ_{f ∋ v} m_f‖₂       one thread per vertex, gathering over the vertex→triangle CSR
 //                                                (core::vertexTriangles); (0, 0, 1) when the sum is zero or not
 //                                                finite (zero-area fans)
+//   e_v = ‖o_v − r_v‖₂, max_v e_v                 the error heatmap against a reference frame r (vertexDistances):
+//                                                one thread per vertex, then one block reduces the maximum
 //
-// CPU references: core::applyJawLbs (core/jaw.h), core::vertexNormals (core/mesh_topology.h);
-// tests/gpu/frame_gpu_test.cpp compares both on the demo rig and on grid rigs. Determinism: no atomics — each N_v sums its triangles in
+// CPU references: core::applyJawLbs (core/jaw.h), core::vertexNormals (core/mesh_topology.h),
+// core::vertexDistances (core/rig_eval.h); tests/gpu/frame_gpu_test.cpp compares them on the demo rig and on grid
+// rigs. Determinism: no atomics — each N_v sums its triangles in
 // increasing index, the order in which the CPU accumulates, so a frame is bit-identical from run to run. The kernels
 // use __fmul_rn / __fadd_rn (no FMA contraction) in the CPU's operation order, so they round like a CPU build that
 // does not contract either (x86-64 without -mfma); tests allow a small tolerance anyway.
 //
 // Cost per frame: jawLbs reads 16 B and writes 12 B per vertex; normals read 3 vertices and write 12 B per triangle,
-// then read ~6 face normals per vertex. Device memory: 12V (n) + 4V (skin weights) + 12F (triangles) + 4(V+1) + 12F
+// then read ~6 face normals per vertex; vertexDistances reads 24 B and writes 4 B per vertex, then reads e again. Device memory: 12V (n) + 4V (skin weights) + 12F (triangles) + 4(V+1) + 12F
 // (CSR) + 12F (face-normal scratch) bytes.
 #pragma once
 #include <cuda_runtime.h>
@@ -68,6 +71,9 @@ class FrameGpu {
   void jawLbs(const float* dP, const JawAffine& T, float* dO, cudaStream_t stream) const;
   /// N = area-weighted vertex normals of o. dO, dN: 3V device floats, not overlapping.
   void normals(const float* dO, float* dN, cudaStream_t stream);
+  /// The heatmap: e_v = ‖o_v − r_v‖₂ into dE (V device floats) and max_v e_v into *dMaxE (one device float; 0 for
+  /// no vertex, a NaN e_v never wins). dO, dRef: 3V device floats. dE must not overlap dO or dRef.
+  void vertexDistances(const float* dO, const float* dRef, float* dE, float* dMaxE, cudaStream_t stream) const;
   /// jawLbs then normals.
   void evaluate(const float* dP, const Eigen::VectorXf& x, float* dO, float* dN, cudaStream_t stream);
 

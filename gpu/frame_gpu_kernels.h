@@ -21,6 +21,10 @@ void faceNormals(const float* o, const int* tris, int F, float* m, int blockSize
 /// N_v = normalize(Σ_{i in [offsets[v], offsets[v+1])} m_{faces[i]}), (0,0,1) when zero or not finite.
 void vertexNormals(const float* m, const int* offsets, const int* faces, int V, float* N, int blockSize,
                    cudaStream_t stream);
+/// e_v = ‖o_v − r_v‖₂ = sqrt((dx² + dy²) + dz²) for v < V. One thread per vertex.
+void vertexDistances(const float* o, const float* r, int V, float* e, int blockSize, cudaStream_t stream);
+/// *out = max(0, max_{i < n} a_i) (NaN entries ignored); one block of 1024 threads, a fixed reduction tree.
+void maxValue(const float* a, int n, float* out, cudaStream_t stream);
 }  // namespace kernels
 
 }  // namespace fplay::gpu

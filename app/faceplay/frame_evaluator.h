@@ -2,8 +2,8 @@
 // the renderer draws whatever the evaluator wrote without another copy (docs/player.md, "Evaluation interface").
 //   CpuFrameEvaluator   core::evaluateFrame on the CPU (one core::Frame), then writes the mapped GL buffers
 //                       (VertexSink::mapHost)
-//   CudaFrameEvaluator  (app/faceplay/cuda_frame_evaluator.h, CUDA builds) the matvec, LBS and normals on the
-//                       device, written into the sink's GL buffers through CUDA–GL interop
+//   CudaFrameEvaluator  (app/faceplay/cuda_frame_evaluator.h, CUDA builds) the matvec, LBS, normals and heatmap on
+//                       the device, written into the sink's GL buffers through CUDA–GL interop (cuda_gl_interop.h)
 // Heatmap: with a reference operator (dense B), the evaluator also writes per-vertex ‖o − o_ref‖₂ (mesh units) into
 // the sink's scalars, o_ref = LBS_jaw(n + B f(x)) (core::evaluatePositions with the frame's w, core::vertexDistances).
 #pragma once

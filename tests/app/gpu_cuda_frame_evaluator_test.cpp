@@ -1,8 +1,8 @@
 // gpu_cuda_frame_evaluator_test.cpp — app::CudaFrameEvaluator (app/faceplay/cuda_frame_evaluator.h) writes what
 // CpuFrameEvaluator writes, for dense, hss and hss-banded on the small demo rig: into a HostVertexSink (host-copy
 // path) and into real GL VBOs through EGL (CUDA–GL interop when GL runs on the CUDA device, else the host copy; the
-// test says which it exercised). Heatmap frames fall back to the CPU. Needs a CUDA device: fplay_tests_app_gpu
-// exits 77 (Skipped) without one (tests/main_gpu.cpp).
+// test says which it exercised), heatmap scalars included (computed on the device). Needs a CUDA device:
+// fplay_tests_app_gpu exits 77 (Skipped) without one (tests/main_gpu.cpp).
 #include <catch2/catch.hpp>
 #include <epoxy/gl.h>
 
@@ -96,29 +96,57 @@ TEST_CASE("cuda_frame_evaluator: dense, hss, hss-banded into a host sink match t
   }
 }
 
-TEST_CASE("cuda_frame_evaluator: heatmap frames run on the CPU and say so", "[gpu]") {
+TEST_CASE("cuda_frame_evaluator: heatmap frames on the device match the CPU evaluator's map", "[gpu]") {
   const auto rig = smallDemoRig();
   app::RepresentationSet reps(rig);
-  const core::BlendshapeOperator& M = reps.get("hss-banded");
-  app::CudaFrameEvaluator gpu(*rig, M, reps.hssMatrix("hss-banded"), &reps.dense());
+  const std::string repr = GENERATE("hss-banded", "hss", "dense");  // dense: the reference is its own upload
+  CAPTURE(repr);
+  const core::BlendshapeOperator& M = reps.get(repr);
+  app::CudaFrameEvaluator gpu(*rig, M, reps.hssMatrix(repr), &reps.dense());
   app::CpuFrameEvaluator cpu(*rig, M, &reps.dense());
   gpu.setHeatmap(true);
   cpu.setHeatmap(true);
-  REQUIRE_THAT(gpu.device(), Catch::StartsWith("CUDA ") && Catch::Contains("heatmap frames on CPU"));
-  const Eigen::VectorXf x = demoPose(*rig, 7);
-  render::HostVertexSink a(rig->nVertices()), b(rig->nVertices());
-  app::FrameTimings t;
-  gpu.evaluate(x, a, t);
-  cpu.evaluate(x, b, t);
-  REQUIRE(gpu.transfer() == "CPU heatmap");
-  REQUIRE(cpu.maxError() > 0.0f);  // HSS differs from dense: the map is not trivially zero
-  REQUIRE(gpu.maxError() == cpu.maxError());
-  REQUIRE(a.scalars() == b.scalars());
-  REQUIRE(a.positions() == b.positions());
+  REQUIRE(gpu.device().find("CPU") == std::string::npos);
+  const int V = rig->nVertices();
+  const double size = meshSize(rig->n);
+  for (unsigned seed = 7; seed < 9; ++seed) {
+    CAPTURE(seed);
+    const Eigen::VectorXf x = demoPose(*rig, seed);
+    render::HostVertexSink a(V), b(V);
+    {  // poison: every scalar must be written
+      render::HostVertexView v = a.mapHost(true);
+      std::fill(v.scalars, v.scalars + V, std::numeric_limits<float>::quiet_NaN());
+    }
+    app::FrameTimings t, tc;
+    gpu.evaluate(x, a, t);
+    cpu.evaluate(x, b, tc);
+    REQUIRE(gpu.transfer() == "host copy");
+    requireClose(*rig, a.positions().data(), a.normals().data(), cpu);
+    const double dE = maxAbsDiff(a.scalars().data(), b.scalars().data(), std::size_t(V));
+    INFO("max |e - e_CPU| = " << dE << ", max e " << gpu.maxError() << " (CPU " << cpu.maxError() << ")");
+    REQUIRE(dE <= 2e-5 * size);  // e inherits the rounding of o and of o_ref (each within requireClose's 1e-5)
+    REQUIRE(std::abs(gpu.maxError() - cpu.maxError()) <= 2e-5 * size);
+    REQUIRE(t.heatmap > 0.0);
+    if (repr == "dense") {  // the same product twice: exactly no error
+      REQUIRE(gpu.maxError() == 0.0f);
+      REQUIRE(a.scalars() == std::vector<float>(std::size_t(V), 0.0f));
+    } else {
+      REQUIRE(cpu.maxError() > 0.0f);  // HSS differs from dense: the map is not trivially zero
+    }
+  }
   gpu.setHeatmap(false);
-  REQUIRE(gpu.device().find("heatmap") == std::string::npos);
-  gpu.evaluate(x, a, t);
+  render::HostVertexSink c(V);
+  app::FrameTimings t;
+  gpu.evaluate(demoPose(*rig, 9), c, t);
+  REQUIRE(t.heatmap == 0.0);
   REQUIRE(gpu.transfer() == "host copy");
+}
+
+TEST_CASE("cuda_frame_evaluator: a non-dense heatmap reference is rejected", "[gpu]") {
+  const auto rig = smallDemoRig();
+  app::RepresentationSet reps(rig);
+  REQUIRE_THROWS_WITH(app::CudaFrameEvaluator(*rig, reps.get("hss"), reps.hssMatrix("hss"), &reps.get("csr")),
+                      Catch::Contains("reference: expected the dense operator (its B is uploaded), got \"csr\""));
 }
 
 TEST_CASE("cuda_frame_evaluator: writes the GL vertex buffers (interop or host copy)", "[gpu]") {
@@ -170,6 +198,26 @@ TEST_CASE("cuda_frame_evaluator: writes the GL vertex buffers (interop or host c
   cpu.evaluate(x, scratch, t);
   readBack();
   requireClose(*rig, P.data(), N.data(), cpu);
+
+  // a heatmap frame: the scalars VBO is written too (mapped with the others, or through the host copy)
+  app::CudaFrameEvaluator heat(*rig, M, reps.hssMatrix("hss"), &reps.dense());
+  app::CpuFrameEvaluator cpuHeat(*rig, M, &reps.dense());
+  heat.setHeatmap(true);
+  cpuHeat.setHeatmap(true);
+  const std::vector<float> nan(P.size(), std::numeric_limits<float>::quiet_NaN());
+  mesh.upload(nan.data(), nan.data(), nan.data());
+  heat.evaluate(x, mesh, t);
+  cpuHeat.evaluate(x, scratch, t);
+  readBack();
+  std::vector<float> S(static_cast<std::size_t>(V));
+  glBindBuffer(GL_ARRAY_BUFFER, mesh.glBuffers().scalars);
+  glGetBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(sizeof(float) * S.size()), S.data());
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  REQUIRE(glGetError() == GL_NO_ERROR);
+  WARN("heatmap frame: " << heat.transfer());
+  requireClose(*rig, P.data(), N.data(), cpuHeat);
+  REQUIRE(cpuHeat.maxError() > 0.0f);
+  REQUIRE(maxAbsDiff(S.data(), scratch.scalars().data(), S.size()) <= 2e-5 * meshSize(rig->n));
 }
 
 TEST_CASE("cuda_frame_evaluator: bad representation, missing matrix, mismatched input are rejected", "[gpu]") {

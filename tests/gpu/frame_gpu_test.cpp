@@ -1,6 +1,6 @@
 // frame_gpu_test.cpp — gpu::FrameGpu (gpu/frame_gpu.h) against the CPU stages of core::evaluateFrame: jaw LBS
 // (core::applyJawLbs) and area-weighted normals (core::vertexNormals), on the demo rig and on grid rigs, with random
-// controls (fixed seeds). p = n + B w is computed on the CPU exactly as evaluateFrame does and uploaded, so the
+// controls (fixed seeds); the heatmap distances against core::vertexDistances (1, odd and large vertex counts). p = n + B w is computed on the CPU exactly as evaluateFrame does and uploaded, so the
 // comparison isolates FrameGpu; one case runs the whole device path with DenseGpu writing p = neutral() + B w.
 // Device outputs are poisoned with NaN before every run: an element the kernels do not write fails the test.
 #include <catch2/catch.hpp>
@@ -293,6 +293,82 @@ TEST_CASE("frame_gpu: collapsed triangles get the (0,0,1) fallback like the CPU"
   REQUIRE(ref.N.row(0) == Eigen::RowVector3f(0, 0, 1));
   REQUIRE(ref.N.row(12) != Eigen::RowVector3f(0, 0, 1));
   requireMatches(rig, fg, ref, x, 1e-6);
+}
+
+// [SECTION] the heatmap: e_v = ‖o_v − r_v‖₂ and max_v e_v
+
+TEST_CASE("frame_gpu: vertexDistances and its maximum match core::vertexDistances", "[gpu]") {
+  const int V = GENERATE(1, 7, 1023, 1025, 100003);  // one vertex, odd, the max block's size ± 1, many per thread
+  const int blockSize = GENERATE(32, 256, 1024);
+  CAPTURE(V, blockSize);
+  std::mt19937 rng(900u + unsigned(V));
+  std::normal_distribution<float> g;
+  core::Positions r(V, 3), o(V, 3);
+  for (int v = 0; v < V; ++v) {
+    r.row(v) << 10.0f * g(rng), 10.0f * g(rng), 10.0f * g(rng);
+    const float scale = v % 5 == 4 ? 0.0f : std::pow(10.0f, -float(v % 7));  // exact zeros and 1 .. 1e-6
+    o.row(v) = r.row(v) + scale * Eigen::RowVector3f(g(rng), g(rng), g(rng));
+  }
+  if (V > 2) o(V / 2, 1) = std::numeric_limits<float>::quiet_NaN();  // a NaN distance must not become the max
+  Eigen::VectorXf eRef;
+  const float maxRef = core::vertexDistances(o, r, eRef);
+  REQUIRE(maxRef > 0.0f);
+  gpu::FrameGpuOptions opt;
+  opt.blockSize = blockSize;
+  gpu::FrameGpu fg(r, core::Triangles(0, 3), core::JawRig(), opt);  // vertexDistances needs only V
+  gpu::DeviceBuffer<float> dO = gpu::uploadBuffer(o.data(), 3 * std::size_t(V)),
+                           dR = gpu::uploadBuffer(r.data(), 3 * std::size_t(V));
+  const std::vector<float> nan(std::size_t(V), std::numeric_limits<float>::quiet_NaN());
+  gpu::DeviceBuffer<float> dE = gpu::uploadBuffer(nan.data(), nan.size()), dMax = gpu::uploadBuffer(nan.data(), 1);
+  fg.vertexDistances(dO.data(), dR.data(), dE.data(), dMax.data(), nullptr);
+  FPLAY_CUDA_CHECK(cudaDeviceSynchronize());
+  std::vector<float> e(static_cast<std::size_t>(V));
+  float maxE = std::numeric_limits<float>::quiet_NaN();
+  FPLAY_CUDA_CHECK(cudaMemcpy(e.data(), dE.data(), dE.bytes(), cudaMemcpyDeviceToHost));
+  FPLAY_CUDA_CHECK(cudaMemcpy(&maxE, dMax.data(), sizeof(float), cudaMemcpyDeviceToHost));
+  double worst = 0.0;
+  int worstVertex = -1;
+  for (int v = 0; v < V; ++v) {
+    if (std::isnan(eRef[v])) {
+      REQUIRE(std::isnan(e[std::size_t(v)]));
+      continue;
+    }
+    REQUIRE(std::isfinite(e[std::size_t(v)]));  // written (not the NaN poison)
+    const double d = std::abs(double(e[std::size_t(v)]) - double(eRef[v])) / (1e-30 + double(eRef[v]));
+    if (d > worst) {
+      worst = d;
+      worstVertex = v;
+    }
+  }
+  INFO("max relative |e - e_cpu| = " << worst << " at vertex " << worstVertex << "; max e " << maxE << " (CPU "
+                                     << maxRef << ")");
+  REQUIRE(worst <= 1e-6);  // same IEEE operations in the same order: equal unless the CPU build contracts to FMA
+  float maxOfE = 0.0f;  // the reduction is exact: it returns the largest element written
+  for (float x : e)
+    if (x > maxOfE) maxOfE = x;
+  REQUIRE(maxE == maxOfE);
+  REQUIRE(std::abs(double(maxE) - double(maxRef)) <= 1e-6 * double(maxRef));
+}
+
+TEST_CASE("frame_gpu: vertexDistances of equal frames is zero; the maximum of nothing is 0", "[gpu]") {
+  const core::Rig rig = gridRig(6, 3, 2);
+  const int V = rig.nVertices();
+  gpu::FrameGpu fg(rig);
+  gpu::DeviceBuffer<float> dO = gpu::uploadBuffer(rig.n.data(), 3 * std::size_t(V));
+  const std::vector<float> nan(std::size_t(V), std::numeric_limits<float>::quiet_NaN());
+  gpu::DeviceBuffer<float> dE = gpu::uploadBuffer(nan.data(), nan.size()), dMax = gpu::uploadBuffer(nan.data(), 1);
+  fg.vertexDistances(dO.data(), dO.data(), dE.data(), dMax.data(), nullptr);
+  std::vector<float> e(static_cast<std::size_t>(V));
+  float maxE = -1.0f;
+  FPLAY_CUDA_CHECK(cudaDeviceSynchronize());
+  FPLAY_CUDA_CHECK(cudaMemcpy(e.data(), dE.data(), dE.bytes(), cudaMemcpyDeviceToHost));
+  FPLAY_CUDA_CHECK(cudaMemcpy(&maxE, dMax.data(), sizeof(float), cudaMemcpyDeviceToHost));
+  REQUIRE(e == std::vector<float>(std::size_t(V), 0.0f));
+  REQUIRE(maxE == 0.0f);
+  FPLAY_CUDA_CHECK(cudaMemcpy(dMax.data(), nan.data(), sizeof(float), cudaMemcpyHostToDevice));
+  gpu::kernels::maxValue(dE.data(), 0, dMax.data(), nullptr);
+  FPLAY_CUDA_CHECK(cudaMemcpy(&maxE, dMax.data(), sizeof(float), cudaMemcpyDeviceToHost));
+  REQUIRE(maxE == 0.0f);
 }
 
 // [SECTION] the whole device path: DenseGpu writes p = n + B w into the buffer FrameGpu reads
