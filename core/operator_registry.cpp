@@ -1,4 +1,4 @@
-// operator_registry.cpp — name → BlendshapeOperator factory (operator_registry.h).
+// operator_registry.cpp — Representation → BlendshapeOperator factory (operator_registry.h).
 #include "core/operator_registry.h"
 
 #include "core/dense_operator.h"
@@ -10,37 +10,43 @@
 
 namespace fplay::core {
 
-const std::vector<std::string>& operatorNames() {
-  static const std::vector<std::string> names = {"dense", "csr",       "vblock",       "vblock-fp16", "pca",
-                                                 "local-pca", "active-dense", "hss",    "hss-banded"};
-  return names;
+namespace {
+std::unique_ptr<BlendshapeOperator> makeHss(Representation r, const Rig& rig, const HssMatrix* hss) {
+  const std::string name = representationName(r);
+  if (!hss) throw InvalidInput("makeOperator: " + name + ": expected an HSS matrix (a .hss blob from facepack compress), got none");
+  if (hss->nRows != rig.B.rows() || hss->nCols != rig.B.cols())
+    throw InvalidInput("makeOperator: " + name + ": expected an HSS matrix of " + std::to_string(rig.B.rows()) + " x " +
+                       std::to_string(rig.B.cols()) + ", got " + std::to_string(hss->nRows) + " x " +
+                       std::to_string(hss->nCols));
+  auto op = makeHssOperator(*hss);
+  if (op->name() != name)
+    throw InvalidInput("makeOperator: " + name + ": the HSS matrix given is \"" + op->name() +
+                       "\" (compress with --banded " + (traits(r).banded ? "all" : "none") + " for " + name + ")");
+  return op;
+}
+}  // namespace
+
+std::unique_ptr<BlendshapeOperator> makeOperator(Representation r, const Rig& rig, const HssMatrix* hss,
+                                                 const OperatorOptions& options) {
+  switch (r) {
+    case Representation::Dense: return makeDenseOperator(rig.B);
+    case Representation::Csr: return makeCsrOperator(rig.B, options.sparseEps);
+    case Representation::VBlock: return makeVertexBlockOperator(rig.B, options.sparseEps);
+    case Representation::VBlockFp16: return makeVertexBlockFp16Operator(rig.B, options.sparseEps);
+    case Representation::ActiveDense: return makeActiveDenseOperator(rig.B);
+    case Representation::Pca: return makePcaOperator(rig.B, options.pcaTau);
+    case Representation::LocalPca:
+      return makeLocalPcaOperator(rig.B, faceRegions(rig.B, rig.targetNames), kFaceRegionCount, options.pcaTau);
+    case Representation::Hss:
+    case Representation::HssBanded: return makeHss(r, rig, hss);
+  }
+  FPLAY_ASSERT(false, "Representation value outside the table");
+  return nullptr;
 }
 
 std::unique_ptr<BlendshapeOperator> makeOperator(const std::string& name, const Rig& rig, const HssMatrix* hss,
                                                  const OperatorOptions& options) {
-  if (name == "dense") return makeDenseOperator(rig.B);
-  if (name == "csr") return makeCsrOperator(rig.B, options.sparseEps);
-  if (name == "vblock") return makeVertexBlockOperator(rig.B, options.sparseEps);
-  if (name == "vblock-fp16") return makeVertexBlockFp16Operator(rig.B, options.sparseEps);
-  if (name == "active-dense") return makeActiveDenseOperator(rig.B);
-  if (name == "pca") return makePcaOperator(rig.B, options.pcaTau);
-  if (name == "local-pca")
-    return makeLocalPcaOperator(rig.B, faceRegions(rig.B, rig.targetNames), kFaceRegionCount, options.pcaTau);
-  if (name == "hss" || name == "hss-banded") {
-    if (!hss) throw InvalidInput("makeOperator: " + name + ": expected an HSS matrix (a .hss blob from facepack compress), got none");
-    if (hss->nRows != rig.B.rows() || hss->nCols != rig.B.cols())
-      throw InvalidInput("makeOperator: " + name + ": expected an HSS matrix of " + std::to_string(rig.B.rows()) + " x " +
-                         std::to_string(rig.B.cols()) + ", got " + std::to_string(hss->nRows) + " x " +
-                         std::to_string(hss->nCols));
-    auto op = makeHssOperator(*hss);
-    if (op->name() != name)
-      throw InvalidInput("makeOperator: " + name + ": the HSS matrix given is \"" + op->name() +
-                         "\" (compress with --banded " + (name == "hss" ? "none" : "all") + " for " + name + ")");
-    return op;
-  }
-  std::string valid;
-  for (const auto& n : operatorNames()) valid += (valid.empty() ? "" : ", ") + n;
-  throw InvalidInput("makeOperator: unknown operator \"" + name + "\": expected one of " + valid);
+  return makeOperator(parseRepresentation(name), rig, hss, options);
 }
 
 }  // namespace fplay::core

@@ -1,5 +1,5 @@
-// operator_registry.h — every BlendshapeOperator by its stable name, for the player's live switch, `facepack table`
-// and the benchmarks. One place lists the names; an unknown name gets an error listing the valid ones.
+// operator_registry.h — builds every BlendshapeOperator of the representation table (representation.h), for the
+// player's live switch, `facepack table` and the benchmarks. An unknown name gets an error listing the valid ones.
 //
 //   dense         dense_operator.h          3V·T floats
 //   csr           sparse_operators.h        scalar CSR
@@ -14,10 +14,10 @@
 #pragma once
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "core/blendshape_operator.h"
 #include "core/hss_matrix.h"
+#include "core/representation.h"
 #include "core/rig.h"
 
 namespace fplay::core {
@@ -27,11 +27,11 @@ struct OperatorOptions {
   float sparseEps = 0.0f; ///< CSR / vblock drop threshold (0 keeps every nonzero)
 };
 
-/// All names in the order above.
-const std::vector<std::string>& operatorNames();
-
-/// Builds operator `name` over rig.B. hss: required for "hss" / "hss-banded" (InvalidInput when missing, or when
-/// its banded-ness does not match the name). Unknown name → InvalidInput listing operatorNames().
+/// Builds representation r over rig.B; its name() is traits(r).name. hss: required for the HSS representations
+/// (InvalidInput when missing, of another size, or when its banded-ness does not match r).
+std::unique_ptr<BlendshapeOperator> makeOperator(Representation r, const Rig& rig, const HssMatrix* hss = nullptr,
+                                                 const OperatorOptions& options = OperatorOptions());
+/// By name (parseRepresentation: an unknown name → InvalidInput listing the valid ones).
 std::unique_ptr<BlendshapeOperator> makeOperator(const std::string& name, const Rig& rig, const HssMatrix* hss = nullptr,
                                                  const OperatorOptions& options = OperatorOptions());
 

@@ -10,7 +10,9 @@
 #include "core/error.h"
 #include "core/hss_operator.h"
 #include "core/operator_registry.h"
+#include "core/representation.h"
 #include "core/rig_rules.h"
+#include "core/stopwatch.h"
 
 namespace fplay::core {
 namespace {
@@ -40,7 +42,8 @@ ErrorReport compareToDense(const Rig& rig, const BlendshapeOperator& M, const Er
   ErrorReport r;
   std::vector<double> ev(static_cast<std::size_t>(nv), 0.0);
   double err2 = 0, ref2 = 0;
-  if (M.name().rfind("hss", 0) == 0) {
+  const std::optional<Representation> kind = representationOf(M);
+  if (kind && traits(*kind).isHss) {
     constexpr int chunk = 16;
     Eigen::MatrixXf E = Eigen::MatrixXf::Zero(T, chunk), D(m, chunk);
     for (Eigen::Index j0 = 0; j0 < T; j0 += chunk) {
@@ -142,10 +145,7 @@ double medianApplyMs(const BlendshapeOperator& M, int runs, double activeFractio
 std::vector<TableRow> representationTable(const Rig& rig, const std::vector<const HssMatrix*>& hss,
                                            const TableOptions& options, const Progress& progress) {
   if (options.runs < 1) throw InvalidInput("representationTable: runs: expected >= 1, got " + std::to_string(options.runs));
-  std::vector<std::string> names = options.only;
-  if (names.empty())
-    for (const auto& n : operatorNames())
-      if (n.rfind("hss", 0) != 0) names.push_back(n);
+  const std::vector<Representation> wanted = options.only.empty() ? allRepresentations() : options.only;
   OperatorOptions oo;
   oo.pcaTau = options.pcaTau;
   const double dense = static_cast<double>(rig.B.size()) * sizeof(float);
@@ -163,12 +163,12 @@ std::vector<TableRow> representationTable(const Rig& rig, const std::vector<cons
     report(progress, "table: " + op.name(), 1.0);
     rows.push_back(r);
   };
-  for (const auto& n : names) {
-    if (n.rfind("hss", 0) == 0) continue;  // HSS rows come from `hss`
-    report(progress, "table: " + n, 0.0);
-    const auto t0 = std::chrono::steady_clock::now();
-    auto op = makeOperator(n, rig, nullptr, oo);
-    measure(*op, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  for (const Representation r : wanted) {
+    if (traits(r).isHss) continue;  // HSS rows come from `hss`
+    report(progress, std::string("table: ") + representationName(r), 0.0);
+    const Stopwatch sw;
+    auto op = makeOperator(r, rig, nullptr, oo);
+    measure(*op, sw.seconds());
   }
   for (const HssMatrix* H : hss) {
     if (!H) continue;

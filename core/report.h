@@ -8,8 +8,8 @@
 //   poseMaxVertexError same over `randomPoses` seeded random poses (each control on with probability 0.3, value
 //                      uniform in (0,1]); exercises correctives and in-betweens even when a rig has no clip
 //   allOnMaxVertexError the frame with every control at 1 (the paper's Fig. 10 stress pose)
-// M's entries are read through vertexRows() in chunks (all operators), except names starting "hss", read through
-// applyBatch() on unit vectors (T applies), whichever is cheaper for that representation. Cost O(3V·T) + the
+// M's entries are read through vertexRows() in chunks (all operators), except HSS ones (representation.h: isHss),
+// read through applyBatch() on unit vectors (T applies), whichever is cheaper for that representation. Cost O(3V·T) + the
 // reads; the frames cost one dense GEMV + one apply each.
 #pragma once
 #include <Eigen/Core>
@@ -20,6 +20,7 @@
 #include "core/blendshape_operator.h"
 #include "core/hss_matrix.h"
 #include "core/progress.h"
+#include "core/representation.h"
 #include "core/rig.h"
 
 namespace fplay::core {
@@ -60,12 +61,12 @@ struct TableRow {
 struct TableOptions {
   int runs = 31;                          ///< apply() calls per timing (median), >= 1
   float pcaTau = 1e-2f;                   ///< PCA / local PCA τ (paper Table 1)
-  std::vector<std::string> only;          ///< operator names to include (empty = all non-HSS names)
+  std::vector<Representation> only;       ///< representations to include (empty = all; HSS ones come from `hss`)
   ErrorOptions error;
 };
 
-/// Builds every representation of operator_registry.h (or options.only) over rig.B, plus one "hss"/"hss-banded"
-/// row per HssMatrix in `hss`, and measures each. Progress stage "table: <name>". Cost: each representation's
+/// Builds every non-HSS representation of representation.h (or of options.only) over rig.B, plus one hss /
+/// hss-banded row per HssMatrix in `hss`, and measures each. Progress stage "table: <name>". Cost: each representation's
 /// build + compareToDense + runs applies.
 std::vector<TableRow> representationTable(const Rig& rig, const std::vector<const HssMatrix*>& hss,
                                            const TableOptions& options = TableOptions(),

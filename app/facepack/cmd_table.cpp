@@ -1,6 +1,6 @@
 // cmd_table.cpp — `facepack table rig.glb [--hss rig.hss ...] [--build-hss] [--json]`: this rig's version of the
 // paper's Tables 1 and 3 — storage MB and % of dense, relative error, max vertex error and CPU matvec time
-// (median) for every representation (core/operator_registry.h, core/report.h).
+// (median) for every representation (core/representation.h, core/report.h).
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -12,6 +12,7 @@
 #include "core/hss_blob.h"
 #include "core/hss_build.h"
 #include "core/report.h"
+#include "core/representation.h"
 #include "core/rig_io.h"
 
 namespace fplay::app {
@@ -43,7 +44,7 @@ void runTable(const TableCliOptions& o) {
   for (const auto& h : built) hss.push_back(&h);
   core::TableOptions to;
   to.runs = o.runs;
-  to.only = o.only;
+  for (const auto& name : o.only) to.only.push_back(core::parseRepresentation(name));
   const std::vector<core::TableRow> rows = core::representationTable(rig, hss, to, bar.callback());
   bar.finish();
   const double dense = static_cast<double>(rig.B.size()) * 4.0;

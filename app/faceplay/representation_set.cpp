@@ -28,7 +28,7 @@ void RepresentationSet::attachBlob(const std::string& path) {
   blobPath_ = path;
 }
 
-std::vector<std::string> RepresentationSet::names() const { return core::operatorNames(); }
+std::vector<std::string> RepresentationSet::names() const { return core::representationNames(); }
 
 std::string RepresentationSet::origin(const std::string& name) const {
   if (name != "hss" && name != "hss-banded") return "";
@@ -71,7 +71,7 @@ const core::BlendshapeOperator& RepresentationSet::get(const std::string& name, 
     op = core::makeOperator(name, *rig_, H.get());
     builtHss_[name == "hss" ? 0 : 1] = H;
   } else {
-    op = core::makeOperator(name, *rig_);  // unknown names: InvalidInput listing operatorNames()
+    op = core::makeOperator(name, *rig_);  // unknown names: InvalidInput listing the valid names
   }
   auto& ref = *op;
   ops_[name] = std::move(op);

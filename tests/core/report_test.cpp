@@ -49,8 +49,9 @@ TEST_CASE("report: compareToDense measures a known perturbation", "[core]") {
 
 TEST_CASE("operator_registry: every non-HSS name builds, unknown names list the valid ones", "[core]") {
   const core::Rig rig = smallRig(60, 8);
-  for (const auto& n : core::operatorNames()) {
-    if (n.rfind("hss", 0) == 0) {
+  for (const core::RepresentationTraits& t : core::kRepresentations) {
+    const std::string n = t.name;
+    if (t.isHss) {
       REQUIRE_THROWS_WITH(core::makeOperator(n, rig), Catch::Contains("expected an HSS matrix"));
       continue;
     }
