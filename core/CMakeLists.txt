@@ -1,7 +1,7 @@
 # fplay_core: numerics and the rig model. STL, Eigen, OpenMP and small parsing libraries only (no GL/CUDA/GLFW/ImGui).
 file(GLOB FPLAY_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(fplay_core STATIC ${FPLAY_CORE_SOURCES})
-target_include_directories(fplay_core PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${METIS_INCLUDE_DIR} ${STB_INCLUDE_DIR})
+target_include_directories(fplay_core PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${METIS_INCLUDE_DIR})
 target_link_libraries(fplay_core
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE fplay_warnings nlohmann_json::nlohmann_json PkgConfig::XXHASH PkgConfig::TINYGLTF PkgConfig::TINYOBJ
