@@ -92,21 +92,20 @@ bool actionExportClip(AppContext& c, const std::string& path) {
   });
 }
 
-bool actionSetRepresentation(AppContext& c, const std::string& name) {
+bool actionSetRepresentation(AppContext& c, core::Representation r) {
   return guarded(c, [&] {
-    c.session.setRepresentation(name);
+    c.session.setRepresentation(r);
     c.evaluatorChanged = true;
-    c.ui.status = "representation " + name;
+    c.ui.status = std::string("representation ") + core::representationName(r);
   });
 }
 
-bool actionChooseRepresentation(AppContext& c, const std::string& name) {
-  const bool hss = name == "hss" || name == "hss-banded";
-  if (!hss || c.session.representations().built(name)) return actionSetRepresentation(c, name);
-  if (c.pendingBuild && c.pendingBuild->name() == name && c.pendingBuild->rig() == &c.session.rig()) return true;
+bool actionChooseRepresentation(AppContext& c, core::Representation r) {
+  if (!core::traits(r).isHss || c.session.representations().built(r)) return actionSetRepresentation(c, r);
+  if (c.pendingBuild && c.pendingBuild->representation() == r && c.pendingBuild->rig() == &c.session.rig()) return true;
   return guarded(c, [&] {
-    c.pendingBuild = std::make_unique<BackgroundHssBuild>(c.session.representations().rigPtr(), name);
-    c.ui.status = "building " + name + " in the background";
+    c.pendingBuild = std::make_unique<BackgroundHssBuild>(c.session.representations().rigPtr(), r);
+    c.ui.status = std::string("building ") + core::representationName(r) + " in the background";
   });
 }
 
@@ -119,11 +118,11 @@ bool pollBackgroundBuild(AppContext& c) {
   if (!c.pendingBuild->done()) return false;
   const std::unique_ptr<BackgroundHssBuild> b = std::move(c.pendingBuild);
   return guarded(c, [&] {
-    c.session.representations().adopt(b->name(), b->result());
-    c.session.setRepresentation(b->name());
+    c.session.representations().adopt(b->representation(), b->result());
+    c.session.setRepresentation(b->representation());
     c.evaluatorChanged = true;
     char msg[128];
-    std::snprintf(msg, sizeof msg, "representation %s (built in %.1f s)", b->name().c_str(), b->seconds());
+    std::snprintf(msg, sizeof msg, "representation %s (built in %.1f s)", b->name(), b->seconds());
     c.ui.status = msg;
   });
 }

@@ -66,11 +66,11 @@ bool actionImportClip(AppContext& c, const std::string& path);
 bool actionSavePose(AppContext& c, const std::string& path);
 bool actionLoadPose(AppContext& c, const std::string& path);
 bool actionExportClip(AppContext& c, const std::string& path);
-bool actionSetRepresentation(AppContext& c, const std::string& name);
+bool actionSetRepresentation(AppContext& c, core::Representation r);
 /// Interactive form: an HSS representation that is not built yet is built in the background (the current one
 /// stays on screen, a progress bar shows in the menu bar) and switched to when done; others switch at once.
 /// Scripts use actionSetRepresentation (synchronous, so the next command sees the switch).
-bool actionChooseRepresentation(AppContext& c, const std::string& name);
+bool actionChooseRepresentation(AppContext& c, core::Representation r);
 /// Once per frame: installs and switches to a finished background build (errors go to the popup); a build for a
 /// rig that was replaced meanwhile is dropped at once. Returns true when it switched.
 bool pollBackgroundBuild(AppContext& c);

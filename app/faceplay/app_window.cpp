@@ -20,6 +20,7 @@
 #include "app/faceplay/headless.h"
 #include "app/faceplay/script.h"
 #include "app/faceplay/viewport_input.h"
+#include "core/error.h"
 #include "core/file_io.h"
 #include "render/image.h"
 #include "render/vertex_buffers.h"
@@ -91,7 +92,7 @@ void dumpState(AppContext& c, const std::string& path) {
   j["time"] = c.session.playback().time();
   j["playing"] = c.session.playback().playing();
   j["clip"] = c.session.clip() ? c.session.clip()->name : "";
-  j["representation"] = c.session.representation();
+  j["representation"] = core::representationName(c.session.representation());
   j["device"] = c.evaluator ? c.evaluator->device() : "";
   j["fps"] = c.ui.stats.fps;
   j["frames_shown"] = c.session.playback().framesShown();
@@ -126,7 +127,13 @@ void runEvent(AppContext& c, WindowState& ws, const ScriptEvent& e) {
     else if (d == "import_clip") actionImportClip(c, str("path"));
     else if (d == "export_clip") actionExportClip(c, str("path"));
     else if (d == "open_rig") actionOpenRig(c, str("path"), a.value("hss", std::string()));
-    else if (d == "set_repr") actionSetRepresentation(c, str("name"));
+    else if (d == "set_repr") {
+      try {  // an unknown name is reported like the action's own errors
+        actionSetRepresentation(c, core::parseRepresentation(str("name")));
+      } catch (const InvalidInput& bad) {
+        reportError(c, bad.what());
+      }
+    }
     else if (d == "frame") c.ui.frameRequested = true;
     else if (d == "toggle") {
       const std::string w = str("what");
@@ -175,7 +182,7 @@ int runWindow(const AppOptions& o, std::ostream& err) {
   try {
     if (!o.scriptPath.empty()) script = loadScript(o.scriptPath);
     c.session.openRig(o.rigPath, o.hssPath, o.demoResolution);
-    c.session.setRepresentation(o.representation);
+    c.session.setRepresentation(core::parseRepresentation(o.representation));
     applyStartupPose(o, c.session, err);
   } catch (const std::exception& e) {
     err << "faceplay: error: " << e.what() << "\n";
@@ -287,16 +294,17 @@ int runWindow(const AppOptions& o, std::ostream& err) {
       } catch (const std::exception& e) {
         // do not report the same failure every frame: a CUDA failure falls back to the CPU once, a CPU failure to
         // the dense reference once
-        const bool onCuda = creatingCuda || (c.evaluator && c.evaluator->device().rfind("CUDA", 0) == 0);
+        const bool onCuda = creatingCuda || (c.evaluator && c.evaluator->isCuda());
         creatingCuda = false;
-        reportError(c, std::string("evaluation (") + c.session.representation() + (onCuda ? ", CUDA" : "") +
+        reportError(c, std::string("evaluation (") + core::representationName(c.session.representation()) +
+                           (onCuda ? ", CUDA" : "") +
                            "): " + e.what() + (onCuda ? " — continuing on the CPU" : ""));
         if (onCuda) {
           c.device = "cpu";
           c.evaluator.reset();
           c.evaluatorChanged = true;
-        } else if (c.session.representation() != "dense") {
-          c.session.setRepresentation("dense");
+        } else if (c.session.representation() != core::Representation::Dense) {
+          c.session.setRepresentation(core::Representation::Dense);
           c.evaluatorChanged = true;
         } else {
           evalFailed = true;  // dense failed too: stop evaluating until another rig is opened

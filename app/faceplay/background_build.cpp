@@ -36,9 +36,9 @@ struct BackgroundHssBuild::State {
   std::exception_ptr error;
 };
 
-BackgroundHssBuild::BackgroundHssBuild(std::shared_ptr<const core::Rig> rig, const std::string& name)
-    : s_(std::make_shared<State>()), rig_(std::move(rig)), name_(name) {
-  const core::HssOptions o = RepresentationSet::defaultHssOptions(name);  // InvalidInput for other names
+BackgroundHssBuild::BackgroundHssBuild(std::shared_ptr<const core::Rig> rig, core::Representation r)
+    : s_(std::make_shared<State>()), rig_(std::move(rig)), representation_(r) {
+  const core::HssOptions o = RepresentationSet::defaultHssOptions(r);  // InvalidInput for other representations
   if (!rig_) throw InvalidInput("background build: no rig");
   {
     const std::lock_guard<std::mutex> lock(gLiveMutex);

@@ -10,19 +10,21 @@
 #include <utility>
 
 #include "core/hss_matrix.h"
+#include "core/representation.h"
 #include "core/rig.h"
 
 namespace fplay::app {
 
 class BackgroundHssBuild {
  public:
-  /// name: "hss" or "hss-banded" (InvalidInput otherwise). Starts at once, with RepresentationSet's default options.
-  BackgroundHssBuild(std::shared_ptr<const core::Rig> rig, const std::string& name);
+  /// r: Hss or HssBanded (InvalidInput otherwise). Starts at once, with RepresentationSet's default options.
+  BackgroundHssBuild(std::shared_ptr<const core::Rig> rig, core::Representation r);
   ~BackgroundHssBuild();
   BackgroundHssBuild(const BackgroundHssBuild&) = delete;
   BackgroundHssBuild& operator=(const BackgroundHssBuild&) = delete;
 
-  const std::string& name() const { return name_; }
+  core::Representation representation() const { return representation_; }
+  const char* name() const { return core::representationName(representation_); }
   const core::Rig* rig() const { return rig_.get(); }
   bool done() const;
   /// The latest progress report: stage and fraction in [0, 1] ("starting", 0 before the first).
@@ -35,7 +37,7 @@ class BackgroundHssBuild {
   struct State;
   std::shared_ptr<State> s_;
   std::shared_ptr<const core::Rig> rig_;
-  std::string name_;
+  core::Representation representation_;
 };
 
 /// Blocks until every build thread started by BackgroundHssBuild (dropped ones too) has ended; returns how many were

@@ -13,6 +13,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "core/representation.h"
 #include "core/rig_rules.h"
 #include "gpu/cuda_check.h"
 #include "gpu/device_buffer.h"
@@ -23,7 +24,7 @@
 namespace fplay::app {
 
 bool cudaRunsRepresentation(const std::string& name) {
-  return name == "dense" || name == "hss" || name == "hss-banded";
+  return core::findRepresentation(name) && core::traits(*core::findRepresentation(name)).cudaRuns;
 }
 
 namespace {

@@ -44,6 +44,7 @@ class CudaFrameEvaluator final : public FrameEvaluator {
   /// "CUDA <device name>"; "; heatmap frames on CPU (...)" while the heatmap is on; "; host copy (<why>)" when the
   /// last frame could not use GL interop on a sink that has GL buffers.
   std::string device() const override;
+  bool isCuda() const override { return true; }
   /// The GL context of the sink's buffers must be current (as for mapHost). Throws InvalidInput when x or the sink
   /// does not match the rig; std::runtime_error on a CUDA failure.
   void evaluate(const Eigen::VectorXf& x, render::VertexSink& sink, FrameTimings& timings) override;

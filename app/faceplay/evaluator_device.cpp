@@ -37,11 +37,11 @@ const std::vector<std::string>& deviceChoices() {
   return c;
 }
 
-bool wantsCuda(const std::string& device, const std::string& representation) {
+bool wantsCuda(const std::string& device, core::Representation representation) {
   checkDevice(device);
   if (device == "cpu") return false;
 #ifdef FPLAY_HAVE_CUDA
-  if (!cudaRunsRepresentation(representation)) return false;
+  if (!core::traits(representation).cudaRuns) return false;
   return device == "cuda" || cudaUnavailableReason().empty();
 #else
   (void)representation;
@@ -50,7 +50,7 @@ bool wantsCuda(const std::string& device, const std::string& representation) {
 }
 
 std::unique_ptr<FrameEvaluator> makeFrameEvaluator(const std::string& device, const core::Rig& rig,
-                                                   RepresentationSet& reps, const std::string& representation,
+                                                   RepresentationSet& reps, core::Representation representation,
                                                    std::string* note) {
   if (note) note->clear();
   checkDevice(device);
@@ -67,7 +67,8 @@ std::unique_ptr<FrameEvaluator> makeFrameEvaluator(const std::string& device, co
     }
 #endif
   } else if (device == "cuda" && note) {
-    *note = "representation \"" + representation + "\" has no CUDA path (CUDA runs dense, hss, hss-banded): CPU";
+    *note = std::string("representation \"") + core::representationName(representation) +
+            "\" has no CUDA path (CUDA runs " + core::cudaRepresentationNames() + "): CPU";
   }
   return std::make_unique<CpuFrameEvaluator>(rig, M, &reps.dense());
 }

@@ -29,7 +29,8 @@ class FrameEvaluator {
  public:
   virtual ~FrameEvaluator() = default;
   virtual std::string representation() const = 0;  ///< the operator's name(), e.g. "hss-banded"
-  virtual std::string device() const = 0;          ///< "CPU (OpenMP, 2 threads)", later "CUDA <device name>"
+  virtual std::string device() const = 0;          ///< "CPU (OpenMP, 2 threads)" or "CUDA <device name>; ..."
+  virtual bool isCuda() const = 0;                 ///< CudaFrameEvaluator (the window's fallback policy asks)
   /// x: nControls finite values. Writes sink positions + normals (+ scalars when heatmap is on). Throws InvalidInput
   /// when x or the sink's vertex count does not match the rig.
   virtual void evaluate(const Eigen::VectorXf& x, render::VertexSink& sink, FrameTimings& timings) = 0;
@@ -47,6 +48,7 @@ class CpuFrameEvaluator final : public FrameEvaluator {
                     const core::BlendshapeOperator* reference);
   std::string representation() const override { return M_.name(); }
   std::string device() const override;
+  bool isCuda() const override { return false; }
   void evaluate(const Eigen::VectorXf& x, render::VertexSink& sink, FrameTimings& timings) override;
   const Eigen::VectorXf& weights() const override { return w_; }
   void setHeatmap(bool on) override { heatmap_ = on && reference_ != nullptr; }

@@ -55,7 +55,7 @@ int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
   try {
     PlayerSession session;
     session.openRig(o.rigPath, o.hssPath, o.demoResolution);
-    session.setRepresentation(o.representation);
+    session.setRepresentation(core::parseRepresentation(o.representation));
     applyStartupPose(o, session, err);
     const core::Rig& rig = session.rig();
 

@@ -16,7 +16,8 @@ void drawHeatmapLegend(AppContext& c) {
     ImGui::End();
     return;
   }
-  ImGui::TextWrapped("|o - o_dense| per vertex, mesh units (%s vs dense)", c.session.representation().c_str());
+  ImGui::TextWrapped("|o - o_dense| per vertex, mesh units (%s vs dense)",
+                     core::representationName(c.session.representation()));
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
   const float w = ImGui::GetContentRegionAvail().x, h = 16;

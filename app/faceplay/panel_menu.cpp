@@ -43,14 +43,14 @@ void drawMenuBar(AppContext& c) {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Representation")) {
-    for (const auto& n : c.session.representations().names())
-      if (ImGui::MenuItem(n.c_str(), nullptr, n == c.session.representation())) actionChooseRepresentation(c, n);
+    for (const core::RepresentationTraits& t : core::kRepresentations)
+      if (ImGui::MenuItem(t.name, nullptr, t.id == c.session.representation())) actionChooseRepresentation(c, t.id);
     ImGui::EndMenu();
   }
   if (c.pendingBuild) {  // background HSS build: stage, fraction and elapsed time
     const auto [stage, f] = c.pendingBuild->progress();
     char label[96];
-    std::snprintf(label, sizeof label, "%s: %s %.0f%% (%.1f s)", c.pendingBuild->name().c_str(), stage.c_str(),
+    std::snprintf(label, sizeof label, "%s: %s %.0f%% (%.1f s)", c.pendingBuild->name(), stage.c_str(),
                   100.0 * f, c.pendingBuild->seconds());
     ImGui::SameLine(ImGui::GetWindowWidth() * 0.45f);
     ImGui::ProgressBar(static_cast<float>(f), ImVec2(ImGui::GetWindowWidth() * 0.25f, 0), label);

@@ -57,11 +57,11 @@ void drawStatsPanel(AppContext& c) {
 
   ImGui::Separator();
   auto& reps = c.session.representations();
-  const std::string& cur = c.session.representation();
+  const core::Representation cur = c.session.representation();
   ImGui::SetNextItemWidth(140);
-  if (ImGui::BeginCombo("representation", cur.c_str())) {
-    for (const auto& n : reps.names())
-      if (ImGui::Selectable(n.c_str(), n == cur)) actionChooseRepresentation(c, n);
+  if (ImGui::BeginCombo("representation", core::representationName(cur))) {
+    for (const core::RepresentationTraits& t : core::kRepresentations)
+      if (ImGui::Selectable(t.name, t.id == cur)) actionChooseRepresentation(c, t.id);
     ImGui::EndCombo();
   }
   const std::size_t denseBytes = reps.dense().storageBytes();

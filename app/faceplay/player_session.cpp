@@ -71,7 +71,7 @@ void PlayerSession::installRig(std::shared_ptr<core::Rig> rig, std::unique_ptr<R
   rig_ = std::move(rig);
   reps_ = std::move(reps);
   rigPath_ = path;
-  repName_ = "dense";
+  representation_ = core::Representation::Dense;
   x_ = Eigen::VectorXf::Zero(rig_->nControls());
   mirror_ = mirrorTable(rig_->rules.controls);
   clips_.clear();
@@ -86,9 +86,9 @@ void PlayerSession::attachBlob(const std::string& path) {
   reps_->attachBlob(path);
 }
 
-void PlayerSession::setRepresentation(const std::string& name) {
-  reps_->get(name);
-  repName_ = name;
+void PlayerSession::setRepresentation(core::Representation r) {
+  reps_->get(r);
+  representation_ = r;
 }
 
 void PlayerSession::setControl(int c, float value) {

@@ -33,10 +33,10 @@ class PlayerSession {
   std::shared_ptr<const core::Rig> rigPtr() const { return rig_; }
   const std::string& rigPath() const { return rigPath_; }
   RepresentationSet& representations() { return *reps_; }
-  /// Current representation name ("dense" after openRig); setRepresentation builds it if needed (throws
-  /// InvalidInput for unknown names, keeping the current one).
-  const std::string& representation() const { return repName_; }
-  void setRepresentation(const std::string& name);
+  /// Current representation (dense after openRig); setRepresentation builds it if needed (a failed build keeps
+  /// the current one).
+  core::Representation representation() const { return representation_; }
+  void setRepresentation(core::Representation r);
 
   // [SECTION] controls
   const Eigen::VectorXf& controls() const { return x_; }
@@ -92,7 +92,8 @@ class PlayerSession {
 
   std::shared_ptr<core::Rig> rig_;
   std::unique_ptr<RepresentationSet> reps_;
-  std::string rigPath_, repName_ = "dense";
+  std::string rigPath_;
+  core::Representation representation_ = core::Representation::Dense;
   Eigen::VectorXf x_;
   std::vector<int> mirror_;
   std::vector<core::Clip> clips_;

@@ -67,8 +67,8 @@ TEST_CASE("cuda_frame_evaluator: dense, hss, hss-banded into a host sink match t
   app::RepresentationSet reps(rig);
   const std::string repr = GENERATE("dense", "hss", "hss-banded");
   CAPTURE(repr);
-  const core::BlendshapeOperator& M = reps.get(repr);
-  app::CudaFrameEvaluator gpu(*rig, M, reps.hssMatrix(repr), &reps.dense());
+  const core::BlendshapeOperator& M = reps.get(core::parseRepresentation(repr));
+  app::CudaFrameEvaluator gpu(*rig, M, reps.hssMatrix(core::parseRepresentation(repr)), &reps.dense());
   app::CpuFrameEvaluator cpu(*rig, M, &reps.dense());
   REQUIRE(gpu.representation() == repr);
   REQUIRE(gpu.device().rfind("CUDA ", 0) == 0);
@@ -99,8 +99,8 @@ TEST_CASE("cuda_frame_evaluator: dense, hss, hss-banded into a host sink match t
 TEST_CASE("cuda_frame_evaluator: heatmap frames run on the CPU and say so", "[gpu]") {
   const auto rig = smallDemoRig();
   app::RepresentationSet reps(rig);
-  const core::BlendshapeOperator& M = reps.get("hss-banded");
-  app::CudaFrameEvaluator gpu(*rig, M, reps.hssMatrix("hss-banded"), &reps.dense());
+  const core::BlendshapeOperator& M = reps.get(core::Representation::HssBanded);
+  app::CudaFrameEvaluator gpu(*rig, M, reps.hssMatrix(core::Representation::HssBanded), &reps.dense());
   app::CpuFrameEvaluator cpu(*rig, M, &reps.dense());
   gpu.setHeatmap(true);
   cpu.setHeatmap(true);
@@ -132,7 +132,7 @@ TEST_CASE("cuda_frame_evaluator: writes the GL vertex buffers (interop or host c
   INFO("GL: " << gl->rendererString() << " via " << gl->mode());
   const auto rig = smallDemoRig();
   app::RepresentationSet reps(rig);
-  const core::BlendshapeOperator& M = reps.get("hss");
+  const core::BlendshapeOperator& M = reps.get(core::Representation::Hss);
   app::CpuFrameEvaluator cpu(*rig, M, nullptr);
   const int V = rig->nVertices();
   render::VertexBuffers mesh(V, rig->triangles);
@@ -149,7 +149,7 @@ TEST_CASE("cuda_frame_evaluator: writes the GL vertex buffers (interop or host c
     REQUIRE(glGetError() == GL_NO_ERROR);
   };
   {
-    app::CudaFrameEvaluator gpu(*rig, M, reps.hssMatrix("hss"), nullptr);
+    app::CudaFrameEvaluator gpu(*rig, M, reps.hssMatrix(core::Representation::Hss), nullptr);
     for (unsigned seed = 0; seed < 2; ++seed) {  // the second frame reuses the registration
       CAPTURE(seed);
       const Eigen::VectorXf x = demoPose(*rig, 20 + seed);
@@ -164,7 +164,7 @@ TEST_CASE("cuda_frame_evaluator: writes the GL vertex buffers (interop or host c
     }
   }
   // the evaluator is gone (resources unregistered): a new one registers the same buffers again
-  app::CudaFrameEvaluator again(*rig, M, reps.hssMatrix("hss"), nullptr);
+  app::CudaFrameEvaluator again(*rig, M, reps.hssMatrix(core::Representation::Hss), nullptr);
   const Eigen::VectorXf x = demoPose(*rig, 30);
   again.evaluate(x, mesh, t);
   cpu.evaluate(x, scratch, t);
@@ -175,9 +175,9 @@ TEST_CASE("cuda_frame_evaluator: writes the GL vertex buffers (interop or host c
 TEST_CASE("cuda_frame_evaluator: bad representation, missing matrix, mismatched input are rejected", "[gpu]") {
   const auto rig = smallDemoRig();
   app::RepresentationSet reps(rig);
-  REQUIRE_THROWS_WITH(app::CudaFrameEvaluator(*rig, reps.get("csr"), nullptr, nullptr),
+  REQUIRE_THROWS_WITH(app::CudaFrameEvaluator(*rig, reps.get(core::Representation::Csr), nullptr, nullptr),
                       Catch::Contains("representation: expected dense, hss or hss-banded, got \"csr\""));
-  REQUIRE_THROWS_WITH(app::CudaFrameEvaluator(*rig, reps.get("hss"), nullptr, nullptr),
+  REQUIRE_THROWS_WITH(app::CudaFrameEvaluator(*rig, reps.get(core::Representation::Hss), nullptr, nullptr),
                       Catch::Contains("representation \"hss\": expected its HssMatrix, got none"));
   const core::Rig tiny = test::tinyRig();
   REQUIRE_THROWS_WITH(app::CudaFrameEvaluator(tiny, reps.dense(), nullptr, nullptr), Catch::Contains("expected 27 x 5"));
@@ -197,10 +197,12 @@ TEST_CASE("cuda_frame_evaluator: --device auto and cuda pick CUDA for dense / hs
   std::string note;
   for (const char* device : {"auto", "cuda"}) {
     CAPTURE(device);
-    REQUIRE(app::makeFrameEvaluator(device, *rig, reps, "hss", &note)->device().rfind("CUDA ", 0) == 0);
+    using R = core::Representation;
+    REQUIRE(app::makeFrameEvaluator(device, *rig, reps, R::Hss, &note)->device().rfind("CUDA ", 0) == 0);
     REQUIRE(note.empty());
-    REQUIRE(app::makeFrameEvaluator(device, *rig, reps, "csr", &note)->device().rfind("CPU", 0) == 0);
+    REQUIRE(app::makeFrameEvaluator(device, *rig, reps, R::Csr, &note)->device().rfind("CPU", 0) == 0);
   }
   REQUIRE_THAT(note, Catch::Contains("\"csr\" has no CUDA path"));
-  REQUIRE(app::makeFrameEvaluator("cpu", *rig, reps, "dense", &note)->device().rfind("CPU", 0) == 0);
+  REQUIRE(app::makeFrameEvaluator("cpu", *rig, reps, core::Representation::Dense, &note)->device().rfind("CPU", 0) ==
+          0);
 }

@@ -111,17 +111,17 @@ TEST_CASE("player_session: bad input keeps the current rig and representation", 
   REQUIRE_THROWS_WITH(s.openRig("/nonexistent/rig.glb"), Catch::Contains("/nonexistent/rig.glb"));
   REQUIRE(s.rig().name == "tiny");
   REQUIRE(s.controls()[0] == Approx(0.4f));
-  REQUIRE_THROWS_WITH(s.setRepresentation("zip"), Catch::Contains("\"zip\"") && Catch::Contains("hss-banded"));
-  REQUIRE(s.representation() == "dense");
+  REQUIRE_THROWS_WITH(s.setRepresentation(core::parseRepresentation("zip")), Catch::Contains("\"zip\"") && Catch::Contains("hss-banded"));
+  REQUIRE(s.representation() == core::Representation::Dense);
   REQUIRE_THROWS_WITH(s.importClip("clip.txt"), Catch::Contains("expected a .csv (Live Link Face) or .glb/.gltf"));
   REQUIRE_THROWS_WITH(s.attachBlob("/nonexistent/x.hss"), Catch::Contains("/nonexistent/x.hss"));
   core::Rig bad = test::tinyRig();
   bad.n(0, 0) = std::nanf("");
   REQUIRE_THROWS(s.openRig(bad, "bad.glb"));
   REQUIRE(s.rig().name == "tiny");
-  s.setRepresentation("csr");
-  REQUIRE(s.representation() == "csr");
-  REQUIRE(s.representations().get("csr").name() == "csr");
+  s.setRepresentation(core::Representation::Csr);
+  REQUIRE(s.representation() == core::Representation::Csr);
+  REQUIRE(s.representations().get(core::Representation::Csr).name() == "csr");
 }
 
 TEST_CASE("player_session: exported clip loads back as a glTF animation with the keyed values", "[app]") {

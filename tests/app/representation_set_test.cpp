@@ -38,15 +38,16 @@ TEST_CASE("representation_set: an hss and an hss-banded blob stay attached side 
                       core::fingerprint(*rig));
   }
   app::RepresentationSet reps(rig);
-  REQUIRE(reps.hssMatrix("hss") == nullptr);
-  REQUIRE(reps.origin("hss") == "built on first use");
+  using R = core::Representation;
+  REQUIRE(reps.hssMatrix(R::Hss) == nullptr);
+  REQUIRE(reps.origin(R::Hss) == "built on first use");
   reps.attachBlob(plainPath);
   reps.attachBlob(bandedPath);  // must not drop the first one
   REQUIRE(reps.blobPath() == bandedPath);
-  REQUIRE(reps.origin("hss") == "blob " + plainPath);
-  REQUIRE(reps.origin("hss-banded") == "blob " + bandedPath);
-  const core::HssMatrix* Hp = reps.hssMatrix("hss");
-  const core::HssMatrix* Hb = reps.hssMatrix("hss-banded");
+  REQUIRE(reps.origin(R::Hss) == "blob " + plainPath);
+  REQUIRE(reps.origin(R::HssBanded) == "blob " + bandedPath);
+  const core::HssMatrix* Hp = reps.hssMatrix(R::Hss);
+  const core::HssMatrix* Hb = reps.hssMatrix(R::HssBanded);
   REQUIRE(Hp != nullptr);
   REQUIRE(Hb != nullptr);
   REQUIRE(Hp != Hb);
@@ -55,21 +56,22 @@ TEST_CASE("representation_set: an hss and an hss-banded blob stay attached side 
   // both operators still evaluate B w exactly (τ = 0)
   const Eigen::VectorXf w = Eigen::VectorXf::LinSpaced(rig->B.cols(), 0.2f, 0.9f);
   const Eigen::VectorXf ref = rig->B * w;
-  for (const char* name : {"hss", "hss-banded"}) {
-    CAPTURE(name);
+  for (const R r : {R::Hss, R::HssBanded}) {
+    CAPTURE(core::representationName(r));
     Eigen::VectorXf d(rig->B.rows());
-    reps.get(name).apply(w.data(), d.data());
+    reps.get(r).apply(w.data(), d.data());
     REQUIRE((d - ref).norm() <= 1e-5f * ref.norm());
   }
-  REQUIRE(reps.hssMatrix("dense") == nullptr);
-  REQUIRE(reps.origin("dense").empty());
+  REQUIRE(reps.hssMatrix(R::Dense) == nullptr);
+  REQUIRE(reps.origin(R::Dense).empty());
 }
 
 TEST_CASE("background_build: builds off the calling thread, reports progress, and adopt() installs it", "[app]") {
   const auto rig = movingRig();
+  using R = core::Representation;
   app::RepresentationSet reps(rig);
-  app::BackgroundHssBuild b(rig, "hss-banded");
-  REQUIRE(b.name() == "hss-banded");
+  app::BackgroundHssBuild b(rig, R::HssBanded);
+  REQUIRE(b.name() == std::string("hss-banded"));
   REQUIRE(b.rig() == rig.get());
   const auto t0 = std::chrono::steady_clock::now();
   while (!b.done()) {
@@ -82,29 +84,30 @@ TEST_CASE("background_build: builds off the calling thread, reports progress, an
   REQUIRE(b.seconds() >= 0.0);
   const std::shared_ptr<core::HssMatrix> H = b.result();
   REQUIRE(H);
-  REQUIRE_FALSE(reps.built("hss-banded"));
-  reps.adopt("hss-banded", H);
-  REQUIRE(reps.built("hss-banded"));
-  REQUIRE(reps.hssMatrix("hss-banded") == H.get());
-  REQUIRE(reps.origin("hss-banded") == "built in-process (default options)");
+  REQUIRE_FALSE(reps.built(R::HssBanded));
+  reps.adopt(R::HssBanded, H);
+  REQUIRE(reps.built(R::HssBanded));
+  REQUIRE(reps.hssMatrix(R::HssBanded) == H.get());
+  REQUIRE(reps.origin(R::HssBanded) == "built in-process (default options)");
   // a dense-basis matrix cannot be installed as hss-banded, and only HSS names are accepted
   const auto plain = std::make_shared<core::HssMatrix>(
-      core::buildHss(rig->B, app::RepresentationSet::defaultHssOptions("hss")));
-  REQUIRE_THROWS_WITH(reps.adopt("hss-banded", plain), Catch::Contains("hss-banded"));
-  REQUIRE(reps.hssMatrix("hss-banded") == H.get());  // unchanged after the refused adopt
-  REQUIRE_THROWS_WITH(app::BackgroundHssBuild(rig, "pca"), Catch::Contains("\"pca\""));
-  REQUIRE_THROWS_WITH(reps.adopt("csr", H), Catch::Contains("\"csr\""));
+      core::buildHss(rig->B, app::RepresentationSet::defaultHssOptions(R::Hss)));
+  REQUIRE_THROWS_WITH(reps.adopt(R::HssBanded, plain), Catch::Contains("hss-banded"));
+  REQUIRE(reps.hssMatrix(R::HssBanded) == H.get());  // unchanged after the refused adopt
+  REQUIRE_THROWS_WITH(app::BackgroundHssBuild(rig, R::Pca), Catch::Contains("\"pca\""));
+  REQUIRE_THROWS_WITH(reps.adopt(R::Csr, H), Catch::Contains("\"csr\""));
 }
 
 TEST_CASE("background_build: choosing an unbuilt HSS representation keeps the current one until the build is done",
           "[app]") {
+  using R = core::Representation;
   app::AppContext c;
   c.session.openRig(core::Rig(*movingRig()), "moving");
   c.evaluatorChanged = false;
-  REQUIRE(app::actionChooseRepresentation(c, "hss"));
+  REQUIRE(app::actionChooseRepresentation(c, R::Hss));
   REQUIRE(c.pendingBuild);
-  REQUIRE(c.session.representation() == "dense");  // still drawing the old one
-  REQUIRE(app::actionChooseRepresentation(c, "hss"));  // choosing it again does not start a second build
+  REQUIRE(c.session.representation() == R::Dense);  // still drawing the old one
+  REQUIRE(app::actionChooseRepresentation(c, R::Hss));  // choosing it again does not start a second build
   const auto t0 = std::chrono::steady_clock::now();
   bool switched = false;
   while (!switched) {
@@ -113,19 +116,19 @@ TEST_CASE("background_build: choosing an unbuilt HSS representation keeps the cu
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   REQUIRE_FALSE(c.pendingBuild);
-  REQUIRE(c.session.representation() == "hss");
+  REQUIRE(c.session.representation() == R::Hss);
   REQUIRE(c.evaluatorChanged);
   REQUIRE_THAT(c.ui.status, Catch::Contains("built in"));
-  REQUIRE(app::actionChooseRepresentation(c, "csr"));  // non-HSS names switch at once
-  REQUIRE(c.session.representation() == "csr");
+  REQUIRE(app::actionChooseRepresentation(c, R::Csr));  // non-HSS names switch at once
+  REQUIRE(c.session.representation() == R::Csr);
   REQUIRE_FALSE(c.pendingBuild);
   // a build for a rig that was replaced meanwhile is dropped
-  REQUIRE(app::actionChooseRepresentation(c, "hss-banded"));
+  REQUIRE(app::actionChooseRepresentation(c, R::HssBanded));
   c.session.openRig(core::Rig(*movingRig()), "moving again");
   REQUIRE_FALSE(app::pollBackgroundBuild(c));
   REQUIRE_FALSE(c.pendingBuild);
-  REQUIRE(c.session.representation() == "dense");
-  REQUIRE_FALSE(c.session.representations().built("hss-banded"));
+  REQUIRE(c.session.representation() == R::Dense);
+  REQUIRE_FALSE(c.session.representations().built(R::HssBanded));
   app::waitForBackgroundBuilds();  // the dropped build's thread has ended after this
   REQUIRE(app::waitForBackgroundBuilds() == 0);
 }
