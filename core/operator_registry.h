@@ -32,7 +32,8 @@ struct OperatorOptions {
 std::unique_ptr<BlendshapeOperator> makeOperator(Representation r, const Rig& rig, const HssMatrix* hss = nullptr,
                                                  const OperatorOptions& options = OperatorOptions());
 /// By name (parseRepresentation: an unknown name → InvalidInput listing the valid ones).
-std::unique_ptr<BlendshapeOperator> makeOperator(const std::string& name, const Rig& rig, const HssMatrix* hss = nullptr,
+std::unique_ptr<BlendshapeOperator> makeOperator(const std::string& name, const Rig& rig,
+                                                 const HssMatrix* hss = nullptr,
                                                  const OperatorOptions& options = OperatorOptions());
 
 }  // namespace fplay::core

@@ -67,6 +67,8 @@ Representation parseRepresentation(const std::string& name);
 /// The representation an operator implements (by its name()), or none for operators outside the table (tests).
 std::optional<Representation> representationOf(const BlendshapeOperator& op);
 /// Hss or HssBanded.
-inline Representation hssRepresentation(bool banded) { return banded ? Representation::HssBanded : Representation::Hss; }
+inline Representation hssRepresentation(bool banded) {
+  return banded ? Representation::HssBanded : Representation::Hss;
+}
 
 }  // namespace fplay::core
