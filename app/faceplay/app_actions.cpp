@@ -102,29 +102,34 @@ bool actionSetRepresentation(AppContext& c, core::Representation r) {
 
 bool actionChooseRepresentation(AppContext& c, core::Representation r) {
   if (!core::traits(r).isHss || c.session.representations().built(r)) return actionSetRepresentation(c, r);
-  if (c.pendingBuild && c.pendingBuild->representation() == r && c.pendingBuild->rig() == &c.session.rig()) return true;
+  if (c.session.build() && c.session.build()->representation() == r) return true;
   return guarded(c, [&] {
-    c.pendingBuild = std::make_unique<BackgroundHssBuild>(c.session.representations().rigPtr(), r);
+    c.session.startBuild(r);
     c.ui.status = std::string("building ") + core::representationName(r) + " in the background";
   });
 }
 
 bool pollBackgroundBuild(AppContext& c) {
-  if (!c.pendingBuild) return false;
-  if (c.pendingBuild->rig() != &c.session.rig()) {  // the rig was replaced: drop it (its thread ends on its own)
-    c.pendingBuild.reset();
+  const BackgroundHssBuild* b = c.session.build();
+  if (!b || !b->done()) {
+    c.session.pollBuild();  // joins dropped builds that have ended
     return false;
   }
-  if (!c.pendingBuild->done()) return false;
-  const std::unique_ptr<BackgroundHssBuild> b = std::move(c.pendingBuild);
+  const std::string name = b->name();
   return guarded(c, [&] {
-    c.session.representations().adopt(b->representation(), b->result());
-    c.session.setRepresentation(b->representation());
+    const std::optional<double> seconds = c.session.pollBuild();
     c.evaluatorChanged = true;
     char msg[128];
-    std::snprintf(msg, sizeof msg, "representation %s (built in %.1f s)", b->name(), b->seconds());
+    std::snprintf(msg, sizeof msg, "representation %s (built in %.1f s)", name.c_str(), seconds.value_or(0.0));
     c.ui.status = msg;
   });
+}
+
+void actionCancelBuild(AppContext& c) {
+  const BackgroundHssBuild* b = c.session.build();
+  if (!b) return;
+  c.ui.status = std::string("cancelled the ") + b->name() + " build";
+  c.session.cancelBuild();
 }
 
 bool actionSetSlider(AppContext& c, const std::string& control, float value) {

@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "app/faceplay/background_build.h"
 #include "app/faceplay/frame_evaluator.h"
 #include "app/faceplay/player_session.h"
 #include "render/camera.h"
@@ -51,11 +50,8 @@ struct AppContext {
   std::unique_ptr<FrameEvaluator> evaluator;
   std::string device = "auto";  ///< --device (evaluator_device.h); set to "cpu" after a CUDA evaluation failure
   render::OrbitCamera camera;
-  /// Set by the window: rebuild vertex buffers + evaluator after the rig or representation changed.
+  /// Set by the actions: the window rebuilds vertex buffers + evaluator after the rig or representation changed.
   bool rigChanged = true, evaluatorChanged = true;
-  /// An HSS representation being built off the UI thread (menu / stats panel choice); the window installs it
-  /// when done (pollBackgroundBuild) and the menu bar shows its progress.
-  std::unique_ptr<BackgroundHssBuild> pendingBuild;
 };
 
 // [SECTION] actions — every edit the menus, panels, shortcuts and scripts perform. Errors go to ui.errors (the
@@ -67,13 +63,17 @@ bool actionSavePose(AppContext& c, const std::string& path);
 bool actionLoadPose(AppContext& c, const std::string& path);
 bool actionExportClip(AppContext& c, const std::string& path);
 bool actionSetRepresentation(AppContext& c, core::Representation r);
-/// Interactive form: an HSS representation that is not built yet is built in the background (the current one
-/// stays on screen, a progress bar shows in the menu bar) and switched to when done; others switch at once.
-/// Scripts use actionSetRepresentation (synchronous, so the next command sees the switch).
+/// Interactive form: an HSS representation that is not built yet is built in the background (the session owns the
+/// build; the current representation stays on screen, the menu bar shows a progress bar and a Cancel button) and
+/// switched to when done; others switch at once. Scripts use actionSetRepresentation (synchronous, so the next
+/// command sees the switch).
 bool actionChooseRepresentation(AppContext& c, core::Representation r);
-/// Once per frame: installs and switches to a finished background build (errors go to the popup); a build for a
-/// rig that was replaced meanwhile is dropped at once. Returns true when it switched.
+/// Once per frame: installs and switches to a finished background build (errors go to the popup). The session
+/// already dropped builds for a rig that was replaced. Returns true when it switched.
 bool pollBackgroundBuild(AppContext& c);
+/// The menu bar's Cancel: drops the running build (it stops at its next safe point); the current representation
+/// stays.
+void actionCancelBuild(AppContext& c);
 /// A whole slider gesture (undo point + value), as a script's "set_slider" does.
 bool actionSetSlider(AppContext& c, const std::string& control, float value);
 bool actionKey(AppContext& c);

@@ -368,8 +368,7 @@ int runWindow(const AppOptions& o, std::ostream& err) {
     c.evaluator.reset();
     mesh.reset();
     renderer.reset();
-    c.pendingBuild.reset();
-    if (const int n = waitForBackgroundBuilds())
+    if (const int n = c.session.stopBuilds())
       err << "faceplay: waited for " << n << " background HSS build(s) to finish before quitting\n";
   }
   ImGui_ImplOpenGL3_Shutdown();

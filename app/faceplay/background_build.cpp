@@ -1,30 +1,15 @@
-// background_build.cpp — the worker thread behind BackgroundHssBuild.
+// background_build.cpp — the worker thread behind BackgroundHssBuild (joined by its destructor).
 #include "app/faceplay/background_build.h"
 
 #include <chrono>
-#include <condition_variable>
 #include <exception>
 #include <mutex>
-#include <thread>
 
 #include "app/faceplay/representation_set.h"
 #include "core/error.h"
 #include "core/hss_build.h"
 
 namespace fplay::app {
-
-namespace {
-std::mutex gLiveMutex;
-std::condition_variable gLiveDone;
-int gLive = 0;  ///< build threads still running
-}  // namespace
-
-int waitForBackgroundBuilds() {
-  std::unique_lock<std::mutex> lock(gLiveMutex);
-  const int running = gLive;
-  gLiveDone.wait(lock, [] { return gLive == 0; });
-  return running;
-}
 
 struct BackgroundHssBuild::State {
   mutable std::mutex m;
@@ -37,38 +22,34 @@ struct BackgroundHssBuild::State {
 };
 
 BackgroundHssBuild::BackgroundHssBuild(std::shared_ptr<const core::Rig> rig, core::Representation r)
-    : s_(std::make_shared<State>()), rig_(std::move(rig)), representation_(r) {
+    : s_(std::make_unique<State>()), rig_(std::move(rig)), representation_(r) {
   const core::HssOptions o = RepresentationSet::defaultHssOptions(r);  // InvalidInput for other representations
   if (!rig_) throw InvalidInput("background build: no rig");
-  {
-    const std::lock_guard<std::mutex> lock(gLiveMutex);
-    ++gLive;
-  }
-  std::thread([s = s_, rig = rig_, o] {
+  thread_ = std::thread([s = s_.get(), rig = rig_, o, token = &token_] {
     std::shared_ptr<core::HssMatrix> H;
     std::exception_ptr err;
     try {
-      H = std::make_shared<core::HssMatrix>(core::buildHss(rig->B, o, [&s](const std::string& stage, double f) {
+      const core::Progress progress = [s](const std::string& stage, double f) {
         const std::lock_guard<std::mutex> lock(s->m);
         s->stage = stage;
         s->fraction = f;
-      }));
+      };
+      H = std::make_shared<core::HssMatrix>(core::buildHss(rig->B, o, progress, nullptr, token));
     } catch (...) {
       err = std::current_exception();
     }
-    {
-      const std::lock_guard<std::mutex> lock(s->m);
-      s->H = std::move(H);
-      s->error = err;
-      s->t1 = std::chrono::steady_clock::now();
-      s->done = true;
-    }
-    const std::lock_guard<std::mutex> lock(gLiveMutex);
-    if (--gLive == 0) gLiveDone.notify_all();
-  }).detach();
+    const std::lock_guard<std::mutex> lock(s->m);
+    s->H = std::move(H);
+    s->error = err;
+    s->t1 = std::chrono::steady_clock::now();
+    s->done = true;
+  });
 }
 
-BackgroundHssBuild::~BackgroundHssBuild() = default;
+BackgroundHssBuild::~BackgroundHssBuild() {
+  cancel();
+  if (thread_.joinable()) thread_.join();
+}
 
 bool BackgroundHssBuild::done() const {
   const std::lock_guard<std::mutex> lock(s_->m);

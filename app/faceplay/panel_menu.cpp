@@ -47,13 +47,14 @@ void drawMenuBar(AppContext& c) {
       if (ImGui::MenuItem(t.name, nullptr, t.id == c.session.representation())) actionChooseRepresentation(c, t.id);
     ImGui::EndMenu();
   }
-  if (c.pendingBuild) {  // background HSS build: stage, fraction and elapsed time
-    const auto [stage, f] = c.pendingBuild->progress();
+  if (const BackgroundHssBuild* b = c.session.build()) {  // background HSS build: stage, fraction, time, Cancel
+    const auto [stage, f] = b->progress();
     char label[96];
-    std::snprintf(label, sizeof label, "%s: %s %.0f%% (%.1f s)", c.pendingBuild->name(), stage.c_str(),
-                  100.0 * f, c.pendingBuild->seconds());
+    std::snprintf(label, sizeof label, "%s: %s %.0f%% (%.1f s)", b->name(), stage.c_str(), 100.0 * f, b->seconds());
     ImGui::SameLine(ImGui::GetWindowWidth() * 0.45f);
     ImGui::ProgressBar(static_cast<float>(f), ImVec2(ImGui::GetWindowWidth() * 0.25f, 0), label);
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Cancel")) actionCancelBuild(c);
   } else if (!c.ui.status.empty()) {
     ImGui::SameLine(ImGui::GetWindowWidth() - ImGui::CalcTextSize(c.ui.status.c_str()).x - 16);
     ImGui::TextDisabled("%s", c.ui.status.c_str());

@@ -1,4 +1,5 @@
-// player_session.cpp — the player's model: rig switching, controls with symmetry, clips, keys, undo.
+// player_session.cpp — the player's model: rig switching, background builds, controls with symmetry, clips, keys,
+// undo.
 #include "app/faceplay/player_session.h"
 
 #include <cmath>
@@ -43,6 +44,8 @@ std::vector<int> mirrorTable(const std::vector<std::string>& names) {
 }
 }  // namespace
 
+PlayerSession::~PlayerSession() { stopBuilds(); }
+
 void PlayerSession::openRig(const std::string& path, const std::string& hssPath, int demoResolution) {
   auto rig = std::make_shared<core::Rig>();
   if (path.empty()) {
@@ -68,6 +71,7 @@ void PlayerSession::openRig(core::Rig rig, const std::string& label) {
 
 void PlayerSession::installRig(std::shared_ptr<core::Rig> rig, std::unique_ptr<RepresentationSet> reps,
                                const std::string& path) {
+  dropBuild();  // it would be installed into the old set
   rig_ = std::move(rig);
   reps_ = std::move(reps);
   rigPath_ = path;
@@ -89,6 +93,41 @@ void PlayerSession::attachBlob(const std::string& path) {
 void PlayerSession::setRepresentation(core::Representation r) {
   reps_->get(r);
   representation_ = r;
+}
+
+// [SECTION] background builds
+
+void PlayerSession::dropBuild() {
+  if (!build_) return;
+  build_->cancel();
+  dropped_.push_back(std::move(build_));
+}
+
+void PlayerSession::startBuild(core::Representation r) {
+  RepresentationSet::defaultHssOptions(r);  // InvalidInput for a non-HSS representation
+  if (build_ && build_->representation() == r) return;
+  dropBuild();
+  build_ = std::make_unique<BackgroundHssBuild>(rig_, r);
+}
+
+std::optional<double> PlayerSession::pollBuild() {
+  for (auto it = dropped_.begin(); it != dropped_.end();)  // an ended thread joins at once
+    it = (*it)->done() ? dropped_.erase(it) : it + 1;
+  if (!build_ || !build_->done()) return std::nullopt;
+  const std::unique_ptr<BackgroundHssBuild> b = std::move(build_);
+  reps_->adopt(b->representation(), b->result());  // result() rethrows the build's error
+  setRepresentation(b->representation());
+  return b->seconds();
+}
+
+void PlayerSession::cancelBuild() { dropBuild(); }
+
+int PlayerSession::stopBuilds() {
+  dropBuild();
+  int running = 0;
+  for (const auto& b : dropped_) running += b->done() ? 0 : 1;
+  dropped_.clear();  // each destructor joins its thread
+  return running;
 }
 
 void PlayerSession::setControl(int c, float value) {

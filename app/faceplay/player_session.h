@@ -1,5 +1,5 @@
 // player_session.h — everything the player edits, without GL or ImGui (so tests drive it directly): the rig and its
-// representations, the primary controls x, the symmetry lock, the clips and the playhead, undo/redo, pose files,
+// representations, the background HSS builds, the primary controls x, the symmetry lock, the clips and the playhead, undo/redo, pose files,
 // clip import/export. The window (app_window.h), the panels and the headless renderer all work through this.
 //
 // Conventions: x has nControls() values; a clip in the session is a control clip (clip_edit.h). When the playhead
@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "app/faceplay/background_build.h"
 #include "app/faceplay/playback.h"
 #include "app/faceplay/representation_set.h"
 #include "app/faceplay/undo_stack.h"
@@ -20,6 +21,12 @@ namespace fplay::app {
 
 class PlayerSession {
  public:
+  PlayerSession() = default;
+  /// Cancels the background builds and waits for their threads.
+  ~PlayerSession();
+  PlayerSession(PlayerSession&&) = default;
+  PlayerSession& operator=(PlayerSession&&) = default;
+
   /// The demo rig (core::makeDemoRig) when path is empty, else core::loadRig(path); the blob is hssPath, or when
   /// empty "<rig stem>.hss" beside the rig if that exists. Throws FileError / InvalidInput: on failure the session
   /// is unchanged (the app keeps the current rig and shows the message).
@@ -37,6 +44,22 @@ class PlayerSession {
   /// the current one).
   core::Representation representation() const { return representation_; }
   void setRepresentation(core::Representation r);
+
+  // [SECTION] background HSS builds (background_build.h) — owned here: a dropped build (another rig opened, another
+  // build started, cancelBuild) is cancelled and joined once it ends; the destructor cancels and joins them all.
+  /// Starts building the HSS representation r for the current rig on a worker thread; the current representation
+  /// stays. Nothing happens when that build is already running. InvalidInput for a non-HSS r.
+  void startBuild(core::Representation r);
+  /// The running (or finished, not yet installed) build for the current rig, or null.
+  const BackgroundHssBuild* build() const { return build_.get(); }
+  /// Once per frame: joins dropped builds that have ended; when the build is done, installs its matrix
+  /// (RepresentationSet::adopt), switches to it and returns how long it took (seconds). Rethrows the build's error
+  /// (the build is dropped either way). None while it runs or when there is no build.
+  std::optional<double> pollBuild();
+  /// Drops the running build: cancelled, it stops at its next safe point and is never installed.
+  void cancelBuild();
+  /// Cancels every build and waits for their threads (quitting); returns how many were still running.
+  int stopBuilds();
 
   // [SECTION] controls
   const Eigen::VectorXf& controls() const { return x_; }
@@ -85,6 +108,7 @@ class PlayerSession {
   const UndoStack& history() const { return undo_; }
 
  private:
+  void dropBuild();
   void installRig(std::shared_ptr<core::Rig> rig, std::unique_ptr<RepresentationSet> reps, const std::string& path);
   EditState snapshot() const;
   void restore(EditState s);
@@ -94,6 +118,8 @@ class PlayerSession {
   std::unique_ptr<RepresentationSet> reps_;
   std::string rigPath_;
   core::Representation representation_ = core::Representation::Dense;
+  std::unique_ptr<BackgroundHssBuild> build_;
+  std::vector<std::unique_ptr<BackgroundHssBuild>> dropped_;  ///< cancelled or for a replaced rig, maybe running
   Eigen::VectorXf x_;
   std::vector<int> mirror_;
   std::vector<core::Clip> clips_;

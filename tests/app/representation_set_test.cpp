@@ -105,7 +105,7 @@ TEST_CASE("background_build: choosing an unbuilt HSS representation keeps the cu
   c.session.openRig(core::Rig(*movingRig()), "moving");
   c.evaluatorChanged = false;
   REQUIRE(app::actionChooseRepresentation(c, R::Hss));
-  REQUIRE(c.pendingBuild);
+  REQUIRE(c.session.build());
   REQUIRE(c.session.representation() == R::Dense);  // still drawing the old one
   REQUIRE(app::actionChooseRepresentation(c, R::Hss));  // choosing it again does not start a second build
   const auto t0 = std::chrono::steady_clock::now();
@@ -115,20 +115,20 @@ TEST_CASE("background_build: choosing an unbuilt HSS representation keeps the cu
     switched = app::pollBackgroundBuild(c);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  REQUIRE_FALSE(c.pendingBuild);
+  REQUIRE_FALSE(c.session.build());
   REQUIRE(c.session.representation() == R::Hss);
   REQUIRE(c.evaluatorChanged);
   REQUIRE_THAT(c.ui.status, Catch::Contains("built in"));
   REQUIRE(app::actionChooseRepresentation(c, R::Csr));  // non-HSS names switch at once
   REQUIRE(c.session.representation() == R::Csr);
-  REQUIRE_FALSE(c.pendingBuild);
+  REQUIRE_FALSE(c.session.build());
   // a build for a rig that was replaced meanwhile is dropped
   REQUIRE(app::actionChooseRepresentation(c, R::HssBanded));
   c.session.openRig(core::Rig(*movingRig()), "moving again");
   REQUIRE_FALSE(app::pollBackgroundBuild(c));
-  REQUIRE_FALSE(c.pendingBuild);
+  REQUIRE_FALSE(c.session.build());
   REQUIRE(c.session.representation() == R::Dense);
   REQUIRE_FALSE(c.session.representations().built(R::HssBanded));
-  app::waitForBackgroundBuilds();  // the dropped build's thread has ended after this
-  REQUIRE(app::waitForBackgroundBuilds() == 0);
+  c.session.stopBuilds();  // the dropped build's thread has ended after this
+  REQUIRE(c.session.stopBuilds() == 0);
 }
