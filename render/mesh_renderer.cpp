@@ -1,4 +1,4 @@
-// mesh_renderer.cpp — GL state and uniforms for the three shading paths.
+// mesh_renderer.cpp — GL state and uniforms for the lit, scalar and wireframe shading paths.
 #include "render/mesh_renderer.h"
 
 #include <epoxy/gl.h>
@@ -17,13 +17,9 @@ MeshRenderer::MeshRenderer()
 
 MeshRenderer::~MeshRenderer() = default;
 
-void MeshRenderer::draw(const VertexBuffers& mesh, const OrbitCamera& camera, int width, int height,
+void MeshRenderer::draw(const VertexBuffers& mesh, const OrbitCamera& camera, const Viewport& viewport,
                         const DrawOptions& o) const {
-  glViewport(o.viewportX, o.viewportY, width, height);
-  glEnable(GL_SCISSOR_TEST);
-  glScissor(o.viewportX, o.viewportY, width, height);
-  glClearColor(o.background.x(), o.background.y(), o.background.z(), 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glViewport(viewport.x, viewport.y, viewport.width, viewport.height);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);
   glDisable(GL_CULL_FACE);
@@ -33,11 +29,12 @@ void MeshRenderer::draw(const VertexBuffers& mesh, const OrbitCamera& camera, in
   const Eigen::Matrix3f nm = mv.topLeftCorner<3, 3>().inverse().transpose();
   program_->use();
   program_->set("uModelView", mv);
-  program_->set("uProjection", camera.projection(float(width) / float(height > 0 ? height : 1)));
+  program_->set("uProjection",
+                camera.projection(float(viewport.width) / float(viewport.height > 0 ? viewport.height : 1)));
   program_->set("uNormalMatrix", nm);
-  program_->set("uMode", o.mode == ShadingMode::Heatmap ? 2 : 0);
+  program_->set("uMode", o.scalars ? 2 : 0);
   program_->set("uBaseColor", o.baseColor);
-  program_->set("uHeatMax", o.heatMax);
+  program_->set("uScalarMax", o.scalars ? o.scalars->max : 1.0f);
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(1.0f, 1.0f);
   mesh.drawTriangles();

@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "render/gl_check.h"
+#include "render/read_pixels.h"
 
 namespace fplay::render {
 
@@ -40,18 +41,6 @@ OffscreenTarget::~OffscreenTarget() {
 void OffscreenTarget::bind() const { glBindFramebuffer(GL_FRAMEBUFFER, fbo_); }
 void OffscreenTarget::unbind() { glBindFramebuffer(GL_FRAMEBUFFER, 0); }
 
-Image OffscreenTarget::read() const {
-  Image img;
-  img.width = width_;
-  img.height = height_;
-  img.pixels.resize(static_cast<std::size_t>(width_) * height_ * 4);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
-  glFinish();
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, img.pixels.data());
-  glCheck("OffscreenTarget::read");
-  flipVertical(img);
-  return img;
-}
+Image OffscreenTarget::read() const { return readFramebuffer(fbo_, width_, height_); }
 
 }  // namespace fplay::render

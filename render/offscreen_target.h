@@ -15,7 +15,7 @@ class OffscreenTarget {
 
   void bind() const;     ///< draw into this target
   static void unbind();  ///< back to the default framebuffer
-  /// glFinish + glReadPixels of the whole target. O(w·h).
+  /// glFinish + glReadPixels of the whole target (read_pixels.h). O(w·h).
   Image read() const;
   int width() const { return width_; }
   int height() const { return height_; }

@@ -3,7 +3,6 @@
 
 #include <epoxy/gl.h>
 
-#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -14,26 +13,8 @@ namespace fplay::render {
 
 VertexBuffers::VertexBuffers(int nVertices, const core::Triangles& triangles)
     : nVertices_(nVertices), nTriangles_(static_cast<int>(triangles.rows())) {
-  if (nVertices <= 0) throw InvalidInput("VertexBuffers: nVertices: expected > 0, got " + std::to_string(nVertices));
-  std::vector<std::uint64_t> edges;
-  edges.reserve(3 * static_cast<std::size_t>(nTriangles_));
-  for (int f = 0; f < nTriangles_; ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = triangles(f, k), b = triangles(f, (k + 1) % 3);
-      if (a < 0 || a >= nVertices)
-        throw InvalidInput("VertexBuffers: triangle " + std::to_string(f) + ": vertex index: expected 0.." +
-                           std::to_string(nVertices - 1) + ", got " + std::to_string(a));
-      edges.push_back((std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b)));
-    }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  std::vector<std::uint32_t> edgeIdx;
-  edgeIdx.reserve(2 * edges.size());
-  for (std::uint64_t e : edges) {
-    edgeIdx.push_back(std::uint32_t(e >> 32));
-    edgeIdx.push_back(std::uint32_t(e & 0xffffffffu));
-  }
-  nEdges_ = static_cast<int>(edges.size());
+  const std::vector<std::uint32_t> edgeIdx = uniqueEdges(nVertices, triangles, "VertexBuffers");
+  nEdges_ = static_cast<int>(edgeIdx.size() / 2);
 
   glGenVertexArrays(1, &vao_);
   glBindVertexArray(vao_);
@@ -48,7 +29,7 @@ VertexBuffers::VertexBuffers(int nVertices, const core::Triangles& triangles)
   makeVbo(vboPositions_, v3, 0, 3);
   makeVbo(vboNormals_, v3, 1, 3);
   makeVbo(vboScalars_, GLsizeiptr(sizeof(float)) * nVertices, 2, 1);
-  {  // zero scalars so an unset heatmap draws as "no error"
+  {  // zero scalars so unset ones draw as the bottom of the colour map ("no error")
     std::vector<float> zeros(static_cast<std::size_t>(nVertices), 0.0f);
     glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(sizeof(float)) * nVertices, zeros.data());
   }
@@ -117,6 +98,12 @@ void VertexBuffers::upload(const float* positions, const float* normals, const f
     glBindBuffer(GL_ARRAY_BUFFER, vboScalars_);
     glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(sizeof(float)) * nVertices_, scalars);
   }
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+}
+
+void VertexBuffers::writeScalars(const float* values) {
+  glBindBuffer(GL_ARRAY_BUFFER, vboScalars_);
+  glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(sizeof(float)) * nVertices_, values);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
 }
 

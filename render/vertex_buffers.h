@@ -1,5 +1,5 @@
 // vertex_buffers.h — the GL vertex data of one mesh: a VAO with three VBOs (positions: attribute 0, vec3; normals:
-// attribute 1, vec3; heatmap scalars: attribute 2, float) and two index buffers (triangles, unique edges for the
+// attribute 1, vec3; scalars, the shown quantity's values: attribute 2, float) and two index buffers (triangles, unique edges for the
 // wireframe). Positions/normals/scalars are GL_DYNAMIC_DRAW, rewritten every frame by a FrameEvaluator through the
 // VertexSink interface (glMapBufferRange with GL_MAP_INVALIDATE_BUFFER_BIT, or CUDA–GL interop on glBuffers()).
 // Memory: 28 bytes per vertex + 12 per triangle + 8 per edge. Needs a current GL 3.3 context for every call.
@@ -7,11 +7,11 @@
 #include <Eigen/Core>
 
 #include "core/rig.h"
-#include "render/vertex_sink.h"
+#include "render/renderer.h"
 
 namespace fplay::render {
 
-class VertexBuffers final : public VertexSink {
+class VertexBuffers final : public MeshBuffers {
  public:
   /// Allocates buffers for V vertices and uploads the triangle and edge indices. Throws InvalidInput for an index
   /// outside [0, V), GlError on a GL failure.
@@ -21,10 +21,11 @@ class VertexBuffers final : public VertexSink {
   VertexBuffers& operator=(const VertexBuffers&) = delete;
 
   int nVertices() const override { return nVertices_; }
-  int nTriangles() const { return nTriangles_; }
-  int nEdges() const { return nEdges_; }
+  int nTriangles() const override { return nTriangles_; }
+  int nEdges() const override { return nEdges_; }
   HostVertexView mapHost(bool withScalars) override;
   void unmapHost() override;
+  void writeScalars(const float* values) override;  ///< glBufferSubData of the scalar VBO
   GlBufferNames glBuffers() const override { return {vboPositions_, vboNormals_, vboScalars_}; }
 
   /// Whole-buffer uploads (glBufferSubData) — the alternative to mapHost for callers that already hold the data.

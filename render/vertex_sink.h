@@ -4,17 +4,19 @@
 //   * a GPU evaluator takes the GL buffer names (glBuffers()) and registers them once with
 //     cudaGraphicsGLRegisterBuffer(..., cudaGraphicsRegisterFlagsWriteDiscard), then per frame maps them with
 //     cudaGraphicsMapResources + cudaGraphicsResourceGetMappedPointer and writes them on the device: no host copy.
-// Implementations: render::VertexBuffers (GL VBOs), render::HostVertexSink (plain memory; tests, null renderer).
+// The per-vertex scalars (V floats, mesh units) are the mesh's scalar channel: a quantity (app/faceplay/
+// mesh_quantity.h) gets them written by the evaluator (mapHost(true)) or writes them itself (writeScalars).
+// Implementations: render::VertexBuffers (GL VBOs), render::NullMesh and render::HostVertexSink (plain memory).
 #pragma once
 #include <vector>
 
 namespace fplay::render {
 
-/// Host-visible pointers to one frame's buffers, valid until unmapHost(). scalars may be null (no heatmap).
+/// Host-visible pointers to one frame's buffers, valid until unmapHost(). scalars may be null (not asked for).
 struct HostVertexView {
   float* positions = nullptr;  ///< V x 3
   float* normals = nullptr;    ///< V x 3
-  float* scalars = nullptr;    ///< V (heatmap value, mesh units), or null
+  float* scalars = nullptr;    ///< V (the scalar channel, e.g. the heatmap's mesh units), or null
   int nVertices = 0;
 };
 
@@ -27,9 +29,11 @@ class VertexSink {
  public:
   virtual ~VertexSink() = default;
   virtual int nVertices() const = 0;
-  /// Maps for writing (previous contents are discarded). withScalars: also map the heatmap scalars.
+  /// Maps for writing (previous contents are discarded). withScalars: also map the scalars.
   virtual HostVertexView mapHost(bool withScalars) = 0;
   virtual void unmapHost() = 0;
+  /// Replaces the scalars with values[0..V) (a quantity that computes its own values after the frame).
+  virtual void writeScalars(const float* values) = 0;
   virtual GlBufferNames glBuffers() const = 0;
 };
 
@@ -42,6 +46,7 @@ class HostVertexSink final : public VertexSink {
     return {p_.data(), nrm_.data(), withScalars ? s_.data() : nullptr, n_};
   }
   void unmapHost() override {}
+  void writeScalars(const float* values) override { s_.assign(values, values + n_); }
   GlBufferNames glBuffers() const override { return {}; }
   const std::vector<float>& positions() const { return p_; }
   const std::vector<float>& normals() const { return nrm_; }

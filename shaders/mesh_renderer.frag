@@ -1,12 +1,13 @@
 // mesh_renderer.frag — MeshRenderer shading modes: 0 = lit (two lights, Blinn-Phong, two-sided), 1 = flat colour
-// (wireframe overlay), 2 = heatmap (scalar / uHeatMax through the colour map of render/colormap.h, lightly lit).
+// (wireframe overlay), 2 = scalars (a quantity's value / uScalarMax through the colour map of render/colormap.h,
+// lightly lit; the error heatmap is one such quantity).
 #version 330 core
 in vec3 vViewPos;
 in vec3 vViewNormal;
 in float vScalar;
 uniform int uMode;
 uniform vec3 uBaseColor;
-uniform float uHeatMax;
+uniform float uScalarMax;
 out vec4 fragColor;
 
 // Same polynomial as render/colormap.h (turbo approximation), t in [0,1].
@@ -38,7 +39,7 @@ void main() {
   if (uMode == 1) {
     fragColor = vec4(uBaseColor, 1.0);
   } else if (uMode == 2) {
-    float t = uHeatMax > 0.0 ? vScalar / uHeatMax : 0.0;
+    float t = uScalarMax > 0.0 ? vScalar / uScalarMax : 0.0;
     // keep the colours readable: mostly the colour map, lightly modulated by the key light
     vec3 n = normalize(vViewNormal);
     if (dot(n, normalize(-vViewPos)) < 0.0) n = -n;

@@ -1,5 +1,5 @@
 // mesh_renderer.vert — MeshRenderer (render/mesh_renderer.h): positions/normals from VertexBuffers, view-space
-// lighting inputs, and the per-vertex heatmap scalar (attribute 2, mesh units).
+// lighting inputs, and the per-vertex scalar of the shown quantity (attribute 2, e.g. the heatmap's mesh units).
 #version 330 core
 layout(location = 0) in vec3 aPosition;
 layout(location = 1) in vec3 aNormal;

@@ -10,7 +10,7 @@
 #include "app/faceplay/frame_evaluator.h"
 #include "app/faceplay/player_session.h"
 #include "render/camera.h"
-#include "render/mesh_renderer.h"
+#include "render/renderer.h"
 
 namespace fplay::app {
 

@@ -4,7 +4,6 @@
 // Index: [SECTION] GLFW callbacks · [SECTION] script dispatch · [SECTION] main loop
 #include "app/faceplay/app_window.h"
 
-#include <epoxy/gl.h>
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <imgui.h>
@@ -22,8 +21,8 @@
 #include "app/faceplay/viewport_input.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "render/gl_renderer.h"
 #include "render/image.h"
-#include "render/vertex_buffers.h"
 
 namespace fplay::app {
 
@@ -70,20 +69,6 @@ void onKey(GLFWwindow* w, int key, int, int action, int mods) {
   if (key == GLFW_KEY_ESCAPE) k = ViewportInput::KeyEscape;
   if (key == GLFW_KEY_SPACE) k = ' ';
   s->input.key(*s->ctx, k, modsOf(mods));
-}
-
-render::Image readWindow(int w, int h) {
-  render::Image img;
-  img.width = w;
-  img.height = h;
-  img.pixels.resize(static_cast<std::size_t>(w) * h * 4);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-  glReadBuffer(GL_BACK);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, img.pixels.data());
-  for (std::size_t i = 3; i < img.pixels.size(); i += 4) img.pixels[i] = 255;
-  render::flipVertical(img);
-  return img;
 }
 
 // [SECTION] script dispatch: UI actions go through the same action functions as the widgets
@@ -233,10 +218,10 @@ int runWindow(const AppOptions& o, std::ostream& err) {
 
   int exitCode = 0;
   {
-    std::unique_ptr<render::MeshRenderer> renderer;
-    std::unique_ptr<render::VertexBuffers> mesh;
+    std::unique_ptr<render::GlRenderer> renderer;
+    std::unique_ptr<render::MeshBuffers> mesh;
     try {
-      renderer = std::make_unique<render::MeshRenderer>();
+      renderer = std::make_unique<render::GlRenderer>();
     } catch (const std::exception& e) {
       err << "faceplay: error: " << e.what() << "\n";
       exitCode = 1;
@@ -269,7 +254,7 @@ int runWindow(const AppOptions& o, std::ostream& err) {
         if (c.rigChanged) {
           evalFailed = false;
           c.evaluator.reset();
-          mesh = std::make_unique<render::VertexBuffers>(c.session.rig().nVertices(), c.session.rig().triangles);
+          mesh = renderer->createMesh(c.session.rig().nVertices(), c.session.rig().triangles);
           c.rigChanged = false;
           c.evaluatorChanged = true;
         }
@@ -313,12 +298,8 @@ int runWindow(const AppOptions& o, std::ostream& err) {
 
       const auto td = std::chrono::steady_clock::now();
       render::DrawOptions draw = c.ui.draw;
-      draw.mode = c.ui.heatmap ? render::ShadingMode::Heatmap : render::ShadingMode::Lit;
-      draw.heatMax = c.ui.heatMax;
-      glBindFramebuffer(GL_FRAMEBUFFER, 0);
-      glViewport(0, 0, fbw, fbh);
-      glClearColor(draw.background.x(), draw.background.y(), draw.background.z(), 1.0f);
-      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      if (c.ui.heatmap) draw.scalars = render::ScalarColoring{c.ui.heatMax};
+      renderer->clear(fbw, fbh, draw.background);
       {
         // the 3D view sits between the side panels and above the timeline (framebuffer pixels)
         int winw = 1, winh = 1;
@@ -327,11 +308,9 @@ int runWindow(const AppOptions& o, std::ostream& err) {
         const int left = int((kLeftColumnWidth + 12) * sx), right = int((kRightColumnWidth + 12) * sx);
         const int bottom = int((kTimelineHeight + 12) * sy), top = int(24 * sy);
         const bool roomy = fbw - left - right > fbw / 4 && fbh - bottom - top > fbh / 4;
-        draw.viewportX = roomy ? left : 0;
-        draw.viewportY = roomy ? bottom : 0;
         const int vw = roomy ? fbw - left - right : fbw, vh = roomy ? fbh - bottom - top : fbh;
         ws.fbHeight = std::max(vh, 1);
-        if (mesh && renderer) renderer->draw(*mesh, c.camera, vw, vh, draw);
+        if (mesh) renderer->drawMesh(*mesh, c.camera, {roomy ? left : 0, roomy ? bottom : 0, vw, vh}, draw);
       }
       t.draw = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - td).count();
       c.ui.stats.add(t, dt * 1000.0);
@@ -352,7 +331,7 @@ int runWindow(const AppOptions& o, std::ostream& err) {
 
       if (!c.ui.screenshotPath.empty()) {
         try {
-          render::savePng(readWindow(fbw, fbh), c.ui.screenshotPath);
+          render::savePng(renderer->readPixels(fbw, fbh), c.ui.screenshotPath);
           c.ui.status = "screenshot " + c.ui.screenshotPath;
         } catch (const std::exception& e) {
           reportError(c, e.what());

@@ -1,8 +1,6 @@
 // headless.cpp — EGL context + offscreen target, evaluate → VertexBuffers → MeshRenderer → PNG.
 #include "app/faceplay/headless.h"
 
-#include <epoxy/gl.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,9 +9,8 @@
 
 #include "app/faceplay/evaluator_device.h"
 #include "render/egl_context.h"
-#include "render/mesh_renderer.h"
+#include "render/gl_renderer.h"
 #include "render/offscreen_target.h"
-#include "render/vertex_buffers.h"
 
 namespace fplay::app {
 
@@ -61,8 +58,8 @@ int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
 
     render::EglContext gl;
     render::OffscreenTarget target(o.width, o.height);
-    render::VertexBuffers mesh(rig.nVertices(), rig.triangles);
-    render::MeshRenderer renderer;
+    render::GlRenderer renderer;
+    const std::unique_ptr<render::MeshBuffers> mesh = renderer.createMesh(rig.nVertices(), rig.triangles);
     const render::OrbitCamera camera = defaultCamera(rig);
     std::string note;
     const std::unique_ptr<FrameEvaluator> ev =
@@ -72,16 +69,17 @@ int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
     evaluator.setHeatmap(o.heatmap);
     render::DrawOptions draw;
     draw.wireframe = o.wireframe;
-    draw.mode = o.heatmap ? render::ShadingMode::Heatmap : render::ShadingMode::Lit;
+    if (o.heatmap) draw.scalars = render::ScalarColoring{};
 
     FrameTimings t;
     auto renderFrame = [&](const Eigen::VectorXf& x) {
-      evaluator.evaluate(x, mesh, t);
-      if (o.heatmap) draw.heatMax = std::max(evaluator.maxError(), 1e-6f);
+      evaluator.evaluate(x, *mesh, t);
+      if (o.heatmap) draw.scalars->max = std::max(evaluator.maxError(), 1e-6f);
       const auto t0 = std::chrono::steady_clock::now();
       target.bind();
-      renderer.draw(mesh, camera, o.width, o.height, draw);
-      glFinish();
+      renderer.clear(o.width, o.height, draw.background);
+      renderer.drawMesh(*mesh, camera, {0, 0, o.width, o.height}, draw);
+      renderer.finish();
       t.draw = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     };
     renderFrame(session.controls());

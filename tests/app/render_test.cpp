@@ -1,5 +1,6 @@
 // render_test.cpp — the GL renderer in-process through EGL (Mesa llvmpipe / NVIDIA): VertexBuffers written through
-// the VertexSink mapping are what gets drawn (pixels change where the mesh moves), shader modes differ, errors.
+// the VertexSink mapping are what GlRenderer draws (pixels change where the mesh moves), shading modes differ, its
+// read-back is the offscreen target's, errors. (The same calls without GL: null_renderer_test.cpp.)
 #include <catch2/catch.hpp>
 
 #include "app/faceplay/frame_evaluator.h"
@@ -8,7 +9,8 @@
 #include "core/dense_operator.h"
 #include "render/egl_context.h"
 #include "render/gl_check.h"
-#include "render/mesh_renderer.h"
+#include "render/gl_renderer.h"
+#include "render/null_renderer.h"
 #include "render/offscreen_target.h"
 #include "render/vertex_buffers.h"
 
@@ -32,31 +34,36 @@ TEST_CASE("render: mapped vertex buffers are drawn; modes and poses change pixel
   render::VertexBuffers mesh(rig.nVertices(), rig.triangles);
   REQUIRE(mesh.nEdges() == 16);  // 3x3 grid: 12 boundary+inner axis edges + 4 diagonals
   REQUIRE(mesh.glBuffers().positions != 0);
-  render::MeshRenderer renderer;
+  render::GlRenderer renderer;
   const render::OrbitCamera cam = app::defaultCamera(rig);
   app::CpuFrameEvaluator ev(rig, *dense, dense.get());
   app::FrameTimings t;
+  auto draw = [&](const render::DrawOptions& o) {
+    renderer.clear(64, 64, o.background);
+    renderer.drawMesh(mesh, cam, {0, 0, 64, 64}, o);
+  };
 
   target.bind();
   ev.evaluate(Eigen::VectorXf::Zero(4), mesh, t);
-  renderer.draw(mesh, cam, 64, 64);
+  draw({});
   const render::Image rest = target.read();
   REQUIRE(nonBackground(rest) > 64 * 64 / 4);  // the quad covers a good part of the view
 
   Eigen::VectorXf x(4);
   x << 1.0f, 1.0f, 0.0f, 1.0f;
   ev.evaluate(x, mesh, t);
-  renderer.draw(mesh, cam, 64, 64);
+  draw({});
   const render::Image posed = target.read();
+  REQUIRE(render::compareImages(posed, renderer.readPixels(64, 64)).meanAbs == 0.0);  // one read-back
   REQUIRE(render::compareImages(rest, posed).fractionDiffering > 0.01);
 
   render::DrawOptions wire;
   wire.wireframe = true;
-  renderer.draw(mesh, cam, 64, 64, wire);
+  draw(wire);
   REQUIRE(render::compareImages(posed, target.read()).fractionDiffering > 0.01);
   render::DrawOptions heat;
-  heat.mode = render::ShadingMode::Heatmap;
-  renderer.draw(mesh, cam, 64, 64, heat);
+  heat.scalars = render::ScalarColoring{};
+  draw(heat);
   REQUIRE(render::compareImages(posed, target.read()).meanAbs > 5.0);
   render::glCheck("render_test");
 }
@@ -68,4 +75,8 @@ TEST_CASE("render: invalid sizes and indices are rejected", "[app]") {
   t << 0, 1, 5;
   REQUIRE_THROWS_WITH(render::VertexBuffers(3, t), Catch::Contains("triangle 0: vertex index: expected 0..2, got 5"));
   REQUIRE_THROWS_WITH(render::VertexBuffers(0, t), Catch::Contains("nVertices: expected > 0, got 0"));
+  render::GlRenderer renderer;
+  const render::NullMesh foreign(3, core::Triangles(0, 3));
+  REQUIRE_THROWS_WITH(renderer.drawMesh(foreign, render::OrbitCamera(), {0, 0, 8, 8}, {}),
+                      Catch::Contains("expected one made by this renderer"));
 }

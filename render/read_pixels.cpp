@@ -1,0 +1,30 @@
+// read_pixels.cpp — glReadPixels into an Image (read_pixels.h).
+#include "render/read_pixels.h"
+
+#include <epoxy/gl.h>
+
+#include "core/error.h"
+#include "render/gl_check.h"
+
+namespace fplay::render {
+
+Image readFramebuffer(unsigned framebuffer, int width, int height) {
+  if (width <= 0 || height <= 0)
+    throw InvalidInput("readFramebuffer: size: expected > 0 x > 0, got " + std::to_string(width) + "x" +
+                       std::to_string(height));
+  Image img;
+  img.width = width;
+  img.height = height;
+  img.pixels.resize(static_cast<std::size_t>(width) * height * 4);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
+  if (framebuffer == 0) glReadBuffer(GL_BACK);
+  glFinish();
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, img.pixels.data());
+  glCheck("readFramebuffer");
+  for (std::size_t i = 3; i < img.pixels.size(); i += 4) img.pixels[i] = 255;
+  flipVertical(img);
+  return img;
+}
+
+}  // namespace fplay::render
