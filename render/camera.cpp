@@ -15,6 +15,10 @@ void OrbitCamera::frame(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
   pitch = 0.0f;
 }
 
+void OrbitCamera::frame(const core::Positions& points) {
+  frame(points.colwise().minCoeff().transpose(), points.colwise().maxCoeff().transpose());
+}
+
 void OrbitCamera::orbit(float dx, float dy) {
   const float k = 0.3f * 3.14159265f / 180.0f;
   yaw -= dx * k;

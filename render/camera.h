@@ -5,6 +5,8 @@
 #pragma once
 #include <Eigen/Core>
 
+#include "core/rig.h"
+
 namespace fplay::render {
 
 class OrbitCamera {
@@ -12,6 +14,9 @@ class OrbitCamera {
   /// Frames the axis-aligned box [lo, hi]: target at its centre, distance so the bounding sphere fills the view,
   /// yaw/pitch reset to the front view. The F key calls this.
   void frame(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi);
+  /// Frames the bounding box of points (V x 3, e.g. the rig's neutral n): the F key, the first frame of the window
+  /// and every headless render, so renders of different poses line up. O(V).
+  void frame(const core::Positions& points);
 
   /// Mouse drags in pixels. orbit: 0.3°/px (pitch clamped to ±89°); pan: moves the target in the view plane by
   /// the world size of a pixel at the target; dolly: distance · exp(−0.01·dy) (dy > 0 moves closer).

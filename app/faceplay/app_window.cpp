@@ -16,7 +16,6 @@
 
 #include "app/faceplay/app_context.h"
 #include "app/faceplay/evaluator_device.h"
-#include "app/faceplay/headless.h"
 #include "app/faceplay/script.h"
 #include "app/faceplay/viewport_input.h"
 #include "core/error.h"
@@ -166,9 +165,7 @@ int runWindow(const AppOptions& o, std::ostream& err) {
   AppContext& c = *ctx;
   try {
     if (!o.scriptPath.empty()) script = loadScript(o.scriptPath);
-    c.session.openRig(o.rigPath, o.hssPath, o.demoResolution);
-    c.session.setRepresentation(core::parseRepresentation(o.representation));
-    applyStartupPose(o, c.session, err);
+    startSession(c.session, o, err);
   } catch (const std::exception& e) {
     err << "faceplay: error: " << e.what() << "\n";
     return 1;
@@ -270,7 +267,7 @@ int runWindow(const AppOptions& o, std::ostream& err) {
           c.evaluatorChanged = false;
         }
         if (c.ui.frameRequested) {
-          c.camera = defaultCamera(c.session.rig());
+          c.camera.frame(c.session.rig().n);
           c.ui.frameRequested = false;
         }
         c.evaluator->setHeatmap(c.ui.heatmap);

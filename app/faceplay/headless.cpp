@@ -8,19 +8,12 @@
 #include <numeric>
 
 #include "app/faceplay/evaluator_device.h"
+#include "app/faceplay/player_session.h"
 #include "render/egl_context.h"
 #include "render/gl_renderer.h"
 #include "render/offscreen_target.h"
 
 namespace fplay::app {
-
-render::OrbitCamera defaultCamera(const core::Rig& rig) {
-  render::OrbitCamera cam;
-  const Eigen::Vector3f lo = rig.n.colwise().minCoeff().transpose();
-  const Eigen::Vector3f hi = rig.n.colwise().maxCoeff().transpose();
-  cam.frame(lo, hi);
-  return cam;
-}
 
 StageStats stageStats(std::vector<double> s) {
   StageStats r;
@@ -31,36 +24,18 @@ StageStats stageStats(std::vector<double> s) {
   return r;
 }
 
-void applyStartupPose(const AppOptions& o, PlayerSession& session, std::ostream& err) {
-  if (!o.posePath.empty()) {
-    for (const auto& u : session.loadPose(o.posePath))
-      err << "faceplay: warning: " << o.posePath << ": control \"" << u << "\" is not in the rig; ignored\n";
-    return;
-  }
-  if (!o.clipPath.empty()) {
-    const auto unmapped = session.importClip(o.clipPath);
-    if (!unmapped.empty()) {
-      err << "faceplay: warning: " << o.clipPath << ": " << unmapped.size() << " channel(s) drive no control:";
-      for (const auto& u : unmapped) err << " " << u;
-      err << "\n";
-    }
-  }
-  if (const core::Clip* c = session.clip()) session.seek(o.time ? *o.time : 0.5 * (c->startTime() + c->endTime()));
-}
-
 int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
   try {
     PlayerSession session;
-    session.openRig(o.rigPath, o.hssPath, o.demoResolution);
-    session.setRepresentation(core::parseRepresentation(o.representation));
-    applyStartupPose(o, session, err);
+    startSession(session, o, err);
     const core::Rig& rig = session.rig();
 
     render::EglContext gl;
     render::OffscreenTarget target(o.width, o.height);
     render::GlRenderer renderer;
     const std::unique_ptr<render::MeshBuffers> mesh = renderer.createMesh(rig.nVertices(), rig.triangles);
-    const render::OrbitCamera camera = defaultCamera(rig);
+    render::OrbitCamera camera;
+    camera.frame(rig.n);
     std::string note;
     const std::unique_ptr<FrameEvaluator> ev =
         makeFrameEvaluator(o.device, rig, session.representations(), session.representation(), &note);

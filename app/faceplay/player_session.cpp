@@ -1,5 +1,5 @@
 // player_session.cpp — the player's model: rig switching, background builds, controls with symmetry, clips, keys,
-// undo.
+// undo, the startup pose.
 #include "app/faceplay/player_session.h"
 
 #include <cmath>
@@ -159,6 +159,35 @@ void PlayerSession::beginEdit(const std::string& label) { undo_.push(snapshot(),
 void PlayerSession::resetControls() {
   beginEdit("reset controls");
   x_.setZero();
+}
+
+// [SECTION] startup and poses
+
+std::vector<std::string> PlayerSession::applyStartupPose(const std::string& posePath, const std::string& clipPath,
+                                                         std::optional<double> time) {
+  std::vector<std::string> warnings;
+  if (!posePath.empty()) {
+    for (const auto& u : loadPose(posePath))
+      warnings.push_back(posePath + ": control \"" + u + "\" is not in the rig; ignored");
+    return warnings;
+  }
+  if (!clipPath.empty()) {
+    const auto unmapped = importClip(clipPath);
+    if (!unmapped.empty()) {
+      std::string w = clipPath + ": " + std::to_string(unmapped.size()) + " channel(s) drive no control:";
+      for (const auto& u : unmapped) w += " " + u;
+      warnings.push_back(w);
+    }
+  }
+  if (const core::Clip* c = clip()) seek(time ? *time : 0.5 * (c->startTime() + c->endTime()));
+  return warnings;
+}
+
+void startSession(PlayerSession& session, const AppOptions& o, std::ostream& err) {
+  session.openRig(o.rigPath, o.hssPath, o.demoResolution);
+  session.setRepresentation(core::parseRepresentation(o.representation));
+  for (const auto& w : session.applyStartupPose(o.posePath, o.clipPath, o.time))
+    err << "faceplay: warning: " << w << "\n";
 }
 
 void PlayerSession::savePose(const std::string& path) const { app::savePose(path, *rig_, x_); }

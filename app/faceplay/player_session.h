@@ -1,6 +1,7 @@
 // player_session.h — everything the player edits, without GL or ImGui (so tests drive it directly): the rig and its
-// representations, the background HSS builds, the primary controls x, the symmetry lock, the clips and the playhead, undo/redo, pose files,
-// clip import/export. The window (app_window.h), the panels and the headless renderer all work through this.
+// representations, the background HSS builds, the primary controls x, the symmetry lock, the clips and the playhead,
+// undo/redo, pose files, clip import/export, and the startup policy (which pose a run starts on). The window
+// (app_window.h), the panels and the headless renderer all work through this.
 //
 // Conventions: x has nControls() values; a clip in the session is a control clip (clip_edit.h). When the playhead
 // moves (play, scrub, frame step) x ← clip.sample(t); slider edits then override x until the playhead moves again.
@@ -8,9 +9,11 @@
 #include <Eigen/Core>
 #include <memory>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
+#include "app/faceplay/app_options.h"
 #include "app/faceplay/background_build.h"
 #include "app/faceplay/playback.h"
 #include "app/faceplay/representation_set.h"
@@ -76,7 +79,12 @@ class PlayerSession {
   /// Index of the mirror control (name with _L ↔ _R, Left ↔ Right), or -1.
   int mirrorOf(int c) const { return c >= 0 && c < static_cast<int>(mirror_.size()) ? mirror_[c] : -1; }
 
-  // [SECTION] poses
+  // [SECTION] startup and poses
+  /// The controls a run starts on (the window and --headless): the pose file, else the clip file (imported) at
+  /// `time` (default: its midpoint), else the rig's first clip at `time` / its midpoint, else zeros. Returns the
+  /// warnings ("p.json: control \"x\" is not in the rig; ignored", "c.csv: 2 channel(s) drive no control: a b").
+  std::vector<std::string> applyStartupPose(const std::string& posePath, const std::string& clipPath,
+                                            std::optional<double> time);
   void savePose(const std::string& path) const;
   /// Applies a pose file (undoable); returns the control names it had that the rig lacks.
   std::vector<std::string> loadPose(const std::string& path);
@@ -130,5 +138,10 @@ class PlayerSession {
 
 /// "<dir>/<stem>.hss" for "<dir>/<stem>.<ext>" (or "<path>.hss" for a folder).
 std::string blobPathBeside(const std::string& rigPath);
+
+/// What `faceplay` (window and --headless) does first: opens options' rig (the demo rig when none) with its blob,
+/// switches to --repr, applies the startup pose (applyStartupPose); warnings go to `err` as "faceplay: warning:
+/// ...". Throws what those throw (the caller prints "faceplay: error: ..." and exits 1).
+void startSession(PlayerSession& session, const AppOptions& options, std::ostream& err);
 
 }  // namespace fplay::app

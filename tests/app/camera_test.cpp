@@ -44,3 +44,19 @@ TEST_CASE("camera: orbit, pan and dolly", "[app]") {
   c.zoomWheel(-2);
   REQUIRE(c.distance == Approx(d * std::exp(-0.5f) * std::exp(0.6f)).epsilon(1e-4));
 }
+
+TEST_CASE("camera: framing points frames their bounding box", "[app]") {
+  core::Positions p(3, 3);
+  p << -1, 0, 2,  //
+      3, -2, 1,   //
+      0, 2, -1;
+  render::OrbitCamera a, b;
+  a.yaw = 1.0f;  // framing resets the view to the front
+  a.frame(p);
+  b.frame(Eigen::Vector3f(-1, -2, -1), Eigen::Vector3f(3, 2, 2));
+  REQUIRE(a.target.isApprox(b.target));
+  REQUIRE(a.distance == b.distance);
+  REQUIRE(a.radius == b.radius);
+  REQUIRE(a.yaw == 0.0f);
+  REQUIRE(a.pitch == 0.0f);
+}

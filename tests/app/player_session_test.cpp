@@ -1,9 +1,11 @@
 // player_session_test.cpp — the player's model without GL: symmetry lock, undo/redo of slider and key edits,
 // keying / deleting at the playhead, clip playback sampling, bad input keeping the current rig, clip export.
 #include <catch2/catch.hpp>
+#include <sstream>
 
 #include "app/faceplay/player_session.h"
 #include "app_test_rig.h"
+#include "core/file_io.h"
 #include "core/rig_io.h"
 #include "test_paths.h"
 
@@ -158,4 +160,34 @@ TEST_CASE("player_session: pose files round-trip through the session", "[app]") 
 TEST_CASE("player_session: blobPathBeside replaces the extension", "[app]") {
   REQUIRE(app::blobPathBeside("/a/b/face.glb") == "/a/b/face.hss");
   REQUIRE(app::blobPathBeside("face.gltf") == "face.hss");
+}
+
+TEST_CASE("player_session: the startup pose is the pose file, else the clip at --time or its midpoint", "[app]") {
+  app::PlayerSession s = tinySession();
+  REQUIRE(s.applyStartupPose("", "", std::nullopt).empty());
+  REQUIRE(s.playback().time() == Approx(1.0));  // the rig's clip (0..2 s) at its midpoint
+  REQUIRE(s.controls()[0] == Approx(1.0f));     // jawOpen keys 0, 1, 0
+  REQUIRE(s.applyStartupPose("", "", 2.0).empty());
+  REQUIRE(s.playback().time() == Approx(2.0));
+  REQUIRE(s.controls()[1] == Approx(1.0f));  // eyeBlink_L keys 0, 0.5, 1
+
+  const std::string path = test::tmpDir("session_startup") + "/pose.json";
+  core::writeFileAtomic(path, R"({"version": 1, "rig": "tiny", "controls": {"mouthSmile": 0.3, "nose": 1}})");
+  const auto warnings = s.applyStartupPose(path, "", 0.5);  // a pose wins over the clip and --time
+  REQUIRE(warnings == std::vector<std::string>{path + ": control \"nose\" is not in the rig; ignored"});
+  REQUIRE(s.controls()[3] == Approx(0.3f));
+  REQUIRE(s.controls()[0] == 0.0f);
+
+  app::AppOptions o;
+  o.demoResolution = 0;
+  o.representation = "csr";
+  o.posePath = path;
+  std::ostringstream err;
+  app::PlayerSession demo;
+  app::startSession(demo, o, err);
+  REQUIRE(demo.rig().name == "demo-small");
+  REQUIRE(demo.representation() == core::Representation::Csr);
+  REQUIRE_THAT(err.str(), Catch::Contains("faceplay: warning: " + path + ": control \"nose\" is not in the rig"));
+  o.representation = "zip";
+  REQUIRE_THROWS_WITH(app::startSession(demo, o, err), Catch::Contains("unknown operator \"zip\""));
 }

@@ -4,7 +4,6 @@
 #include <catch2/catch.hpp>
 
 #include "app/faceplay/frame_evaluator.h"
-#include "app/faceplay/headless.h"
 #include "app_test_rig.h"
 #include "core/dense_operator.h"
 #include "render/egl_context.h"
@@ -35,7 +34,8 @@ TEST_CASE("render: mapped vertex buffers are drawn; modes and poses change pixel
   REQUIRE(mesh.nEdges() == 16);  // 3x3 grid: 12 boundary+inner axis edges + 4 diagonals
   REQUIRE(mesh.glBuffers().positions != 0);
   render::GlRenderer renderer;
-  const render::OrbitCamera cam = app::defaultCamera(rig);
+  render::OrbitCamera cam;
+  cam.frame(rig.n);
   app::CpuFrameEvaluator ev(rig, *dense, dense.get());
   app::FrameTimings t;
   auto draw = [&](const render::DrawOptions& o) {
