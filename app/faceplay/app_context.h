@@ -1,5 +1,5 @@
 // app_context.h — what the window, the panels, the menu and the script player share: the session, the UI state
-// (draw options, popups, stats) and the current frame evaluator. One AppContext per window.
+// (draw options, popups, stats), the mesh's quantities and the current frame evaluator. One AppContext per window.
 #pragma once
 #include <deque>
 #include <functional>
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/faceplay/frame_evaluator.h"
+#include "app/faceplay/mesh_quantity.h"
 #include "app/faceplay/player_session.h"
 #include "render/camera.h"
 #include "render/renderer.h"
@@ -24,10 +25,7 @@ struct StatsState {
 enum class PathAction { None, OpenRig, AttachBlob, ImportClip, SavePose, LoadPose, ExportClip, Screenshot };
 
 struct UiState {
-  render::DrawOptions draw;
-  bool heatmap = false;
-  bool autoHeatMax = true;           ///< legend top follows the frame's max error
-  float heatMax = 0.01f;             ///< mesh units
+  render::DrawOptions draw;          ///< wireframe and colours (the shown quantity adds its scalar colouring)
   char search[128] = {};
   bool groupByRegion = true;         ///< primaries grouped by face region (else by name prefix)
   bool showOnlyActiveSecondaries = true;
@@ -47,10 +45,12 @@ struct UiState {
 struct AppContext {
   PlayerSession session;
   UiState ui;
+  MeshQuantities quantities;  ///< what the mesh shows besides its shading (mesh_quantity.h)
   std::unique_ptr<FrameEvaluator> evaluator;
   std::string device = "auto";  ///< --device (evaluator_device.h); set to "cpu" after a CUDA evaluation failure
   render::OrbitCamera camera;
-  /// Set by the actions: the window rebuilds vertex buffers + evaluator after the rig or representation changed.
+  /// Set by the actions: the 3D view (scene_view.h) rebuilds vertex buffers + evaluator after the rig or the
+  /// representation changed.
   bool rigChanged = true, evaluatorChanged = true;
 };
 
@@ -97,7 +97,7 @@ void drawSecondariesPanel(AppContext& c);
 void drawPosePanel(AppContext& c);
 void drawStatsPanel(AppContext& c);
 void drawTimelinePanel(AppContext& c);
-void drawHeatmapLegend(AppContext& c);
 void drawPopups(AppContext& c);  ///< error modal, unmapped-channels list, path prompt
+// Each quantity draws its own window (MeshQuantities::drawUi; the heatmap legend is in error_heatmap.cpp).
 
 }  // namespace fplay::app

@@ -1,14 +1,15 @@
-// headless.cpp — EGL context + offscreen target, evaluate → VertexBuffers → MeshRenderer → PNG.
+// headless.cpp — EGL context + offscreen target, evaluate → mesh buffers → GlRenderer → PNG; --bench-frames.
 #include "app/faceplay/headless.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
 
 #include "app/faceplay/evaluator_device.h"
 #include "app/faceplay/player_session.h"
+#include "app/faceplay/scene_view.h"
+#include "core/stopwatch.h"
 #include "render/egl_context.h"
 #include "render/gl_renderer.h"
 #include "render/offscreen_target.h"
@@ -36,26 +37,25 @@ int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
     const std::unique_ptr<render::MeshBuffers> mesh = renderer.createMesh(rig.nVertices(), rig.triangles);
     render::OrbitCamera camera;
     camera.frame(rig.n);
+    MeshQuantities quantities;
+    quantities.show(*quantities.find("heatmap"), o.heatmap);
     std::string note;
     const std::unique_ptr<FrameEvaluator> ev =
         makeFrameEvaluator(o.device, rig, session.representations(), session.representation(), &note);
     if (!note.empty()) err << "faceplay: warning: " << note << "\n";
     FrameEvaluator& evaluator = *ev;
-    evaluator.setHeatmap(o.heatmap);
-    render::DrawOptions draw;
-    draw.wireframe = o.wireframe;
-    if (o.heatmap) draw.scalars = render::ScalarColoring{};
+    render::DrawOptions base;
+    base.wireframe = o.wireframe;
 
     FrameTimings t;
     auto renderFrame = [&](const Eigen::VectorXf& x) {
-      evaluator.evaluate(x, *mesh, t);
-      if (o.heatmap) draw.scalars->max = std::max(evaluator.maxError(), 1e-6f);
-      const auto t0 = std::chrono::steady_clock::now();
+      evaluateInto(evaluator, x, *mesh, quantities, t);
+      const core::Stopwatch sw;
       target.bind();
-      renderer.clear(o.width, o.height, draw.background);
-      renderer.drawMesh(*mesh, camera, {0, 0, o.width, o.height}, draw);
+      renderer.clear(o.width, o.height, base.background);
+      renderer.drawMesh(*mesh, camera, {0, 0, o.width, o.height}, sceneDrawOptions(base, quantities));
       renderer.finish();
-      t.draw = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      t.draw = sw.ms();
     };
     renderFrame(session.controls());
     if (!o.outPath.empty()) {
@@ -67,14 +67,14 @@ int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
     if (o.benchFrames > 0) {
       std::vector<double> s[8];
       const core::Clip* clip = session.clip();
-      const auto wall0 = std::chrono::steady_clock::now();
+      const core::Stopwatch wallClock;
       for (int f = 0; f < o.benchFrames; ++f) {
         if (clip) session.seek(clip->startTime() + std::fmod(f / 60.0, std::max(clip->duration(), 1e-9)));
         renderFrame(session.controls());
         const double v[8] = {t.weights, t.matvec, t.lbs, t.normals, t.upload, t.heatmap, t.draw, t.total()};
         for (int k = 0; k < 8; ++k) s[k].push_back(v[k]);
       }
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      const double wall = wallClock.seconds();
       const char* names[8] = {"weights", "matvec", "lbs", "normals", "upload", "heatmap", "draw", "total"};
       char line[160];
       out << "faceplay bench: rig \"" << rig.name << "\"" << (rig.synthetic ? " (synthetic)" : "") << " V="

@@ -39,7 +39,12 @@ void drawMenuBar(AppContext& c) {
   if (ImGui::BeginMenu("View")) {
     if (ImGui::MenuItem("Frame model", "F")) c.ui.frameRequested = true;
     ImGui::MenuItem("Wireframe", "W", &c.ui.draw.wireframe);
-    ImGui::MenuItem("Error heatmap", "H", &c.ui.heatmap);
+    for (std::size_t i = 0; i < c.quantities.size(); ++i) {  // the mesh's quantities (mesh_quantity.h)
+      MeshQuantity& q = c.quantities[i];
+      const char shortcut[2] = {q.shortcut(), '\0'};
+      bool shown = q.shown();
+      if (ImGui::MenuItem(q.title(), shortcut, &shown)) c.quantities.show(q, shown);
+    }
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Representation")) {

@@ -1,5 +1,6 @@
 // panel_stats.cpp — fps, frame-time split (weights, matvec, LBS, normals, upload, heatmap, draw), memory of the
-// current representation against dense, representation/device switch, dropped frames, display toggles.
+// current representation against dense, representation/device switch, dropped frames, display toggles (wireframe
+// and the mesh's quantities).
 #include <imgui.h>
 
 #include <algorithm>
@@ -74,8 +75,14 @@ void drawStatsPanel(AppContext& c) {
 
   ImGui::Separator();
   ImGui::Checkbox("wireframe (W)", &c.ui.draw.wireframe);
-  ImGui::SameLine();
-  ImGui::Checkbox("heatmap (H)", &c.ui.heatmap);
+  for (std::size_t i = 0; i < c.quantities.size(); ++i) {  // "heatmap (H)"
+    MeshQuantity& q = c.quantities[i];
+    char label[64];
+    std::snprintf(label, sizeof label, q.shortcut() ? "%s (%c)" : "%s", q.key(), q.shortcut());
+    bool shown = q.shown();
+    ImGui::SameLine();
+    if (ImGui::Checkbox(label, &shown)) c.quantities.show(q, shown);
+  }
   ImGui::End();
 }
 

@@ -50,13 +50,17 @@ bool ViewportInput::key(AppContext& c, int key, Modifiers m) {
   switch (key) {
     case 'F': c.ui.frameRequested = true; return true;
     case 'W': c.ui.draw.wireframe = !c.ui.draw.wireframe; return true;
-    case 'H': c.ui.heatmap = !c.ui.heatmap; return true;
     case 'K': actionKey(c); return true;
     case ' ': actionTogglePlay(c); return true;
     case KeyLeft: c.session.step(-1); return true;
     case KeyRight: c.session.step(1); return true;
     case KeyEscape: c.ui.quit = true; return true;
-    default: return false;
+    default:
+      if (MeshQuantity* q = c.quantities.withShortcut(key)) {  // H: the error heatmap (mesh_quantity.h)
+        c.quantities.toggle(*q);
+        return true;
+      }
+      return false;
   }
 }
 

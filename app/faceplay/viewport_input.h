@@ -1,7 +1,8 @@
 // viewport_input.h — Maya-like camera navigation, independent of GLFW so scripts and tests drive it directly:
 //   Alt+LMB drag  orbit (tumble)      Alt+MMB drag  pan (track)      Alt+RMB drag  dolly      wheel  zoom
 //   LMB drag on empty space (not over a panel)  orbit;   MMB drag  pan
-//   F frame the model, W wireframe, H heatmap, Space play/pause, Left/Right frame step, K key pose,
+//   F frame the model, W wireframe, a quantity's shortcut (H heatmap), Space play/pause, Left/Right frame step,
+//   K key pose,
 //   Ctrl+Z undo, Ctrl+Shift+Z (or Ctrl+Y) redo, Esc quit
 #pragma once
 #include "app/faceplay/app_context.h"

@@ -1,14 +1,26 @@
-// panel_heatmap_legend.cpp — the error heatmap's colour legend: per-vertex |o - o_dense| in mesh units, the colour
-// bar of render/colormap.h (the shader uses the same map), auto range (the frame's max error) or a fixed maximum.
+// error_heatmap.cpp — the error heatmap quantity: evaluator hook, range, draw style and its legend window.
+#include "app/faceplay/error_heatmap.h"
+
 #include <imgui.h>
+
+#include <algorithm>
 
 #include "app/faceplay/app_context.h"
 #include "render/colormap.h"
 
 namespace fplay::app {
 
-void drawHeatmapLegend(AppContext& c) {
-  if (!c.ui.heatmap) return;
+void ErrorHeatmap::configure(FrameEvaluator& evaluator) const { evaluator.setHeatmap(shown()); }
+
+void ErrorHeatmap::update(const FrameEvaluator& evaluator, render::VertexSink& mesh) {
+  (void)mesh;  // the evaluator wrote the distances
+  frameMax_ = evaluator.maxError();
+  if (autoRange) max = std::max(frameMax_, 1e-6f);
+}
+
+void ErrorHeatmap::style(render::DrawOptions& options) const { options.scalars = render::ScalarColoring{max}; }
+
+void ErrorHeatmap::drawUi(const AppContext& c) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
   ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + kLeftColumnWidth + 12, layoutTop()), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(250, 0), ImGuiCond_FirstUseEver);
@@ -31,12 +43,12 @@ void drawHeatmapLegend(AppContext& c) {
   ImGui::Dummy(ImVec2(w, h));
   ImGui::Text("0");
   ImGui::SameLine(w * 0.42f);
-  ImGui::Text("%.3g", c.ui.heatMax * 0.5f);
+  ImGui::Text("%.3g", max * 0.5f);
   ImGui::SameLine(w - 50);
-  ImGui::Text("%.3g", c.ui.heatMax);
-  ImGui::Checkbox("auto range", &c.ui.autoHeatMax);
-  if (!c.ui.autoHeatMax) ImGui::DragFloat("max", &c.ui.heatMax, c.ui.heatMax * 0.01f + 1e-7f, 1e-7f, 1e3f, "%.4g");
-  if (c.evaluator) ImGui::Text("frame max %.4g", c.evaluator->maxError());
+  ImGui::Text("%.3g", max);
+  ImGui::Checkbox("auto range", &autoRange);
+  if (!autoRange) ImGui::DragFloat("max", &max, max * 0.01f + 1e-7f, 1e-7f, 1e3f, "%.4g");
+  if (c.evaluator) ImGui::Text("frame max %.4g", frameMax_);
   ImGui::End();
 }
 

@@ -1,0 +1,62 @@
+// script_player_test.cpp — --script replay without a window (app/faceplay/script_player.h): events run when their
+// time has come, through the actions and ViewportInput; toggles reach the mesh's quantities; bad names go to the
+// error popup; the app quits on the third frame after the last event; dump_state names the quantities.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "app/faceplay/app_context.h"
+#include "app/faceplay/script_player.h"
+#include "app/faceplay/viewport_input.h"
+#include "app_test_rig.h"
+#include "core/file_io.h"
+#include "test_paths.h"
+
+using namespace fplay;
+
+TEST_CASE("script_player: events run at their time; the app quits on the third frame from the last event", "[app]") {
+  app::AppContext c;
+  c.session.openRig(test::tinyRig(), "tiny");
+  app::ViewportInput input;
+  const std::string dump = test::tmpDir("script_player") + "/state.json";
+  app::ScriptPlayer p(app::parseScript(R"({"events": [
+      {"t": 0.1, "do": "set_slider", "control": "mouthSmile", "value": 0.7},
+      {"t": 0.2, "do": "toggle", "what": "heatmap"},
+      {"t": 0.2, "do": "press_key", "key": "W"},
+      {"t": 0.3, "do": "set_repr", "name": "vblock"},
+      {"t": 0.4, "do": "dump_state", "path": ")" + dump + R"("}]})", "s.json"));
+  REQUIRE_FALSE(p.empty());
+  p.runDue(c, input, 100, 0.05);
+  REQUIRE(c.session.controls()[3] == 0.0f);  // not yet
+  p.runDue(c, input, 100, 0.25);
+  REQUIRE(c.session.controls()[3] == Approx(0.7f));
+  REQUIRE(c.quantities.find("heatmap")->shown());
+  REQUIRE(c.ui.draw.wireframe);
+  REQUIRE(c.session.representation() == core::Representation::Dense);
+  p.runDue(c, input, 100, 1.0);
+  REQUIRE(c.session.representation() == core::Representation::VBlock);
+  const auto j = nlohmann::json::parse(core::readFileText(dump));
+  REQUIRE(j["representation"] == "vblock");
+  REQUIRE(j["heatmap"] == true);
+  REQUIRE(j["wireframe"] == true);
+  REQUIRE(c.ui.errors.empty());
+  REQUIRE_FALSE(c.ui.quit);  // the frame that ran the last event
+  p.runDue(c, input, 100, 1.1);
+  REQUIRE_FALSE(c.ui.quit);
+  p.runDue(c, input, 100, 1.2);
+  REQUIRE(c.ui.quit);
+}
+
+TEST_CASE("script_player: unknown toggles and representations go to the error popup", "[app]") {
+  app::AppContext c;
+  c.session.openRig(test::tinyRig(), "tiny");
+  app::ViewportInput input;
+  app::ScriptPlayer p(app::parseScript(R"({"events": [
+      {"t": 0, "do": "toggle", "what": "sparkles"},
+      {"t": 0, "do": "set_repr", "name": "zip"}]})", "s.json"));
+  p.runDue(c, input, 100, 0.0);
+  REQUIRE(c.ui.errors.size() == 2);
+  REQUIRE(c.ui.errors[0] == "script: toggle: expected wireframe, heatmap or symmetry, got \"sparkles\"");
+  REQUIRE_THAT(c.ui.errors[1], Catch::StartsWith("makeOperator: unknown operator \"zip\": expected one of dense"));
+  REQUIRE(c.session.representation() == core::Representation::Dense);
+  REQUIRE(app::ScriptPlayer({}).empty());
+}
