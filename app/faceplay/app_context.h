@@ -1,5 +1,6 @@
 // app_context.h — what the window, the panels, the menu and the script player share: the session, the UI state
-// (draw options, popups, stats), the mesh's quantities and the current frame evaluator. One AppContext per window.
+// (draw options, popups, panel text fields, stats), the mesh's quantities and the current frame evaluator. One
+// AppContext per window; the panels keep no state of their own (no function-local statics).
 #pragma once
 #include <deque>
 #include <functional>
@@ -32,9 +33,12 @@ struct UiState {
   std::deque<std::string> errors;    ///< shown one at a time in the "Error" modal
   std::string listTitle;             ///< "Unmapped channels" popup
   std::vector<std::string> listLines;
-  PathAction pathAction = PathAction::None;
+  PathAction pathAction = PathAction::None;   ///< asked for by a menu item or button: open the path prompt
+  PathAction promptOpen = PathAction::None;   ///< the prompt on screen (drawPopups)
   char pathBuffer[1024] = {};
   std::string lastPosePath = "pose.json";
+  char posePanelPath[1024] = {};              ///< the pose panel's text field
+  std::string posePanelShown;                 ///< the lastPosePath that field last followed
   std::string screenshotPath;        ///< set → the window saves a screenshot after drawing the UI
   std::string status;                ///< one-line message in the status bar
   bool quit = false;

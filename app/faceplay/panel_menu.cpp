@@ -84,7 +84,7 @@ const char* promptTitle(PathAction a) {
 
 void drawPopups(AppContext& c) {
   // path prompt
-  static PathAction open = PathAction::None;
+  PathAction& open = c.ui.promptOpen;
   if (c.ui.pathAction != PathAction::None && open == PathAction::None) {
     open = c.ui.pathAction;
     if (open == PathAction::SavePose || open == PathAction::LoadPose)

@@ -17,14 +17,13 @@ void drawPosePanel(AppContext& c) {
     ImGui::End();
     return;
   }
-  static char path[1024] = {};
-  static std::string shown;
-  if (shown != c.ui.lastPosePath) {  // follow saves / loads made elsewhere (menu, script)
-    shown = c.ui.lastPosePath;
-    std::strncpy(path, shown.c_str(), sizeof path - 1);
+  char* path = c.ui.posePanelPath;
+  if (c.ui.posePanelShown != c.ui.lastPosePath) {  // follow saves / loads made elsewhere (menu, script)
+    c.ui.posePanelShown = c.ui.lastPosePath;
+    std::strncpy(path, c.ui.posePanelShown.c_str(), sizeof c.ui.posePanelPath - 1);
   }
   ImGui::SetNextItemWidth(-1);
-  ImGui::InputText("##posepath", path, sizeof path);
+  ImGui::InputText("##posepath", path, sizeof c.ui.posePanelPath);
   if (ImGui::Button("Save pose")) actionSavePose(c, path);
   ImGui::SameLine();
   if (ImGui::Button("Load pose")) actionLoadPose(c, path);
