@@ -9,6 +9,6 @@ if(FPLAY_HAVE_CUDA)
   target_compile_definitions(facepack PRIVATE FPLAY_HAVE_CUDA=1)
 endif()
 
-if(FPLAY_BUILD_APP AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/faceplay/CMakeLists.txt)
+if(FPLAY_BUILD_APP)
   add_subdirectory(faceplay)
 endif()

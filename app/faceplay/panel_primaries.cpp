@@ -2,12 +2,12 @@
 // the L/R symmetry lock (an edit of "x_L" also sets "x_R"). A drag is one undo step (recorded when it starts).
 #include <imgui.h>
 
-#include <algorithm>
 #include <cctype>
 #include <map>
 
 #include "app/faceplay/app_context.h"
 #include "core/face_regions.h"
+#include "core/text.h"
 
 namespace fplay::app {
 
@@ -18,11 +18,7 @@ std::string namePrefix(const std::string& n) {
   return i == 0 ? n.substr(0, 1) : n.substr(0, i);
 }
 bool matches(const std::string& name, const char* query) {
-  if (!query[0]) return true;
-  std::string a = name, b = query;
-  std::transform(a.begin(), a.end(), a.begin(), [](unsigned char ch) { return std::tolower(ch); });
-  std::transform(b.begin(), b.end(), b.begin(), [](unsigned char ch) { return std::tolower(ch); });
-  return a.find(b) != std::string::npos;
+  return !query[0] || core::toLower(name).find(core::toLower(query)) != std::string::npos;
 }
 }  // namespace
 

@@ -31,7 +31,6 @@ class Playback {
 
   long long framesShown() const { return shown_; }
   long long framesDropped() const { return dropped_; }
-  void resetStats() { shown_ = dropped_ = 0; }
 
  private:
   double start_ = 0.0, end_ = 0.0, time_ = 0.0;

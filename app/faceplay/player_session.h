@@ -38,7 +38,6 @@ class PlayerSession {
   void openRig(core::Rig rig, const std::string& label);
   /// Loads a blob for the current rig (fingerprint checked). Throws FileError; the session is unchanged on failure.
   void attachBlob(const std::string& path);
-  bool hasRig() const { return rig_ != nullptr; }
   const core::Rig& rig() const { return *rig_; }
   std::shared_ptr<const core::Rig> rigPtr() const { return rig_; }
   const std::string& rigPath() const { return rigPath_; }
