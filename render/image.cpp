@@ -41,6 +41,21 @@ void appendBytes(void* context, void* data, int size) {
 }
 }  // namespace
 
+void checkImageSize(int width, int height, const std::string& where) {
+  if (width <= 0 || height <= 0)
+    throw InvalidInput(where + ": size: expected > 0 x > 0, got " + std::to_string(width) + "x" +
+                       std::to_string(height));
+}
+
+Image blankImage(int width, int height, const std::string& where) {
+  checkImageSize(width, height, where);
+  Image img;
+  img.width = width;
+  img.height = height;
+  img.pixels.assign(static_cast<std::size_t>(width) * height * 4, 0);
+  return img;
+}
+
 void flipVertical(Image& image) {
   const std::size_t row = static_cast<std::size_t>(image.width) * 4;
   for (int y = 0; y < image.height / 2; ++y)

@@ -13,6 +13,11 @@ struct Image {
   std::vector<std::uint8_t> pixels;
 };
 
+/// Throws InvalidInput("<where>: size: expected > 0 x > 0, got 0x5") unless width and height are positive.
+void checkImageSize(int width, int height, const std::string& where);
+/// A width x height image of zero bytes (checkImageSize first).
+Image blankImage(int width, int height, const std::string& where);
+
 /// Flips rows in place (GL's glReadPixels returns row 0 at the bottom). O(w·h).
 void flipVertical(Image& image);
 

@@ -25,9 +25,7 @@ std::unique_ptr<MeshBuffers> NullRenderer::createMesh(int nVertices, const core:
 }
 
 void NullRenderer::clear(int width, int height, const Eigen::Vector3f& background) {
-  if (width <= 0 || height <= 0)
-    throw InvalidInput("NullRenderer::clear: size: expected > 0 x > 0, got " + std::to_string(width) + "x" +
-                       std::to_string(height));
+  checkImageSize(width, height, "NullRenderer::clear");
   ++clears_;
   clearColor_ = background;
 }
@@ -36,20 +34,12 @@ void NullRenderer::drawMesh(const MeshBuffers& mesh, const OrbitCamera& camera, 
                             const DrawOptions& options) {
   if (!dynamic_cast<const NullMesh*>(&mesh))
     throw InvalidInput("NullRenderer::drawMesh: mesh: expected one made by this renderer, got another kind");
-  if (viewport.width <= 0 || viewport.height <= 0)
-    throw InvalidInput("NullRenderer::drawMesh: viewport: expected > 0 x > 0, got " + std::to_string(viewport.width) +
-                       "x" + std::to_string(viewport.height));
+  checkImageSize(viewport.width, viewport.height, "NullRenderer::drawMesh: viewport");
   draws_.push_back({&mesh, camera, viewport, options});
 }
 
 Image NullRenderer::readPixels(int width, int height) {
-  if (width <= 0 || height <= 0)
-    throw InvalidInput("NullRenderer::readPixels: size: expected > 0 x > 0, got " + std::to_string(width) + "x" +
-                       std::to_string(height));
-  Image img;
-  img.width = width;
-  img.height = height;
-  img.pixels.resize(static_cast<std::size_t>(width) * height * 4);
+  Image img = blankImage(width, height, "NullRenderer::readPixels");
   const auto byte = [](float v) { return static_cast<std::uint8_t>(std::lround(255.0f * std::clamp(v, 0.0f, 1.0f))); };
   for (std::size_t i = 0; i < img.pixels.size(); i += 4) {
     img.pixels[i] = byte(clearColor_.x());

@@ -3,19 +3,12 @@
 
 #include <epoxy/gl.h>
 
-#include "core/error.h"
 #include "render/gl_check.h"
 
 namespace fplay::render {
 
 Image readFramebuffer(unsigned framebuffer, int width, int height) {
-  if (width <= 0 || height <= 0)
-    throw InvalidInput("readFramebuffer: size: expected > 0 x > 0, got " + std::to_string(width) + "x" +
-                       std::to_string(height));
-  Image img;
-  img.width = width;
-  img.height = height;
-  img.pixels.resize(static_cast<std::size_t>(width) * height * 4);
+  Image img = blankImage(width, height, "readFramebuffer");
   glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
   if (framebuffer == 0) glReadBuffer(GL_BACK);
   glFinish();

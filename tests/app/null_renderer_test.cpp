@@ -75,7 +75,7 @@ TEST_CASE("null_renderer: bad meshes, viewports and foreign meshes are rejected;
   REQUIRE_THROWS_WITH(r.createMesh(0, t), Catch::Contains("nVertices: expected > 0, got 0"));
   const auto mesh = r.createMesh(3, core::Triangles(0, 3));
   REQUIRE_THROWS_WITH(r.drawMesh(*mesh, render::OrbitCamera(), {0, 0, 0, 10}, {}),
-                      Catch::Contains("viewport: expected > 0 x > 0, got 0x10"));
+                      Catch::Contains("viewport: size: expected > 0 x > 0, got 0x10"));
   REQUIRE_THROWS_WITH(r.clear(0, 1, Eigen::Vector3f::Zero()), Catch::Contains("got 0x1"));
   REQUIRE_THROWS_WITH(r.readPixels(1, -1), Catch::Contains("got 1x-1"));
 
