@@ -10,6 +10,16 @@
 namespace fplay::render {
 
 namespace {
+/// The info log of a shader or program object (getiv / getInfoLog: the shader or the program pair of GL calls).
+template <class GetIv, class GetLog>
+std::string infoLog(GLuint object, GetIv getiv, GetLog getLog) {
+  GLint len = 0;
+  getiv(object, GL_INFO_LOG_LENGTH, &len);
+  std::vector<char> log(static_cast<std::size_t>(len > 1 ? len : 1), '\0');
+  getLog(object, len, nullptr, log.data());
+  return log.data();
+}
+
 GLuint compile(GLenum type, const char* src, const std::string& what) {
   GLuint s = glCreateShader(type);
   glShaderSource(s, 1, &src, nullptr);
@@ -17,12 +27,9 @@ GLuint compile(GLenum type, const char* src, const std::string& what) {
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
   if (!ok) {
-    GLint len = 0;
-    glGetShaderiv(s, GL_INFO_LOG_LENGTH, &len);
-    std::vector<char> log(static_cast<std::size_t>(len > 1 ? len : 1), '\0');
-    glGetShaderInfoLog(s, len, nullptr, log.data());
+    const std::string log = infoLog(s, glGetShaderiv, glGetShaderInfoLog);
     glDeleteShader(s);
-    throw GlError(what + ": compile failed: " + log.data());
+    throw GlError(what + ": compile failed: " + log);
   }
   return s;
 }
@@ -46,12 +53,9 @@ ShaderProgram::ShaderProgram(const std::string& name, const char* vs, const char
   GLint ok = 0;
   glGetProgramiv(program_, GL_LINK_STATUS, &ok);
   if (!ok) {
-    GLint len = 0;
-    glGetProgramiv(program_, GL_INFO_LOG_LENGTH, &len);
-    std::vector<char> log(static_cast<std::size_t>(len > 1 ? len : 1), '\0');
-    glGetProgramInfoLog(program_, len, nullptr, log.data());
+    const std::string log = infoLog(program_, glGetProgramiv, glGetProgramInfoLog);
     glDeleteProgram(program_);
-    throw GlError(name + ": link failed: " + log.data());
+    throw GlError(name + ": link failed: " + log);
   }
 }
 
