@@ -9,8 +9,8 @@
 //                      uniform in (0,1]); exercises correctives and in-betweens even when a rig has no clip
 //   allOnMaxVertexError the frame with every control at 1 (the paper's Fig. 10 stress pose)
 // M's entries are read through vertexRows() in chunks (all operators), except HSS ones (representation.h: isHss),
-// read through applyBatch() on unit vectors (T applies), whichever is cheaper for that representation. Cost O(3V·T) + the
-// reads; the frames cost one dense GEMV + one apply each.
+// read through applyBatch() on unit vectors (T applies), whichever is cheaper for that representation.
+// Cost O(3V·T) + the reads; the frames cost one dense GEMV + one apply each.
 #pragma once
 #include <Eigen/Core>
 #include <string>
@@ -66,8 +66,8 @@ struct TableOptions {
 };
 
 /// Builds every non-HSS representation of representation.h (or of options.only) over rig.B, plus one hss /
-/// hss-banded row per HssMatrix in `hss`, and measures each. Progress stage "table: <name>". Cost: each representation's
-/// build + compareToDense + runs applies.
+/// hss-banded row per HssMatrix in `hss`, and measures each. Progress stage "table: <name>". Cost: each
+/// representation's build + compareToDense + runs applies.
 std::vector<TableRow> representationTable(const Rig& rig, const std::vector<const HssMatrix*>& hss,
                                            const TableOptions& options = TableOptions(),
                                            const Progress& progress = Progress());

@@ -1,7 +1,8 @@
-// vertex_buffers.h — the GL vertex data of one mesh: a VAO with three VBOs (positions: attribute 0, vec3; normals:
-// attribute 1, vec3; scalars, the shown quantity's values: attribute 2, float) and two index buffers (triangles, unique edges for the
-// wireframe). Positions/normals/scalars are GL_DYNAMIC_DRAW, rewritten every frame by a FrameEvaluator through the
-// VertexSink interface (glMapBufferRange with GL_MAP_INVALIDATE_BUFFER_BIT, or CUDA–GL interop on glBuffers()).
+// vertex_buffers.h — the GL vertex data of one mesh (GlRenderer's MeshBuffers): a VAO with three VBOs (positions:
+// attribute 0, vec3; normals: attribute 1, vec3; scalars, the shown quantity's values: attribute 2, float) and two
+// index buffers (triangles, unique edges for the wireframe). Positions/normals/scalars are GL_DYNAMIC_DRAW,
+// rewritten every frame by a FrameEvaluator through the VertexSink interface (glMapBufferRange with
+// GL_MAP_INVALIDATE_BUFFER_BIT, or CUDA–GL interop on glBuffers()).
 // Memory: 28 bytes per vertex + 12 per triangle + 8 per edge. Needs a current GL 3.3 context for every call.
 #pragma once
 #include <Eigen/Core>
