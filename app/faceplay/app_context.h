@@ -1,5 +1,6 @@
 // app_context.h — what the window, the panels, the menu and the script player share: the session, the UI state
-// (draw options, popups, stats) and the current frame evaluator. One AppContext per window.
+// (draw options, popups, panel text fields, stats), the mesh's quantities and the current frame evaluator. One
+// AppContext per window; the panels keep no state of their own (no function-local statics).
 #pragma once
 #include <deque>
 #include <functional>
@@ -7,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "app/faceplay/background_build.h"
 #include "app/faceplay/frame_evaluator.h"
+#include "app/faceplay/mesh_quantity.h"
 #include "app/faceplay/player_session.h"
 #include "render/camera.h"
-#include "render/mesh_renderer.h"
+#include "render/renderer.h"
 
 namespace fplay::app {
 
@@ -25,19 +26,19 @@ struct StatsState {
 enum class PathAction { None, OpenRig, AttachBlob, ImportClip, SavePose, LoadPose, ExportClip, Screenshot };
 
 struct UiState {
-  render::DrawOptions draw;
-  bool heatmap = false;
-  bool autoHeatMax = true;           ///< legend top follows the frame's max error
-  float heatMax = 0.01f;             ///< mesh units
+  render::DrawOptions draw;          ///< wireframe and colours (the shown quantity adds its scalar colouring)
   char search[128] = {};
   bool groupByRegion = true;         ///< primaries grouped by face region (else by name prefix)
   bool showOnlyActiveSecondaries = true;
   std::deque<std::string> errors;    ///< shown one at a time in the "Error" modal
   std::string listTitle;             ///< "Unmapped channels" popup
   std::vector<std::string> listLines;
-  PathAction pathAction = PathAction::None;
+  PathAction pathAction = PathAction::None;   ///< asked for by a menu item or button: open the path prompt
+  PathAction promptOpen = PathAction::None;   ///< the prompt on screen (drawPopups)
   char pathBuffer[1024] = {};
   std::string lastPosePath = "pose.json";
+  char posePanelPath[1024] = {};              ///< the pose panel's text field
+  std::string posePanelShown;                 ///< the lastPosePath that field last followed
   std::string screenshotPath;        ///< set → the window saves a screenshot after drawing the UI
   std::string status;                ///< one-line message in the status bar
   bool quit = false;
@@ -48,14 +49,13 @@ struct UiState {
 struct AppContext {
   PlayerSession session;
   UiState ui;
+  MeshQuantities quantities;  ///< what the mesh shows besides its shading (mesh_quantity.h)
   std::unique_ptr<FrameEvaluator> evaluator;
   std::string device = "auto";  ///< --device (evaluator_device.h); set to "cpu" after a CUDA evaluation failure
   render::OrbitCamera camera;
-  /// Set by the window: rebuild vertex buffers + evaluator after the rig or representation changed.
+  /// Set by the actions: the 3D view (scene_view.h) rebuilds vertex buffers + evaluator after the rig or the
+  /// representation changed.
   bool rigChanged = true, evaluatorChanged = true;
-  /// An HSS representation being built off the UI thread (menu / stats panel choice); the window installs it
-  /// when done (pollBackgroundBuild) and the menu bar shows its progress.
-  std::unique_ptr<BackgroundHssBuild> pendingBuild;
 };
 
 // [SECTION] actions — every edit the menus, panels, shortcuts and scripts perform. Errors go to ui.errors (the
@@ -66,14 +66,18 @@ bool actionImportClip(AppContext& c, const std::string& path);
 bool actionSavePose(AppContext& c, const std::string& path);
 bool actionLoadPose(AppContext& c, const std::string& path);
 bool actionExportClip(AppContext& c, const std::string& path);
-bool actionSetRepresentation(AppContext& c, const std::string& name);
-/// Interactive form: an HSS representation that is not built yet is built in the background (the current one
-/// stays on screen, a progress bar shows in the menu bar) and switched to when done; others switch at once.
-/// Scripts use actionSetRepresentation (synchronous, so the next command sees the switch).
-bool actionChooseRepresentation(AppContext& c, const std::string& name);
-/// Once per frame: installs and switches to a finished background build (errors go to the popup); a build for a
-/// rig that was replaced meanwhile is dropped at once. Returns true when it switched.
+bool actionSetRepresentation(AppContext& c, core::Representation r);
+/// Interactive form: an HSS representation that is not built yet is built in the background (the session owns the
+/// build; the current representation stays on screen, the menu bar shows a progress bar and a Cancel button) and
+/// switched to when done; others switch at once. Scripts use actionSetRepresentation (synchronous, so the next
+/// command sees the switch).
+bool actionChooseRepresentation(AppContext& c, core::Representation r);
+/// Once per frame: installs and switches to a finished background build (errors go to the popup). The session
+/// already dropped builds for a rig that was replaced. Returns true when it switched.
 bool pollBackgroundBuild(AppContext& c);
+/// The menu bar's Cancel: drops the running build (it stops at its next safe point); the current representation
+/// stays.
+void actionCancelBuild(AppContext& c);
 /// A whole slider gesture (undo point + value), as a script's "set_slider" does.
 bool actionSetSlider(AppContext& c, const std::string& control, float value);
 bool actionKey(AppContext& c);
@@ -97,7 +101,7 @@ void drawSecondariesPanel(AppContext& c);
 void drawPosePanel(AppContext& c);
 void drawStatsPanel(AppContext& c);
 void drawTimelinePanel(AppContext& c);
-void drawHeatmapLegend(AppContext& c);
 void drawPopups(AppContext& c);  ///< error modal, unmapped-channels list, path prompt
+// Each quantity draws its own window (MeshQuantities::drawUi; the heatmap legend is in error_heatmap.cpp).
 
 }  // namespace fplay::app

@@ -13,6 +13,7 @@
 #include "app/faceplay/cuda_gl_interop.h"
 #include "core/dense_operator.h"
 #include "core/error.h"
+#include "core/representation.h"
 #include "core/rig_rules.h"
 #include "core/stopwatch.h"
 #include "gpu/cuda_check.h"
@@ -24,7 +25,7 @@
 namespace fplay::app {
 
 bool cudaRunsRepresentation(const std::string& name) {
-  return name == "dense" || name == "hss" || name == "hss-banded";
+  return core::findRepresentation(name) && core::traits(*core::findRepresentation(name)).cudaRuns;
 }
 
 namespace {

@@ -46,6 +46,7 @@ class CudaFrameEvaluator final : public FrameEvaluator {
   std::string representation() const override;
   /// "CUDA <device name>"; "; host copy (<why>)" once GL interop has failed on a sink that has GL buffers.
   std::string device() const override;
+  bool isCuda() const override { return true; }
   /// The GL context of the sink's buffers must be current (as for mapHost). Throws InvalidInput when x or the sink
   /// does not match the rig; std::runtime_error on a CUDA failure (or the reference's self-check, first heatmap
   /// frame).
