@@ -128,7 +128,7 @@ TEST_CASE("cuda_frame_evaluator: heatmap frames on the device match the CPU eval
     REQUIRE(dE <= 2e-5 * size);  // e inherits the rounding of o and of o_ref (each within requireClose's 1e-5)
     REQUIRE(std::abs(gpu.maxError() - cpu.maxError()) <= 2e-5 * size);
     REQUIRE(t.heatmap > 0.0);
-    if (repr == "dense") {  // the same product twice: exactly no error
+    if (repr == core::Representation::Dense) {  // the same product twice: exactly no error
       REQUIRE(gpu.maxError() == 0.0f);
       REQUIRE(a.scalars() == std::vector<float>(std::size_t(V), 0.0f));
     } else {
@@ -146,7 +146,8 @@ TEST_CASE("cuda_frame_evaluator: heatmap frames on the device match the CPU eval
 TEST_CASE("cuda_frame_evaluator: a non-dense heatmap reference is rejected", "[gpu]") {
   const auto rig = smallDemoRig();
   app::RepresentationSet reps(rig);
-  REQUIRE_THROWS_WITH(app::CudaFrameEvaluator(*rig, reps.get("hss"), reps.hssMatrix("hss"), &reps.get("csr")),
+  REQUIRE_THROWS_WITH(app::CudaFrameEvaluator(*rig, reps.get(core::Representation::Hss), reps.hssMatrix(core::Representation::Hss),
+                                                &reps.get(core::Representation::Csr)),
                       Catch::Contains("reference: expected the dense operator (its B is uploaded), got \"csr\""));
 }
 
@@ -201,7 +202,7 @@ TEST_CASE("cuda_frame_evaluator: writes the GL vertex buffers (interop or host c
   requireClose(*rig, P.data(), N.data(), cpu);
 
   // a heatmap frame: the scalars VBO is written too (mapped with the others, or through the host copy)
-  app::CudaFrameEvaluator heat(*rig, M, reps.hssMatrix("hss"), &reps.dense());
+  app::CudaFrameEvaluator heat(*rig, M, reps.hssMatrix(core::Representation::Hss), &reps.dense());
   app::CpuFrameEvaluator cpuHeat(*rig, M, &reps.dense());
   heat.setHeatmap(true);
   cpuHeat.setHeatmap(true);

@@ -27,8 +27,9 @@ TEST_CASE("null_renderer: meshes keep what the evaluator wrote; draws are record
   x << 0.5f, 1.0f, 0.6f, 0.2f;
   app::FrameTimings t;
   ev.evaluate(x, *mesh, t);
-  core::Positions P, N;
-  core::evaluateFrame(rig, *dense, x, P, N);
+  const core::Frame f = core::evaluateFrame(rig, *dense, x);
+  const core::Positions& P = f.positions;
+  const core::Positions& N = f.normals;
   const auto& m = dynamic_cast<const render::NullMesh&>(*mesh);
   REQUIRE(m.mapCount() == 1);
   for (int i = 0; i < 3 * rig.nVertices(); ++i) {

@@ -38,8 +38,8 @@ TEST_CASE("scene_view: the first frame makes the buffers and the evaluator, eval
   REQUIRE_FALSE(c.ui.frameRequested);
   REQUIRE(c.camera.target.isApprox(Eigen::Vector3f(1, 1, 0)));  // the 3x3 grid's centre
   const auto& mesh = dynamic_cast<const render::NullMesh&>(*view.mesh());
-  core::Positions P, N;
-  core::evaluateFrame(c.session.rig(), c.session.representations().dense(), c.session.controls(), P, N);
+  const core::Positions P =
+      core::evaluateFrame(c.session.rig(), c.session.representations().dense(), c.session.controls()).positions;
   for (int i = 0; i < 27; ++i) REQUIRE(mesh.positions()[i] == P.data()[i]);
   REQUIRE(mesh.positions()[3 * 1 + 2] == Approx(0.5f));
 
