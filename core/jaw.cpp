@@ -1,4 +1,4 @@
-// jaw.cpp — jaw parameters, the jaw transform T(x) and its linear blend skinning (formulas in rig.h, JawRig).
+// jaw.cpp — jaw parameters, the jaw transform T(x) and its linear blend skinning (formulas in jaw.h).
 #include "core/jaw.h"
 
 #include "core/error.h"

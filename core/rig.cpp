@@ -2,24 +2,15 @@
 #include "core/rig.h"
 
 #include <cmath>
-#include <sstream>
 #include <unordered_set>
 
 #include "core/error.h"
 #include "core/finite.h"
-#include "core/rig_rules.h"
+#include "core/text.h"
 
 namespace fplay::core {
 
 namespace {
-
-std::string fmtValue(float v) {
-  if (std::isnan(v)) return "NaN";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 const char* axisName(Eigen::Index r) { return r % 3 == 0 ? "x" : (r % 3 == 1 ? "y" : "z"); }
 
@@ -30,7 +21,7 @@ void requireFiniteRows(const M& m, const std::string& where, const char* what) {
   for (Eigen::Index i = 0; i < m.rows(); ++i)
     for (Eigen::Index c = 0; c < m.cols(); ++c)
       if (!std::isfinite(m(i, c)))
-        throw InvalidInput(where + ": " + what + ": expected finite values, got " + fmtValue(m(i, c)) + " at vertex " +
+        throw InvalidInput(where + ": " + what + ": expected finite values, got " + describe(m(i, c)) + " at vertex " +
                            std::to_string(i) + " component " + std::to_string(c));
 }
 
@@ -42,11 +33,7 @@ int Rig::targetIndex(const std::string& name) const {
   return -1;
 }
 
-int Rig::controlIndex(const std::string& name) const {
-  for (std::size_t c = 0; c < rules.controls.size(); ++c)
-    if (rules.controls[c] == name) return static_cast<int>(c);
-  return -1;
-}
+int Rig::controlIndex(const std::string& name) const { return rules.controlIndex(name); }
 
 void Rig::validate(const std::string& where) const {
   const Eigen::Index V = n.rows();
@@ -82,7 +69,7 @@ void Rig::validate(const std::string& where) const {
       for (Eigen::Index r = 0; r < B.rows(); ++r)
         if (!std::isfinite(B(r, j)))
           throw InvalidInput(where + ": target " + std::to_string(j) + " '" + targetNames[j] +
-                             "': expected finite deltas, got " + fmtValue(B(r, j)) + " at vertex " +
+                             "': expected finite deltas, got " + describe(B(r, j)) + " at vertex " +
                              std::to_string(r / 3) + " " + axisName(r));
   }
   {
@@ -110,11 +97,11 @@ void Rig::validate(const std::string& where) const {
       const float s = jaw.skinWeights[v];
       if (!std::isfinite(s) || s < 0.0f || s > 1.0f)
         throw InvalidInput(where + ": jaw skin weight of vertex " + std::to_string(v) + ": expected a value in [0,1], got " +
-                           fmtValue(s));
+                           describe(s));
     }
     if (!allFinite(jaw.pivot))
-      throw InvalidInput(where + ": jaw pivot: expected finite values, got (" + fmtValue(jaw.pivot.x()) + ", " +
-                         fmtValue(jaw.pivot.y()) + ", " + fmtValue(jaw.pivot.z()) + ")");
+      throw InvalidInput(where + ": jaw pivot: expected finite values, got (" + describe(jaw.pivot.x()) + ", " +
+                         describe(jaw.pivot.y()) + ", " + describe(jaw.pivot.z()) + ")");
     struct Dir {
       const char* name;
       const Eigen::Vector3f* d;
@@ -122,7 +109,7 @@ void Rig::validate(const std::string& where) const {
     for (const Dir& d : {Dir{"openAxis", &jaw.openAxis}, Dir{"sideAxis", &jaw.sideAxis}, Dir{"forwardDir", &jaw.forwardDir}}) {
       const float len = d.d->norm();
       if (!std::isfinite(len) || std::abs(len - 1.0f) > 1e-3f)
-        throw InvalidInput(where + ": jaw " + d.name + ": expected a unit vector, got length " + fmtValue(len));
+        throw InvalidInput(where + ": jaw " + d.name + ": expected a unit vector, got length " + describe(len));
     }
     struct Scalar {
       const char* name;
@@ -130,7 +117,7 @@ void Rig::validate(const std::string& where) const {
     };
     for (const Scalar& s : {Scalar{"openAngle", jaw.openAngle}, Scalar{"sideAngle", jaw.sideAngle},
                             Scalar{"forwardDistance", jaw.forwardDistance}})
-      if (!std::isfinite(s.v)) throw InvalidInput(where + ": jaw " + s.name + ": expected a finite value, got " + fmtValue(s.v));
+      if (!std::isfinite(s.v)) throw InvalidInput(where + ": jaw " + s.name + ": expected a finite value, got " + describe(s.v));
     struct Ctl {
       const char* name;
       int c;
@@ -155,7 +142,7 @@ void Rig::validate(const std::string& where) const {
         for (Eigen::Index r = 0; r < identity.I.rows(); ++r)
           if (!std::isfinite(identity.I(r, k)))
             throw InvalidInput(where + ": identity mode " + std::to_string(k) + " '" + identity.names[k] +
-                               "': expected finite values, got " + fmtValue(identity.I(r, k)) + " at vertex " +
+                               "': expected finite values, got " + describe(identity.I(r, k)) + " at vertex " +
                                std::to_string(r / 3) + " " + axisName(r));
     }
   }
@@ -170,17 +157,6 @@ void Rig::validate(const std::string& where) const {
         throw InvalidInput(cw + ": channel " + std::to_string(c) + ": expected the name of a rig control, got '" +
                            clip.channels[c] + "'");
   }
-}
-
-RigRules allPrimaryRules(const std::vector<std::string>& targetNames) {
-  RigRules r;
-  r.controls = targetNames;
-  r.targets.resize(targetNames.size());
-  for (std::size_t j = 0; j < targetNames.size(); ++j) {
-    r.targets[j].kind = TargetKind::Primary;
-    r.targets[j].control = static_cast<int>(j);
-  }
-  return r;
 }
 
 double blockDensity(const Eigen::MatrixXf& B, float eps) {

@@ -3,20 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace fplay::core {
 
 namespace {
-
-std::string fmt(double v) {
-  if (std::isnan(v)) return "NaN";
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 struct InBetweenKey {
   int control;
@@ -39,7 +32,7 @@ void activate(const RigRules& rules, const Eigen::VectorXf& x, Eigen::VectorXf& 
   for (int c = 0; c < C; ++c)
     if (!std::isfinite(x[c]))
       throw InvalidInput("activate: control " + std::to_string(c) + " '" + rules.controls[c] +
-                         "': expected a finite value, got " + fmt(x[c]));
+                         "': expected a finite value, got " + describe(x[c]));
   if (w.size() != T) w.resize(T);
 
   // Pass 1: primaries; collect in-betweens.
@@ -106,6 +99,23 @@ Eigen::VectorXf activate(const RigRules& rules, const Eigen::VectorXf& x) {
   return w;
 }
 
+int RigRules::controlIndex(const std::string& name) const {
+  for (std::size_t c = 0; c < controls.size(); ++c)
+    if (controls[c] == name) return static_cast<int>(c);
+  return -1;
+}
+
+RigRules allPrimaryRules(const std::vector<std::string>& targetNames) {
+  RigRules r;
+  r.controls = targetNames;
+  r.targets.resize(targetNames.size());
+  for (std::size_t j = 0; j < targetNames.size(); ++j) {
+    r.targets[j].kind = TargetKind::Primary;
+    r.targets[j].control = static_cast<int>(j);
+  }
+  return r;
+}
+
 void validateRules(const RigRules& rules, const std::vector<std::string>& targetNames, const std::string& where) {
   const int C = rules.nControls(), T = rules.nTargets();
   if (static_cast<int>(targetNames.size()) != T)
@@ -133,11 +143,11 @@ void validateRules(const RigRules& rules, const std::vector<std::string>& target
       case TargetKind::InBetween:
         checkControl(j, r.control);
         if (!std::isfinite(r.w0) || r.w0 <= 0.0f || r.w0 >= 1.0f)
-          throw InvalidInput(where + ": " + tname(j) + ": in-between w0 expected in (0,1), got " + fmt(r.w0));
+          throw InvalidInput(where + ": " + tname(j) + ": in-between w0 expected in (0,1), got " + describe(r.w0));
         for (int j2 = 0; j2 < j; ++j2) {
           const TargetRule& o = rules.targets[j2];
           if (o.kind == TargetKind::InBetween && o.control == r.control && o.w0 == r.w0)
-            throw InvalidInput(where + ": " + tname(j) + ": in-between w0 " + fmt(r.w0) + " of control '" +
+            throw InvalidInput(where + ": " + tname(j) + ": in-between w0 " + describe(r.w0) + " of control '" +
                                rules.controls[r.control] + "' duplicates " + tname(j2));
         }
         break;
