@@ -10,6 +10,7 @@
 
 #include "core/demo_rig.h"
 #include "core/dense_operator.h"
+#include "core/clip_binding.h"
 #include "core/livelink_csv.h"
 #include "core/rig_eval.h"
 

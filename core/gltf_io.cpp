@@ -17,9 +17,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/clip_binding.h"
 #include "core/error.h"
 #include "core/file_io.h"
-#include "core/livelink_csv.h"
 #include "core/rig_rules.h"
 
 namespace fplay::core {
@@ -965,28 +965,19 @@ tinygltf::Model buildModel(const Rig& rig) {
     fx["identity"] = {{"names", rig.identity.names}, {"accessors", accs}};
   }
 
-  // ---- clips: sampler output = f(x) for all T targets ----
+  // ---- clips: sampler output = f(x) for all T targets, x from the clip's control clip (clip_binding.h) ----
   json clipsJson = json::array();
   for (const Clip& clip : rig.clips) {
     if (clip.nKeys() == 0) continue;
-    const ClipBinding binding = bindClip(clip, rig.rules);
-    std::vector<std::pair<int, int>> map;  // (clip channel, control)
-    std::vector<std::string> channels;
-    std::vector<bool> seen(static_cast<size_t>(rig.nControls()), false);
-    for (int c = 0; c < clip.nChannels(); ++c)
-      for (int ci : binding.controlsOfChannel[static_cast<size_t>(c)]) {
-        if (seen[static_cast<size_t>(ci)]) continue;
-        seen[static_cast<size_t>(ci)] = true;
-        map.emplace_back(c, ci);
-        channels.push_back(rig.rules.controls[static_cast<size_t>(ci)]);
-      }
-    const bool cubic = clip.interpolation == Interpolation::CubicSpline;
-    const size_t K = static_cast<size_t>(clip.nKeys()), Ts = static_cast<size_t>(T);
+    const Clip ctl = toControlClip(clip, bindClip(clip, rig.rules), rig.rules);
+    const std::vector<int> control = controlIndices(ctl.channels, rig.rules, "saveGltf: clip " + quoted(clip.name));
+    const bool cubic = ctl.interpolation == Interpolation::CubicSpline;
+    const size_t K = static_cast<size_t>(ctl.nKeys()), Ts = static_cast<size_t>(T);
     std::vector<float> times(K), out(K * Ts * (cubic ? 3 : 1));
     Eigen::VectorXf x(rig.nControls()), w;
     auto controlsAt = [&](const Eigen::MatrixXf& vals, Eigen::Index k) {
       x.setZero();
-      for (const auto& [c, ci] : map) x(ci) = vals(k, c);
+      for (size_t c = 0; c < control.size(); ++c) x(control[c]) = vals(k, static_cast<Eigen::Index>(c));
       return x;
     };
     auto tangentWeights = [&](const Eigen::VectorXf& xk, const Eigen::VectorXf& tx, float* dst) {
@@ -999,22 +990,22 @@ tinygltf::Model buildModel(const Rig& rig) {
     };
     for (size_t k = 0; k < K; ++k) {
       const auto kk = static_cast<Eigen::Index>(k);
-      times[k] = static_cast<float>(clip.times[k]);
-      const Eigen::VectorXf xk = controlsAt(clip.values, kk);
+      times[k] = static_cast<float>(ctl.times[k]);
+      const Eigen::VectorXf xk = controlsAt(ctl.values, kk);
       activate(rig.rules, xk, w);
       float* dst = out.data() + (cubic ? (3 * k + 1) : k) * Ts;
       for (int j = 0; j < T; ++j) dst[j] = w(j);
       if (cubic) {
-        const Eigen::VectorXf ti = controlsAt(clip.inTangents, kk);
+        const Eigen::VectorXf ti = controlsAt(ctl.inTangents, kk);
         tangentWeights(xk, ti, out.data() + 3 * k * Ts);
-        const Eigen::VectorXf to = controlsAt(clip.outTangents, kk);
+        const Eigen::VectorXf to = controlsAt(ctl.outTangents, kk);
         tangentWeights(xk, to, out.data() + (3 * k + 2) * Ts);
       }
     }
     tinygltf::AnimationSampler smp;
     smp.input = b.addFloats(times.data(), K, TINYGLTF_TYPE_SCALAR, 0, true, clip.name + " times");
     smp.output = b.addFloats(out.data(), out.size(), TINYGLTF_TYPE_SCALAR, 0, false, clip.name + " weights");
-    smp.interpolation = interpolationName(clip.interpolation);
+    smp.interpolation = interpolationName(ctl.interpolation);
     tinygltf::AnimationChannel ch;
     ch.sampler = 0;
     ch.target_node = 0;
@@ -1026,7 +1017,7 @@ tinygltf::Model buildModel(const Rig& rig) {
     b.m.animations.push_back(anim);
     clipsJson.push_back({{"animation", static_cast<int>(b.m.animations.size()) - 1},
                          {"name", clip.name},
-                         {"channels", channels}});
+                         {"channels", ctl.channels}});
   }
   if (!clipsJson.empty()) fx["clips"] = clipsJson;
 

@@ -1,4 +1,4 @@
-// livelink_csv.cpp — Live Link Face CSV → Clip, and clip-channel → rig-control binding (livelink_csv.h).
+// livelink_csv.cpp — Live Link Face CSV → Clip (livelink_csv.h).
 //
 // Timecode: "HH:MM:SS:FF.mmm" is SMPTE-style, FF.mmm being the frame number with a sub-frame fraction at the
 // capture rate (the CSVs in ../shared run at 60 fps: FF goes 00..59 and .mmm drifts by ~0.0016 frame per row).
@@ -10,12 +10,10 @@
 #include "core/livelink_csv.h"
 
 #include <algorithm>
-#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <string_view>
-#include <unordered_map>
 #include <unordered_set>
 
 #include "core/error.h"
@@ -24,16 +22,6 @@
 namespace fplay::core {
 
 namespace {
-
-std::string lower(std::string_view s) {
-  std::string r(s);
-  for (char& c : r) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return r;
-}
-
-bool endsWith(std::string_view s, std::string_view suffix) {
-  return s.size() > suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
-}
 
 std::string_view trimCr(std::string_view s) {
   while (!s.empty() && (s.back() == '\r' || s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
@@ -98,13 +86,6 @@ bool parseTimecode(std::string_view s, Timecode& tc) {
     scale *= 0.1;
   }
   return true;
-}
-
-bool isRotationChannel(const std::string& lowerName) {
-  static const std::unordered_set<std::string> kRot = {"headyaw",     "headpitch",    "headroll",
-                                                       "lefteyeyaw",  "lefteyepitch", "lefteyeroll",
-                                                       "righteyeyaw", "righteyepitch", "righteyeroll"};
-  return kRot.count(lowerName) != 0;
 }
 
 }  // namespace
@@ -229,70 +210,6 @@ Clip loadLiveLinkCsv(const std::string& path) {
   }
   clip.values = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(values.data(), K, C);
   return clip;
-}
-
-ClipBinding bindClip(const Clip& clip, const RigRules& rules) {
-  ClipBinding b;
-  const int C = clip.nChannels(), N = rules.nControls();
-  b.controlsOfChannel.assign(C, {});
-  std::unordered_map<std::string, int> exact, folded;
-  for (int i = 0; i < N; ++i) {
-    exact.emplace(rules.controls[i], i);
-    folded.emplace(lower(rules.controls[i]), i);
-  }
-  std::vector<char> driven(N, 0);
-  for (int ch = 0; ch < C; ++ch) {
-    const std::string& name = clip.channels[ch];
-    const std::string lname = lower(name);
-    std::vector<int>& out = b.controlsOfChannel[ch];
-    if (isRotationChannel(lname)) {
-      b.unmapped.push_back(name);
-      continue;
-    }
-    // 1. exact, 2. case-insensitive.
-    if (auto it = exact.find(name); it != exact.end()) {
-      out.push_back(it->second);
-    } else if (auto it2 = folded.find(lname); it2 != folded.end()) {
-      out.push_back(it2->second);
-    } else {
-      // 3. ARKit "...Left"/"...Right" ↔ "..._L"/"..._R".
-      std::string side;
-      if (endsWith(lname, "left")) side = lname.substr(0, lname.size() - 4) + "_l";
-      else if (endsWith(lname, "right")) side = lname.substr(0, lname.size() - 5) + "_r";
-      if (!side.empty()) {
-        if (auto it3 = folded.find(side); it3 != folded.end()) out.push_back(it3->second);
-      }
-      // 4. a control split in two: the channel drives both halves.
-      if (out.empty()) {
-        const auto l = folded.find(lname + "_l"), r = folded.find(lname + "_r");
-        if (l != folded.end() && r != folded.end()) {
-          out.push_back(l->second);
-          out.push_back(r->second);
-        }
-      }
-    }
-    if (out.empty()) b.unmapped.push_back(name);
-    for (int c : out) driven[c] = 1;
-  }
-  for (int i = 0; i < N; ++i)
-    if (!driven[i]) b.undriven.push_back(rules.controls[i]);
-  return b;
-}
-
-Eigen::VectorXf sampleControls(const Clip& clip, const ClipBinding& binding, int nControls, double t) {
-  if (static_cast<int>(binding.controlsOfChannel.size()) != clip.nChannels())
-    throw InvalidInput("sampleControls: binding: expected " + std::to_string(clip.nChannels()) +
-                       " channel entries (one per clip channel), got " + std::to_string(binding.controlsOfChannel.size()));
-  const Eigen::VectorXf v = clip.sample(t);
-  Eigen::VectorXf x = Eigen::VectorXf::Zero(nControls);
-  for (int ch = 0; ch < clip.nChannels(); ++ch)
-    for (int c : binding.controlsOfChannel[ch]) {
-      if (c < 0 || c >= nControls)
-        throw InvalidInput("sampleControls: channel " + std::to_string(ch) + " '" + clip.channels[ch] +
-                           "': control index expected 0.." + std::to_string(nControls - 1) + ", got " + std::to_string(c));
-      x[c] = v[ch];
-    }
-  return x;
 }
 
 }  // namespace fplay::core

@@ -8,6 +8,7 @@
 
 #include "app/facepack/command_registry.h"
 #include "app/facepack/progress_bar.h"
+#include "core/clip_binding.h"
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/jaw_fit.h"
@@ -25,39 +26,6 @@ struct ImportOptions {
   std::vector<std::string> clips;  ///< extra Live Link CSVs
   bool fitJaw = false, noJawFit = false, quiet = false;
 };
-
-/// A rig's clips name rig controls (clip.h): one channel per driven control, in clip-channel order (a channel
-/// driving a split control, e.g. CheekPuff -> cheekPuff_L/_R, becomes two channels with the same values).
-core::Clip toControlChannels(const core::Clip& clip, const core::ClipBinding& binding, const core::RigRules& rules) {
-  core::Clip out;
-  out.name = clip.name;
-  out.interpolation = clip.interpolation;
-  out.times = clip.times;
-  std::vector<std::pair<int, int>> cols;  // (clip channel, control)
-  std::vector<bool> seen(static_cast<size_t>(rules.nControls()), false);
-  for (int c = 0; c < clip.nChannels(); ++c)
-    for (int ci : binding.controlsOfChannel[static_cast<size_t>(c)])
-      if (!seen[static_cast<size_t>(ci)]) {
-        seen[static_cast<size_t>(ci)] = true;
-        cols.emplace_back(c, ci);
-        out.channels.push_back(rules.controls[static_cast<size_t>(ci)]);
-      }
-  const bool cubic = clip.interpolation == core::Interpolation::CubicSpline;
-  out.values.resize(clip.nKeys(), static_cast<Eigen::Index>(cols.size()));
-  if (cubic) {
-    out.inTangents.resize(clip.nKeys(), static_cast<Eigen::Index>(cols.size()));
-    out.outTangents.resize(clip.nKeys(), static_cast<Eigen::Index>(cols.size()));
-  }
-  for (size_t k = 0; k < cols.size(); ++k) {
-    const auto col = static_cast<Eigen::Index>(k);
-    out.values.col(col) = clip.values.col(cols[k].first);
-    if (cubic) {
-      out.inTangents.col(col) = clip.inTangents.col(cols[k].first);
-      out.outTangents.col(col) = clip.outTangents.col(cols[k].first);
-    }
-  }
-  return out;
-}
 
 void addCsvClip(core::Rig& rig, const std::string& csv) {
   core::Clip clip = core::loadLiveLinkCsv(csv);
@@ -77,7 +45,9 @@ void addCsvClip(core::Rig& rig, const std::string& csv) {
   }
   std::printf("clip \"%s\": %d keys, %.2f s, %d of %d channels mapped\n", clip.name.c_str(), clip.nKeys(),
               clip.duration(), mapped, clip.nChannels());
-  rig.clips.push_back(toControlChannels(clip, binding, rig.rules));
+  // A rig's clips name rig controls (clip.h): one channel per driven control, in clip-channel order (a channel
+  // driving a split control, e.g. CheekPuff -> cheekPuff_L/_R, becomes two channels with the same values).
+  rig.clips.push_back(core::toControlClip(clip, binding, rig.rules));
 }
 
 void runImport(const ImportOptions& o) {

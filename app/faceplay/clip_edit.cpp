@@ -1,4 +1,4 @@
-// clip_edit.cpp — control-clip conversion and key editing.
+// clip_edit.cpp — key editing of the timeline's control clip.
 #include "app/faceplay/clip_edit.h"
 
 #include <algorithm>
@@ -7,20 +7,6 @@
 #include "core/error.h"
 
 namespace fplay::app {
-
-core::Clip toControlClip(const core::Clip& clip, const core::ClipBinding& binding, const core::RigRules& rules) {
-  if (clip.nKeys() == 0) throw InvalidInput("clip \"" + clip.name + "\": expected at least one key, got 0");
-  core::Clip out;
-  out.name = clip.name;
-  out.channels = rules.controls;
-  out.times = clip.times;
-  out.interpolation = clip.interpolation == core::Interpolation::Step ? core::Interpolation::Step
-                                                                      : core::Interpolation::Linear;
-  out.values.resize(clip.nKeys(), rules.nControls());
-  for (int k = 0; k < clip.nKeys(); ++k)
-    out.values.row(k) = core::sampleControls(clip, binding, rules.nControls(), clip.times[k]).transpose();
-  return out;
-}
 
 core::Clip singleKeyClip(const core::RigRules& rules, const Eigen::VectorXf& x, const std::string& name) {
   core::Clip c;

@@ -9,6 +9,7 @@
 #include "core/demo_rig.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/clip_binding.h"
 #include "core/livelink_csv.h"
 #include "core/rig_io.h"
 
@@ -75,7 +76,8 @@ void PlayerSession::installRig(std::shared_ptr<core::Rig> rig, std::unique_ptr<R
   x_ = Eigen::VectorXf::Zero(rig_->nControls());
   mirror_ = mirrorTable(rig_->rules.controls);
   clips_.clear();
-  for (const core::Clip& c : rig_->clips) clips_.push_back(toControlClip(c, core::bindClip(c, rig_->rules), rig_->rules));
+  for (const core::Clip& c : rig_->clips)
+    clips_.push_back(core::toControlClip(c, core::bindClip(c, rig_->rules), rig_->rules, kTimelineClip));
   undo_.clear();
   playback_ = Playback();
   active_ = -1;
@@ -140,14 +142,14 @@ std::vector<std::string> PlayerSession::importClip(const std::string& path) {
     if (c.name.empty()) c.name = fs::path(path).stem().string();
     const core::ClipBinding b = core::bindClip(c, rig_->rules);
     unmapped = b.unmapped;
-    imported.push_back(toControlClip(c, b, rig_->rules));
+    imported.push_back(core::toControlClip(c, b, rig_->rules, kTimelineClip));
   } else if (ext == ".glb" || ext == ".gltf") {
     const core::Rig other = core::loadRig(path);
     if (other.clips.empty()) throw FileError(path + ": expected at least one animation, got none");
     for (const core::Clip& c : other.clips) {
       const core::ClipBinding b = core::bindClip(c, rig_->rules);
       for (const auto& u : b.unmapped) unmapped.push_back(c.name + ": " + u);
-      imported.push_back(toControlClip(c, b, rig_->rules));
+      imported.push_back(core::toControlClip(c, b, rig_->rules, kTimelineClip));
     }
   } else {
     throw FileError(path + ": clip import: expected a .csv (Live Link Face) or .glb/.gltf file, got \"" + ext + "\"");

@@ -9,7 +9,7 @@ using namespace fplay;
 TEST_CASE("clip_edit: toControlClip holds every control at the source keys", "[app]") {
   const core::Rig rig = test::tinyRig();
   const core::Clip& src = rig.clips[0];
-  const core::Clip c = app::toControlClip(src, core::bindClip(src, rig.rules), rig.rules);
+  const core::Clip c = core::toControlClip(src, core::bindClip(src, rig.rules), rig.rules, app::kTimelineClip);
   REQUIRE(c.channels == rig.rules.controls);
   REQUIRE(c.times == src.times);
   REQUIRE(c.values(1, 0) == Approx(1.0f));   // jawOpen at t=1
@@ -17,13 +17,14 @@ TEST_CASE("clip_edit: toControlClip holds every control at the source keys", "[a
   REQUIRE(c.values.col(2).isZero());          // eyeBlink_R undriven
   REQUIRE(c.sample(0.5)[0] == Approx(0.5f));  // linear between keys
   core::Clip empty;
-  REQUIRE_THROWS_WITH(app::toControlClip(empty, core::ClipBinding(), rig.rules),
+  REQUIRE_THROWS_WITH(core::toControlClip(empty, core::ClipBinding(), rig.rules, app::kTimelineClip),
                       Catch::Contains("expected at least one key, got 0"));
 }
 
 TEST_CASE("clip_edit: keyPose inserts in time order and replaces a key at the same time", "[app]") {
   const core::Rig rig = test::tinyRig();
-  core::Clip c = app::toControlClip(rig.clips[0], core::bindClip(rig.clips[0], rig.rules), rig.rules);
+  core::Clip c =
+      core::toControlClip(rig.clips[0], core::bindClip(rig.clips[0], rig.rules), rig.rules, app::kTimelineClip);
   Eigen::VectorXf x = Eigen::VectorXf::Constant(4, 0.3f);
   REQUIRE(app::keyPose(c, 1.5, x) == 2);
   REQUIRE(c.nKeys() == 4);

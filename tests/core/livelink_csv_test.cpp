@@ -1,5 +1,5 @@
-// livelink_csv_test.cpp — Live Link Face CSV parsing on small files written by the test (every malformed case),
-// channel → control binding rules, and sampleControls (livelink_csv.h).
+// livelink_csv_test.cpp — Live Link Face CSV parsing on small files written by the test (every malformed case)
+// (livelink_csv.h; binding the channels to a rig is clip_binding_test.cpp).
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -110,49 +110,4 @@ TEST_CASE("livelink_csv: malformed files name the file, line, column and value",
   REQUIRE_THROWS_WITH(load("norows.csv", std::string(kHeader)), Catch::Contains("norows.csv") && Catch::Contains("data row"));
   REQUIRE_THROWS_WITH(load("empty.csv", ""), Catch::Contains("empty.csv") && Catch::Contains("empty file"));
   REQUIRE_THROWS_WITH(core::loadLiveLinkCsv(dir + "/missing.csv"), Catch::Contains("missing.csv") && Catch::Contains("cannot open"));
-}
-
-TEST_CASE("livelink_csv: binding is exact, case-insensitive, Left/Right → _L/_R, split controls, rotations unmapped", "[core]") {
-  core::Clip clip;
-  clip.channels = {"EyeBlinkLeft", "JawOpen", "BrowInnerUp", "HeadYaw", "MouthSmileRight", "TongueOut", "custom"};
-  clip.times = {0.0, 1.0};
-  clip.values = Eigen::MatrixXf::Zero(2, 7);
-  clip.values.row(1) << 1.0f, 0.5f, 0.8f, 0.3f, 0.6f, 0.9f, 0.4f;
-  core::RigRules rules;
-  rules.controls = {"eyeBlink_L", "jawopen", "browInnerUp_L", "browInnerUp_R", "mouthSmile_R", "eyeBlink_R", "custom",
-                    "headYaw"};
-  const core::ClipBinding b = core::bindClip(clip, rules);
-  REQUIRE(b.controlsOfChannel.size() == 7);
-  CHECK(b.controlsOfChannel[0] == std::vector<int>{0});
-  CHECK(b.controlsOfChannel[1] == std::vector<int>{1});
-  CHECK(b.controlsOfChannel[2] == std::vector<int>{2, 3});
-  CHECK(b.controlsOfChannel[3].empty());  // head rotation stays unmapped even though a control "headYaw" exists
-  CHECK(b.controlsOfChannel[4] == std::vector<int>{4});
-  CHECK(b.controlsOfChannel[5].empty());
-  CHECK(b.controlsOfChannel[6] == std::vector<int>{6});
-  CHECK(b.unmapped == std::vector<std::string>{"HeadYaw", "TongueOut"});
-  CHECK(b.undriven == std::vector<std::string>{"eyeBlink_R", "headYaw"});
-
-  const Eigen::VectorXf x = core::sampleControls(clip, b, rules.nControls(), 0.5);
-  REQUIRE(x.size() == 8);
-  CHECK(x[0] == Approx(0.5f));
-  CHECK(x[1] == Approx(0.25f));
-  CHECK(x[2] == Approx(0.4f));
-  CHECK(x[3] == Approx(0.4f));
-  CHECK(x[4] == Approx(0.3f));
-  CHECK(x[5] == 0.0f);
-  CHECK(x[6] == Approx(0.2f));
-  CHECK(x[7] == 0.0f);
-
-  // Exact match wins over case-insensitive.
-  core::RigRules r2;
-  r2.controls = {"jawopen", "JawOpen"};
-  core::Clip c2 = clip;
-  CHECK(core::bindClip(c2, r2).controlsOfChannel[1] == std::vector<int>{1});
-
-  core::ClipBinding bad = b;
-  bad.controlsOfChannel.pop_back();
-  REQUIRE_THROWS_WITH(core::sampleControls(clip, bad, 8, 0.0), Catch::Contains("expected 7 channel entries") && Catch::Contains("got 6"));
-  REQUIRE_THROWS_WITH(core::sampleControls(clip, b, 3, 0.0),
-                      Catch::Contains("channel 2 'BrowInnerUp'") && Catch::Contains("got 3"));
 }

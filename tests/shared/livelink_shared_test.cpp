@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/clip_binding.h"
 #include "core/livelink_csv.h"
 #include "test_paths.h"
 
