@@ -9,35 +9,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <unordered_set>
 
 #include "core/error.h"
 #include "core/finite.h"
+#include "core/text.h"
 
 namespace fplay::core {
 
-namespace {
-std::string fmt(double v) {
-  if (std::isnan(v)) return "NaN";
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
-const char* interpName(Interpolation i) {
-  switch (i) {
-    case Interpolation::Step: return "STEP";
-    case Interpolation::Linear: return "LINEAR";
-    case Interpolation::CubicSpline: return "CUBICSPLINE";
-  }
-  return "?";
-}
-}  // namespace
-
 Eigen::VectorXf Clip::sample(double t) const {
   const int K = nKeys(), C = nChannels();
-  if (!std::isfinite(t)) throw InvalidInput("clip '" + name + "': sample time: expected a finite value, got " + fmt(t));
+  if (!std::isfinite(t)) throw InvalidInput("clip '" + name + "': sample time: expected a finite value, got " + describe(t));
   if (values.rows() != K || values.cols() != C)
     throw InvalidInput("clip '" + name + "': values: expected " + std::to_string(K) + " x " + std::to_string(C) + ", got " +
                        std::to_string(values.rows()) + " x " + std::to_string(values.cols()));
@@ -83,10 +65,10 @@ void Clip::validate(const std::string& where) const {
   }
   for (int k = 0; k < K; ++k) {
     if (!std::isfinite(times[k]))
-      throw InvalidInput(where + ": key " + std::to_string(k) + ": time expected finite, got " + fmt(times[k]));
+      throw InvalidInput(where + ": key " + std::to_string(k) + ": time expected finite, got " + describe(times[k]));
     if (k > 0 && !(times[k] > times[k - 1]))
       throw InvalidInput(where + ": key " + std::to_string(k) + ": time expected strictly increasing (> " +
-                         fmt(times[k - 1]) + "), got " + fmt(times[k]));
+                         describe(times[k - 1]) + "), got " + describe(times[k]));
   }
   auto checkMatrix = [&](const Eigen::MatrixXf& m, const char* what) {
     if (m.rows() != K || m.cols() != C)
@@ -96,7 +78,7 @@ void Clip::validate(const std::string& where) const {
     for (int k = 0; k < K; ++k)
       for (int c = 0; c < C; ++c)
         if (!std::isfinite(m(k, c)))
-          throw InvalidInput(where + ": " + what + ": expected finite values, got " + fmt(m(k, c)) + " at key " +
+          throw InvalidInput(where + ": " + what + ": expected finite values, got " + describe(m(k, c)) + " at key " +
                              std::to_string(k) + ", channel " + std::to_string(c) + " '" + channels[c] + "'");
   };
   checkMatrix(values, "values");
@@ -104,7 +86,8 @@ void Clip::validate(const std::string& where) const {
     checkMatrix(inTangents, "inTangents");
     checkMatrix(outTangents, "outTangents");
   } else if (inTangents.size() != 0 || outTangents.size() != 0) {
-    throw InvalidInput(where + ": tangents: expected none for " + interpName(interpolation) + " interpolation, got " +
+    throw InvalidInput(where + ": tangents: expected none for " + enumName(kInterpolationNames, interpolation) +
+                       " interpolation, got " +
                        std::to_string(inTangents.rows()) + " x " + std::to_string(inTangents.cols()) + " in-tangents");
   }
 }

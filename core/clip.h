@@ -7,9 +7,16 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.h"
+
 namespace fplay::core {
 
 enum class Interpolation { Step, Linear, CubicSpline };
+
+/// glTF 2.0's sampler interpolation names (§3.11), also used in messages.
+inline constexpr EnumName<Interpolation> kInterpolationNames[] = {{Interpolation::Linear, "LINEAR"},
+                                                                  {Interpolation::Step, "STEP"},
+                                                                  {Interpolation::CubicSpline, "CUBICSPLINE"}};
 
 struct Clip {
   std::string name;

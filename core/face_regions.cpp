@@ -3,10 +3,10 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cmath>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace fplay::core {
 
@@ -27,8 +27,7 @@ FaceRegion targetRegion(const std::string& targetName) {
       {"mouth", "jaw", "lip", "cheek", "puff", "smile", "frown", "pucker", "funnel", "dimple", "press", "roll",
        "shrug", "stretch", "tongue"},
   }};
-  std::string lower(targetName);
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string lower = toLower(targetName);
   std::size_t best = std::string::npos;
   FaceRegion region = FaceRegion::Rest;
   for (int c = 0; c < 3; ++c)

@@ -4,14 +4,13 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace fplay::core {
 
@@ -66,9 +65,7 @@ void writeFileAtomic(const std::string& path, const void* data, std::size_t size
 }
 
 std::string fileExtension(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e;
+  return toLower(std::filesystem::path(path).extension().string());
 }
 
 }  // namespace fplay::core

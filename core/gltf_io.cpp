@@ -21,6 +21,7 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/rig_rules.h"
+#include "core/text.h"
 
 namespace fplay::core {
 namespace {
@@ -72,23 +73,6 @@ tinygltf::Value toValue(const json& j) {
   tinygltf::Value::Object o;
   for (auto it = j.begin(); it != j.end(); ++it) o[it.key()] = toValue(it.value());
   return tinygltf::Value(std::move(o));
-}
-
-std::string quoted(const std::string& s) { return "\"" + s + "\""; }
-
-std::string describeValue(float v) {
-  if (std::isnan(v)) return "NaN";
-  if (std::isinf(v)) return v > 0 ? "Inf" : "-Inf";
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
-std::string listNames(const std::vector<std::string>& names, size_t maxShown = 12) {
-  std::string s;
-  for (size_t i = 0; i < names.size() && i < maxShown; ++i) s += (i ? ", " : "") + names[i];
-  if (names.size() > maxShown) s += ", ... (" + std::to_string(names.size()) + " in all)";
-  return s;
 }
 
 const char* typeName(int type) {
@@ -272,7 +256,7 @@ struct Reader {
     }
     for (size_t i = 0; i < out.size(); ++i)
       if (!std::isfinite(out[i]))
-        throw InvalidInput(ctx + ": expected finite values, got " + describeValue(out[i]) + " at element " +
+        throw InvalidInput(ctx + ": expected finite values, got " + describe(out[i]) + " at element " +
                            std::to_string(i / static_cast<size_t>(nc)));
     return out;
   }
@@ -312,34 +296,9 @@ struct Reader {
 // [SECTION] import
 // =============================================================================================================
 
-TargetKind parseKind(const std::string& s, const std::string& ctx) {
-  if (s == "primary") return TargetKind::Primary;
-  if (s == "inbetween") return TargetKind::InBetween;
-  if (s == "corrective") return TargetKind::Corrective;
-  throw InvalidInput(ctx + ".kind: expected one of primary, inbetween, corrective, got " + quoted(s));
-}
-
-const char* kindName(TargetKind k) {
-  switch (k) {
-    case TargetKind::Primary: return "primary";
-    case TargetKind::InBetween: return "inbetween";
-    default: return "corrective";
-  }
-}
-
 Interpolation parseInterpolation(const std::string& s, const std::string& ctx) {
-  if (s == "LINEAR" || s.empty()) return Interpolation::Linear;
-  if (s == "STEP") return Interpolation::Step;
-  if (s == "CUBICSPLINE") return Interpolation::CubicSpline;
-  throw InvalidInput(ctx + ": interpolation: expected LINEAR, STEP or CUBICSPLINE, got " + quoted(s));
-}
-
-const char* interpolationName(Interpolation i) {
-  switch (i) {
-    case Interpolation::Step: return "STEP";
-    case Interpolation::CubicSpline: return "CUBICSPLINE";
-    default: return "LINEAR";
-  }
+  if (s.empty()) return Interpolation::Linear;  // the glTF default
+  return parseEnum(kInterpolationNames, s, ctx + ": interpolation");
 }
 
 Eigen::Matrix4f nodeLocalMatrix(const tinygltf::Node& n) {
@@ -480,8 +439,7 @@ Rig importModel(const tinygltf::Model& m, const std::string& where, const Progre
       if (jawNode >= 0) {
         if (jn == jawNode) jawSlot = static_cast<int>(k);
       } else {
-        std::string lower = m.nodes[static_cast<size_t>(jn)].name;
-        std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+        const std::string lower = toLower(m.nodes[static_cast<size_t>(jn)].name);
         if (lower.find("jaw") != std::string::npos && lower.find("root") == std::string::npos && jawSlot < 0)
           jawSlot = static_cast<int>(k);
       }
@@ -580,7 +538,7 @@ Rig importModel(const tinygltf::Model& m, const std::string& where, const Progre
       const std::string ctx = fxw + ".targets[" + std::to_string(j) + "]";
       if (!tg[j].is_object()) throw InvalidInput(ctx + ": expected an object, got " + tg[j].dump());
       TargetRule r;
-      r.kind = parseKind(jsonGet<std::string>(tg[j], "kind", ctx, "primary"), ctx);
+      r.kind = parseEnum(kTargetKindNames, jsonGet<std::string>(tg[j], "kind", ctx, "primary"), ctx + ".kind");
       r.control = jsonGet<int>(tg[j], "control", ctx, -1);
       r.w0 = jsonGet<float>(tg[j], "w0", ctx, 0.5f);
       r.drivers = jsonGet<std::vector<int>>(tg[j], "drivers", ctx, {});
@@ -830,7 +788,7 @@ struct Builder {
 json rulesJson(const Rig& rig) {
   json targets = json::array();
   for (const auto& r : rig.rules.targets) {
-    json t = {{"kind", kindName(r.kind)}};
+    json t = {{"kind", enumName(kTargetKindNames, r.kind)}};
     if (r.kind != TargetKind::Corrective) t["control"] = r.control;
     if (r.kind == TargetKind::InBetween) t["w0"] = r.w0;
     if (r.kind == TargetKind::Corrective) t["drivers"] = r.drivers;
@@ -1005,7 +963,7 @@ tinygltf::Model buildModel(const Rig& rig) {
     tinygltf::AnimationSampler smp;
     smp.input = b.addFloats(times.data(), K, TINYGLTF_TYPE_SCALAR, 0, true, clip.name + " times");
     smp.output = b.addFloats(out.data(), out.size(), TINYGLTF_TYPE_SCALAR, 0, false, clip.name + " weights");
-    smp.interpolation = interpolationName(ctl.interpolation);
+    smp.interpolation = enumName(kInterpolationNames, ctl.interpolation);
     tinygltf::AnimationChannel ch;
     ch.sampler = 0;
     ch.target_node = 0;

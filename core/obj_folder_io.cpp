@@ -11,16 +11,12 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace fplay::core {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
 
 /// One parsed OBJ. Errors are stored (not thrown) so the parse can run inside an OpenMP loop.
 struct ObjData {
@@ -51,7 +47,7 @@ void parseObj(const std::string& path, bool topology, ObjData& out) {
   for (size_t i = 0; i < out.v.size(); ++i)
     if (!std::isfinite(out.v[i])) {
       out.invalid = path + ": vertex " + std::to_string(i / 3) + ": expected finite coordinates, got " +
-                    (std::isnan(out.v[i]) ? "NaN" : "Inf");
+                    describe(out.v[i]);
       return;
     }
   if (!topology) return;
@@ -75,7 +71,7 @@ Rig loadObjFolder(const std::string& dir, const Progress& progress) {
   if (!fs::is_directory(root)) throw FileError(dir + ": expected a folder of OBJ files, not found or not a folder");
   std::vector<std::string> objs;
   for (const auto& e : fs::directory_iterator(root))
-    if (e.is_regular_file() && lower(e.path().extension().string()) == ".obj") objs.push_back(e.path().filename().string());
+    if (e.is_regular_file() && toLower(e.path().extension().string()) == ".obj") objs.push_back(e.path().filename().string());
   if (objs.empty()) throw FileError(dir + ": expected OBJ files in the folder, found none");
 
   // ---- neutral / targets / identities ----
@@ -85,7 +81,7 @@ Rig loadObjFolder(const std::string& dir, const Progress& progress) {
   if (neutral.empty()) {
     std::vector<std::string> cands;
     for (const auto& o : objs)
-      if (lower(o).find("neutral") != std::string::npos) cands.push_back(o);
+      if (toLower(o).find("neutral") != std::string::npos) cands.push_back(o);
     if (cands.size() != 1)
       throw FileError(dir + ": expected one neutral OBJ (generic_neutral_mesh.obj, neutral.obj or a name containing "
                             "\"neutral\"), found " + std::to_string(cands.size()));
@@ -94,13 +90,13 @@ Rig loadObjFolder(const std::string& dir, const Progress& progress) {
   std::vector<std::string> targets, identities;
   for (const auto& o : objs) {
     if (o == neutral) continue;
-    const std::string l = lower(o);
+    const std::string l = toLower(o);
     const bool isIdentity = l.rfind("identity", 0) == 0 && l.size() > 12 &&
                             std::all_of(l.begin() + 8, l.end() - 4, [](unsigned char c) { return std::isdigit(c); });
     (isIdentity ? identities : targets).push_back(o);
   }
   std::sort(targets.begin(), targets.end(), [](const std::string& a, const std::string& b) {
-    const std::string la = lower(a), lb = lower(b);
+    const std::string la = toLower(a), lb = toLower(b);
     return la != lb ? la < lb : a < b;
   });
   std::sort(identities.begin(), identities.end(), [](const std::string& a, const std::string& b) {

@@ -18,6 +18,7 @@
 #include <tuple>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace fplay::core {
 
@@ -195,8 +196,7 @@ MeshInfo meshInfo(const Positions& n, const Triangles& T) {
 }
 
 bool hasKeyword(const std::string& name, std::initializer_list<const char*> keys) {
-  std::string lower(name);
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string lower = toLower(name);
   for (const char* k : keys)
     if (lower.find(k) != std::string::npos) return true;
   return false;

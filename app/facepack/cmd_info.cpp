@@ -19,14 +19,6 @@ struct InfoOptions {
   bool json = false, quiet = false;
 };
 
-const char* interpolationName(core::Interpolation i) {
-  switch (i) {
-    case core::Interpolation::Step: return "STEP";
-    case core::Interpolation::CubicSpline: return "CUBICSPLINE";
-    default: return "LINEAR";
-  }
-}
-
 nlohmann::json rigInfo(const core::Rig& rig) {
   int primary = 0, inbetween = 0, corrective = 0;
   for (const auto& r : rig.rules.targets) {
@@ -70,7 +62,7 @@ nlohmann::json rigInfo(const core::Rig& rig) {
                      {"keys", c.nKeys()},
                      {"channels", c.nChannels()},
                      {"duration", c.duration()},
-                     {"interpolation", interpolationName(c.interpolation)}});
+                     {"interpolation", core::enumName(core::kInterpolationNames, c.interpolation)}});
   j["clips"] = clips;
   return j;
 }
@@ -161,7 +153,7 @@ void runInfo(const InfoOptions& o) {
   std::printf("clips          %zu\n", rig.clips.size());
   for (const auto& c : rig.clips)
     std::printf("  %-24s %6d keys %4d channels %8.2f s  %s\n", c.name.c_str(), c.nKeys(), c.nChannels(),
-                c.duration(), interpolationName(c.interpolation));
+                c.duration(), core::enumName(core::kInterpolationNames, c.interpolation));
 }
 
 const RegisterCommand kInfo{"info", "Describe a rig (sizes, target kinds, density of B, jaw, identity, clips) or a .hss blob (options, storage per level)",

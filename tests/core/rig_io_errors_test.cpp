@@ -141,7 +141,7 @@ TEST_CASE("rig_io: OBJ folder errors: no neutral, non-finite coordinates, not a 
   writeText(dir + "/neutral.obj", gridObj(4, 3, 0.0f));
   writeText(dir + "/b.obj", "v 0 0 0\nv 1 1e999 0\n");
   REQUIRE_THROWS_AS(core::loadRig(dir), InvalidInput);
-  REQUIRE_THROWS_WITH(core::loadRig(dir), Contains(dir + "/b.obj: vertex 1: expected finite coordinates, got Inf"));
+  REQUIRE_THROWS_WITH(core::loadRig(dir), Contains(dir + "/b.obj: vertex 1: expected finite coordinates, got inf"));
   REQUIRE_THROWS_WITH(core::loadObjFolder(dir + "/missing"), Contains("missing: expected a folder of OBJ files"));
   const std::string empty = test::tmpDir("rig_io_obj_empty");
   REQUIRE_THROWS_WITH(core::loadRig(empty), Contains(empty + ": expected OBJ files in the folder, found none"));
@@ -171,7 +171,7 @@ TEST_CASE("rig_io: NaN or Inf in an accessor names the accessor, the value and t
     std::memcpy(bad.data() + elementOffset(g, aT, 4, 12), &inf, 4);
     REQUIRE_THROWS_WITH(core::loadGltfFromMemory(bad, true, "rig.glb"),
                         "rig.glb: accessor " + std::to_string(aT) +
-                            " (target 2 POSITION): expected finite values, got Inf at element 4");
+                            " (target 2 POSITION): expected finite values, got inf at element 4");
   }
 }
 
