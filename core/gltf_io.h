@@ -21,6 +21,9 @@
 //     one animation per clip whose sampler output is w = f(x) for all T targets at each key (core::activate;
 //     CUBICSPLINE tangents: exact for primaries, J_f · tangent by central differences for the others).
 //   - every bufferView starts at a multiple of 4 bytes; accessor byteOffset is 0; the buffer is padded to 4.
+// Clips only (loadGltfClips): extras.fplay, the primitive signature (T, target names), the rules and the animations;
+// no vertex, index, morph-target, skin or identity accessor is decoded.
+// Code: gltf_read.cpp (import, one function per phase), gltf_write.cpp (export), gltf_extras.h (extras ↔ JSON).
 // Cost: linear in the file size; export O(V T + K T) for clips of K keys.
 #pragma once
 #include <cstdint>
@@ -43,6 +46,12 @@ Rig loadGltf(const std::string& path, const Progress& progress = Progress());
 /// Same, from bytes already in memory. binary: GLB container, else JSON text; baseDir resolves external URIs.
 Rig loadGltfFromMemory(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& where,
                        const std::string& baseDir = "", const Progress& progress = Progress());
+
+/// The clips of a .glb or .gltf without loading the rig's geometry or B: each a control clip of the file's own rig
+/// (channels name its controls; bind them to another rig with clip_binding.h). Validates what it reads: the
+/// extras.fplay schema, the rules (validateRules), every animation accessor (sizes, finite values) and each clip
+/// (Clip::validate). Throws FileError / InvalidInput like loadGltf; an empty vector when the file has no animation.
+std::vector<Clip> loadGltfClips(const std::string& path);
 
 /// The file saveGltf would write: GLB bytes (binary) or glTF JSON text with an embedded buffer.
 std::vector<std::uint8_t> gltfBytes(const Rig& rig, bool binary);

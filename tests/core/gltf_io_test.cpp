@@ -20,6 +20,21 @@ using nlohmann::json;
 
 namespace {
 
+void requireSameClips(const std::vector<core::Clip>& a, const std::vector<core::Clip>& b) {
+  REQUIRE(b.size() == a.size());
+  for (size_t c = 0; c < a.size(); ++c) {
+    CAPTURE(a[c].name);
+    const auto &ca = a[c], &cb = b[c];
+    REQUIRE(cb.name == ca.name);
+    REQUIRE(cb.interpolation == ca.interpolation);
+    REQUIRE(cb.channels == ca.channels);
+    REQUIRE(cb.times == ca.times);
+    REQUIRE(cb.values == ca.values);
+    REQUIRE(cb.inTangents == ca.inTangents);
+    REQUIRE(cb.outTangents == ca.outTangents);
+  }
+}
+
 void requireSameRig(const core::Rig& a, const core::Rig& b) {
   REQUIRE(b.name == a.name);
   REQUIRE(b.nVertices() == a.nVertices());
@@ -58,18 +73,7 @@ void requireSameRig(const core::Rig& a, const core::Rig& b) {
   }
   REQUIRE(b.identity.names == a.identity.names);
   REQUIRE(b.identity.I == a.identity.I);
-  REQUIRE(b.clips.size() == a.clips.size());
-  for (size_t c = 0; c < a.clips.size(); ++c) {
-    CAPTURE(a.clips[c].name);
-    const auto &ca = a.clips[c], &cb = b.clips[c];
-    REQUIRE(cb.name == ca.name);
-    REQUIRE(cb.interpolation == ca.interpolation);
-    REQUIRE(cb.channels == ca.channels);
-    REQUIRE(cb.times == ca.times);
-    REQUIRE(cb.values == ca.values);
-    REQUIRE(cb.inTangents == ca.inTangents);
-    REQUIRE(cb.outTangents == ca.outTangents);
-  }
+  requireSameClips(a.clips, b.clips);
   REQUIRE(b.synthetic == a.synthetic);
 }
 
@@ -182,6 +186,27 @@ TEST_CASE("gltf_io: export -> import round trip is exact (.glb and .gltf)", "[co
     // A second round trip is byte-identical (the export is deterministic).
     REQUIRE(core::gltfBytes(back, std::string(ext) == ".glb") == core::readFileBytes(path));
   }
+}
+
+TEST_CASE("gltf_io: loadGltfClips reads the clips loadGltf reads (.glb and .gltf)", "[core]") {
+  const core::Rig rig = test::makeIoTestRig();
+  REQUIRE(rig.clips.size() == 3);
+  const std::string dir = test::tmpDir("gltf_io_clips");
+  for (const char* ext : {".glb", ".gltf"}) {
+    CAPTURE(ext);
+    const std::string path = dir + "/rig" + ext;
+    core::saveRig(rig, path);
+    const std::vector<core::Clip> clips = core::loadGltfClips(path);
+    requireSameClips(core::loadRig(path).clips, clips);
+    requireSameClips(rig.clips, clips);
+  }
+  // A rig without animations has no clips; a path that is no glTF is a FileError.
+  core::Rig still = rig;
+  still.clips.clear();
+  core::saveRig(still, dir + "/still.glb");
+  REQUIRE(core::loadGltfClips(dir + "/still.glb").empty());
+  REQUIRE_THROWS_AS(core::loadGltfClips(dir + "/rig.csv"), FileError);
+  REQUIRE_THROWS_WITH(core::loadGltfClips(dir + "/none.glb"), Catch::Contains(dir + "/none.glb: cannot open"));
 }
 
 TEST_CASE("gltf_io: round trip of a rig without jaw, identity, uv or clips", "[core]") {

@@ -175,6 +175,49 @@ TEST_CASE("rig_io: NaN or Inf in an accessor names the accessor, the value and t
   }
 }
 
+TEST_CASE("rig_io: loadGltfClips decodes no vertex data, but checks the rules and the animations it reads", "[core]") {
+  const auto good = core::gltfBytes(test::makeIoTestRig(), true);
+  const Glb g = splitGlb(good);
+  const std::string dir = test::tmpDir("rig_io_clips");
+  {  // A NaN in a morph target: the rig is rejected, its clips still load (B is never read).
+    auto bad = good;
+    const int aT = g.j["meshes"][0]["primitives"][0]["targets"][1]["POSITION"].get<int>();
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    std::memcpy(bad.data() + elementOffset(g, aT, 3, 12), &nan, 4);
+    core::writeFileAtomic(dir + "/nan_target.glb", bad);
+    REQUIRE_THROWS_WITH(core::loadRig(dir + "/nan_target.glb"), Contains("(target 1 POSITION): expected finite values"));
+    REQUIRE(core::loadGltfClips(dir + "/nan_target.glb").size() == 3);
+  }
+  {  // A NaN weight in a clip's key (a pose) is rejected, naming the accessor, the value and the element.
+    auto bad = good;
+    const int aOut = g.j["animations"][0]["samplers"][0]["output"].get<int>();
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    std::memcpy(bad.data() + elementOffset(g, aOut, 5, 4), &nan, 4);
+    const std::string path = dir + "/nan_pose.glb";
+    core::writeFileAtomic(path, bad);
+    REQUIRE_THROWS_AS(core::loadGltfClips(path), InvalidInput);
+    REQUIRE_THROWS_WITH(core::loadGltfClips(path), path + ": accessor " + std::to_string(aOut) +
+                                                       " (animation output (weights)): expected finite values, "
+                                                       "got NaN at element 5");
+  }
+  const json text = json::parse(gltfText(test::makeIoTestRig()));
+  {  // The rules are validated (an in-between's w0 outside (0,1)).
+    json j = text;
+    j["extras"]["fplay"]["targets"][1]["w0"] = 1.5;
+    core::writeFileAtomic(dir + "/w0.gltf", j.dump());
+    REQUIRE_THROWS_WITH(core::loadGltfClips(dir + "/w0.gltf"),
+                        dir + "/w0.gltf: target 1 'smile_half': in-between w0 expected in (0,1), got 1.5");
+  }
+  {  // A clip channel naming no control: the same message as loadGltf's.
+    json j = text;
+    j["extras"]["fplay"]["clips"][1]["channels"][0] = "frown";
+    core::writeFileAtomic(dir + "/frown.gltf", j.dump());
+    REQUIRE_THROWS_WITH(core::loadGltfClips(dir + "/frown.gltf"),
+                        dir + "/frown.gltf: animation 1 (\"blink-step\"): clip channel \"frown\" names no rig control "
+                              "(controls: smile, jawOpen)");
+  }
+}
+
 TEST_CASE("rig_io: targetNames count mismatch", "[core]") {
   json j = json::parse(gltfText(test::makeIoTestRig()));
   j["meshes"][0]["extras"]["targetNames"].erase(3);
