@@ -6,10 +6,11 @@
 
 #include "app/faceplay/clip_edit.h"
 #include "app/faceplay/pose_io.h"
+#include "core/clip_binding.h"
 #include "core/demo_rig.h"
 #include "core/error.h"
 #include "core/file_io.h"
-#include "core/clip_binding.h"
+#include "core/gltf_io.h"
 #include "core/livelink_csv.h"
 #include "core/rig_io.h"
 
@@ -144,9 +145,9 @@ std::vector<std::string> PlayerSession::importClip(const std::string& path) {
     unmapped = b.unmapped;
     imported.push_back(core::toControlClip(c, b, rig_->rules, kTimelineClip));
   } else if (ext == ".glb" || ext == ".gltf") {
-    const core::Rig other = core::loadRig(path);
-    if (other.clips.empty()) throw FileError(path + ": expected at least one animation, got none");
-    for (const core::Clip& c : other.clips) {
+    const std::vector<core::Clip> clips = core::loadGltfClips(path);  // the clips alone: B is not read
+    if (clips.empty()) throw FileError(path + ": expected at least one animation, got none");
+    for (const core::Clip& c : clips) {
       const core::ClipBinding b = core::bindClip(c, rig_->rules);
       for (const auto& u : b.unmapped) unmapped.push_back(c.name + ": " + u);
       imported.push_back(core::toControlClip(c, b, rig_->rules, kTimelineClip));

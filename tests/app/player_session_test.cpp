@@ -1,5 +1,6 @@
 // player_session_test.cpp — the player's model without GL: symmetry lock, undo/redo of slider and key edits,
-// keying / deleting at the playhead, clip playback sampling, bad input keeping the current rig, clip export.
+// keying / deleting at the playhead, clip playback sampling, bad input keeping the current rig, clip import from a
+// .glb and clip export.
 #include <catch2/catch.hpp>
 
 #include "app/faceplay/player_session.h"
@@ -139,6 +140,28 @@ TEST_CASE("player_session: exported clip loads back as a glTF animation with the
   const int smile = static_cast<int>(std::find(c.channels.begin(), c.channels.end(), "mouthSmile") - c.channels.begin());
   REQUIRE(smile < c.nChannels());
   REQUIRE(x[smile] == Approx(0.6f).margin(1e-5));
+}
+
+TEST_CASE("player_session: importing a .glb's clips adds them as control clips of the session's rig", "[app]") {
+  app::PlayerSession s = tinySession();
+  const std::size_t before = s.clips().size();
+  const std::string dir = test::tmpDir("session_import_glb");
+  core::Rig other = test::tinyRig();
+  other.clips[0].name = "fromFile";
+  core::saveRig(other, dir + "/other.glb");
+  REQUIRE(s.importClip(dir + "/other.glb").empty());  // every channel drives a control
+  REQUIRE(s.clips().size() == before + 1);
+  const core::Clip& c = *s.clip();
+  REQUIRE(c.name == "fromFile");
+  REQUIRE(c.channels == s.rig().rules.controls);
+  REQUIRE(c.times == other.clips[0].times);
+  REQUIRE(c.values(1, 0) == Approx(1.0f));  // jawOpen at t=1
+  REQUIRE(c.values(2, 1) == Approx(1.0f));  // eyeBlink_L at t=2
+  REQUIRE(c.values.col(2).isZero());         // eyeBlink_R undriven
+  other.clips.clear();
+  core::saveRig(other, dir + "/still.glb");
+  REQUIRE_THROWS_WITH(s.importClip(dir + "/still.glb"), dir + "/still.glb: expected at least one animation, got none");
+  REQUIRE(s.clips().size() == before + 1);
 }
 
 TEST_CASE("player_session: pose files round-trip through the session", "[app]") {
