@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "app/facepack/command_registry.h"
 
@@ -22,6 +23,14 @@ int main(int argc, char** argv) {
   for (auto& cmd : registry) {
     CLI::App* sub = cli.add_subcommand(cmd.name, cmd.help);
     cmd.setup(*sub);
+  }
+  // CLI11 answers an unknown first word with "A subcommand is required"; name it and list the valid ones instead.
+  if (argc > 1 && argv[1][0] != '-' &&
+      std::none_of(registry.begin(), registry.end(), [&](const Command& c) { return c.name == argv[1]; })) {
+    std::string names;
+    for (const auto& cmd : registry) names += (names.empty() ? "" : ", ") + cmd.name;
+    return cli.exit(CLI::ExtrasError("unknown subcommand \"" + std::string(argv[1]) + "\": expected one of " + names,
+                                     CLI::ExitCodes::ExtrasError));
   }
   try {
     cli.parse(argc, argv);
