@@ -4,6 +4,7 @@
 #   shared/ fplay_tests_shared  reads ../shared (ICT-FaceKit, Live Link CSVs); exits 77 = SKIPPED when absent
 #   app/    fplay_tests_app     player / renderer / CLI end-to-end (Xvfb, EGL); built with FPLAY_BUILD_APP
 #   gpu/    fplay_tests_gpu     CUDA vs CPU reference; exits 77 = SKIPPED without a CUDA device
+#   cli/    fplay_tests_cli     facepack end to end on files the tests write (exit codes, error text); no data, no GPU
 find_package(Catch2 2 REQUIRED)
 
 # fplay_test_executable(<exe> <label> <main> SOURCES <srcs...> [LIBS <libs...>]): one Catch2 executable with the
@@ -47,7 +48,4 @@ endif()
 if(FPLAY_HAVE_CUDA AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/CMakeLists.txt)
   add_subdirectory(gpu)
 endif()
-# CLI end-to-end tests that need only facepack (bad input, exit codes) live in tests/cli/CMakeLists.txt.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
-  add_subdirectory(cli)
-endif()
+add_subdirectory(cli)

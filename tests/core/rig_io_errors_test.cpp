@@ -12,6 +12,7 @@
 #include "core/gltf_io.h"
 #include "core/obj_folder_io.h"
 #include "core/rig_io.h"
+#include "glb_bytes.h"
 #include "io_test_rig.h"
 #include "test_paths.h"
 
@@ -48,28 +49,9 @@ std::string gridObj(int cols, int rows, float offset, int dropVertices = 0, bool
   return s;
 }
 
-struct Glb {
-  json j;
-  std::vector<std::uint8_t> bin;
-  size_t binOffset = 0;  ///< where the BIN chunk's data starts in the file
-};
-
-Glb splitGlb(const std::vector<std::uint8_t>& bytes) {
-  Glb g;
-  std::uint32_t jsonLen;
-  std::memcpy(&jsonLen, bytes.data() + 12, 4);
-  g.j = json::parse(bytes.begin() + 20, bytes.begin() + 20 + jsonLen);
-  g.binOffset = 20 + jsonLen + 8;
-  g.bin.assign(bytes.begin() + static_cast<long>(g.binOffset), bytes.end());
-  return g;
-}
-
-/// Byte offset in the file of element `e` of accessor `a` (tightly packed, as FacePlay exports).
-size_t elementOffset(const Glb& g, int a, size_t e, size_t elemBytes) {
-  const auto& acc = g.j["accessors"][static_cast<size_t>(a)];
-  const auto& bv = g.j["bufferViews"][acc["bufferView"].get<size_t>()];
-  return g.binOffset + bv.value("byteOffset", size_t(0)) + acc.value("byteOffset", size_t(0)) + e * elemBytes;
-}
+using test::elementOffset;
+using test::Glb;
+using test::splitGlb;
 
 std::string gltfText(const core::Rig& rig) {
   const auto b = core::gltfBytes(rig, false);

@@ -1,5 +1,6 @@
 // io_test_rig.h — a small deterministic rig exercising every part of the glTF schema (all target kinds, jaw,
-// identity, UVs, one clip per interpolation), shared by gltf_io_test.cpp and rig_io_errors_test.cpp.
+// identity, UVs, one clip per interpolation), shared by tests/core (gltf_io_test, rig_io_errors_test) and the
+// facepack CLI tests (tests/cli, tests/shared).
 #pragma once
 #include <cmath>
 #include <random>

@@ -1,0 +1,61 @@
+// cmd_compress_test.cpp — `facepack compress` and `facepack verify` (app/facepack/cmd_compress.cpp, cmd_verify.cpp)
+// on a small rig the test writes: a blob that verifies, the same bytes on a second run, and the errors for a
+// missing rig, a bad option value and a blob made for another rig.
+#include <catch2/catch.hpp>
+#include <filesystem>
+
+#include "core/file_io.h"
+#include "core/rig_io.h"
+#include "facepack_run.h"
+#include "io_test_rig.h"
+#include "test_paths.h"
+
+using namespace fplay;
+using Catch::Contains;
+using test::arg;
+using test::facepack;
+using test::FacepackResult;
+
+TEST_CASE("facepack compress: the blob verifies against its rig and is the same bytes every run", "[cli]") {
+  const std::string dir = test::tmpDir("cli_compress");
+  core::saveRig(test::makeIoTestRig(), dir + "/rig.glb");
+  for (const char* banded : {"none", "all"}) {
+    CAPTURE(banded);
+    const std::string a = dir + "/a-" + banded + ".hss", b = dir + "/b-" + banded + ".hss";
+    FacepackResult r = facepack("compress " + arg(dir + "/rig.glb") + " --banded " + banded + " -q -o " + arg(a), dir);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    REQUIRE_THAT(r.out, Contains("wrote      " + a));
+    REQUIRE(facepack("compress " + arg(dir + "/rig.glb") + " --banded " + banded + " -q -o " + arg(b), dir).code == 0);
+    REQUIRE(core::readFileBytes(a) == core::readFileBytes(b));
+    r = facepack("verify " + arg(dir + "/rig.glb") + " " + arg(a) + " -q", dir);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    REQUIRE_THAT(r.out, Contains("relative error"));
+  }
+}
+
+TEST_CASE("facepack compress / verify: bad input exits nonzero naming the file or the option and the value", "[cli]") {
+  const std::string dir = test::tmpDir("cli_compress_bad");
+  FacepackResult r = facepack("compress " + arg(dir + "/none.glb") + " -q -o " + arg(dir + "/x.hss"), dir);
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.err, Contains(dir + "/none.glb: cannot open"));
+  core::saveRig(test::makeIoTestRig(), dir + "/rig.glb");
+  r = facepack("compress " + arg(dir + "/rig.glb") + " --banded sometimes -q -o " + arg(dir + "/x.hss"), dir);
+  REQUIRE(r.code != 0);
+  REQUIRE_THAT(r.err, Contains("--banded") && Contains("sometimes") && Contains("transfer"));
+  r = facepack("compress " + arg(dir + "/rig.glb") + " --tau 2 -q -o " + arg(dir + "/x.hss"), dir);
+  REQUIRE(r.code != 0);
+  REQUIRE_THAT(r.err, Contains("--tau") && Contains("2"));
+  REQUIRE_FALSE(std::filesystem::exists(dir + "/x.hss"));
+  // A blob checked against another rig: both fingerprints are named.
+  core::Rig other = test::makeIoTestRig();
+  other.B(0, 0) += 1.0f;
+  core::saveRig(other, dir + "/other.glb");
+  REQUIRE(facepack("compress " + arg(dir + "/other.glb") + " -q -o " + arg(dir + "/other.hss"), dir).code == 0);
+  r = facepack("verify " + arg(dir + "/rig.glb") + " " + arg(dir + "/other.hss") + " -q", dir);
+  REQUIRE(r.code == 1);
+  const std::string size = "V=" + std::to_string(other.nVertices()) + ", T=" + std::to_string(other.nTargets());
+  REQUIRE_THAT(r.err, Contains(dir + "/other.hss: made for another rig: blob has " + size + ", hash=") &&
+                          Contains("; rig has " + size + ", hash="));
+}
