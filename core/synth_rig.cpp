@@ -19,6 +19,7 @@
 
 #include "core/error.h"
 #include "core/mesh_topology.h"
+#include "core/text.h"
 
 namespace fplay::core {
 
@@ -161,8 +162,7 @@ MeshInfo meshInfo(const Positions& n, const Triangles& T) {
 }
 
 bool hasKeyword(const std::string& name, std::initializer_list<const char*> keys) {
-  std::string lower(name);
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string lower = toLower(name);
   for (const char* k : keys)
     if (lower.find(k) != std::string::npos) return true;
   return false;
