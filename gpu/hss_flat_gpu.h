@@ -1,0 +1,60 @@
+// hss_flat_gpu.h — o = base + P·H·Q·w on a CUDA device through the flat HSS form (core/hss_flat.h): two launches
+// instead of the nested form's 2L + 1 (gpu/hss_gpu.h), so the product is not bound by the launch chain.
+//
+//   launch 1 (coupling):  f_part[c] = F(:, chunk c) · (Q w)(chunk c)     grid: (F row strips) x (column chunks)
+//   launch 2 (leaves):    f_k = Σ_c f_part[c](rows of leaf k)           (each block, into shared memory)
+//                         o(P r) = base(P r) + D_k (Q w)(c_k) + U_k f_k  one block per (leaf, 32-row strip)
+// Both launches are tiles of 32 rows (one per lane) by 8 warps that split the columns, reading column-major
+// generators 32 consecutive floats per warp load (coalesced), 4 loads in flight per lane; the column chunks of
+// launch 1 give F's few rows enough blocks to fill the device. No atomics: results are identical run to run.
+// CPU reference: core::flatMatvec (and the nested sweeps it equals); tests/gpu/hss_flat_gpu_test.cpp.
+// Device memory: the flat arena (D_k, U_k) + F + p, q + chunks · fRows floats of partials.
+#pragma once
+#include <cuda_runtime.h>
+
+#include <cstddef>
+#include <string>
+
+#include "core/hss_flat.h"
+#include "gpu/device_buffer.h"
+
+namespace fplay::gpu {
+
+struct HssFlatGpuOptions {
+  int chunks = 0;  ///< column chunks of launch 1; 0 = enough blocks for ~4 per SM (from the device's SM count)
+  std::string describe() const { return "chunks " + (chunks ? std::to_string(chunks) : std::string("auto")); }
+};
+
+class HssFlatGpu {
+ public:
+  /// Uploads Hf once. Throws InvalidInput (bad options, inconsistent Hf) or std::runtime_error (CUDA failure).
+  explicit HssFlatGpu(const core::HssFlat& Hf, const HssFlatGpuOptions& options = HssFlatGpuOptions());
+  ~HssFlatGpu();
+  HssFlatGpu(const HssFlatGpu&) = delete;
+  HssFlatGpu& operator=(const HssFlatGpu&) = delete;
+
+  int nRows() const { return nRows_; }
+  int nCols() const { return nCols_; }
+  int chunks() const { return chunks_; }
+  std::size_t deviceBytes() const;
+  std::string describe() const;
+
+  /// d_out = d_base + P·H·Q·d_w (device pointers; d_base may be null = 0; d_out must not alias d_w or d_base).
+  /// Enqueued on stream(); returns before completion.
+  void apply(const float* d_w, float* d_out, const float* d_base = nullptr);
+  /// Same from host arrays (copies, runs, synchronizes). Tests and tools.
+  void applyHost(const float* w, float* out, const float* base = nullptr);
+  cudaStream_t stream() const { return stream_; }
+  void synchronize() const;
+
+ private:
+  int nRows_ = 0, nCols_ = 0, fRows_ = 0, chunks_ = 1, chunkCols_ = 0, nItems_ = 0, maxLeafShared_ = 1;
+  cudaStream_t stream_ = nullptr;
+  DeviceBuffer<float> d_arena_, d_F_, d_fPart_;
+  DeviceBuffer<int> d_p_, d_q_;
+  DeviceBuffer<int4> d_leaves_;  ///< (row0, nRows, col0, nCols) per leaf
+  DeviceBuffer<int4> d_leafData_;  ///< (ku, fOffset, D offset, U offset) per leaf (offsets < 2^31 floats)
+  DeviceBuffer<int2> d_items_;   ///< (leaf, strip) of launch 2
+};
+
+}  // namespace fplay::gpu
