@@ -1,6 +1,9 @@
 // hss_flat_gpu.cu — the two launches of the flat HSS product (gpu/hss_flat_gpu.h; CPU reference core::flatMatvec).
 #include "gpu/hss_flat_gpu.h"
 
+#include <cuda_bf16.h>
+#include <cuda_fp16.h>
+
 #include <algorithm>
 #include <vector>
 
@@ -13,22 +16,28 @@ namespace {
 
 constexpr int kStrip = 32, kWarps = 8, kThreads = kStrip * kWarps;
 
+/// A stored generator value as float (fp32, fp16 or bf16 storage; fp32 accumulation everywhere).
+__device__ __forceinline__ float loadF(const float* p) { return __ldg(p); }
+__device__ __forceinline__ float loadF(const __half* p) { return __half2float(__ldg(p)); }
+__device__ __forceinline__ float loadF(const __nv_bfloat16* p) { return __bfloat162float(__ldg(p)); }
+
 /// This warp's share of Σ_{c in [c0, c1)} M(r, c) x(c), columns c0 + warp, c0 + warp + 8, ...; x(c) = xs[c - xOff].
-__device__ __forceinline__ float stripDot(const float* __restrict__ M, long long ld, int r, int c0, int c1,
+template <class S>
+__device__ __forceinline__ float stripDot(const S* __restrict__ M, long long ld, int r, int c0, int c1,
                                           const float* x, int xOff, int warp) {
   float a0 = 0.0f, a1 = 0.0f, a2 = 0.0f, a3 = 0.0f;
   int c = c0 + warp;
   for (; c + 3 * kWarps < c1; c += 4 * kWarps) {
-    const float m0 = __ldg(M + r + static_cast<long long>(c) * ld);
-    const float m1 = __ldg(M + r + static_cast<long long>(c + kWarps) * ld);
-    const float m2 = __ldg(M + r + static_cast<long long>(c + 2 * kWarps) * ld);
-    const float m3 = __ldg(M + r + static_cast<long long>(c + 3 * kWarps) * ld);
+    const float m0 = loadF(M + r + static_cast<long long>(c) * ld);
+    const float m1 = loadF(M + r + static_cast<long long>(c + kWarps) * ld);
+    const float m2 = loadF(M + r + static_cast<long long>(c + 2 * kWarps) * ld);
+    const float m3 = loadF(M + r + static_cast<long long>(c + 3 * kWarps) * ld);
     a0 = fmaf(m0, x[c - xOff], a0);
     a1 = fmaf(m1, x[c + kWarps - xOff], a1);
     a2 = fmaf(m2, x[c + 2 * kWarps - xOff], a2);
     a3 = fmaf(m3, x[c + 3 * kWarps - xOff], a3);
   }
-  for (; c < c1; c += kWarps) a0 = fmaf(__ldg(M + r + static_cast<long long>(c) * ld), x[c - xOff], a0);
+  for (; c < c1; c += kWarps) a0 = fmaf(loadF(M + r + static_cast<long long>(c) * ld), x[c - xOff], a0);
   return (a0 + a1) + (a2 + a3);
 }
 
@@ -46,7 +55,8 @@ __device__ __forceinline__ float warpsReduce(float acc, float (*part)[kStrip]) {
 
 /// Launch 1: block (strip, chunk) writes f_part[chunk][32·strip + lane] = F(r, chunk) · (Q w)(chunk).
 /// Dynamic shared: chunkCols floats of (Q w).
-__global__ void couplingKernel(const float* __restrict__ F, int fRows, int nCols, int chunkCols,
+template <class S>
+__global__ void couplingKernel(const S* __restrict__ F, int fRows, int nCols, int chunkCols,
                                const float* __restrict__ w, const int* __restrict__ q, float* __restrict__ fPart) {
   extern __shared__ float xs[];
   __shared__ float part[kWarps][kStrip];
@@ -62,8 +72,9 @@ __global__ void couplingKernel(const float* __restrict__ F, int fRows, int nCols
 
 /// Launch 2: block (leaf, strip): out(P r) = base(P r) + D_k (Q w)(c_k) + U_k f_k for the strip's rows.
 /// Dynamic shared: nCols_k + ku_k floats ((Q w)(c_k), then f_k summed over the chunks).
+template <class S>
 __global__ void leafKernel(const int2* __restrict__ items, const int4* __restrict__ leaves,
-                           const int4* __restrict__ leafData, const float* __restrict__ arena,
+                           const int4* __restrict__ leafData, const S* __restrict__ arena,
                            const float* __restrict__ fPart, int fRows, int chunks, const float* __restrict__ w,
                            const int* __restrict__ q, const int* __restrict__ p, const float* __restrict__ base,
                            float* __restrict__ out) {
@@ -100,6 +111,39 @@ DeviceBuffer<T> upload(const std::vector<T>& v) {
   return uploadBuffer(v.data(), v.size());
 }
 
+/// n floats converted to the storage type S (round to nearest), uploaded as raw bytes.
+template <class S>
+DeviceBuffer<unsigned char> uploadAs(const float* v, std::size_t n) {
+  std::vector<S> h(n);
+  for (std::size_t i = 0; i < n; ++i) h[i] = static_cast<S>(v[i]);
+  return uploadBuffer(reinterpret_cast<const unsigned char*>(h.data()), n * sizeof(S));
+}
+
+DeviceBuffer<unsigned char> uploadPrecision(const float* v, std::size_t n, HssFlatGpuOptions::Precision prec) {
+  switch (prec) {
+    case HssFlatGpuOptions::Precision::Fp16: return uploadAs<__half>(v, n);
+    case HssFlatGpuOptions::Precision::Bf16: return uploadAs<__nv_bfloat16>(v, n);
+    case HssFlatGpuOptions::Precision::Fp32: break;
+  }
+  return uploadBuffer(reinterpret_cast<const unsigned char*>(v), n * sizeof(float));
+}
+
+template <class S>
+void launchFlat(const HssFlatGpuLaunch& l, cudaStream_t stream) {
+  if (l.fRows > 0 && l.nCols > 0) {
+    const dim3 grid((l.fRows + kStrip - 1) / kStrip, l.chunks);
+    couplingKernel<S><<<grid, kThreads, l.chunkCols * sizeof(float), stream>>>(
+        static_cast<const S*>(l.F), l.fRows, l.nCols, l.chunkCols, l.w, l.q, l.fPart);
+    FPLAY_CUDA_CHECK_LAUNCH();
+  }
+  if (l.nItems > 0) {
+    leafKernel<S><<<l.nItems, kThreads, l.leafShared * sizeof(float), stream>>>(
+        l.items, l.leaves, l.leafData, static_cast<const S*>(l.arena), l.fPart, l.fRows, l.fRows > 0 ? l.chunks : 0,
+        l.w, l.q, l.p, l.base, l.out);
+    FPLAY_CUDA_CHECK_LAUNCH();
+  }
+}
+
 }  // namespace
 
 HssFlatGpu::HssFlatGpu(const core::HssFlat& Hf, const HssFlatGpuOptions& options)
@@ -131,8 +175,9 @@ HssFlatGpu::HssFlatGpu(const core::HssFlat& Hf, const HssFlatGpuOptions& options
     maxLeafShared_ = std::max(maxLeafShared_, L.nCols + L.ku);
   }
   nItems_ = static_cast<int>(items.size());
-  d_arena_ = upload(Hf.arena);
-  d_F_ = uploadBuffer(Hf.F.data(), static_cast<std::size_t>(Hf.F.size()));
+  precision_ = options.precision;
+  d_arena_ = uploadPrecision(Hf.arena.data(), Hf.arena.size(), precision_);
+  d_F_ = uploadPrecision(Hf.F.data(), static_cast<std::size_t>(Hf.F.size()), precision_);
   d_fPart_ = DeviceBuffer<float>(static_cast<std::size_t>(std::max(fRows_, 1)) * chunks_);
   d_p_ = upload(Hf.p);
   d_q_ = upload(Hf.q);
@@ -152,22 +197,33 @@ std::size_t HssFlatGpu::deviceBytes() const {
 }
 
 std::string HssFlatGpu::describe() const {
-  return "flat HSS, " + std::to_string(fRows_) + " coupling rows, " + std::to_string(chunks_) + " column chunks of " +
+  return "flat HSS (" + std::string(HssFlatGpuOptions::precisionName(precision_)) + "), " + std::to_string(fRows_) + " coupling rows, " + std::to_string(chunks_) + " column chunks of " +
          std::to_string(chunkCols_) + ", " + std::to_string(nItems_) + " leaf strips";
 }
 
 void HssFlatGpu::apply(const float* d_w, float* d_out, const float* d_base) {
-  if (fRows_ > 0 && nCols_ > 0) {
-    const dim3 grid((fRows_ + kStrip - 1) / kStrip, chunks_);
-    couplingKernel<<<grid, kThreads, chunkCols_ * sizeof(float), stream_>>>(d_F_.data(), fRows_, nCols_, chunkCols_,
-                                                                           d_w, d_q_.data(), d_fPart_.data());
-    FPLAY_CUDA_CHECK_LAUNCH();
-  }
-  if (nItems_ > 0) {
-    leafKernel<<<nItems_, kThreads, maxLeafShared_ * sizeof(float), stream_>>>(
-        d_items_.data(), d_leaves_.data(), d_leafData_.data(), d_arena_.data(), d_fPart_.data(), fRows_,
-        fRows_ > 0 ? chunks_ : 0, d_w, d_q_.data(), d_p_.data(), d_base, d_out);
-    FPLAY_CUDA_CHECK_LAUNCH();
+  HssFlatGpuLaunch l;
+  l.F = d_F_.data();
+  l.arena = d_arena_.data();
+  l.fRows = fRows_;
+  l.nCols = nCols_;
+  l.chunks = chunks_;
+  l.chunkCols = chunkCols_;
+  l.nItems = nItems_;
+  l.leafShared = maxLeafShared_;
+  l.items = d_items_.data();
+  l.leaves = d_leaves_.data();
+  l.leafData = d_leafData_.data();
+  l.fPart = d_fPart_.data();
+  l.w = d_w;
+  l.q = d_q_.data();
+  l.p = d_p_.data();
+  l.base = d_base;
+  l.out = d_out;
+  switch (precision_) {
+    case HssFlatGpuOptions::Precision::Fp32: launchFlat<float>(l, stream_); break;
+    case HssFlatGpuOptions::Precision::Fp16: launchFlat<__half>(l, stream_); break;
+    case HssFlatGpuOptions::Precision::Bf16: launchFlat<__nv_bfloat16>(l, stream_); break;
   }
 }
 

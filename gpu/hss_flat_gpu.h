@@ -21,8 +21,32 @@
 namespace fplay::gpu {
 
 struct HssFlatGpuOptions {
+  /// Storage of D_k, U_k and F on the device (converted at upload, round to nearest); products accumulate in fp32.
+  enum class Precision { Fp32, Fp16, Bf16 };
   int chunks = 0;  ///< column chunks of launch 1; 0 = enough blocks for ~4 per SM (from the device's SM count)
-  std::string describe() const { return "chunks " + (chunks ? std::to_string(chunks) : std::string("auto")); }
+  Precision precision = Precision::Fp32;
+  static const char* precisionName(Precision p) {
+    return p == Precision::Fp16 ? "fp16" : (p == Precision::Bf16 ? "bf16" : "fp32");
+  }
+  std::string describe() const {
+    return "chunks " + (chunks ? std::to_string(chunks) : std::string("auto")) + ", " + precisionName(precision);
+  }
+};
+
+/// The arguments of the two launches (internal to hss_flat_gpu.cu; here so the header names its members once).
+struct HssFlatGpuLaunch {
+  const void* F = nullptr;
+  const void* arena = nullptr;
+  int fRows = 0, nCols = 0, chunks = 1, chunkCols = 0, nItems = 0, leafShared = 1;
+  const int2* items = nullptr;
+  const int4* leaves = nullptr;
+  const int4* leafData = nullptr;
+  float* fPart = nullptr;
+  const float* w = nullptr;
+  const int* q = nullptr;
+  const int* p = nullptr;
+  const float* base = nullptr;
+  float* out = nullptr;
 };
 
 class HssFlatGpu {
@@ -50,7 +74,9 @@ class HssFlatGpu {
  private:
   int nRows_ = 0, nCols_ = 0, fRows_ = 0, chunks_ = 1, chunkCols_ = 0, nItems_ = 0, maxLeafShared_ = 1;
   cudaStream_t stream_ = nullptr;
-  DeviceBuffer<float> d_arena_, d_F_, d_fPart_;
+  HssFlatGpuOptions::Precision precision_ = HssFlatGpuOptions::Precision::Fp32;
+  DeviceBuffer<unsigned char> d_arena_, d_F_;  ///< D_k, U_k and F in the storage precision
+  DeviceBuffer<float> d_fPart_;
   DeviceBuffer<int> d_p_, d_q_;
   DeviceBuffer<int4> d_leaves_;  ///< (row0, nRows, col0, nCols) per leaf
   DeviceBuffer<int4> d_leafData_;  ///< (ku, fOffset, D offset, U offset) per leaf (offsets < 2^31 floats)

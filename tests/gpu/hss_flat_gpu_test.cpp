@@ -80,3 +80,28 @@ TEST_CASE("hss_flat_gpu: bad options are refused", "[gpu]") {
   opt.chunks = -2;
   REQUIRE_THROWS_WITH(gpu::HssFlatGpu(Hf, opt), Catch::Contains("chunks") && Catch::Contains("-2"));
 }
+
+TEST_CASE("hss_flat_gpu: fp16 and bf16 storage stay within their rounding of the fp32 product", "[gpu]") {
+  using P = gpu::HssFlatGpuOptions::Precision;
+  const auto prec = GENERATE(P::Fp16, P::Bf16);
+  // half a unit in the last place, relative: fp16 2^-11, bf16 2^-8 (the product's error stays below it)
+  const double bound = prec == P::Fp16 ? std::ldexp(1.0, -11) : std::ldexp(1.0, -8);
+  CAPTURE(gpu::HssFlatGpuOptions::precisionName(prec));
+  const Eigen::MatrixXf B = test::localizedTargets(900, 60, 8) + 0.01f * test::randomMatrix(2700, 60, 9);
+  const core::HssMatrix H = core::buildHss(B);
+  auto Hf = std::make_shared<core::HssFlat>(core::flattenHss(H));
+  const auto cpu = core::makeHssFlatOperator(Hf);
+  gpu::HssFlatGpuOptions opt;
+  opt.precision = prec;
+  gpu::HssFlatGpu dev(*Hf, opt);
+  for (int trial = 0; trial < 3; ++trial) {
+    const std::vector<float> w = randomVector(60, 300 + trial);
+    std::vector<float> ref(2700), out(2700, kNaN);
+    cpu->apply(w.data(), ref.data());
+    dev.applyHost(w.data(), out.data());
+    const double e = relErr(out, ref);
+    CAPTURE(trial, e);
+    REQUIRE(e < bound);
+    REQUIRE(e > 0.0);  // the storage really is reduced (an fp32 upload would give ~1e-7)
+  }
+}
