@@ -102,6 +102,6 @@ TEST_CASE("hss_flat_gpu: fp16 and bf16 storage stay within their rounding of the
     const double e = relErr(out, ref);
     CAPTURE(trial, e);
     REQUIRE(e < bound);
-    REQUIRE(e > 0.0);  // the storage really is reduced (an fp32 upload would give ~1e-7)
+    REQUIRE(e > 1e-6);  // the storage really is reduced (an fp32 upload gives ~1e-7)
   }
 }
