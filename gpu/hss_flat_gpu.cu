@@ -106,6 +106,95 @@ __global__ void leafKernel(const int2* __restrict__ items, const int4* __restric
   }
 }
 
+
+// [SECTION] batched product (crowds): k weight vectors at once, as register-tiled GEMMs
+//   Xq(j, c)  = W(q[j], c)                                   gather, T x k row-major
+//   FX        = F · Xq                                       fRows x k row-major
+//   Out(P r, c) = Base(P r, c) + [D_k | U_k] · [Xq(c_k, :); FX(f_k, :)]   per leaf, column-major 3V x k output
+// Tiles of 64 rows x 64 vectors, inner steps of 16; 256 threads, 4 x 4 outputs each (fp32 accumulation).
+constexpr int kBM = 64, kBN = 64, kBK = 16, kGemmThreads = 256;
+
+__global__ void gatherRowsKernel(const float* __restrict__ W, int T, int k, const int* __restrict__ q,
+                                 float* __restrict__ Xq) {
+  const long long i = blockIdx.x * static_cast<long long>(blockDim.x) + threadIdx.x;
+  if (i >= static_cast<long long>(T) * k) return;
+  const int j = static_cast<int>(i / k), c = static_cast<int>(i % k);
+  Xq[i] = W[q[j] + static_cast<long long>(c) * T];
+}
+
+/// One 64 x 64 tile of C = A1 · B1 + A2 · B2 (A column-major m x n1 / m x n2 with leading dimension m; B row-major
+/// n x k with leading dimension k), rows row0.., vectors c0..; the result goes to `store(r, c, value)`.
+template <class S, class Store>
+__device__ __forceinline__ void gemmTile(const S* __restrict__ A1, int n1, const float* __restrict__ B1,
+                                         const S* __restrict__ A2, int n2, const float* __restrict__ B2, int m,
+                                         int k, int row0, int c0, Store store) {
+  __shared__ float As[kBK][kBM];
+  __shared__ float Bs[kBK][kBN];
+  const int tid = threadIdx.x, tx = tid % 16, ty = tid / 16;
+  float acc[4][4] = {};
+  const int n = n1 + n2;
+  for (int k0 = 0; k0 < n; k0 += kBK) {
+    for (int e = tid; e < kBK * kBM; e += kGemmThreads) {  // A tile: 16 columns of 64 consecutive rows
+      const int kk = e / kBM, i = e % kBM, j = k0 + kk, r = row0 + i;
+      float v = 0.0f;
+      if (r < m && j < n) v = j < n1 ? loadF(A1 + r + static_cast<long long>(j) * m)
+                                     : loadF(A2 + r + static_cast<long long>(j - n1) * m);
+      As[kk][i] = v;
+    }
+    for (int e = tid; e < kBK * kBN; e += kGemmThreads) {  // B tile: 16 rows of 64 consecutive vectors
+      const int kk = e / kBN, c = e % kBN, j = k0 + kk, cc = c0 + c;
+      float v = 0.0f;
+      if (cc < k && j < n) v = j < n1 ? B1[static_cast<long long>(j) * k + cc] : B2[static_cast<long long>(j - n1) * k + cc];
+      Bs[kk][c] = v;
+    }
+    __syncthreads();
+#pragma unroll
+    for (int kk = 0; kk < kBK; ++kk) {
+      float a[4], b[4];
+#pragma unroll
+      for (int u = 0; u < 4; ++u) {
+        a[u] = As[kk][ty * 4 + u];
+        b[u] = Bs[kk][tx * 4 + u];
+      }
+#pragma unroll
+      for (int u = 0; u < 4; ++u)
+#pragma unroll
+        for (int v = 0; v < 4; ++v) acc[u][v] = fmaf(a[u], b[v], acc[u][v]);
+    }
+    __syncthreads();
+  }
+#pragma unroll
+  for (int u = 0; u < 4; ++u)
+#pragma unroll
+    for (int v = 0; v < 4; ++v) {
+      const int r = row0 + ty * 4 + u, c = c0 + tx * 4 + v;
+      if (r < m && c < k) store(r, c, acc[u][v]);
+    }
+}
+
+/// FX = F · Xq: blockIdx.x = 64-row tile of F, blockIdx.y = 64-vector tile.
+template <class S>
+__global__ void couplingBatchKernel(const S* __restrict__ F, int fRows, int T, const float* __restrict__ Xq, int k,
+                                    float* __restrict__ FX) {
+  gemmTile<S>(F, T, Xq, F, 0, Xq, fRows, k, blockIdx.x * kBM, blockIdx.y * kBN,
+              [&](int r, int c, float v) { FX[static_cast<long long>(r) * k + c] = v; });
+}
+
+/// Leaves: blockIdx.x = (leaf, 64-row tile) item, blockIdx.y = 64-vector tile.
+template <class S>
+__global__ void leafBatchKernel(const int2* __restrict__ items, const int4* __restrict__ leaves,
+                                const int4* __restrict__ leafData, const S* __restrict__ arena,
+                                const float* __restrict__ Xq, const float* __restrict__ FX, int k, int nRows,
+                                const int* __restrict__ p, const float* __restrict__ base, float* __restrict__ out) {
+  const int2 it = items[blockIdx.x];
+  const int4 L = leaves[it.x], Ld = leafData[it.x];  // (row0, nRows, col0, nCols), (ku, fOffset, D, U)
+  gemmTile<S>(arena + Ld.z, L.w, Xq + static_cast<long long>(L.z) * k, arena + Ld.w, Ld.x,
+              FX + static_cast<long long>(Ld.y) * k, L.y, k, it.y * kBM, blockIdx.y * kBN, [&](int r, int c, float v) {
+                const long long o = 3LL * p[L.x / 3 + r / 3] + r % 3 + static_cast<long long>(c) * nRows;
+                out[o] = base ? base[o] + v : v;
+              });
+}
+
 template <class T>
 DeviceBuffer<T> upload(const std::vector<T>& v) {
   return uploadBuffer(v.data(), v.size());
@@ -166,13 +255,14 @@ HssFlatGpu::HssFlatGpu(const core::HssFlat& Hf, const HssFlatGpuOptions& options
   chunks_ = nCols_ ? (nCols_ + chunkCols_ - 1) / chunkCols_ : 1;
 
   std::vector<int4> leaves, leafData;
-  std::vector<int2> items;
+  std::vector<int2> items, batchItems;
   for (int i = 0; i < static_cast<int>(Hf.leaves.size()); ++i) {
     const core::HssFlatLeaf& L = Hf.leaves[i];
     leaves.push_back(make_int4(L.row0, L.nRows, L.col0, L.nCols));
     leafData.push_back(make_int4(L.ku, L.fOffset, static_cast<int>(L.D), static_cast<int>(L.U)));
     for (int s = 0; s * kStrip < L.nRows; ++s) items.push_back(make_int2(i, s));
     maxLeafShared_ = std::max(maxLeafShared_, L.nCols + L.ku);
+    for (int s = 0; s * kBM < L.nRows; ++s) batchItems.push_back(make_int2(i, s));
   }
   nItems_ = static_cast<int>(items.size());
   precision_ = options.precision;
@@ -184,6 +274,8 @@ HssFlatGpu::HssFlatGpu(const core::HssFlat& Hf, const HssFlatGpuOptions& options
   d_leaves_ = upload(leaves);
   d_leafData_ = upload(leafData);
   d_items_ = upload(items);
+  nBatchItems_ = static_cast<int>(batchItems.size());
+  d_batchItems_ = upload(batchItems);
   FPLAY_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
 }
 
@@ -193,7 +285,7 @@ HssFlatGpu::~HssFlatGpu() {
 
 std::size_t HssFlatGpu::deviceBytes() const {
   return d_arena_.bytes() + d_F_.bytes() + d_fPart_.bytes() + d_p_.bytes() + d_q_.bytes() + d_leaves_.bytes() +
-         d_leafData_.bytes() + d_items_.bytes();
+         d_leafData_.bytes() + d_items_.bytes() + d_batchItems_.bytes() + d_Xq_.bytes() + d_FX_.bytes();
 }
 
 std::string HssFlatGpu::describe() const {
@@ -201,7 +293,7 @@ std::string HssFlatGpu::describe() const {
          std::to_string(chunkCols_) + ", " + std::to_string(nItems_) + " leaf strips";
 }
 
-void HssFlatGpu::apply(const float* d_w, float* d_out, const float* d_base) {
+HssFlatGpuLaunch HssFlatGpu::launchArgs(const float* d_w, float* d_out, const float* d_base) {
   HssFlatGpuLaunch l;
   l.F = d_F_.data();
   l.arena = d_arena_.data();
@@ -220,10 +312,57 @@ void HssFlatGpu::apply(const float* d_w, float* d_out, const float* d_base) {
   l.p = d_p_.data();
   l.base = d_base;
   l.out = d_out;
+  return l;
+}
+
+void HssFlatGpu::apply(const float* d_w, float* d_out, const float* d_base) {
+  const HssFlatGpuLaunch l = launchArgs(d_w, d_out, d_base);
   switch (precision_) {
     case HssFlatGpuOptions::Precision::Fp32: launchFlat<float>(l, stream_); break;
     case HssFlatGpuOptions::Precision::Fp16: launchFlat<__half>(l, stream_); break;
     case HssFlatGpuOptions::Precision::Bf16: launchFlat<__nv_bfloat16>(l, stream_); break;
+  }
+}
+
+template <class S>
+void launchFlatBatch(const HssFlatGpuLaunch& l, const HssFlatGpuBatch& b, cudaStream_t stream) {
+  const long long n = static_cast<long long>(l.nCols) * b.k;
+  if (n > 0) {
+    gatherRowsKernel<<<static_cast<unsigned>((n + 255) / 256), 256, 0, stream>>>(l.w, l.nCols, b.k, l.q, b.Xq);
+    FPLAY_CUDA_CHECK_LAUNCH();
+  }
+  const unsigned vecTiles = static_cast<unsigned>((b.k + kBN - 1) / kBN);
+  if (l.fRows > 0 && l.nCols > 0) {
+    couplingBatchKernel<S><<<dim3((l.fRows + kBM - 1) / kBM, vecTiles), kGemmThreads, 0, stream>>>(
+        static_cast<const S*>(l.F), l.fRows, l.nCols, b.Xq, b.k, b.FX);
+    FPLAY_CUDA_CHECK_LAUNCH();
+  }
+  if (b.nItems > 0) {
+    leafBatchKernel<S><<<dim3(b.nItems, vecTiles), kGemmThreads, 0, stream>>>(
+        b.items, l.leaves, l.leafData, static_cast<const S*>(l.arena), b.Xq, b.FX, b.k, b.nRows, l.p, l.base, l.out);
+    FPLAY_CUDA_CHECK_LAUNCH();
+  }
+}
+
+void HssFlatGpu::applyBatch(const float* d_W, int k, float* d_out, const float* d_base) {
+  if (k < 0) throw InvalidInput("HssFlatGpu::applyBatch: k: expected >= 0, got " + std::to_string(k));
+  if (k == 0) return;
+  const std::size_t xq = static_cast<std::size_t>(std::max(nCols_, 1)) * k, fx = static_cast<std::size_t>(std::max(fRows_, 1)) * k;
+  if (d_Xq_.size() < xq) d_Xq_ = DeviceBuffer<float>(xq);
+  if (d_FX_.size() < fx) d_FX_ = DeviceBuffer<float>(fx);
+  HssFlatGpuLaunch l = launchArgs(d_W, d_out, d_base);
+  l.leaves = d_leaves_.data();
+  HssFlatGpuBatch b;
+  b.k = k;
+  b.nRows = nRows_;
+  b.Xq = d_Xq_.data();
+  b.FX = d_FX_.data();
+  b.items = d_batchItems_.data();
+  b.nItems = nBatchItems_;
+  switch (precision_) {
+    case HssFlatGpuOptions::Precision::Fp32: launchFlatBatch<float>(l, b, stream_); break;
+    case HssFlatGpuOptions::Precision::Fp16: launchFlatBatch<__half>(l, b, stream_); break;
+    case HssFlatGpuOptions::Precision::Bf16: launchFlatBatch<__nv_bfloat16>(l, b, stream_); break;
   }
 }
 

@@ -49,6 +49,14 @@ struct HssFlatGpuLaunch {
   float* out = nullptr;
 };
 
+/// The extra arguments of the batched launches.
+struct HssFlatGpuBatch {
+  int k = 0, nRows = 0, nItems = 0;
+  float* Xq = nullptr;  ///< T x k row-major: W gathered through q
+  float* FX = nullptr;  ///< fRows x k row-major
+  const int2* items = nullptr;
+};
+
 class HssFlatGpu {
  public:
   /// Uploads Hf once. Throws InvalidInput (bad options, inconsistent Hf) or std::runtime_error (CUDA failure).
@@ -66,6 +74,10 @@ class HssFlatGpu {
   /// d_out = d_base + P·H·Q·d_w (device pointers; d_base may be null = 0; d_out must not alias d_w or d_base).
   /// Enqueued on stream(); returns before completion.
   void apply(const float* d_w, float* d_out, const float* d_base = nullptr);
+  /// Crowds: d_out (3V x k, column-major) = d_base + P·H·Q·d_W for k weight vectors d_W (T x k, column-major) at
+  /// once, as two register-tiled GEMMs (F·Xq, then [D_k | U_k]·[Xq; FX] per leaf) after a gather of W through q.
+  /// d_base: 3V x k or null. Scratch (T·k + fRows·k floats) grows on first use of a larger k. On stream().
+  void applyBatch(const float* d_W, int k, float* d_out, const float* d_base = nullptr);
   /// Same from host arrays (copies, runs, synchronizes). Tests and tools.
   void applyHost(const float* w, float* out, const float* base = nullptr);
   cudaStream_t stream() const { return stream_; }
@@ -81,6 +93,10 @@ class HssFlatGpu {
   DeviceBuffer<int4> d_leaves_;  ///< (row0, nRows, col0, nCols) per leaf
   DeviceBuffer<int4> d_leafData_;  ///< (ku, fOffset, D offset, U offset) per leaf (offsets < 2^31 floats)
   DeviceBuffer<int2> d_items_;   ///< (leaf, strip) of launch 2
+  DeviceBuffer<int2> d_batchItems_;  ///< (leaf, 64-row tile) of the batched leaf GEMM
+  int nBatchItems_ = 0;
+  DeviceBuffer<float> d_Xq_, d_FX_;  ///< batched scratch
+  HssFlatGpuLaunch launchArgs(const float* d_w, float* d_out, const float* d_base);
 };
 
 }  // namespace fplay::gpu

@@ -10,6 +10,8 @@
 #include "core/hss_build.h"
 #include "core/hss_flat.h"
 #include "core/hss_operator.h"
+#include "gpu/cuda_check.h"
+#include "gpu/device_buffer.h"
 #include "gpu/hss_flat_gpu.h"
 #include "hss_test_matrices.h"
 
@@ -103,5 +105,37 @@ TEST_CASE("hss_flat_gpu: fp16 and bf16 storage stay within their rounding of the
     CAPTURE(trial, e);
     REQUIRE(e < bound);
     REQUIRE(e > 1e-6);  // the storage really is reduced (an fp32 upload gives ~1e-7)
+  }
+}
+
+TEST_CASE("hss_flat_gpu: the batched (crowd) product matches k single CPU products", "[gpu]") {
+  const auto shape = GENERATE(std::make_tuple(1, 1, 0), std::make_tuple(301, 45, -1), std::make_tuple(700, 20, 7),
+                              std::make_tuple(2000, 157, -1));
+  const int k = GENERATE(1, 3, 64, 130);  // below, at and across the 64-vector tile
+  const int V = std::get<0>(shape), T = std::get<1>(shape), L = std::get<2>(shape);
+  CAPTURE(V, T, L, k);
+  const Eigen::MatrixXf B = test::localizedTargets(V, T, 13) + 0.01f * test::randomMatrix(3 * V, T, 14);
+  core::HssOptions o;
+  o.levels = L;
+  const core::HssMatrix H = core::buildHss(B, o);
+  auto Hf = std::make_shared<core::HssFlat>(core::flattenHss(H));
+  const auto cpu = core::makeHssFlatOperator(Hf);
+  gpu::HssFlatGpu dev(*Hf);
+  const Eigen::MatrixXf W = test::randomMatrix(T, k, 17), Base = test::randomMatrix(3 * V, k, 18);
+  Eigen::MatrixXf ref(3 * V, k);
+  for (int c = 0; c < k; ++c) cpu->apply(W.col(c).data(), ref.col(c).data());
+  REQUIRE(ref.norm() > 0);
+  for (bool withBase : {false, true}) {
+    CAPTURE(withBase);
+    gpu::DeviceBuffer<float> d_W = gpu::uploadBuffer(W.data(), W.size());
+    gpu::DeviceBuffer<float> d_base = gpu::uploadBuffer(Base.data(), Base.size());
+    const std::vector<float> nan(static_cast<std::size_t>(3 * V) * k, kNaN);
+    gpu::DeviceBuffer<float> d_out = gpu::uploadBuffer(nan.data(), nan.size());
+    dev.applyBatch(d_W.data(), k, d_out.data(), withBase ? d_base.data() : nullptr);
+    dev.synchronize();
+    Eigen::MatrixXf out(3 * V, k);
+    FPLAY_CUDA_CHECK(cudaMemcpy(out.data(), d_out.data(), d_out.bytes(), cudaMemcpyDeviceToHost));
+    const Eigen::MatrixXf want = withBase ? Eigen::MatrixXf(ref + Base) : ref;
+    REQUIRE(test::relErr(out, want) < 1e-5);
   }
 }
