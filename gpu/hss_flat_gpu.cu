@@ -190,8 +190,8 @@ __global__ void leafBatchKernel(const int2* __restrict__ items, const int4* __re
   const int4 L = leaves[it.x], Ld = leafData[it.x];  // (row0, nRows, col0, nCols), (ku, fOffset, D, U)
   gemmTile<S>(arena + Ld.z, L.w, Xq + static_cast<long long>(L.z) * k, arena + Ld.w, Ld.x,
               FX + static_cast<long long>(Ld.y) * k, L.y, k, it.y * kBM, blockIdx.y * kBN, [&](int r, int c, float v) {
-                const long long o = 3LL * p[L.x / 3 + r / 3] + r % 3 + static_cast<long long>(c) * nRows;
-                out[o] = base ? base[o] + v : v;
+                const long long row = 3LL * p[L.x / 3 + r / 3] + r % 3;  // base is one column, added to each
+                out[row + static_cast<long long>(c) * nRows] = base ? base[row] + v : v;
               });
 }
 

@@ -76,7 +76,7 @@ class HssFlatGpu {
   void apply(const float* d_w, float* d_out, const float* d_base = nullptr);
   /// Crowds: d_out (3V x k, column-major) = d_base + P·H·Q·d_W for k weight vectors d_W (T x k, column-major) at
   /// once, as two register-tiled GEMMs (F·Xq, then [D_k | U_k]·[Xq; FX] per leaf) after a gather of W through q.
-  /// d_base: 3V x k or null. Scratch (T·k + fRows·k floats) grows on first use of a larger k. On stream().
+  /// d_base: one 3V column added to every output column (the neutral), or null. Scratch (T·k + fRows·k floats) grows on first use of a larger k. On stream().
   void applyBatch(const float* d_W, int k, float* d_out, const float* d_base = nullptr);
   /// Same from host arrays (copies, runs, synchronizes). Tests and tools.
   void applyHost(const float* w, float* out, const float* base = nullptr);

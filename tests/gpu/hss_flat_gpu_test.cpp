@@ -121,7 +121,8 @@ TEST_CASE("hss_flat_gpu: the batched (crowd) product matches k single CPU produc
   auto Hf = std::make_shared<core::HssFlat>(core::flattenHss(H));
   const auto cpu = core::makeHssFlatOperator(Hf);
   gpu::HssFlatGpu dev(*Hf);
-  const Eigen::MatrixXf W = test::randomMatrix(T, k, 17), Base = test::randomMatrix(3 * V, k, 18);
+  const Eigen::MatrixXf W = test::randomMatrix(T, k, 17);
+  const Eigen::VectorXf Base = test::randomMatrix(3 * V, 1, 18);  // one neutral for every column
   Eigen::MatrixXf ref(3 * V, k);
   for (int c = 0; c < k; ++c) cpu->apply(W.col(c).data(), ref.col(c).data());
   REQUIRE(ref.norm() > 0);
@@ -135,7 +136,7 @@ TEST_CASE("hss_flat_gpu: the batched (crowd) product matches k single CPU produc
     dev.synchronize();
     Eigen::MatrixXf out(3 * V, k);
     FPLAY_CUDA_CHECK(cudaMemcpy(out.data(), d_out.data(), d_out.bytes(), cudaMemcpyDeviceToHost));
-    const Eigen::MatrixXf want = withBase ? Eigen::MatrixXf(ref + Base) : ref;
+    const Eigen::MatrixXf want = withBase ? Eigen::MatrixXf(ref.colwise() + Base) : ref;
     REQUIRE(test::relErr(out, want) < 1e-5);
   }
 }
