@@ -7,3 +7,5 @@ target_link_libraries(fplay_core
   PRIVATE fplay_warnings nlohmann_json::nlohmann_json PkgConfig::XXHASH PkgConfig::TINYGLTF PkgConfig::TINYOBJ
           ${METIS_LIBRARY} ${FPLAY_NLOPT})
 set_target_properties(fplay_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/version.cpp PROPERTIES
+  COMPILE_DEFINITIONS "FPLAY_VERSION=\"${PROJECT_VERSION}\"")
