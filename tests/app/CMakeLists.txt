@@ -9,12 +9,19 @@ file(GLOB _app_shared_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shared_
 file(GLOB _app_gpu_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu_*_test.cpp)
 list(REMOVE_ITEM _app_srcs ${_app_shared_srcs} ${_app_gpu_srcs} "")
 
+# fplay_review_driver: a scripted review session in its own process (review_session_test kills it with SIGKILL).
+add_executable(fplay_review_driver review_driver.cpp)
+target_include_directories(fplay_review_driver PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests)
+target_link_libraries(fplay_review_driver PRIVATE fplay_app fplay_warnings)
+
 function(fplay_app_tests exe main)
   fplay_test_executable(${exe} app ${main} SOURCES ${ARGN} LIBS fplay_app)
   target_compile_definitions(${exe} PRIVATE
     FPLAY_FACEPLAY_EXE="$<TARGET_FILE:faceplay>"
+    FPLAY_FACEPACK_EXE="$<TARGET_FILE:facepack>"
+    FPLAY_REVIEW_DRIVER_EXE="$<TARGET_FILE:fplay_review_driver>"
     FPLAY_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
-  add_dependencies(${exe} faceplay)
+  add_dependencies(${exe} faceplay facepack fplay_review_driver)
 endfunction()
 
 if(_app_srcs)
