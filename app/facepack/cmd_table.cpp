@@ -1,14 +1,14 @@
 // cmd_table.cpp — `facepack table rig.glb [--hss rig.hss ...] [--build-hss] [--json]`: this rig's version of the
 // paper's Tables 1 and 3 — storage MB and % of dense, relative error, max vertex error and CPU matvec time
-// (median) for every representation (core/operator_registry.h, core/report.h).
+// (median) for every representation (core/operator_registry.h, core/report.h); shown by table_format.h.
 #include <cstdio>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "app/facepack/command_registry.h"
 #include "app/facepack/progress_bar.h"
+#include "app/facepack/table_format.h"
 #include "core/hss_blob.h"
 #include "core/hss_build.h"
 #include "core/report.h"
@@ -46,39 +46,10 @@ void runTable(const TableCliOptions& o) {
   to.only = o.only;
   const std::vector<core::TableRow> rows = core::representationTable(rig, hss, to, bar.callback());
   bar.finish();
-  const double dense = static_cast<double>(rig.B.size()) * 4.0;
-  nlohmann::json j;
-  j["rig"] = rig.name;
-  j["synthetic"] = rig.synthetic;
-  j["rows"] = rig.B.rows();
-  j["cols"] = rig.B.cols();
-  j["dense_bytes"] = dense;
-  j["pca_tau"] = to.pcaTau;
-  nlohmann::json arr = nlohmann::json::array();
-  for (const auto& r : rows)
-    arr.push_back({{"name", r.name},
-                   {"storage_bytes", r.storageBytes},
-                   {"storage_mb", static_cast<double>(r.storageBytes) / 1e6},
-                   {"percent_of_dense", 100.0 * r.fractionOfDense},
-                   {"relative_error", r.error.relativeError},
-                   {"max_vertex_error", r.error.maxVertexError},
-                   {"p99_vertex_error", r.error.p99VertexError},
-                   {"all_on_max_vertex_error", r.error.allOnMaxVertexError},
-                   {"matvec_ms", r.matvecMs},
-                   {"build_seconds", r.buildSeconds}});
-  j["representations"] = arr;
-  if (o.json) {
-    std::printf("%s\n", j.dump(2).c_str());
-    return;
-  }
-  std::printf("rig %s%s: B %lld x %lld, dense %.2f MB; PCA tau = 1e-2, CPU matvec = median of %d runs\n",
-              rig.name.c_str(), rig.synthetic ? " (SYNTHETIC)" : "", static_cast<long long>(rig.B.rows()),
-              static_cast<long long>(rig.B.cols()), dense / 1e6, o.runs);
-  std::printf("%-13s %11s %9s %11s %13s %11s\n", "representation", "storage MB", "% dense", "rel. error",
-              "max vtx err", "matvec ms");
-  for (const auto& r : rows)
-    std::printf("%-13s %11.3f %8.2f%% %11.3e %13.3e %11.3f\n", r.name.c_str(), static_cast<double>(r.storageBytes) / 1e6,
-                100.0 * r.fractionOfDense, r.error.relativeError, r.error.maxVertexError, r.matvecMs);
+  if (o.json)
+    std::printf("%s\n", tableJson(rig, rows, to).dump(2).c_str());
+  else
+    std::fputs(tableText(rig, rows, to).c_str(), stdout);
 }
 
 const RegisterCommand kTable{
