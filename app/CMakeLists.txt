@@ -3,7 +3,8 @@
 file(GLOB FACEPACK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/facepack/*.cpp)
 add_executable(facepack ${FACEPACK_SOURCES})
 target_include_directories(facepack PRIVATE ${CMAKE_SOURCE_DIR} ${CLI11_INCLUDE_DIR})
-target_link_libraries(facepack PRIVATE fplay_core fplay_warnings nlohmann_json::nlohmann_json)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)  # libstb-dev: stb_image(_write) for chart.cpp's PNGs
+target_link_libraries(facepack PRIVATE fplay_core fplay_warnings nlohmann_json::nlohmann_json PkgConfig::STB)
 if(FPLAY_HAVE_CUDA)
   target_link_libraries(facepack PRIVATE fplay_gpu)
   target_compile_definitions(facepack PRIVATE FPLAY_HAVE_CUDA=1)

@@ -1,0 +1,31 @@
+// mesh_unit.cpp — the report unit of a rig (mesh_unit.h).
+#include "app/facepack/mesh_unit.h"
+
+#include "core/error.h"
+#include "core/text.h"
+
+namespace fplay::app {
+namespace {
+
+bool knownCentimetres(const std::string& name) {
+  if (name == "ICT-FaceKit" || name == "demo" || name == "demo-small") return true;
+  for (const char* base : {"synth-ICT-FaceKit-", "synth-demo-", "synth-demo-small-"})
+    if (name.rfind(base, 0) == 0) return true;
+  return false;
+}
+
+}  // namespace
+
+ReportUnit reportUnit(const std::string& rigName, const std::string& option) {
+  if (option.empty()) {
+    if (knownCentimetres(rigName)) return {"mm", 10.0, rigName + " is in cm"};
+    return {"mesh units", 1.0, "unit unknown (rig files record none; pass --mesh-unit)"};
+  }
+  if (option == "mm") return {"mm", 1.0, "--mesh-unit mm"};
+  if (option == "cm") return {"mm", 10.0, "--mesh-unit cm"};
+  if (option == "m") return {"mm", 1000.0, "--mesh-unit m"};
+  if (option == "none") return {"mesh units", 1.0, "--mesh-unit none"};
+  throw InvalidInput("--mesh-unit: expected one of mm, cm, m, none, got " + core::quoted(option));
+}
+
+}  // namespace fplay::app
