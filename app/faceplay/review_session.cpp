@@ -274,24 +274,30 @@ ReviewSession::ReviewSession(std::shared_ptr<const core::Rig> rig, const ReviewO
   plan_ = core::planReviewTrials(static_cast<int>(source_.stimuli.size()), h.trials, h.seed);
   done_.assign(plan_.size(), 0);
   if (prev) {
-    for (const core::ReviewRow& r : prev->rows) {
-      const std::string at = "--resume " + o.resume + ": trial " + std::to_string(r.trial) + ": ";
-      const core::ReviewTrialPlan& p = plan_[static_cast<std::size_t>(r.trial - 1)];
-      if (done_[r.trial - 1]) throw InvalidInput(at + "answered twice (edited file?)");
-      if (r.seed != h.seed) throw InvalidInput(at + "seed " + std::to_string(r.seed) + ", expected " + std::to_string(h.seed));
-      const std::string& id = source_.stimuli[static_cast<std::size_t>(p.stimulus)].id;
-      if (r.poseId != id || r.aFirst != p.aFirst)
-        throw InvalidInput(at + "pose " + core::quoted(r.poseId) + (r.aFirst ? " A first" : " B first") +
-                           " does not match the plan for seed " + std::to_string(h.seed) + " (" + core::quoted(id) +
-                           (p.aFirst ? " A first" : " B first") + ")");
-      done_[r.trial - 1] = 1;
-    }
+    markAnswered(prev->rows, o.resume, h.seed);
     writer_ = std::make_unique<core::ReviewResultsWriter>(core::ReviewResultsWriter::resume(o.resume));
   } else {
     writer_ = std::make_unique<core::ReviewResultsWriter>(core::ReviewResultsWriter::create(o.out, h));
   }
   reviewer_ = o.reviewer.empty() ? "anonymous" : oneLine(o.reviewer);
   prepare(0);
+}
+
+void ReviewSession::markAnswered(const std::vector<core::ReviewRow>& rows, const std::string& path,
+                                 std::uint64_t seed) {
+  for (const core::ReviewRow& r : rows) {
+    const std::string at = "--resume " + path + ": trial " + std::to_string(r.trial) + ": ";
+    const core::ReviewTrialPlan& p = plan_[static_cast<std::size_t>(r.trial - 1)];
+    if (done_[r.trial - 1]) throw InvalidInput(at + "answered twice (edited file?)");
+    if (r.seed != seed)
+      throw InvalidInput(at + "seed " + std::to_string(r.seed) + ", expected " + std::to_string(seed));
+    const std::string& id = source_.stimuli[static_cast<std::size_t>(p.stimulus)].id;
+    if (r.poseId != id || r.aFirst != p.aFirst)
+      throw InvalidInput(at + "pose " + core::quoted(r.poseId) + (r.aFirst ? " A first" : " B first") +
+                         " does not match the plan for seed " + std::to_string(seed) + " (" + core::quoted(id) +
+                         (p.aFirst ? " A first" : " B first") + ")");
+    done_[r.trial - 1] = 1;
+  }
 }
 
 void ReviewSession::prepare(int from) {

@@ -130,6 +130,9 @@ class ReviewSession {
 
  private:
   const ReviewOperand& operand(ReviewSide side) const;
+  /// Resume: marks the file's rows as done after checking each against the plan (InvalidInput naming the trial).
+  void markAnswered(const std::vector<core::ReviewRow>& rows, const std::string& path, std::uint64_t seed);
+  /// Makes the first unanswered trial at or after `trial` (wrapping around) current, or finishes.
   void prepare(int trial);
   double trialMaxError() const;
 

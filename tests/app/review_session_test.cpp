@@ -307,15 +307,15 @@ TEST_CASE("review_session: SIGKILL mid-session leaves a valid file with every an
   // (the driver keeps answering, every `delayMs`), kills it with SIGKILL and collects the lines it got out before.
   auto runAndKill = [&](const std::string& out, std::uint64_t seed, int trials, int killAfter, int delayMs,
                         int sleepMs, const char* how) {
+    const std::string seedText = std::to_string(seed), n = std::to_string(trials), delay = std::to_string(delayMs);
     int fds[2];
     REQUIRE(pipe(fds) == 0);
     const pid_t pid = fork();
     REQUIRE(pid >= 0);
-    if (pid == 0) {  // only exec here: the parent's OpenMP runtime must not be used after fork()
+    if (pid == 0) {  // async-signal-safe calls only, then exec: this process has OpenMP threads (fork copies one)
       dup2(fds[1], 1);
       close(fds[0]);
       close(fds[1]);
-      const std::string seedText = std::to_string(seed), n = std::to_string(trials), delay = std::to_string(delayMs);
       execl(FPLAY_REVIEW_DRIVER_EXE, FPLAY_REVIEW_DRIVER_EXE, f.glb.c_str(), "dense", f.coarse.c_str(), out.c_str(),
             seedText.c_str(), n.c_str(), delay.c_str(), how, static_cast<char*>(nullptr));
       _exit(127);
