@@ -32,7 +32,7 @@
 #include "core/frame_difference.h"
 #include "core/hss_blob.h"
 #include "core/hss_operator.h"
-#include "core/livelink_csv.h"
+#include "core/clip_binding.h"
 #include "core/report.h"
 #include "core/review_plan.h"
 #include "core/rig_io.h"
@@ -186,7 +186,7 @@ void runReport(const ReportOptions& o) {
   // table
   core::TableOptions to;
   to.runs = o.runs;
-  to.only = o.only;
+  for (const auto& name : o.only) to.only.push_back(core::parseRepresentation(name));
   to.error.clipFrames = o.clipFrames;
   to.error.randomPoses = o.randomPoses;
   const std::vector<core::TableRow> rows = core::representationTable(rig, {&blob.H}, to, bar.callback());

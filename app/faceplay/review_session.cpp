@@ -111,7 +111,7 @@ std::vector<ReviewStimulus> posesFromFile(const core::Rig& rig, const std::strin
 
 // [SECTION] operands
 
-const core::BlendshapeOperator& ReviewOperand::op() const { return set->get(representation); }
+const core::BlendshapeOperator& ReviewOperand::op() const { return set->get(core::parseRepresentation(representation)); }
 
 ReviewOperand resolveReviewOperand(std::shared_ptr<const core::Rig> rig, const std::string& spec,
                                    const core::Progress& progress) {
@@ -124,10 +124,10 @@ ReviewOperand resolveReviewOperand(std::shared_ptr<const core::Rig> rig, const s
   if (isFile || core::fileExtension(spec) == ".hss") {
     if (!isFile) throw FileError(spec + ": cannot open: no such .hss file");
     o.set->attachBlob(spec);
-    o.representation = o.set->hssMatrix("hss") ? "hss" : "hss-banded";
+    o.representation = o.set->hssMatrix(core::Representation::Hss) ? "hss" : "hss-banded";
     o.fingerprint = "xxh64:" + core::hex64(core::fileHash64(spec));
   } else {
-    o.set->get(spec, progress);
+    o.set->get(core::parseRepresentation(spec), progress);
     o.representation = spec;
     o.fingerprint = "rig:" + core::hex64(core::fingerprint(*rig).hash) + "/" + spec;
   }

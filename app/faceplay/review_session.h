@@ -27,7 +27,7 @@
 
 #include "app/faceplay/representation_set.h"
 #include "core/clip.h"
-#include "core/livelink_csv.h"
+#include "core/clip_binding.h"
 #include "core/progress.h"
 #include "core/review_plan.h"
 #include "core/review_results.h"

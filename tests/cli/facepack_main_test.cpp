@@ -12,8 +12,8 @@ TEST_CASE("facepack: an unknown subcommand is named, with the accepted ones", "[
   const std::string dir = test::tmpDir("cli_main_unknown");
   const test::FacepackResult r = test::facepack("frobnicate rig.glb", dir);
   REQUIRE(r.code == 109);  // CLI11's ExtrasError, like any unexpected argument
-  REQUIRE_THAT(r.err, Contains("unknown subcommand \"frobnicate\": expected one of compress, import, info, synth, "
-                               "table, verify"));
+  REQUIRE_THAT(r.err, Contains("unknown subcommand \"frobnicate\": expected one of compress, import, info, report, "
+                               "review-summary, synth, table, verify"));
   REQUIRE(r.out.empty());
 }
 
