@@ -16,7 +16,9 @@ void checkArguments(int k, int n, double p, const char* where) {
   if (n < 0) throw InvalidInput(std::string(where) + ": n: expected >= 0, got " + std::to_string(n));
   if (k < 0 || k > n)
     throw InvalidInput(std::string(where) + ": k: expected 0.." + std::to_string(n) + ", got " + std::to_string(k));
-  if (!(p > 0.0 && p < 1.0)) throw InvalidInput(std::string(where) + ": p: expected 0 < p < 1, got " + describe(p));
+  // isnan first: an ordered comparison with NaN raises FE_INVALID (the tests trap it)
+  if (std::isnan(p) || p <= 0.0 || p >= 1.0)
+    throw InvalidInput(std::string(where) + ": p: expected 0 < p < 1, got " + describe(p));
 }
 
 double logPmf(int k, int n, double p) {

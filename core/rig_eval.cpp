@@ -2,6 +2,8 @@
 // the positions-only reference and the per-vertex distances of the heatmap.
 #include "core/rig_eval.h"
 
+#include <cmath>
+
 #include "core/error.h"
 #include "core/jaw.h"
 #include "core/rig_rules.h"
@@ -71,8 +73,8 @@ float vertexDistances(const Positions& o, const Positions& r, Eigen::VectorXf& e
                        std::to_string(r.rows()) + " x 3");
   e = (o - r).rowwise().norm();  // sqrt((dx² + dy²) + dz²) per vertex
   float maxE = 0.0f;
-  for (Eigen::Index v = 0; v < e.size(); ++v)
-    if (e[v] > maxE) maxE = e[v];
+  for (Eigen::Index v = 0; v < e.size(); ++v)  // isnan first: an ordered comparison with NaN raises FE_INVALID
+    if (!std::isnan(e[v]) && e[v] > maxE) maxE = e[v];
   return maxE;
 }
 
