@@ -1,4 +1,5 @@
-// player_session.cpp — the player's model: rig switching, controls with symmetry, clips, keys, undo.
+// player_session.cpp — the player's model: rig switching, background builds, controls with symmetry, clips, keys,
+// undo, the startup pose.
 #include "app/faceplay/player_session.h"
 
 #include <cmath>
@@ -6,9 +7,11 @@
 
 #include "app/faceplay/clip_edit.h"
 #include "app/faceplay/pose_io.h"
+#include "core/clip_binding.h"
 #include "core/demo_rig.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/gltf_io.h"
 #include "core/livelink_csv.h"
 #include "core/rig_io.h"
 
@@ -43,6 +46,8 @@ std::vector<int> mirrorTable(const std::vector<std::string>& names) {
 }
 }  // namespace
 
+PlayerSession::~PlayerSession() { stopBuilds(); }
+
 void PlayerSession::openRig(const std::string& path, const std::string& hssPath, int demoResolution) {
   auto rig = std::make_shared<core::Rig>();
   if (path.empty()) {
@@ -68,14 +73,16 @@ void PlayerSession::openRig(core::Rig rig, const std::string& label) {
 
 void PlayerSession::installRig(std::shared_ptr<core::Rig> rig, std::unique_ptr<RepresentationSet> reps,
                                const std::string& path) {
+  dropBuild();  // it would be installed into the old set
   rig_ = std::move(rig);
   reps_ = std::move(reps);
   rigPath_ = path;
-  repName_ = "dense";
+  representation_ = core::Representation::Dense;
   x_ = Eigen::VectorXf::Zero(rig_->nControls());
   mirror_ = mirrorTable(rig_->rules.controls);
   clips_.clear();
-  for (const core::Clip& c : rig_->clips) clips_.push_back(toControlClip(c, core::bindClip(c, rig_->rules), rig_->rules));
+  for (const core::Clip& c : rig_->clips)
+    clips_.push_back(core::toControlClip(c, core::bindClip(c, rig_->rules), rig_->rules, kTimelineClip));
   undo_.clear();
   playback_ = Playback();
   active_ = -1;
@@ -86,9 +93,44 @@ void PlayerSession::attachBlob(const std::string& path) {
   reps_->attachBlob(path);
 }
 
-void PlayerSession::setRepresentation(const std::string& name) {
-  reps_->get(name);
-  repName_ = name;
+void PlayerSession::setRepresentation(core::Representation r) {
+  reps_->get(r);
+  representation_ = r;
+}
+
+// [SECTION] background builds
+
+void PlayerSession::dropBuild() {
+  if (!build_) return;
+  build_->cancel();
+  dropped_.push_back(std::move(build_));
+}
+
+void PlayerSession::startBuild(core::Representation r) {
+  RepresentationSet::defaultHssOptions(r);  // InvalidInput for a non-HSS representation
+  if (build_ && build_->representation() == r) return;
+  dropBuild();
+  build_ = std::make_unique<BackgroundHssBuild>(rig_, r);
+}
+
+std::optional<double> PlayerSession::pollBuild() {
+  for (auto it = dropped_.begin(); it != dropped_.end();)  // an ended thread joins at once
+    it = (*it)->done() ? dropped_.erase(it) : it + 1;
+  if (!build_ || !build_->done()) return std::nullopt;
+  const std::unique_ptr<BackgroundHssBuild> b = std::move(build_);
+  reps_->adopt(b->representation(), b->result());  // result() rethrows the build's error
+  setRepresentation(b->representation());
+  return b->seconds();
+}
+
+void PlayerSession::cancelBuild() { dropBuild(); }
+
+int PlayerSession::stopBuilds() {
+  dropBuild();
+  int running = 0;
+  for (const auto& b : dropped_) running += b->done() ? 0 : 1;
+  dropped_.clear();  // each destructor joins its thread
+  return running;
 }
 
 void PlayerSession::setControl(int c, float value) {
@@ -122,6 +164,35 @@ void PlayerSession::resetControls() {
   x_.setZero();
 }
 
+// [SECTION] startup and poses
+
+std::vector<std::string> PlayerSession::applyStartupPose(const std::string& posePath, const std::string& clipPath,
+                                                         std::optional<double> time) {
+  std::vector<std::string> warnings;
+  if (!posePath.empty()) {
+    for (const auto& u : loadPose(posePath))
+      warnings.push_back(posePath + ": control \"" + u + "\" is not in the rig; ignored");
+    return warnings;
+  }
+  if (!clipPath.empty()) {
+    const auto unmapped = importClip(clipPath);
+    if (!unmapped.empty()) {
+      std::string w = clipPath + ": " + std::to_string(unmapped.size()) + " channel(s) drive no control:";
+      for (const auto& u : unmapped) w += " " + u;
+      warnings.push_back(w);
+    }
+  }
+  if (const core::Clip* c = clip()) seek(time ? *time : 0.5 * (c->startTime() + c->endTime()));
+  return warnings;
+}
+
+void startSession(PlayerSession& session, const AppOptions& o, std::ostream& err) {
+  session.openRig(o.rigPath, o.hssPath, o.demoResolution);
+  session.setRepresentation(core::parseRepresentation(o.representation));
+  for (const auto& w : session.applyStartupPose(o.posePath, o.clipPath, o.time))
+    err << "faceplay: warning: " << w << "\n";
+}
+
 void PlayerSession::savePose(const std::string& path) const { app::savePose(path, *rig_, x_); }
 
 std::vector<std::string> PlayerSession::loadPose(const std::string& path) {
@@ -140,14 +211,14 @@ std::vector<std::string> PlayerSession::importClip(const std::string& path) {
     if (c.name.empty()) c.name = fs::path(path).stem().string();
     const core::ClipBinding b = core::bindClip(c, rig_->rules);
     unmapped = b.unmapped;
-    imported.push_back(toControlClip(c, b, rig_->rules));
+    imported.push_back(core::toControlClip(c, b, rig_->rules, kTimelineClip));
   } else if (ext == ".glb" || ext == ".gltf") {
-    const core::Rig other = core::loadRig(path);
-    if (other.clips.empty()) throw FileError(path + ": expected at least one animation, got none");
-    for (const core::Clip& c : other.clips) {
+    const std::vector<core::Clip> clips = core::loadGltfClips(path);  // the clips alone: B is not read
+    if (clips.empty()) throw FileError(path + ": expected at least one animation, got none");
+    for (const core::Clip& c : clips) {
       const core::ClipBinding b = core::bindClip(c, rig_->rules);
       for (const auto& u : b.unmapped) unmapped.push_back(c.name + ": " + u);
-      imported.push_back(toControlClip(c, b, rig_->rules));
+      imported.push_back(core::toControlClip(c, b, rig_->rules, kTimelineClip));
     }
   } else {
     throw FileError(path + ": clip import: expected a .csv (Live Link Face) or .glb/.gltf file, got \"" + ext + "\"");

@@ -1,5 +1,6 @@
-// rig_eval_test.cpp — vertex normals on meshes with hand-computed normals, and evaluateFrame against a direct dense
-// computation o = LBS_jaw(n + B f(x)) written out independently here (rig_eval.h).
+// rig_eval_test.cpp — evaluateFrame against a direct dense computation o = LBS_jaw(n + B f(x)) written out
+// independently here, the positions-only reference and the heatmap distances (rig_eval.h). The normals themselves
+// are tested in mesh_topology_test.cpp.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <Eigen/Geometry>
@@ -8,53 +9,13 @@
 
 #include "core/dense_operator.h"
 #include "core/error.h"
+#include "core/jaw.h"
 #include "core/rig_eval.h"
 #include "core/rig_rules.h"
 
 using namespace fplay;
 using core::Positions;
 using core::Triangles;
-
-TEST_CASE("rig_eval: area-weighted normals of a corner tetrahedron", "[core]") {
-  // O, X, Y, Z with outward (counter-clockwise seen from outside) faces.
-  Positions P(4, 3);
-  P << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
-  Triangles T(4, 3);
-  T << 0, 2, 1,   // -z, area 1/2
-      0, 1, 3,    // -y, area 1/2
-      0, 3, 2,    // -x, area 1/2
-      1, 2, 3;    // (1,1,1)/√3, area √3/2
-  Positions N;
-  core::vertexNormals(P, T, N);
-  REQUIRE(N.rows() == 4);
-  const float s = 1.0f / std::sqrt(3.0f);
-  CHECK((N.row(0) - Eigen::RowVector3f(-s, -s, -s)).norm() < 1e-6f);
-  // X: ½(-z) + ½(-y) + (√3/2)(1,1,1)/√3 = (½, 0, 0). Unweighted unit normals would give a different direction.
-  CHECK((N.row(1) - Eigen::RowVector3f(1, 0, 0)).norm() < 1e-6f);
-  CHECK((N.row(2) - Eigen::RowVector3f(0, 1, 0)).norm() < 1e-6f);
-  CHECK((N.row(3) - Eigen::RowVector3f(0, 0, 1)).norm() < 1e-6f);
-}
-
-TEST_CASE("rig_eval: flat quad normals, zero-area fans and isolated vertices get +z", "[core]") {
-  Positions P(6, 3);
-  P << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0,  // quad in z = 0
-      5, 5, 5,                               // isolated
-      2, 0, 0;                               // only in a degenerate triangle
-  Triangles T(3, 3);
-  T << 0, 1, 2, 0, 2, 3, 1, 5, 1;
-  Positions N;
-  core::vertexNormals(P, T, N);
-  for (int v = 0; v < 4; ++v) CHECK((N.row(v) - Eigen::RowVector3f(0, 0, 1)).norm() < 1e-6f);
-  CHECK(N.row(4) == Eigen::RowVector3f(0, 0, 1));
-  CHECK(N.row(5) == Eigen::RowVector3f(0, 0, 1));
-  Positions Pflip = P;
-  Pflip.col(0) *= -1;  // mirroring x reverses the winding seen from +z: the normal is -z
-  core::vertexNormals(Pflip, T, N);
-  CHECK((N.row(0) - Eigen::RowVector3f(0, 0, -1)).norm() < 1e-6f);
-  Triangles bad(1, 3);
-  bad << 0, 1, 6;
-  REQUIRE_THROWS_WITH(core::vertexNormals(P, bad, N), Catch::Contains("triangle 0") && Catch::Contains("got (0, 1, 6)"));
-}
 
 namespace {
 core::Rig smallRig(int V, std::mt19937& rng) {
@@ -131,9 +92,10 @@ TEST_CASE("rig_eval: evaluateFrame matches a direct dense computation including 
       const float s = rig.jaw.skinWeights[v];
       expect.row(v) = ((1 - s) * p + s * q).transpose();
     }
-    Positions P, N, Nexpect;
-    core::EvalTimings tm;
-    core::evaluateFrame(rig, *M, x, P, N, &tm);
+    const core::Frame frame = core::evaluateFrame(rig, *M, x);
+    const Positions &P = frame.positions, &N = frame.normals;
+    const core::EvalTimings& tm = frame.timings;
+    Positions Nexpect;
     REQUIRE(P.rows() == V);
     REQUIRE(expect.norm() > 0);
     CHECK((P - expect).norm() / expect.norm() < 1e-5f);
@@ -145,24 +107,83 @@ TEST_CASE("rig_eval: evaluateFrame matches a direct dense computation including 
     CHECK(tm.normals >= 0);
   }
   // x = 0: the neutral.
-  Positions P, N;
-  core::evaluateFrame(rig, *M, Eigen::VectorXf::Zero(rig.nControls()), P, N);
-  CHECK(P == rig.n);
+  CHECK(core::evaluateFrame(rig, *M, Eigen::VectorXf::Zero(rig.nControls())).positions == rig.n);
+}
+
+TEST_CASE("rig_eval: the Frame holds f(x); a reused Frame and evaluatePositions give the same o", "[core]") {
+  std::mt19937 rng(55);
+  const core::Rig rig = smallRig(40, rng);
+  const auto M = core::makeDenseOperator(rig.B);
+  const auto coarse = core::makeDenseOperator(0.5f * rig.B);  // a "reference" that differs from M
+  std::uniform_real_distribution<float> U01(0.0f, 1.0f);
+  core::Frame reused;
+  for (int trial = 0; trial < 3; ++trial) {
+    Eigen::VectorXf x(rig.nControls());
+    for (int c = 0; c < x.size(); ++c) x[c] = U01(rng);
+    CAPTURE(trial);
+    core::evaluateFrame(rig, *M, x, reused);
+    const core::Frame once = core::evaluateFrame(rig, *M, x);
+    REQUIRE(once.w == core::activate(rig.rules, x));
+    REQUIRE(reused.w == once.w);
+    REQUIRE(reused.positions == once.positions);
+    REQUIRE(reused.normals == once.normals);
+    REQUIRE(once.normals.rows() == rig.nVertices());
+    // positions only, from the frame's w: the same o without normals; another operator gives its own o
+    Positions o;
+    core::EvalTimings t;
+    t.weights = t.normals = -1.0;
+    core::evaluatePositions(rig, *M, x, once.w, o, &t);
+    REQUIRE(o == once.positions);
+    CHECK(t.weights == 0.0);
+    CHECK(t.normals == 0.0);
+    CHECK(t.matvec >= 0.0);
+    Positions oRef;
+    core::evaluatePositions(rig, *coarse, x, once.w, oRef);
+    Eigen::VectorXf d(3 * rig.nVertices());
+    coarse->apply(once.w.data(), d.data());
+    Positions expect = rig.n + Eigen::Map<const Positions>(d.data(), rig.nVertices(), 3);  // n + B' w, then the jaw
+    core::applyJawLbs(rig.jaw, x, expect);
+    REQUIRE(oRef == expect);
+    REQUIRE(oRef != o);
+  }
+  Positions o;
+  REQUIRE_THROWS_WITH(core::evaluatePositions(rig, *M, Eigen::VectorXf::Zero(rig.nControls()), Eigen::VectorXf::Zero(3), o),
+                      Catch::Contains("evaluatePositions: w: expected 7 target weights, got 3"));
+  REQUIRE_THROWS_WITH(core::evaluatePositions(rig, *M, Eigen::VectorXf::Zero(1), Eigen::VectorXf::Zero(7), o),
+                      Catch::Contains("evaluatePositions: x: expected 6 control values, got 1"));
+}
+
+TEST_CASE("rig_eval: vertexDistances is the per-vertex distance and its maximum", "[core]") {
+  Positions o(3, 3), r(3, 3);
+  o << 0, 0, 0, 1, 2, 2, 5, 5, 5;
+  r << 0, 0, 0, 0, 0, 0, 5, 5, 1;
+  Eigen::VectorXf e;
+  REQUIRE(core::vertexDistances(o, r, e) == 4.0f);
+  REQUIRE(e.size() == 3);
+  CHECK(e[0] == 0.0f);
+  CHECK(e[1] == 3.0f);  // ‖(1, 2, 2)‖
+  CHECK(e[2] == 4.0f);
+  REQUIRE(core::vertexDistances(Positions(0, 3), Positions(0, 3), e) == 0.0f);
+  REQUIRE(e.size() == 0);
+  o(0, 0) = std::nanf("");
+  REQUIRE(core::vertexDistances(o, r, e) == 4.0f);  // a NaN distance never wins
+  REQUIRE(std::isnan(e[0]));
+  REQUIRE_THROWS_WITH(core::vertexDistances(o, Positions(2, 3), e), Catch::Contains("expected 3 x 3 positions, got 2 x 3"));
 }
 
 TEST_CASE("rig_eval: evaluateFrame rejects a mismatched operator or control vector", "[core]") {
   std::mt19937 rng(7);
   const core::Rig rig = smallRig(20, rng);
-  Positions P, N;
+  core::Frame frame;
   const auto wrong = core::makeDenseOperator(Eigen::MatrixXf::Zero(30, rig.nTargets()));
-  REQUIRE_THROWS_WITH(core::evaluateFrame(rig, *wrong, Eigen::VectorXf::Zero(rig.nControls()), P, N),
+  REQUIRE_THROWS_WITH(core::evaluateFrame(rig, *wrong, Eigen::VectorXf::Zero(rig.nControls()), frame),
                       Catch::Contains("operator 'dense'") && Catch::Contains("expected 60 x 7") && Catch::Contains("got 30 x 7"));
   const auto M = core::makeDenseOperator(rig.B);
-  REQUIRE_THROWS_WITH(core::evaluateFrame(rig, *M, Eigen::VectorXf::Zero(2), P, N),
+  REQUIRE_THROWS_WITH(core::evaluateFrame(rig, *M, Eigen::VectorXf::Zero(2), frame),
                       Catch::Contains("x: expected 6 control values, got 2"));
   Eigen::VectorXf x = Eigen::VectorXf::Zero(rig.nControls());
   x[4] = std::nanf("");
-  REQUIRE_THROWS_WITH(core::evaluateFrame(rig, *M, x, P, N), Catch::Contains("smile_L"));
+  REQUIRE_THROWS_WITH(core::evaluateFrame(rig, *M, x, frame), Catch::Contains("smile_L"));
 }
 
 TEST_CASE("rig_eval: the dense operator is B w, batched and row-gathered consistently", "[core]") {
