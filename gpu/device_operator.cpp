@@ -6,6 +6,7 @@
 #include "gpu/cuda_check.h"
 #include "gpu/dense_gpu.h"
 #include "gpu/device_buffer.h"
+#include "gpu/hss_flat_gpu.h"
 #include "gpu/hss_gpu.h"
 
 namespace fplay::gpu {
@@ -28,6 +29,14 @@ std::unique_ptr<DeviceOperator> makeDeviceOperator(const Eigen::MatrixXf& B, con
                                                    const HssGpuOptions& options) {
   if (H) return std::make_unique<HssGpu>(*H, options);
   return std::make_unique<DenseGpu>(B.data(), static_cast<int>(B.rows()), static_cast<int>(B.cols()));
+}
+
+std::unique_ptr<DeviceOperator> makeDeviceOperator(const core::HssFlat& Hf) {
+  return makeDeviceOperator(Hf, HssFlatGpuOptions());
+}
+
+std::unique_ptr<DeviceOperator> makeDeviceOperator(const core::HssFlat& Hf, const HssFlatGpuOptions& options) {
+  return std::make_unique<HssFlatGpu>(Hf, options);
 }
 
 }  // namespace fplay::gpu

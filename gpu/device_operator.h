@@ -1,5 +1,6 @@
 // device_operator.h — o = base + M w on a CUDA device: the device twin of core::BlendshapeOperator (core/
-// blendshape_operator.h), implemented by HssGpu (M = P·H·Q, gpu/hss_gpu.h) and DenseGpu (M = B, gpu/dense_gpu.h).
+// blendshape_operator.h), implemented by HssGpu (M = P·H·Q from the nested HssMatrix, gpu/hss_gpu.h), HssFlatGpu
+// (the same product from the flat form core::HssFlat, gpu/hss_flat_gpu.h) and DenseGpu (M = B, gpu/dense_gpu.h).
 // The player's CUDA evaluator holds one DeviceOperator and never asks which (makeDeviceOperator picks it).
 //
 // Conventions: M is nRows() x nCols() (3V x T); w, out and base are device arrays of float (T, 3V, 3V), base may be
@@ -10,6 +11,7 @@
 //   applyBatch(const float* d_W, int k, float* d_Out, const float* d_base)
 // with W nCols x k and Out nRows x k column-major (BlendshapeOperator::applyBatch's layout, base added to every
 // column), defaulting to k apply() calls on column offsets; HssGpu would override it with k-wide g / f buffers.
+// HssFlatGpu::applyBatch already has that signature and convention (its extra, outside the interface for now).
 #pragma once
 #include <cuda_runtime.h>
 
@@ -22,7 +24,8 @@
 
 namespace fplay::core {
 class HssMatrix;
-}
+struct HssFlat;
+}  // namespace fplay::core
 
 namespace fplay::gpu {
 
@@ -55,5 +58,11 @@ class DeviceOperator {
 /// constructors throw (InvalidInput, std::runtime_error on CUDA failures).
 std::unique_ptr<DeviceOperator> makeDeviceOperator(const Eigen::MatrixXf& B, const core::HssMatrix* H,
                                                    const HssGpuOptions& options = HssGpuOptions());
+
+struct HssFlatGpuOptions;
+/// The flat form's device operator: HssFlatGpu(Hf, options) (default options: fp32 storage, automatic column
+/// chunks). Hf is read only here (uploaded once). Throws what HssFlatGpu's constructor throws.
+std::unique_ptr<DeviceOperator> makeDeviceOperator(const core::HssFlat& Hf);
+std::unique_ptr<DeviceOperator> makeDeviceOperator(const core::HssFlat& Hf, const HssFlatGpuOptions& options);
 
 }  // namespace fplay::gpu

@@ -1,8 +1,8 @@
 // frame_gpu.h — the stages of one frame after the matvec, on a CUDA device (mirrors core/rig_eval.cpp + core/jaw.cpp;
-// the matvec itself is gpu/hss_gpu.h). All arrays are float, V x 3 xyz interleaved (= core::Positions storage and
+// the matvec: gpu/device_operator.h). All arrays are float, V x 3 xyz interleaved (= core::Positions storage and
 // the layout of render::VertexBuffers' position / normal VBOs):
 //
-//   p   = n + d                                  the matvec writes it: HssGpu/DenseGpu::apply(w, p, neutral())
+//   p   = n + d                                  the matvec writes it: DeviceOperator::apply(w, p, neutral())
 //   o_v = p_v + s_v (L p_v + t − p_v)            jaw LBS (jawLbs), [L | t] = core::jawTransform(core::jawParameters(
 //                                                jaw, x)) computed on the host and passed as kernel arguments;
 //                                                s = jaw skin weights. !jaw.present or T = identity: o = p (a copy)

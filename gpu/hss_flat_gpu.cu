@@ -9,37 +9,15 @@
 
 #include "core/error.h"
 #include "gpu/cuda_check.h"
+#include "gpu/row_dot.cuh"
 
 namespace fplay::gpu {
 
 namespace {
 
+/// Tiles of 32 rows (a lane each) by 8 warps; warp w sums the columns c0 + w, c0 + w + 8, ... of its lane's row
+/// (rowDot<4, 4>: 4 loads in flight, row_dot.cuh), warpsReduce adds the 8 partials.
 constexpr int kStrip = 32, kWarps = 8, kThreads = kStrip * kWarps;
-
-/// A stored generator value as float (fp32, fp16 or bf16 storage; fp32 accumulation everywhere).
-__device__ __forceinline__ float loadF(const float* p) { return __ldg(p); }
-__device__ __forceinline__ float loadF(const __half* p) { return __half2float(__ldg(p)); }
-__device__ __forceinline__ float loadF(const __nv_bfloat16* p) { return __bfloat162float(__ldg(p)); }
-
-/// This warp's share of Σ_{c in [c0, c1)} M(r, c) x(c), columns c0 + warp, c0 + warp + 8, ...; x(c) = xs[c - xOff].
-template <class S>
-__device__ __forceinline__ float stripDot(const S* __restrict__ M, long long ld, int r, int c0, int c1,
-                                          const float* x, int xOff, int warp) {
-  float a0 = 0.0f, a1 = 0.0f, a2 = 0.0f, a3 = 0.0f;
-  int c = c0 + warp;
-  for (; c + 3 * kWarps < c1; c += 4 * kWarps) {
-    const float m0 = loadF(M + r + static_cast<long long>(c) * ld);
-    const float m1 = loadF(M + r + static_cast<long long>(c + kWarps) * ld);
-    const float m2 = loadF(M + r + static_cast<long long>(c + 2 * kWarps) * ld);
-    const float m3 = loadF(M + r + static_cast<long long>(c + 3 * kWarps) * ld);
-    a0 = fmaf(m0, x[c - xOff], a0);
-    a1 = fmaf(m1, x[c + kWarps - xOff], a1);
-    a2 = fmaf(m2, x[c + 2 * kWarps - xOff], a2);
-    a3 = fmaf(m3, x[c + 3 * kWarps - xOff], a3);
-  }
-  for (; c < c1; c += kWarps) a0 = fmaf(loadF(M + r + static_cast<long long>(c) * ld), x[c - xOff], a0);
-  return (a0 + a1) + (a2 + a3);
-}
 
 /// Sum over the 8 warps of this lane's partial; valid in warp 0.
 __device__ __forceinline__ float warpsReduce(float acc, float (*part)[kStrip]) {
@@ -65,7 +43,7 @@ __global__ void couplingKernel(const S* __restrict__ F, int fRows, int nCols, in
   __syncthreads();
   const int lane = threadIdx.x & 31, warp = threadIdx.x >> 5;
   const int r = blockIdx.x * kStrip + lane;
-  const float acc = r < fRows ? stripDot(F, fRows, r, c0, c1, xs, c0, warp) : 0.0f;
+  const float acc = r < fRows ? rowDot<4, 4>(F, fRows, r, c0 + warp, c1, kWarps, xs, c0) : 0.0f;
   const float s = warpsReduce(acc, part);
   if (warp == 0 && r < fRows) fPart[static_cast<long long>(blockIdx.y) * fRows + r] = s;
 }
@@ -96,8 +74,8 @@ __global__ void leafKernel(const int2* __restrict__ items, const int4* __restric
   const int m = L.y, r = it.y * kStrip + lane;
   float acc = 0.0f;
   if (r < m) {
-    acc = stripDot(arena + Ld.z, m, r, 0, L.w, xk, 0, warp);
-    acc += stripDot(arena + Ld.w, m, r, 0, Ld.x, fk, 0, warp);
+    acc = rowDot<4, 4>(arena + Ld.z, m, r, warp, L.w, kWarps, xk, 0);
+    acc += rowDot<4, 4>(arena + Ld.w, m, r, warp, Ld.x, kWarps, fk, 0);
   }
   const float s = warpsReduce(acc, part);
   if (warp == 0 && r < m) {
@@ -105,7 +83,6 @@ __global__ void leafKernel(const int2* __restrict__ items, const int4* __restric
     out[o] = base ? base[o] + s : s;
   }
 }
-
 
 // [SECTION] batched product (crowds): k weight vectors at once, as register-tiled GEMMs
 //   Xq(j, c)  = W(q[j], c)                                   gather, T x k row-major
@@ -126,8 +103,8 @@ __global__ void gatherRowsKernel(const float* __restrict__ W, int T, int k, cons
 /// n x k with leading dimension k), rows row0.., vectors c0..; the result goes to `store(r, c, value)`.
 template <class S, class Store>
 __device__ __forceinline__ void gemmTile(const S* __restrict__ A1, int n1, const float* __restrict__ B1,
-                                         const S* __restrict__ A2, int n2, const float* __restrict__ B2, int m,
-                                         int k, int row0, int c0, Store store) {
+                                         const S* __restrict__ A2, int n2, const float* __restrict__ B2, int m, int k,
+                                         int row0, int c0, Store store) {
   __shared__ float As[kBK][kBM];
   __shared__ float Bs[kBK][kBN];
   const int tid = threadIdx.x, tx = tid % 16, ty = tid / 16;
@@ -137,14 +114,16 @@ __device__ __forceinline__ void gemmTile(const S* __restrict__ A1, int n1, const
     for (int e = tid; e < kBK * kBM; e += kGemmThreads) {  // A tile: 16 columns of 64 consecutive rows
       const int kk = e / kBM, i = e % kBM, j = k0 + kk, r = row0 + i;
       float v = 0.0f;
-      if (r < m && j < n) v = j < n1 ? loadF(A1 + r + static_cast<long long>(j) * m)
-                                     : loadF(A2 + r + static_cast<long long>(j - n1) * m);
+      if (r < m && j < n)
+        v = j < n1 ? loadValue(A1 + r + static_cast<long long>(j) * m)
+                   : loadValue(A2 + r + static_cast<long long>(j - n1) * m);
       As[kk][i] = v;
     }
     for (int e = tid; e < kBK * kBN; e += kGemmThreads) {  // B tile: 16 rows of 64 consecutive vectors
       const int kk = e / kBN, c = e % kBN, j = k0 + kk, cc = c0 + c;
       float v = 0.0f;
-      if (cc < k && j < n) v = j < n1 ? B1[static_cast<long long>(j) * k + cc] : B2[static_cast<long long>(j - n1) * k + cc];
+      if (cc < k && j < n)
+        v = j < n1 ? B1[static_cast<long long>(j) * k + cc] : B2[static_cast<long long>(j - n1) * k + cc];
       Bs[kk][c] = v;
     }
     __syncthreads();
@@ -210,9 +189,12 @@ DeviceBuffer<unsigned char> uploadAs(const float* v, std::size_t n) {
 
 DeviceBuffer<unsigned char> uploadPrecision(const float* v, std::size_t n, HssFlatGpuOptions::Precision prec) {
   switch (prec) {
-    case HssFlatGpuOptions::Precision::Fp16: return uploadAs<__half>(v, n);
-    case HssFlatGpuOptions::Precision::Bf16: return uploadAs<__nv_bfloat16>(v, n);
-    case HssFlatGpuOptions::Precision::Fp32: break;
+    case HssFlatGpuOptions::Precision::Fp16:
+      return uploadAs<__half>(v, n);
+    case HssFlatGpuOptions::Precision::Bf16:
+      return uploadAs<__nv_bfloat16>(v, n);
+    case HssFlatGpuOptions::Precision::Fp32:
+      break;
   }
   return uploadBuffer(reinterpret_cast<const unsigned char*>(v), n * sizeof(float));
 }
@@ -221,8 +203,8 @@ template <class S>
 void launchFlat(const HssFlatGpuLaunch& l, cudaStream_t stream) {
   if (l.fRows > 0 && l.nCols > 0) {
     const dim3 grid((l.fRows + kStrip - 1) / kStrip, l.chunks);
-    couplingKernel<S><<<grid, kThreads, l.chunkCols * sizeof(float), stream>>>(
-        static_cast<const S*>(l.F), l.fRows, l.nCols, l.chunkCols, l.w, l.q, l.fPart);
+    couplingKernel<S><<<grid, kThreads, l.chunkCols * sizeof(float), stream>>>(static_cast<const S*>(l.F), l.fRows,
+                                                                               l.nCols, l.chunkCols, l.w, l.q, l.fPart);
     FPLAY_CUDA_CHECK_LAUNCH();
   }
   if (l.nItems > 0) {
@@ -249,7 +231,8 @@ HssFlatGpu::HssFlatGpu(const core::HssFlat& Hf, const HssFlatGpuOptions& options
   FPLAY_CUDA_CHECK(cudaGetDevice(&device));
   FPLAY_CUDA_CHECK(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device));
   const int strips = std::max(1, (fRows_ + kStrip - 1) / kStrip);
-  chunks_ = options.chunks ? options.chunks : std::max(1, std::min(std::max(nCols_, 1) / 16, (4 * sms + strips - 1) / strips));
+  chunks_ = options.chunks ? options.chunks
+                           : std::max(1, std::min(std::max(nCols_, 1) / 16, (4 * sms + strips - 1) / strips));
   chunks_ = std::max(1, std::min(chunks_, std::max(nCols_, 1)));
   chunkCols_ = (nCols_ + chunks_ - 1) / std::max(chunks_, 1);
   chunks_ = nCols_ ? (nCols_ + chunkCols_ - 1) / chunkCols_ : 1;
@@ -289,8 +272,9 @@ std::size_t HssFlatGpu::deviceBytes() const {
 }
 
 std::string HssFlatGpu::describe() const {
-  return "flat HSS (" + std::string(HssFlatGpuOptions::precisionName(precision_)) + "), " + std::to_string(fRows_) + " coupling rows, " + std::to_string(chunks_) + " column chunks of " +
-         std::to_string(chunkCols_) + ", " + std::to_string(nItems_) + " leaf strips";
+  return "flat HSS (" + std::string(HssFlatGpuOptions::precisionName(precision_)) + "), " + std::to_string(fRows_) +
+         " coupling rows, " + std::to_string(chunks_) + " column chunks of " + std::to_string(chunkCols_) + ", " +
+         std::to_string(nItems_) + " leaf strips";
 }
 
 HssFlatGpuLaunch HssFlatGpu::launchArgs(const float* d_w, float* d_out, const float* d_base) {
@@ -318,9 +302,15 @@ HssFlatGpuLaunch HssFlatGpu::launchArgs(const float* d_w, float* d_out, const fl
 void HssFlatGpu::apply(const float* d_w, float* d_out, const float* d_base) {
   const HssFlatGpuLaunch l = launchArgs(d_w, d_out, d_base);
   switch (precision_) {
-    case HssFlatGpuOptions::Precision::Fp32: launchFlat<float>(l, stream_); break;
-    case HssFlatGpuOptions::Precision::Fp16: launchFlat<__half>(l, stream_); break;
-    case HssFlatGpuOptions::Precision::Bf16: launchFlat<__nv_bfloat16>(l, stream_); break;
+    case HssFlatGpuOptions::Precision::Fp32:
+      launchFlat<float>(l, stream_);
+      break;
+    case HssFlatGpuOptions::Precision::Fp16:
+      launchFlat<__half>(l, stream_);
+      break;
+    case HssFlatGpuOptions::Precision::Bf16:
+      launchFlat<__nv_bfloat16>(l, stream_);
+      break;
   }
 }
 
@@ -347,7 +337,8 @@ void launchFlatBatch(const HssFlatGpuLaunch& l, const HssFlatGpuBatch& b, cudaSt
 void HssFlatGpu::applyBatch(const float* d_W, int k, float* d_out, const float* d_base) {
   if (k < 0) throw InvalidInput("HssFlatGpu::applyBatch: k: expected >= 0, got " + std::to_string(k));
   if (k == 0) return;
-  const std::size_t xq = static_cast<std::size_t>(std::max(nCols_, 1)) * k, fx = static_cast<std::size_t>(std::max(fRows_, 1)) * k;
+  const std::size_t xq = static_cast<std::size_t>(std::max(nCols_, 1)) * k,
+                    fx = static_cast<std::size_t>(std::max(fRows_, 1)) * k;
   if (d_Xq_.size() < xq) d_Xq_ = DeviceBuffer<float>(xq);
   if (d_FX_.size() < fx) d_FX_ = DeviceBuffer<float>(fx);
   HssFlatGpuLaunch l = launchArgs(d_W, d_out, d_base);
@@ -360,22 +351,16 @@ void HssFlatGpu::applyBatch(const float* d_W, int k, float* d_out, const float* 
   b.items = d_batchItems_.data();
   b.nItems = nBatchItems_;
   switch (precision_) {
-    case HssFlatGpuOptions::Precision::Fp32: launchFlatBatch<float>(l, b, stream_); break;
-    case HssFlatGpuOptions::Precision::Fp16: launchFlatBatch<__half>(l, b, stream_); break;
-    case HssFlatGpuOptions::Precision::Bf16: launchFlatBatch<__nv_bfloat16>(l, b, stream_); break;
+    case HssFlatGpuOptions::Precision::Fp32:
+      launchFlatBatch<float>(l, b, stream_);
+      break;
+    case HssFlatGpuOptions::Precision::Fp16:
+      launchFlatBatch<__half>(l, b, stream_);
+      break;
+    case HssFlatGpuOptions::Precision::Bf16:
+      launchFlatBatch<__nv_bfloat16>(l, b, stream_);
+      break;
   }
 }
-
-void HssFlatGpu::applyHost(const float* w, float* out, const float* base) {
-  DeviceBuffer<float> d_w = uploadBuffer(w, static_cast<std::size_t>(nCols_));
-  DeviceBuffer<float> d_out(static_cast<std::size_t>(nRows_));
-  DeviceBuffer<float> d_base;
-  if (base) d_base = uploadBuffer(base, static_cast<std::size_t>(nRows_));
-  apply(d_w.data(), d_out.data(), base ? d_base.data() : nullptr);
-  FPLAY_CUDA_CHECK(cudaMemcpyAsync(out, d_out.data(), d_out.bytes(), cudaMemcpyDeviceToHost, stream_));
-  synchronize();
-}
-
-void HssFlatGpu::synchronize() const { FPLAY_CUDA_CHECK(cudaStreamSynchronize(stream_)); }
 
 }  // namespace fplay::gpu

@@ -1,5 +1,6 @@
-// hss_flat_gpu.h — o = base + P·H·Q·w on a CUDA device through the flat HSS form (core/hss_flat.h): two launches
-// instead of the nested form's 2L + 1 (gpu/hss_gpu.h), so the product is not bound by the launch chain.
+// hss_flat_gpu.h — o = base + P·H·Q·w on a CUDA device through the flat HSS form (core/hss_flat.h): HssFlatGpu, a
+// DeviceOperator (device_operator.h; built by makeDeviceOperator(Hf)) in two launches instead of the nested form's
+// 2L + 1 (gpu/hss_gpu.h), so the product is not bound by the launch chain. Its extra: applyBatch (crowds).
 //
 //   launch 1 (coupling):  f_part[c] = F(:, chunk c) · (Q w)(chunk c)     grid: (F row strips) x (column chunks)
 //   launch 2 (leaves):    f_k = Σ_c f_part[c](rows of leaf k)           (each block, into shared memory)
@@ -15,8 +16,10 @@
 #include <cstddef>
 #include <string>
 
+#include "core/enum_names.h"
 #include "core/hss_flat.h"
 #include "gpu/device_buffer.h"
+#include "gpu/device_operator.h"
 
 namespace fplay::gpu {
 
@@ -25,13 +28,19 @@ struct HssFlatGpuOptions {
   enum class Precision { Fp32, Fp16, Bf16 };
   int chunks = 0;  ///< column chunks of launch 1; 0 = enough blocks for ~4 per SM (from the device's SM count)
   Precision precision = Precision::Fp32;
-  static const char* precisionName(Precision p) {
-    return p == Precision::Fp16 ? "fp16" : (p == Precision::Bf16 ? "bf16" : "fp32");
-  }
-  std::string describe() const {
-    return "chunks " + (chunks ? std::to_string(chunks) : std::string("auto")) + ", " + precisionName(precision);
-  }
+  static const char* precisionName(Precision p);  ///< "fp32", "fp16", "bf16" (kFlatPrecisionNames)
+  std::string describe() const;                   ///< "chunks auto, fp32"
 };
+
+inline constexpr core::EnumName<HssFlatGpuOptions::Precision> kFlatPrecisionNames[] = {
+    {HssFlatGpuOptions::Precision::Fp32, "fp32"},
+    {HssFlatGpuOptions::Precision::Fp16, "fp16"},
+    {HssFlatGpuOptions::Precision::Bf16, "bf16"}};
+
+inline const char* HssFlatGpuOptions::precisionName(Precision p) { return core::enumName(kFlatPrecisionNames, p); }
+inline std::string HssFlatGpuOptions::describe() const {
+  return "chunks " + (chunks ? std::to_string(chunks) : std::string("auto")) + ", " + precisionName(precision);
+}
 
 /// The arguments of the two launches (internal to hss_flat_gpu.cu; here so the header names its members once).
 struct HssFlatGpuLaunch {
@@ -57,31 +66,30 @@ struct HssFlatGpuBatch {
   const int2* items = nullptr;
 };
 
-class HssFlatGpu {
+class HssFlatGpu final : public DeviceOperator {
  public:
   /// Uploads Hf once. Throws InvalidInput (bad options, inconsistent Hf) or std::runtime_error (CUDA failure).
   explicit HssFlatGpu(const core::HssFlat& Hf, const HssFlatGpuOptions& options = HssFlatGpuOptions());
-  ~HssFlatGpu();
+  ~HssFlatGpu() override;
   HssFlatGpu(const HssFlatGpu&) = delete;
   HssFlatGpu& operator=(const HssFlatGpu&) = delete;
 
-  int nRows() const { return nRows_; }
-  int nCols() const { return nCols_; }
+  int nRows() const override { return nRows_; }
+  int nCols() const override { return nCols_; }
   int chunks() const { return chunks_; }
-  std::size_t deviceBytes() const;
-  std::string describe() const;
+  std::size_t deviceBytes() const override;
+  /// "flat HSS (fp32), <fRows> coupling rows, <chunks> column chunks of <cols>, <n> leaf strips"
+  std::string describe() const override;
+  cudaStream_t stream() const override { return stream_; }
 
   /// d_out = d_base + P·H·Q·d_w (device pointers; d_base may be null = 0; d_out must not alias d_w or d_base).
   /// Enqueued on stream(); returns before completion.
-  void apply(const float* d_w, float* d_out, const float* d_base = nullptr);
+  void apply(const float* d_w, float* d_out, const float* d_base = nullptr) override;
   /// Crowds: d_out (3V x k, column-major) = d_base + P·H·Q·d_W for k weight vectors d_W (T x k, column-major) at
   /// once, as two register-tiled GEMMs (F·Xq, then [D_k | U_k]·[Xq; FX] per leaf) after a gather of W through q.
-  /// d_base: one 3V column added to every output column (the neutral), or null. Scratch (T·k + fRows·k floats) grows on first use of a larger k. On stream().
+  /// d_base: one 3V column added to every output column (the neutral), or null. Scratch (T·k + fRows·k floats)
+  /// grows on first use of a larger k. On stream().
   void applyBatch(const float* d_W, int k, float* d_out, const float* d_base = nullptr);
-  /// Same from host arrays (copies, runs, synchronizes). Tests and tools.
-  void applyHost(const float* w, float* out, const float* base = nullptr);
-  cudaStream_t stream() const { return stream_; }
-  void synchronize() const;
 
  private:
   int nRows_ = 0, nCols_ = 0, fRows_ = 0, chunks_ = 1, chunkCols_ = 0, nItems_ = 0, maxLeafShared_ = 1;
@@ -90,9 +98,9 @@ class HssFlatGpu {
   DeviceBuffer<unsigned char> d_arena_, d_F_;  ///< D_k, U_k and F in the storage precision
   DeviceBuffer<float> d_fPart_;
   DeviceBuffer<int> d_p_, d_q_;
-  DeviceBuffer<int4> d_leaves_;  ///< (row0, nRows, col0, nCols) per leaf
-  DeviceBuffer<int4> d_leafData_;  ///< (ku, fOffset, D offset, U offset) per leaf (offsets < 2^31 floats)
-  DeviceBuffer<int2> d_items_;   ///< (leaf, strip) of launch 2
+  DeviceBuffer<int4> d_leaves_;      ///< (row0, nRows, col0, nCols) per leaf
+  DeviceBuffer<int4> d_leafData_;    ///< (ku, fOffset, D offset, U offset) per leaf (offsets < 2^31 floats)
+  DeviceBuffer<int2> d_items_;       ///< (leaf, strip) of launch 2
   DeviceBuffer<int2> d_batchItems_;  ///< (leaf, 64-row tile) of the batched leaf GEMM
   int nBatchItems_ = 0;
   DeviceBuffer<float> d_Xq_, d_FX_;  ///< batched scratch

@@ -1,7 +1,8 @@
 // hss_flat_gpu_test.cpp — gpu::HssFlatGpu (gpu/hss_flat_gpu.h) against its CPU references: core::flatMatvec through
 // makeHssFlatOperator, and the nested sweeps (makeHssOperator) it equals. KL-reordered rigs (non-trivial P, Q),
 // dense and banded bases, default / deep / one-level / single-leaf trees, one vertex and odd sizes, column chunks
-// 1, 3 and auto, with and without a base; outputs poisoned with NaN before each run; fresh w for each check.
+// 1, 3 and auto, with and without a base; outputs poisoned with NaN before each run; fresh w for each check. Also
+// through the gpu::DeviceOperator interface, as makeDeviceOperator builds it from an HssFlat.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -12,6 +13,7 @@
 #include "core/hss_operator.h"
 #include "gpu/cuda_check.h"
 #include "gpu/device_buffer.h"
+#include "gpu/device_operator.h"
 #include "gpu/hss_flat_gpu.h"
 #include "hss_test_matrices.h"
 
@@ -139,4 +141,50 @@ TEST_CASE("hss_flat_gpu: the batched (crowd) product matches k single CPU produc
     const Eigen::MatrixXf want = withBase ? Eigen::MatrixXf(ref.colwise() + Base) : ref;
     REQUIRE(test::relErr(out, want) < 1e-5);
   }
+}
+
+TEST_CASE("hss_flat_gpu: makeDeviceOperator builds HssFlatGpu from an HssFlat; apply and applyHost through the interface",
+          "[gpu]") {
+  const auto shape = GENERATE(std::make_tuple(1, 1, 0), std::make_tuple(37, 5, -1), std::make_tuple(700, 20, 7));
+  const int V = std::get<0>(shape), T = std::get<1>(shape), L = std::get<2>(shape);
+  CAPTURE(V, T, L);
+  const Eigen::MatrixXf B = test::localizedTargets(V, T, 21) + 0.01f * test::randomMatrix(3 * V, T, 22);
+  core::HssOptions o;
+  o.levels = L;
+  o.reorder.method = core::ReorderMethod::KernighanLin;
+  auto Hf = std::make_shared<core::HssFlat>(core::flattenHss(core::buildHss(B, o)));
+  const auto cpu = core::makeHssFlatOperator(Hf);
+  const std::unique_ptr<gpu::DeviceOperator> made = gpu::makeDeviceOperator(*Hf);
+  REQUIRE(dynamic_cast<gpu::HssFlatGpu*>(made.get()) != nullptr);
+  gpu::DeviceOperator& op = *made;
+  REQUIRE(op.nRows() == 3 * V);
+  REQUIRE(op.nCols() == T);
+  REQUIRE(op.deviceBytes() > 0);
+  REQUIRE_THAT(op.describe(), Catch::StartsWith("flat HSS (fp32)"));
+
+  const std::vector<float> w = randomVector(T, 400), base = randomVector(3 * V, 401);
+  std::vector<float> ref(3 * V), refBase(3 * V);
+  cpu->apply(w.data(), ref.data());
+  REQUIRE(Eigen::Map<const Eigen::VectorXf>(ref.data(), 3 * V).norm() > 0);
+  for (int i = 0; i < 3 * V; ++i) refBase[i] = ref[i] + base[i];
+
+  std::vector<float> out(3 * V, kNaN);  // applyHost, no base
+  op.applyHost(w.data(), out.data());
+  REQUIRE(relErr(out, ref) < 1e-5);
+
+  gpu::DeviceBuffer<float> d_w = gpu::uploadBuffer(w.data(), w.size());  // apply on device pointers, on op.stream()
+  gpu::DeviceBuffer<float> d_base = gpu::uploadBuffer(base.data(), base.size());
+  const std::vector<float> nan(3 * static_cast<std::size_t>(V), kNaN);
+  gpu::DeviceBuffer<float> d_out = gpu::uploadBuffer(nan.data(), nan.size());
+  op.apply(d_w.data(), d_out.data(), d_base.data());
+  op.synchronize();
+  std::vector<float> outBase(3 * V, kNaN);
+  FPLAY_CUDA_CHECK(cudaMemcpy(outBase.data(), d_out.data(), d_out.bytes(), cudaMemcpyDeviceToHost));
+  REQUIRE(relErr(outBase, refBase) < 1e-5);
+
+  gpu::HssFlatGpuOptions opt;  // options reach the operator
+  opt.precision = gpu::HssFlatGpuOptions::Precision::Bf16;
+  opt.chunks = 1;
+  const std::unique_ptr<gpu::DeviceOperator> bf16 = gpu::makeDeviceOperator(*Hf, opt);
+  REQUIRE_THAT(bf16->describe(), Catch::Contains("bf16") && Catch::Contains(" 1 column chunks"));
 }
