@@ -7,12 +7,14 @@
 #include <random>
 #include <vector>
 
+#include "core/baseline_tuning.h"
 #include "core/error.h"
 #include "core/hss_operator.h"
 #include "core/operator_registry.h"
 #include "core/representation.h"
 #include "core/rig_rules.h"
 #include "core/stopwatch.h"
+#include "core/text.h"
 
 namespace fplay::core {
 namespace {
@@ -145,12 +147,15 @@ double medianApplyMs(const BlendshapeOperator& M, int runs, double activeFractio
 std::vector<TableRow> representationTable(const Rig& rig, const std::vector<const HssMatrix*>& hss,
                                            const TableOptions& options, const Progress& progress) {
   if (options.runs < 1) throw InvalidInput("representationTable: runs: expected >= 1, got " + std::to_string(options.runs));
+  if (!(options.atError >= 0.0 && options.atError < 1.0))
+    throw InvalidInput("representationTable: atError: expected 0 (off) or a relative error in (0, 1), got " +
+                       describe(options.atError));
   const std::vector<Representation> wanted = options.only.empty() ? allRepresentations() : options.only;
   OperatorOptions oo;
   oo.pcaTau = options.pcaTau;
   const double dense = static_cast<double>(rig.B.size()) * sizeof(float);
   std::vector<TableRow> rows;
-  auto measure = [&](const BlendshapeOperator& op, double buildSeconds) {
+  auto measure = [&](const BlendshapeOperator& op, double buildSeconds) -> TableRow& {
     report(progress, "table: " + op.name(), 0.3);
     TableRow r;
     r.name = op.name();
@@ -162,6 +167,21 @@ std::vector<TableRow> representationTable(const Rig& rig, const std::vector<cons
     r.matvecMs = medianApplyMs(op, options.runs);
     report(progress, "table: " + op.name(), 1.0);
     rows.push_back(r);
+    return rows.back();
+  };
+  auto tuned = [&](double target, const std::string& tunedTo) {
+    if (!(target > 0.0 && target < 1.0)) return;  // an exact HSS (or a broken one) has nothing to match
+    for (const Representation r : wanted) {
+      if (!isTunable(r)) continue;
+      report(progress, std::string("table: tuning ") + representationName(r) + " to " + tunedTo, 0.0);
+      const Stopwatch sw;
+      const TunedBaseline b = tuneToRelativeError(r, rig, target, options.tuneTolerance);
+      TableRow& row = measure(*b.op, sw.seconds());
+      row.tunedTo = tunedTo;
+      row.targetError = target;
+      row.parameter = b.parameter;
+      row.targetMet = b.met;
+    }
   };
   for (const Representation r : wanted) {
     if (traits(r).isHss) continue;  // HSS rows come from `hss`
@@ -174,8 +194,12 @@ std::vector<TableRow> representationTable(const Rig& rig, const std::vector<cons
     if (!H) continue;
     auto op = makeHssOperator(*H);
     report(progress, "table: " + op->name(), 0.0);
-    measure(*op, 0.0);
+    const TableRow& row = measure(*op, 0.0);
+    const double e = row.error.relativeError;
+    const std::string name = row.name;
+    if (options.tuneToHss) tuned(e, name);
   }
+  if (options.atError > 0) tuned(options.atError, "--at-error");
   return rows;
 }
 

@@ -56,6 +56,12 @@ struct TableRow {
   ErrorReport error;
   double matvecMs = 0;          ///< median CPU apply() time, all weights nonzero
   double buildSeconds = 0;      ///< time to build the representation from dense B (HSS: 0, it comes built)
+  // A lossy baseline tuned to a target relative error (baseline_tuning.h); empty / 0 for untuned rows.
+  std::string tunedTo;          ///< what set the target: an HSS row's name ("hss-banded") or "--at-error"
+  double targetError = 0;       ///< the relative error it was tuned to
+  double parameter = 0;         ///< the tuned drop threshold eps (vblock*) or τ (pca, local-pca)
+  bool targetMet = false;       ///< relative error within the tolerance of targetError (else rank-quantized or
+                                ///< below fp16 rounding; see baseline_tuning.h)
 };
 
 struct TableOptions {
@@ -63,11 +69,16 @@ struct TableOptions {
   float pcaTau = 1e-2f;                   ///< PCA / local PCA τ (paper Table 1)
   std::vector<Representation> only;       ///< representations to include (empty = all; HSS ones come from `hss`)
   ErrorOptions error;
+  bool tuneToHss = true;                  ///< add the lossy baselines tuned to each HSS row's relative error
+  double atError = 0;                     ///< > 0: also add them tuned to this relative error
+  double tuneTolerance = 0.02;            ///< relative tolerance of the tuning
 };
 
-/// Builds every non-HSS representation of representation.h (or of options.only) over rig.B, plus one hss /
-/// hss-banded row per HssMatrix in `hss`, and measures each. Progress stage "table: <name>". Cost: each
-/// representation's build + compareToDense + runs applies.
+/// Builds every non-HSS representation of representation.h (or of options.only) over rig.B at its default
+/// parameters, plus one hss / hss-banded row per HssMatrix in `hss`; then, for each HSS row (tuneToHss) and for
+/// atError, every tunable baseline (baseline_tuning.h: vblock, vblock-fp16, pca, local-pca, within options.only)
+/// tuned to that relative error, right after the HSS row it matches (the --at-error rows last). Measures each.
+/// Progress stage "table: <name>". Cost: each representation's build (+ tuning) + compareToDense + runs applies.
 std::vector<TableRow> representationTable(const Rig& rig, const std::vector<const HssMatrix*>& hss,
                                            const TableOptions& options = TableOptions(),
                                            const Progress& progress = Progress());

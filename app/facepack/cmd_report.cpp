@@ -317,12 +317,14 @@ void runReport(const ReportOptions& o) {
   h << "<h2>Representations</h2>\n<p class=\"note\">As <code>facepack table</code>: storage, relative error "
     << "&#8214;B &minus; M&#8214;<sub>F</sub>/&#8214;B&#8214;<sub>F</sub>, max vertex error (worst single target at "
     << "weight 1, " << html(unit.name) << ") and CPU matvec time (median of " << o.runs
-    << " runs, this machine). The highlighted row is the blob. Raw figures: <a href=\"table.json\">table.json</a>."
+    << " runs, this machine). The highlighted row is the blob; rows \"@" << html(repr)
+    << "\" are lossy baselines tuned to its relative error (within 2%). Raw figures: <a href=\"table.json\">table.json</a>."
     << "</p>\n<table><tr><th>representation</th><th>storage MB</th><th>% dense</th><th>rel. error</th><th>max vtx err ("
     << html(unit.name) << ")</th><th>matvec ms</th></tr>\n";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const TableCells c = tableCells(rows[i], unit.perMeshUnit);
-    h << "<tr" << (i + 1 == rows.size() ? " class=\"this\"" : "") << "><td>" << html(c.name) << "</td><td>"
+    const bool isBlob = rows[i].tunedTo.empty() && rows[i].name == repr;  // tuned baselines follow it
+    h << "<tr" << (isBlob ? " class=\"this\"" : "") << "><td>" << html(c.name) << "</td><td>"
       << c.storageMb << "</td><td>" << c.percentOfDense << "</td><td>" << c.relativeError << "</td><td>"
       << c.maxVertexError << "</td><td>" << c.matvecMs << "</td></tr>\n";
   }

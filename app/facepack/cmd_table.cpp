@@ -1,12 +1,15 @@
-// cmd_table.cpp — `facepack table rig.glb [--hss rig.hss ...] [--build-hss] [--json]`: this rig's version of the
-// paper's Tables 1 and 3 — storage MB and % of dense, relative error, max vertex error and CPU matvec time
-// (median) for every representation (core/representation.h, core/report.h); shown by table_format.h.
+// cmd_table.cpp — `facepack table rig.glb [--hss rig.hss ...] [--build-hss] [--at-error e] [--no-tune]
+// [--mesh-unit U] [--json]`: this rig's version of the paper's Tables 1 and 3 — storage MB and % of dense, relative
+// error, max / p99 / clip vertex error (mm when the unit is known) and CPU matvec time (median) for every
+// representation (core/representation.h, core/report.h), plus every lossy baseline tuned to each HSS row's error and
+// to --at-error (core/baseline_tuning.h); shown by table_format.h.
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "app/facepack/command_registry.h"
+#include "app/facepack/mesh_unit.h"
 #include "app/facepack/progress_bar.h"
 #include "app/facepack/table_format.h"
 #include "core/hss_blob.h"
@@ -21,14 +24,17 @@ namespace {
 struct TableCliOptions {
   std::string rig;
   std::vector<std::string> hss, only;
-  bool buildHss = false, json = false, quiet = false;
+  std::string meshUnit;
+  bool buildHss = false, json = false, quiet = false, noTune = false;
   float tau = 1e-3f;
+  double atError = 0;
   int runs = 31;
 };
 
 void runTable(const TableCliOptions& o) {
   ProgressBar bar(o.quiet || o.json);
   const core::Rig rig = core::loadRig(o.rig, bar.callback());
+  const ReportUnit unit = reportUnit(rig.name, o.meshUnit);
   std::vector<core::HssBlob> blobs;
   for (const auto& p : o.hss) blobs.push_back(core::loadHssBlobFor(p, rig));
   std::vector<core::HssMatrix> built;
@@ -44,13 +50,15 @@ void runTable(const TableCliOptions& o) {
   for (const auto& h : built) hss.push_back(&h);
   core::TableOptions to;
   to.runs = o.runs;
+  to.tuneToHss = !o.noTune;
+  to.atError = o.atError;
   for (const auto& name : o.only) to.only.push_back(core::parseRepresentation(name));
   const std::vector<core::TableRow> rows = core::representationTable(rig, hss, to, bar.callback());
   bar.finish();
   if (o.json)
-    std::printf("%s\n", tableJson(rig, rows, to).dump(2).c_str());
+    std::printf("%s\n", tableJson(rig, rows, to, unit.name == "mm" ? unit.perMeshUnit : 0.0).dump(2).c_str());
   else
-    std::fputs(tableText(rig, rows, to).c_str(), stdout);
+    std::fputs(tableText(rig, rows, to, unit.perMeshUnit, unit.name + " (" + unit.source + ")").c_str(), stdout);
 }
 
 const RegisterCommand kTable{
@@ -62,6 +70,11 @@ const RegisterCommand kTable{
       sub.add_flag("--build-hss", o->buildHss, "build hss and hss-banded in-process (KL, -t) instead of --hss blobs");
       sub.add_option("-t,--tau", o->tau, "tolerance for --build-hss")->check(CLI::Range(0.0, 1.0));
       sub.add_option("--only", o->only, "only these representations (dense, csr, vblock, ...)");
+      sub.add_option("--at-error", o->atError, "also tune every lossy baseline to this relative error")
+          ->check(CLI::Range(1e-9, 0.999));
+      sub.add_flag("--no-tune", o->noTune, "no baselines tuned to the HSS rows' errors (the untuned table only)");
+      sub.add_option("--mesh-unit", o->meshUnit, "the rig's unit for vertex errors: mm, cm, m, none (default: known "
+                                                 "rigs are cm, others stay in mesh units)");
       sub.add_option("--runs", o->runs, "matvec timing runs (median)")->check(CLI::Range(1, 100000));
       sub.add_flag("--json", o->json, "machine-readable output");
       sub.add_flag("-q,--quiet", o->quiet, "no progress bar");

@@ -123,11 +123,25 @@ TEST_CASE("compress_cli: table --json lists every representation", "[shared]") {
   }
   for (const char* n : {"dense", "csr", "vblock", "vblock-fp16", "pca", "local-pca", "active-dense", "hss"})
     REQUIRE(names.count(n) == 1);
+  double hssError = 0;
+  std::set<std::string> tuned;
+  for (const auto& r : t["representations"])
+    if (r["name"] == "hss") hssError = r["relative_error"].get<double>();
+  REQUIRE(hssError > 0);
   for (const auto& r : t["representations"]) {
     const std::string n = r["name"];
+    CAPTURE(n);
+    if (r.contains("tuned_to")) {  // the lossy baselines at the HSS row's error (issue 14)
+      tuned.insert(n);
+      REQUIRE(r["tuned_to"] == "hss");
+      REQUIRE(r["target_error"].get<double>() == Approx(hssError).epsilon(1e-9));
+      if (r["target_met"].get<bool>()) REQUIRE(r["relative_error"].get<double>() == Approx(hssError).epsilon(0.02));
+      continue;
+    }
     if (n == "dense" || n == "csr" || n == "vblock" || n == "active-dense") REQUIRE(r["relative_error"].get<double>() < 1e-6);
     if (n == "pca" || n == "local-pca") REQUIRE(r["relative_error"].get<double>() <= 1.001e-2);
   }
+  REQUIRE(tuned == std::set<std::string>{"vblock", "vblock-fp16", "pca", "local-pca"});
   REQUIRE(run("table " + glb + " --only nosuch", dir + "/bad.txt") != 0);
   REQUIRE(slurp(dir + "/bad.txt.err").find("expected one of dense, csr") != std::string::npos);
   REQUIRE(run("compress " + glb + " -o " + dir + "/x.hss --banded sideways", dir + "/bad2.txt") != 0);
