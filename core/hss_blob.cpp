@@ -1,4 +1,4 @@
-// hss_blob.cpp — the `.hss` file (format v1, every byte in docs/hss-blob.md): writer, mmap loader, validation.
+// hss_blob.cpp — the `.hss` file (format v1, and v2 = v1 + the error budget record; every byte in docs/hss-blob.md): writer, mmap loader, validation.
 //
 // [SECTION] byte layout constants and little-endian helpers
 // [SECTION] fingerprint
@@ -38,7 +38,10 @@ namespace fplay::core {
 namespace {
 
 constexpr char kMagic[8] = {'F', 'P', 'L', 'A', 'Y', 'H', 'S', 'S'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 1;         // no error budget: byte-identical to earlier builds' files
+constexpr std::uint32_t kVersionBudget = 2;   // version 1 + the error budget record at kBudgetAt
+constexpr std::size_t kBudgetAt = 224;        // v2: 6 x 4-byte fields, then xxh64 of [224, 248) at 248
+constexpr std::size_t kBudgetHashAt = 248;
 constexpr std::size_t kHeaderBytes = 256;     // header incl. section table and header checksum, zero padded
 constexpr std::size_t kSectionTable = 88;     // offset of the section table inside the header
 constexpr std::size_t kSectionEntry = 32;     // bytes per section table entry
@@ -176,7 +179,16 @@ RigFingerprint fingerprint(const Rig& rig) { return fingerprint(rig.n, rig.B); }
 // [SECTION] save
 // =================================================================================================================
 
-void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& options, const RigFingerprint& rig) {
+void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& options, const RigFingerprint& rig,
+                 const ErrorBudget* budget) {
+  if (budget)
+    for (const auto& [name, v] : {std::pair{"relativeError", budget->relativeError},
+                                  std::pair{"maxVertexError", budget->maxVertexError},
+                                  std::pair{"metRelativeError", budget->metRelativeError},
+                                  std::pair{"metMaxVertexError", budget->metMaxVertexError},
+                                  std::pair{"mmPerMeshUnit", budget->mmPerMeshUnit}})
+      if (!std::isfinite(v) || v < 0.0f)
+        throw InvalidInput(path + ": error budget: " + name + ": expected a finite value >= 0, got " + describe(v));
   try {
     H.validate();
   } catch (const InvalidInput& e) {
@@ -242,7 +254,7 @@ void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& 
   std::vector<std::uint8_t> hdr;
   Writer h(hdr);
   for (char c : kMagic) h.put(c);
-  h.u32(kVersion);
+  h.u32(budget ? kVersionBudget : kVersion);
   h.u32(static_cast<std::uint32_t>(kHeaderBytes));
   h.u32(anyBanded ? kFlagBanded : 0u);
   h.f32(H.tau);
@@ -271,6 +283,17 @@ void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& 
   }
   FPLAY_ASSERT(hdr.size() == kHeaderHashAt, "section table layout");
   h.u64(XXH64(hdr.data(), kHeaderHashAt, 0));
+  h.padTo(kBudgetAt);
+  if (budget) {
+    h.f32(budget->relativeError);
+    h.f32(budget->maxVertexError);
+    h.f32(budget->metRelativeError);
+    h.f32(budget->metMaxVertexError);
+    h.f32(budget->mmPerMeshUnit);
+    h.u32(0);  // reserved
+    FPLAY_ASSERT(hdr.size() == kBudgetHashAt, "budget record layout");
+    h.u64(XXH64(hdr.data() + kBudgetAt, kBudgetHashAt - kBudgetAt, 0));
+  }
   h.padTo(kHeaderBytes);
   std::memcpy(out.data(), hdr.data(), kHeaderBytes);
   writeFileAtomic(path, out);
@@ -317,6 +340,33 @@ std::shared_ptr<const Mapping> mapFile(const std::string& path) {
   });
 }
 
+/// The version-2 error budget record at kBudgetAt (docs/hss-blob.md): its checksum, a zero reserved word, every
+/// field finite and >= 0. `fail` builds the FileError naming the file.
+template <class Fail>
+ErrorBudget readErrorBudget(const std::uint8_t* header, const Fail& fail) {
+  Reader r(header, kHeaderBytes);
+  r.seek(kBudgetHashAt);
+  if (r.u64() != XXH64(header + kBudgetAt, kBudgetHashAt - kBudgetAt, 0))
+    throw fail("checksum mismatch in section budget");
+  r.seek(kBudgetAt);
+  ErrorBudget b;
+  b.relativeError = r.f32();
+  b.maxVertexError = r.f32();
+  b.metRelativeError = r.f32();
+  b.metMaxVertexError = r.f32();
+  b.mmPerMeshUnit = r.f32();
+  if (const std::uint32_t reserved = r.u32(); reserved != 0)
+    throw fail("budget: reserved: expected 0, got " + std::to_string(reserved));
+  for (const auto& [name, v] : {std::pair{"relative error", b.relativeError},
+                                std::pair{"max vertex error", b.maxVertexError},
+                                std::pair{"met relative error", b.metRelativeError},
+                                std::pair{"met max vertex error", b.metMaxVertexError},
+                                std::pair{"mm per mesh unit", b.mmPerMeshUnit}})
+    if (!std::isfinite(v) || v < 0.0f)  // isfinite first: no NaN compare (FP traps in Debug tests)
+      throw fail("budget: " + std::string(name) + ": expected a finite value >= 0, got " + describe(v));
+  return b;
+}
+
 }  // namespace
 
 HssBlob loadHssBlob(const std::string& path) {
@@ -329,9 +379,9 @@ HssBlob loadHssBlob(const std::string& path) {
   Reader r(base, kHeaderBytes);
   r.seek(8);
   const std::uint32_t version = r.u32();
-  if (version != kVersion)
-    throw fail("unsupported version " + std::to_string(version) + " (this build reads version " +
-               std::to_string(kVersion) + ")");
+  if (version != kVersion && version != kVersionBudget)
+    throw fail("unsupported version " + std::to_string(version) + " (this build reads versions " +
+               std::to_string(kVersion) + " and " + std::to_string(kVersionBudget) + ")");
   {
     Reader hr(base, kHeaderBytes);
     hr.seek(kHeaderHashAt);
@@ -343,6 +393,7 @@ HssBlob loadHssBlob(const std::string& path) {
   const std::uint32_t flags = r.u32();
   HssBlob blob;
   blob.version = version;
+  if (version == kVersionBudget) blob.budget = readErrorBudget(base, fail);
   blob.H.tau = r.f32();
   blob.options.tau = r.f32();
   blob.options.levels = r.i32();

@@ -5,6 +5,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "core/hss_build.h"
@@ -26,17 +27,37 @@ struct RigFingerprint {
 RigFingerprint fingerprint(const Rig& rig);
 RigFingerprint fingerprint(const Positions& n, const Eigen::MatrixXf& B);
 
+/// The error budget a blob was compressed to (facepack compress --rel-error / --max-error-mm) and what it met,
+/// measured against the rig's B when it was written (format version 2; a version-1 blob has none).
+///   relative error  ‖B − P H Q‖_F / ‖B‖_F;  max vertex error  max_v max_j ‖(B − PHQ)(v, j)‖ (report.h), mesh units
+struct ErrorBudget {
+  float relativeError = 0;      ///< the limit asked for (0 = none)
+  float maxVertexError = 0;     ///< the limit asked for, mesh units (0 = none)
+  float metRelativeError = 0;   ///< measured
+  float metMaxVertexError = 0;  ///< measured, mesh units
+  float mmPerMeshUnit = 0;      ///< mm per mesh unit the mm limit was converted with (0 = unknown / not in mm)
+  /// Both limits (where set) hold for the measured values.
+  bool met() const {
+    return (relativeError <= 0 || metRelativeError <= relativeError) &&
+           (maxVertexError <= 0 || metMaxVertexError <= maxVertexError);
+  }
+};
+
 struct HssBlob {
   HssMatrix H;
   HssOptions options;        ///< the options it was built with (τ, levels, banded mode, reorder method)
   RigFingerprint rig;
   std::uint32_t version = 0;
+  std::optional<ErrorBudget> budget;  ///< version 2: the budget record; version 1: none
 };
 
-/// Writes atomically (file_io.h). Throws FileError naming the path.
-void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& options, const RigFingerprint& rig);
+/// Writes atomically (file_io.h). Throws FileError naming the path. Without a budget the file is format version 1
+/// (byte-identical to what earlier builds wrote); with one, version 2 (version 1 + the budget record, hss-blob.md).
+/// A budget with a negative or non-finite field → InvalidInput naming the path and field.
+void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& options, const RigFingerprint& rig,
+                 const ErrorBudget* budget = nullptr);
 
-/// Maps and validates. Throws FileError naming the path and what is wrong: bad magic, unsupported version,
+/// Maps and validates (versions 1 and 2). Throws FileError naming the path and what is wrong: bad magic, unsupported version,
 /// truncated (expected N bytes, got M), checksum mismatch in section S, inconsistent node table, ...
 HssBlob loadHssBlob(const std::string& path);
 

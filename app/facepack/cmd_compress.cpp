@@ -1,6 +1,8 @@
 // cmd_compress.cpp — `facepack compress rig.glb [-t 1e-3] [--banded none|all|transfer] [--reorder kl|metis|none]
 // -o rig.hss [--compare-reorder] [--json]`: reorder → HSS → banded Householder → .hss blob, with the paper's
-// Table 2 timing breakdown (reorder / HSS / banded).
+// Table 2 timing breakdown (reorder / HSS / banded). With an error budget (--rel-error e, --max-error-mm d
+// [--mesh-unit U]) τ is searched (core/hss_budget.h) for the least storage meeting it, starting at -t, and the blob
+// records the budget and what it met (format version 2, docs/hss-blob.md).
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -9,17 +11,23 @@
 #include <string>
 
 #include "app/facepack/command_registry.h"
+#include "app/facepack/mesh_unit.h"
 #include "app/facepack/progress_bar.h"
+#include "core/error.h"
 #include "core/hss_blob.h"
+#include "core/hss_budget.h"
 #include "core/hss_build.h"
+#include "core/stopwatch.h"
+#include "core/text.h"
 #include "core/rig_io.h"
 
 namespace fplay::app {
 namespace {
 
 struct CompressOptions {
-  std::string input, output, banded = "all", reorder = "kl";
+  std::string input, output, banded = "all", reorder = "kl", meshUnit;
   float tau = 1e-3f;
+  double relError = 0, maxErrorMm = 0;
   int levels = -1;
   float weightExponent = 1.0f;
   bool compareReorder = false, json = false, quiet = false;
@@ -54,8 +62,42 @@ void runCompress(const CompressOptions& o) {
   opt.reorder.method = core::parseReorderMethod(o.reorder);
   opt.reorder.levels = o.levels;
   opt.reorder.weightExponent = o.weightExponent;
-  const BuildResult main = build(rig, opt, bar);
-  core::saveHssBlob(o.output, main.H, opt, core::fingerprint(rig));
+  const bool budgeted = o.relError > 0 || o.maxErrorMm > 0;
+  core::ErrorBudget record;
+  nlohmann::json budgetJson;
+  BuildResult main;
+  if (budgeted) {
+    const ReportUnit unit = reportUnit(rig.name, o.meshUnit);
+    if (o.maxErrorMm > 0 && unit.name != "mm")
+      throw InvalidInput("--max-error-mm: the unit of rig " + core::quoted(rig.name) + " is unknown (" + unit.source +
+                         "): pass --mesh-unit mm|cm|m");
+    core::HssBudget budget;
+    budget.relativeError = o.relError;
+    budget.maxVertexError = o.maxErrorMm > 0 ? o.maxErrorMm / unit.perMeshUnit : 0.0;
+    const core::Stopwatch sw;
+    core::BudgetedHss b = core::buildHssToBudget(rig, opt, budget, 5, bar.callback());
+    main.seconds = sw.seconds();
+    main.H = std::move(b.H);
+    opt = b.options;
+    record.relativeError = static_cast<float>(budget.relativeError);
+    record.maxVertexError = static_cast<float>(budget.maxVertexError);
+    record.metRelativeError = static_cast<float>(b.error.relativeError);
+    record.metMaxVertexError = static_cast<float>(b.error.maxVertexError);
+    record.mmPerMeshUnit = unit.name == "mm" ? static_cast<float>(unit.perMeshUnit) : 0.0f;
+    budgetJson["relative_error_limit"] = o.relError > 0 ? nlohmann::json(o.relError) : nlohmann::json(nullptr);
+    budgetJson["max_error_mm_limit"] = o.maxErrorMm > 0 ? nlohmann::json(o.maxErrorMm) : nlohmann::json(nullptr);
+    budgetJson["relative_error"] = b.error.relativeError;
+    budgetJson["max_vertex_error"] = b.error.maxVertexError;
+    budgetJson["mm_per_mesh_unit"] = record.mmPerMeshUnit > 0 ? nlohmann::json(unit.perMeshUnit) : nlohmann::json(nullptr);
+    budgetJson["search_seconds"] = main.seconds;
+    for (const core::BudgetTrial& t : b.trials)
+      budgetJson["trials"].push_back({{"tau", t.tau}, {"storage_bytes", t.storageBytes},
+                                      {"relative_error", t.error.relativeError},
+                                      {"max_vertex_error", t.error.maxVertexError}, {"met", t.met}});
+  } else {
+    main = build(rig, opt, bar);
+  }
+  core::saveHssBlob(o.output, main.H, opt, core::fingerprint(rig), budgeted ? &record : nullptr);
   const double dense = static_cast<double>(rig.B.size()) * 4.0;
   const double blob = static_cast<double>(std::filesystem::file_size(o.output));
 
@@ -64,7 +106,8 @@ void runCompress(const CompressOptions& o) {
   j["synthetic"] = rig.synthetic;
   j["rows"] = rig.B.rows();
   j["cols"] = rig.B.cols();
-  j["tau"] = o.tau;
+  j["tau"] = opt.tau;
+  if (budgeted) j["budget"] = budgetJson;
   j["banded"] = core::toString(opt.banded);
   j["reorder"] = core::toString(opt.reorder.method);
   j["levels"] = main.H.nLevels() - 1;
@@ -73,6 +116,7 @@ void runCompress(const CompressOptions& o) {
   j["storage_bytes"] = main.H.storageBytes();
   j["blob_bytes"] = blob;
   j["output"] = o.output;
+  if (o.compareReorder && budgeted) throw InvalidInput("--compare-reorder: not with an error budget (one tau search per reordering)");
   if (o.compareReorder) {
     nlohmann::json cmp = nlohmann::json::object();
     for (core::ReorderMethod m : {core::ReorderMethod::KernighanLin, core::ReorderMethod::Metis}) {
@@ -98,10 +142,21 @@ void runCompress(const CompressOptions& o) {
   }
   std::printf("rig        %s%s, B %lld x %lld\n", rig.name.c_str(), rig.synthetic ? " (SYNTHETIC)" : "",
               static_cast<long long>(rig.B.rows()), static_cast<long long>(rig.B.cols()));
-  std::printf("options    tau %.1e, reorder %s, banded %s, %d levels\n", o.tau, core::toString(opt.reorder.method).c_str(),
+  std::printf("options    tau %.3e, reorder %s, banded %s, %d levels\n", opt.tau, core::toString(opt.reorder.method).c_str(),
               core::toString(opt.banded).c_str(), main.H.nLevels() - 1);
-  std::printf("timing (s) reorder %8.2f | HSS %8.2f | banded %8.2f | total %8.2f   (paper Table 2)\n",
-              main.t.reorderSeconds, main.t.hssSeconds, main.t.bandedSeconds, main.seconds);
+  if (budgeted) {
+    for (const auto& t : budgetJson["trials"])
+      std::printf("budget     tau %.3e: %.2f MB, relative error %.3e, max vertex error %.3e mesh units%s\n",
+                  t["tau"].get<double>(), t["storage_bytes"].get<double>() / 1e6, t["relative_error"].get<double>(),
+                  t["max_vertex_error"].get<double>(), t["met"].get<bool>() ? " (meets the budget)" : "");
+    std::printf("budget     met: relative error %.3e (limit %s), max vertex error %.3e mm (limit %s); search %.2f s\n",
+                record.metRelativeError, o.relError > 0 ? core::describe(o.relError).c_str() : "none",
+                record.mmPerMeshUnit > 0 ? record.metMaxVertexError * record.mmPerMeshUnit : -1.0,
+                o.maxErrorMm > 0 ? (core::describe(o.maxErrorMm) + " mm").c_str() : "none", main.seconds);
+  } else {
+    std::printf("timing (s) reorder %8.2f | HSS %8.2f | banded %8.2f | total %8.2f   (paper Table 2)\n",
+                main.t.reorderSeconds, main.t.hssSeconds, main.t.bandedSeconds, main.seconds);
+  }
   std::printf("storage    dense %.2f MB -> HSS %.2f MB (%.2f%%), blob file %.2f MB (%.2f%%)\n", dense / 1e6,
               static_cast<double>(main.H.storageBytes()) / 1e6, 100.0 * static_cast<double>(main.H.storageBytes()) / dense,
               blob / 1e6, 100.0 * blob / dense);
@@ -130,6 +185,14 @@ const RegisterCommand kCompress{
       sub.add_option("--weight-exponent", o->weightExponent,
                      "reorder on |a|^e instead of the paper's |a| (e = 1); stored in the blob header")
           ->check(CLI::Range(0.0625, 4.0));
+      sub.add_option("--rel-error", o->relError,
+                     "error budget: the least storage with ||B - PHQ||_F / ||B||_F <= e (searches tau from -t)")
+          ->check(CLI::Range(1e-9, 0.999));
+      sub.add_option("--max-error-mm", o->maxErrorMm,
+                     "error budget: the least storage with max vertex error <= d mm (worst target at weight 1)")
+          ->check(CLI::Range(1e-9, 1e9));
+      sub.add_option("--mesh-unit", o->meshUnit, "the rig's unit for --max-error-mm: mm, cm, m (default: known rigs "
+                                                 "are cm)");
       sub.add_flag("--compare-reorder", o->compareReorder, "also build with KL and METIS and report both blob sizes");
       sub.add_flag("--json", o->json, "machine-readable output");
       sub.add_flag("-q,--quiet", o->quiet, "no progress bar");

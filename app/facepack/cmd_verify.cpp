@@ -1,5 +1,6 @@
 // cmd_verify.cpp — `facepack verify rig.glb rig.hss [--json]`: loads and validates the blob (checksums, node table,
-// rig fingerprint) and measures how far P·H·Q is from the rig's dense B (core/report.h).
+// rig fingerprint) and measures how far P·H·Q is from the rig's dense B (core/report.h). A blob compressed to an
+// error budget (version 2) also shows the budget, what compress measured, and whether this measurement meets it.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "core/hss_blob.h"
 #include "core/hss_operator.h"
 #include "core/report.h"
+#include "core/text.h"
 #include "core/rig_io.h"
 
 namespace fplay::app {
@@ -51,6 +53,23 @@ void runVerify(const VerifyOptions& o) {
   j["dense_bytes"] = static_cast<double>(rig.B.size()) * 4.0;
   j["blob_bytes"] = static_cast<double>(std::filesystem::file_size(o.blob));
   j["storage_bytes"] = blob.H.storageBytes();
+  bool budgetMet = true;
+  if (blob.budget) {
+    const core::ErrorBudget& b = *blob.budget;
+    core::ErrorBudget now = b;  // the recorded limits against this measurement
+    now.metRelativeError = static_cast<float>(e.relativeError);
+    now.metMaxVertexError = static_cast<float>(e.maxVertexError);
+    budgetMet = now.met();
+    auto limit = [](float v) { return v > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    j["budget"] = {{"relative_error_limit", limit(b.relativeError)},
+                   {"max_vertex_error_limit", limit(b.maxVertexError)},
+                   {"recorded_relative_error", b.metRelativeError},
+                   {"recorded_max_vertex_error", b.metMaxVertexError},
+                   {"mm_per_mesh_unit", limit(b.mmPerMeshUnit)},
+                   {"met", budgetMet}};
+  } else {
+    j["budget"] = nullptr;
+  }
   if (o.json) {
     std::printf("%s\n", j.dump(2).c_str());
     return;
@@ -73,6 +92,19 @@ void runVerify(const VerifyOptions& o) {
     std::printf("clip frames         (rig has no clips)\n");
   std::printf("random poses        max vertex error %.4e\n", e.poseMaxVertexError);
   std::printf("all controls at 1   max vertex error %.4e\n", e.allOnMaxVertexError);
+  if (blob.budget) {
+    const core::ErrorBudget& b = *blob.budget;
+    const float mm = b.mmPerMeshUnit;
+    std::string limits;
+    if (b.relativeError > 0) limits += "relative error <= " + core::describe(b.relativeError);
+    if (b.maxVertexError > 0)
+      limits += std::string(limits.empty() ? "" : ", ") + "max vertex error <= " + core::describe(b.maxVertexError) +
+                " mesh units" + (mm > 0 ? " (" + core::describe(b.maxVertexError * mm) + " mm)" : "");
+    std::printf("error budget        %s: %s (compress measured relative %.4e, max vertex %.4e mesh units)\n",
+                limits.c_str(), budgetMet ? "MET" : "NOT MET", b.metRelativeError, b.metMaxVertexError);
+  } else {
+    std::printf("error budget        none recorded (compressed with -t only)\n");
+  }
 }
 
 const RegisterCommand kVerify{"verify", "Check an .hss blob against its rig: relative and per-vertex error, sizes",

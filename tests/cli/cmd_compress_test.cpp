@@ -3,6 +3,7 @@
 // missing rig, a bad option value and a blob made for another rig.
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "core/file_io.h"
 #include "core/rig_io.h"
@@ -58,4 +59,44 @@ TEST_CASE("facepack compress / verify: bad input exits nonzero naming the file o
   const std::string size = "V=" + std::to_string(other.nVertices()) + ", T=" + std::to_string(other.nTargets());
   REQUIRE_THAT(r.err, Contains(dir + "/other.hss: made for another rig: blob has " + size + ", hash=") &&
                           Contains("; rig has " + size + ", hash="));
+}
+
+TEST_CASE("facepack compress --rel-error / --max-error-mm: the blob meets the budget and verify says so", "[cli]") {
+  const std::string dir = test::tmpDir("cli_compress_budget");
+  core::saveRig(test::makeIoTestRig(), dir + "/rig.glb");
+  const std::string rig = arg(dir + "/rig.glb");
+  // relative error budget
+  FacepackResult r = facepack("compress " + rig + " --rel-error 5e-3 --json -o " + arg(dir + "/rel.hss"), dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const nlohmann::json c = nlohmann::json::parse(r.out);
+  REQUIRE(c["budget"]["relative_error"].get<double>() <= 5e-3);
+  REQUIRE(c["budget"]["trials"].size() >= 2);
+  r = facepack("verify " + rig + " " + arg(dir + "/rel.hss") + " --json", dir);
+  REQUIRE(r.code == 0);
+  nlohmann::json v = nlohmann::json::parse(r.out);
+  REQUIRE(v["version"] == 2);
+  REQUIRE(v["relative_error"].get<double>() <= 5e-3);  // verify's own measurement
+  REQUIRE(v["budget"]["met"].get<bool>());
+  REQUIRE(v["budget"]["relative_error_limit"].get<double>() == Approx(5e-3));
+  REQUIRE(v["budget"]["recorded_relative_error"].get<double>() == Approx(v["relative_error"].get<double>()).epsilon(1e-4));
+  r = facepack("verify " + rig + " " + arg(dir + "/rel.hss") + " -q", dir);
+  REQUIRE_THAT(r.out, Contains("error budget        relative error <= 0.005: MET"));
+  // mm budget: the test rig's unit is unknown, so --mesh-unit is required
+  r = facepack("compress " + rig + " --max-error-mm 0.5 -q -o " + arg(dir + "/mm.hss"), dir);
+  REQUIRE(r.code != 0);
+  REQUIRE_THAT(r.err, Contains("--max-error-mm") && Contains("--mesh-unit"));
+  REQUIRE_FALSE(std::filesystem::exists(dir + "/mm.hss"));
+  r = facepack("compress " + rig + " --max-error-mm 0.5 --mesh-unit cm -q -o " + arg(dir + "/mm.hss"), dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  v = nlohmann::json::parse(facepack("verify " + rig + " " + arg(dir + "/mm.hss") + " --json", dir).out);
+  REQUIRE(v["budget"]["met"].get<bool>());
+  REQUIRE(v["max_vertex_error"].get<double>() * 10.0 <= 0.5);  // cm → mm
+  REQUIRE(v["budget"]["mm_per_mesh_unit"].get<double>() == 10.0);
+  // no budget: version 1, none recorded
+  REQUIRE(facepack("compress " + rig + " -q -o " + arg(dir + "/plain.hss"), dir).code == 0);
+  v = nlohmann::json::parse(facepack("verify " + rig + " " + arg(dir + "/plain.hss") + " --json", dir).out);
+  REQUIRE(v["version"] == 1);
+  REQUIRE(v["budget"].is_null());
 }

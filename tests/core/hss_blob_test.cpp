@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -286,8 +287,8 @@ TEST_CASE("hss_blob: truncated, corrupted and foreign files are refused with the
     b[0] = 'X';
     REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("bad magic"));
     b = bytes;
-    b[8] = 2;
-    REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("unsupported version 2"));
+    b[8] = 3;  // 1 and 2 are read (2 = 1 + the error budget record)
+    REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("unsupported version 3") && Catch::Contains("versions 1 and 2"));
   }
   SECTION("bit flips: header and each section") {
     std::vector<std::uint8_t> b = bytes;
@@ -366,4 +367,74 @@ TEST_CASE("hss_blob: fingerprint and save validation", "[core]") {
   REQUIRE_THROWS_WITH(core::saveHssBlob(dir + "/y.hss", H, makeOptions(), core::fingerprint(a)),
                       Catch::Contains("y.hss: cannot save an inconsistent HssMatrix") && Catch::Contains("node 5 D"));
   CHECK(!std::filesystem::exists(dir + "/y.hss"));
+}
+
+TEST_CASE("hss_blob: a version-1 file made by the code before the budget record still loads, byte for byte", "[core]") {
+  // tests/core/data/hss-blob-v1.hss: buildHss(localizedTargets(64, 8, 3), tau 1e-3, banded all, 2 levels), fingerprint
+  // of zero positions, written by saveHssBlob before version 2 existed.
+  const std::string fixture = test::sourceDir() + "/tests/core/data/hss-blob-v1.hss";
+  const core::HssBlob blob = core::loadHssBlob(fixture);
+  CHECK(blob.version == 1);
+  CHECK_FALSE(blob.budget.has_value());
+  CHECK(blob.H.nRows == 192);
+  CHECK(blob.H.nCols == 8);
+  CHECK(blob.options.banded == core::BandedMode::All);
+  // Saved again without a budget: the same version-1 bytes.
+  const std::string dir = test::tmpDir("hss_blob_v1_fixture");
+  core::saveHssBlob(dir + "/again.hss", blob.H, blob.options, blob.rig);
+  CHECK(readBytes(dir + "/again.hss") == readBytes(fixture));
+}
+
+TEST_CASE("hss_blob: the error budget record round-trips (version 2) and is validated", "[core]") {
+  const std::string dir = test::tmpDir("hss_blob_budget");
+  const core::Rig rig = makeRig(11);
+  const core::HssMatrix H = makeH(12);
+  core::ErrorBudget b;
+  b.relativeError = 2e-3f;
+  b.maxVertexError = 0.01f;
+  b.metRelativeError = 1.5e-3f;
+  b.metMaxVertexError = 0.008f;
+  b.mmPerMeshUnit = 10.0f;
+  core::saveHssBlob(dir + "/b.hss", H, makeOptions(), core::fingerprint(rig), &b);
+  core::saveHssBlob(dir + "/n.hss", H, makeOptions(), core::fingerprint(rig));
+  const core::HssBlob L = core::loadHssBlobFor(dir + "/b.hss", rig);
+  CHECK(L.version == 2);
+  REQUIRE(L.budget.has_value());
+  CHECK(L.budget->relativeError == b.relativeError);
+  CHECK(L.budget->maxVertexError == b.maxVertexError);
+  CHECK(L.budget->metRelativeError == b.metRelativeError);
+  CHECK(L.budget->metMaxVertexError == b.metMaxVertexError);
+  CHECK(L.budget->mmPerMeshUnit == b.mmPerMeshUnit);
+  CHECK(L.budget->met());
+  CHECK(core::loadHssBlob(dir + "/n.hss").version == 1);
+  CHECK_FALSE(core::loadHssBlob(dir + "/n.hss").budget.has_value());
+  // Only the version, the header checksum and the budget record differ from the version-1 file.
+  const auto v2 = readBytes(dir + "/b.hss"), v1 = readBytes(dir + "/n.hss");
+  REQUIRE(v2.size() == v1.size());
+  for (std::size_t i = 0; i < v1.size(); ++i)
+    if (i != 8 && (i < 216 || i >= 224) && (i < 224 || i >= 256)) REQUIRE(v1[i] == v2[i]);
+  CHECK(std::equal(v2.begin() + 256, v2.end(), v1.begin() + 256));
+
+  const std::string bad = dir + "/bad.hss";
+  std::vector<std::uint8_t> c = v2;
+  c[230] ^= 0x01;  // the max vertex error limit
+  writeBytes(bad, c);
+  REQUIRE_THROWS_WITH(core::loadHssBlob(bad), Catch::Contains("bad.hss") &&
+                                                  Catch::Contains("checksum mismatch in section budget"));
+  c = v2;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(c.data() + 236, &nan, 4);  // met max vertex error, checksum made to match
+  const std::uint64_t h = XXH64(c.data() + 224, 24, 0);
+  std::memcpy(c.data() + 248, &h, 8);
+  writeBytes(bad, c);
+  REQUIRE_THROWS_WITH(core::loadHssBlob(bad),
+                      Catch::Contains("budget: met max vertex error: expected a finite value >= 0, got NaN"));
+  core::ErrorBudget neg = b;
+  neg.relativeError = -1.0f;
+  REQUIRE_THROWS_WITH(core::saveHssBlob(dir + "/neg.hss", H, makeOptions(), core::fingerprint(rig), &neg),
+                      Catch::Contains("neg.hss") && Catch::Contains("relativeError"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/neg.hss"));
+  core::ErrorBudget missed = b;
+  missed.metRelativeError = 3e-3f;
+  CHECK_FALSE(missed.met());
 }

@@ -1,0 +1,91 @@
+// hss_budget_test.cpp — buildHssToBudget (core/hss_budget.h): the HSS it returns meets the budget (measured again
+// independently), is the smallest trial that did, and a larger τ that was tried missed it; bad budgets are refused.
+#include <catch2/catch.hpp>
+#include <limits>
+
+#include "core/error.h"
+#include "core/hss_budget.h"
+#include "core/hss_operator.h"
+#include "core/report.h"
+#include "core/rig_rules.h"
+#include "hss_test_matrices.h"
+
+using namespace fplay;
+
+namespace {
+
+core::Rig budgetRig() {
+  core::Rig rig;
+  rig.name = "budget";
+  rig.n = core::Positions::Random(300, 3);
+  rig.triangles.resize(0, 3);
+  rig.B = test::localizedTargets(300, 12, 5, 0.3f) + 1e-3f * test::randomMatrix(900, 12, 6);
+  for (int j = 0; j < 12; ++j) rig.targetNames.push_back("t" + std::to_string(j));
+  rig.rules = core::allPrimaryRules(rig.targetNames);
+  return rig;
+}
+
+void checkResult(const core::Rig& rig, const core::BudgetedHss& b, const core::HssBudget& budget) {
+  // Independent measurement of the returned matrix.
+  const core::ErrorReport e = core::compareToDense(rig, *core::makeHssOperator(b.H));
+  REQUIRE(budget.metBy(e));
+  REQUIRE(e.relativeError == Approx(b.error.relativeError).epsilon(1e-6));
+  REQUIRE(b.options.tau == b.H.tau);
+  bool missedAbove = false;
+  for (const core::BudgetTrial& t : b.trials) {
+    if (t.met) REQUIRE(b.H.storageBytes() <= t.storageBytes);
+    if (!t.met && t.tau > b.options.tau) missedAbove = true;
+  }
+  REQUIRE((missedAbove || b.options.tau >= 0.5f));
+}
+
+}  // namespace
+
+TEST_CASE("hss_budget: a relative-error budget is met with the least storage tried", "[core]") {
+  const core::Rig rig = budgetRig();
+  core::HssOptions base;
+  base.tau = 1e-3f;
+  base.banded = core::BandedMode::None;
+  base.levels = 2;
+  for (double rel : {2e-2, 3e-3}) {
+    CAPTURE(rel);
+    core::HssBudget budget;
+    budget.relativeError = rel;
+    const core::BudgetedHss b = core::buildHssToBudget(rig, base, budget, 3);
+    REQUIRE(b.trials.size() >= 4);
+    checkResult(rig, b, budget);
+  }
+}
+
+TEST_CASE("hss_budget: a vertex-error budget, alone and with a relative one", "[core]") {
+  const core::Rig rig = budgetRig();
+  core::HssOptions base;
+  base.tau = 1e-2f;
+  base.banded = core::BandedMode::All;
+  base.levels = 2;
+  const core::ErrorReport at = core::compareToDense(rig, *core::makeHssOperator(core::buildHss(rig.B, base)));
+  REQUIRE(at.maxVertexError > 0);
+  core::HssBudget budget;
+  budget.maxVertexError = 0.25 * at.maxVertexError;  // tighter than the starting τ gives: the search goes down
+  const core::BudgetedHss b = core::buildHssToBudget(rig, base, budget, 2);
+  checkResult(rig, b, budget);
+  REQUIRE(b.options.tau < base.tau);
+  budget.relativeError = 0.5 * b.error.relativeError;
+  checkResult(rig, core::buildHssToBudget(rig, base, budget, 2), budget);
+}
+
+TEST_CASE("hss_budget: bad budgets are refused with the values", "[core]") {
+  const core::Rig rig = budgetRig();
+  core::HssOptions base;
+  REQUIRE_THROWS_WITH(core::buildHssToBudget(rig, base, core::HssBudget()),
+                      Catch::Contains("budget") && Catch::Contains("relative error 0"));
+  core::HssBudget bad;
+  bad.relativeError = 1.5;
+  REQUIRE_THROWS_AS(core::buildHssToBudget(rig, base, bad), InvalidInput);
+  bad.relativeError = std::numeric_limits<double>::quiet_NaN();
+  REQUIRE_THROWS_WITH(core::buildHssToBudget(rig, base, bad), Catch::Contains("NaN"));
+  core::HssBudget ok;
+  ok.relativeError = 1e-2;
+  base.tau = 0;
+  REQUIRE_THROWS_WITH(core::buildHssToBudget(rig, base, ok), Catch::Contains("tau"));
+}
