@@ -134,7 +134,11 @@ TEST_CASE("facepack report: one page with the table, histogram, tau sweep and fi
     for (int k = i + 1; k <= 6; ++k)
       REQUIRE(render::compareImages(loaded[i], loaded[k]).fractionDiffering > 0.001);
   const nlohmann::json table = nlohmann::json::parse(test::slurp(out + "/table.json"));
-  REQUIRE(table["representations"].size() == 3);
+  // dense, vblock, hss-banded, and vblock tuned to hss-banded's relative error (issue 14: equal-error rows)
+  REQUIRE(table["representations"].size() == 4);
+  REQUIRE(table["representations"][3]["name"] == "vblock");
+  REQUIRE(table["representations"][3]["tuned_to"] == "hss-banded");
+  REQUIRE(page.find("<td>vblock @hss-banded</td>") != std::string::npos);
   REQUIRE(std::filesystem::exists(out + "/poses/pose_1.json"));
   REQUIRE(!std::filesystem::exists(out + "/poses/pose_1_raw.png"));
 

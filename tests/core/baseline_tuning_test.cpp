@@ -9,6 +9,7 @@
 #include "core/operator_registry.h"
 #include "core/pca_operators.h"
 #include "core/report.h"
+#include "matrix_rig.h"
 
 using namespace fplay;
 
@@ -17,20 +18,14 @@ namespace {
 /// 3V x T with block magnitudes spread over four decades (so threshold dropping has fine steps) and a decaying
 /// spectrum (so PCA has something to truncate).
 core::Rig spreadRig(int nv, int T) {
-  core::Rig rig;
-  rig.name = "spread";
-  rig.n = core::Positions::Random(nv, 3);
-  rig.triangles.resize(0, 3);
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   const Eigen::MatrixXf L = Eigen::MatrixXf::Random(3 * nv, 4), R = Eigen::MatrixXf::Random(4, T);
-  rig.B = L * R;
+  Eigen::MatrixXf B = L * R;
   for (int v = 0; v < nv; ++v)
-    for (int j = 0; j < T; ++j) rig.B.block<3, 1>(3 * v, j) *= std::pow(10.0f, -4.0f * u(rng));
-  rig.B += 1e-3f * Eigen::MatrixXf::Random(3 * nv, T);
-  for (int j = 0; j < T; ++j) rig.targetNames.push_back(j % 2 ? "mouthSmile_" + std::to_string(j) : "eyeBlink_" + std::to_string(j));
-  rig.rules = core::allPrimaryRules(rig.targetNames);
-  return rig;
+    for (int j = 0; j < T; ++j) B.block<3, 1>(3 * v, j) *= std::pow(10.0f, -4.0f * u(rng));
+  B += 1e-3f * Eigen::MatrixXf::Random(3 * nv, T);
+  return test::matrixRig(B, "spread");
 }
 
 }  // namespace

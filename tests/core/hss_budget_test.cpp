@@ -7,22 +7,23 @@
 #include "core/hss_budget.h"
 #include "core/hss_operator.h"
 #include "core/report.h"
-#include "core/rig_rules.h"
 #include "hss_test_matrices.h"
+#include "matrix_rig.h"
 
 using namespace fplay;
 
 namespace {
 
 core::Rig budgetRig() {
-  core::Rig rig;
-  rig.name = "budget";
-  rig.n = core::Positions::Random(300, 3);
-  rig.triangles.resize(0, 3);
-  rig.B = test::localizedTargets(300, 12, 5, 0.3f) + 1e-3f * test::randomMatrix(900, 12, 6);
-  for (int j = 0; j < 12; ++j) rig.targetNames.push_back("t" + std::to_string(j));
-  rig.rules = core::allPrimaryRules(rig.targetNames);
-  return rig;
+  return test::matrixRig(test::localizedTargets(300, 12, 5, 0.3f) + 1e-3f * test::randomMatrix(900, 12, 6), "budget");
+}
+
+core::HssOptions options(float tau, core::BandedMode banded) {
+  core::HssOptions o;
+  o.tau = tau;
+  o.banded = banded;
+  o.levels = 2;
+  return o;
 }
 
 void checkResult(const core::Rig& rig, const core::BudgetedHss& b, const core::HssBudget& budget) {
@@ -43,10 +44,7 @@ void checkResult(const core::Rig& rig, const core::BudgetedHss& b, const core::H
 
 TEST_CASE("hss_budget: a relative-error budget is met with the least storage tried", "[core]") {
   const core::Rig rig = budgetRig();
-  core::HssOptions base;
-  base.tau = 1e-3f;
-  base.banded = core::BandedMode::None;
-  base.levels = 2;
+  const core::HssOptions base = options(1e-3f, core::BandedMode::None);
   for (double rel : {2e-2, 3e-3}) {
     CAPTURE(rel);
     core::HssBudget budget;
@@ -59,10 +57,7 @@ TEST_CASE("hss_budget: a relative-error budget is met with the least storage tri
 
 TEST_CASE("hss_budget: a vertex-error budget, alone and with a relative one", "[core]") {
   const core::Rig rig = budgetRig();
-  core::HssOptions base;
-  base.tau = 1e-2f;
-  base.banded = core::BandedMode::All;
-  base.levels = 2;
+  const core::HssOptions base = options(1e-2f, core::BandedMode::All);
   const core::ErrorReport at = core::compareToDense(rig, *core::makeHssOperator(core::buildHss(rig.B, base)));
   REQUIRE(at.maxVertexError > 0);
   core::HssBudget budget;

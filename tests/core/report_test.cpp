@@ -6,19 +6,16 @@
 #include "core/operator_registry.h"
 #include "core/report.h"
 #include "core/sparse_operators.h"
+#include "matrix_rig.h"
 
 using namespace fplay;
 
 namespace {
 
 core::Rig smallRig(int nv, int T) {
-  core::Rig rig;
-  rig.name = "small";
-  rig.n = core::Positions::Random(nv, 3);
-  rig.triangles.resize(0, 3);
-  rig.B = Eigen::MatrixXf::Random(3 * nv, T);
-  for (int j = 0; j < T; ++j) rig.targetNames.push_back(j % 2 ? "mouthSmile_" + std::to_string(j) : "eyeBlink_" + std::to_string(j));
-  rig.rules = core::allPrimaryRules(rig.targetNames);
+  const core::Positions n = core::Positions::Random(nv, 3);  // drawn before B, as before
+  core::Rig rig = test::matrixRig(Eigen::MatrixXf::Random(3 * nv, T), "small");
+  rig.n = n;
   return rig;
 }
 
