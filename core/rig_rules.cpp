@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/control_values.h"
 #include "core/error.h"
 #include "core/text.h"
 
@@ -27,12 +28,7 @@ std::vector<InBetweenKey>& scratchKeys() {
 
 void activate(const RigRules& rules, const Eigen::VectorXf& x, Eigen::VectorXf& w) {
   const int C = rules.nControls(), T = rules.nTargets();
-  if (x.size() != C)
-    throw InvalidInput("activate: x: expected " + std::to_string(C) + " control values, got " + std::to_string(x.size()));
-  for (int c = 0; c < C; ++c)
-    if (!std::isfinite(x[c]))
-      throw InvalidInput("activate: control " + std::to_string(c) + " '" + rules.controls[c] +
-                         "': expected a finite value, got " + describe(x[c]));
+  requireControlValues(rules, x, "activate");
   if (w.size() != T) w.resize(T);
 
   // Pass 1: primaries; collect in-betweens.
