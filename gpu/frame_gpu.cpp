@@ -12,8 +12,8 @@
 
 namespace fplay::gpu {
 
-JawAffine jawAffine(const core::JawRig& jaw, const Eigen::VectorXf& x) {
-  JawAffine a;
+core::JawAffineF jawAffine(const core::JawRig& jaw, const Eigen::VectorXf& x) {
+  core::JawAffineF a;
   if (!jaw.present) return a;
   const Eigen::Affine3f T = core::jawTransform(jaw, core::jawParameters(jaw, x));
   const Eigen::Matrix3f L = T.linear();
@@ -22,7 +22,7 @@ JawAffine jawAffine(const core::JawRig& jaw, const Eigen::VectorXf& x) {
     for (int k = 0; k < 3; ++k) a.L[3 * i + k] = L(i, k);
     a.t[i] = t[i];
   }
-  a.identity = L.isIdentity(0.0f) && t.isZero(0.0f);  // core::applyJawLbs's early return
+  a.identity = L.isIdentity(0.0f) && t.isZero(0.0f) ? 1 : 0;  // core::applyJawLbs's early return
   return a;
 }
 
@@ -78,14 +78,25 @@ void FrameGpu::jawLbs(const float* dP, const Eigen::VectorXf& x, float* dO, cuda
   jawLbs(dP, jawAffine(impl_->jaw, x), dO, stream);
 }
 
-void FrameGpu::jawLbs(const float* dP, const JawAffine& T, float* dO, cudaStream_t stream) const {
+void FrameGpu::jawLbs(const float* dP, const core::JawAffineF& T, float* dO, cudaStream_t stream) const {
   const Impl& m = *impl_;
   if (!m.jaw.present || T.identity) {  // o = p
     if (dO != dP)
       FPLAY_CUDA_CHECK(cudaMemcpyAsync(dO, dP, 3 * sizeof(float) * m.V, cudaMemcpyDeviceToDevice, stream));
     return;
   }
-  kernels::jawLbs(dP, m.skin.data(), T, dO, m.V, m.options.blockSize, stream);
+  kernels::jawLbs(dP, m.skin.data(), nullptr, T, dO, m.V, m.options.blockSize, stream);
+}
+
+void FrameGpu::jawLbs(const float* dP, const core::JawAffineF* d_T, float* dO, cudaStream_t stream) const {
+  const Impl& m = *impl_;
+  if (!m.jaw.present) {  // T = I whatever x is
+    if (dO != dP)
+      FPLAY_CUDA_CHECK(cudaMemcpyAsync(dO, dP, 3 * sizeof(float) * m.V, cudaMemcpyDeviceToDevice, stream));
+    return;
+  }
+  if (!d_T) throw InvalidInput("FrameGpu::jawLbs: d_T: expected a device pointer, got null");
+  kernels::jawLbs(dP, m.skin.data(), d_T, core::JawAffineF(), dO, m.V, m.options.blockSize, stream);
 }
 
 void FrameGpu::normals(const float* dO, float* dN, cudaStream_t stream) {

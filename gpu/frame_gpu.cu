@@ -29,13 +29,15 @@ __device__ inline float row(const float* L, Vec3 p) {
   return __fadd_rn(__fadd_rn(__fmul_rn(L[0], p.x), __fmul_rn(L[1], p.y)), __fmul_rn(L[2], p.z));
 }
 
-__global__ void jawLbsKernel(const float* __restrict__ p, const float* __restrict__ s, JawAffine T, float* o, int V) {
+__global__ void jawLbsKernel(const float* __restrict__ p, const float* __restrict__ s,
+                             const core::JawAffineF* __restrict__ d_T, core::JawAffineF byValue, float* o, int V) {
   const int v = blockIdx.x * blockDim.x + threadIdx.x;
   if (v >= V) return;
+  const core::JawAffineF& T = d_T ? *d_T : byValue;
   const Vec3 pv = load3(p, v);
-  const float sv = s[v];
-  if (sv == 0.0f) {  // the CPU leaves such vertices untouched
-    store3(o, v, pv);
+  const float sv = T.identity ? 0.0f : s[v];
+  if (sv == 0.0f) {  // the CPU leaves such vertices untouched (and all of them when T = I)
+    if (o != p) store3(o, v, pv);
     return;
   }
   // p' = p + s (T p − p), T p = L p + t
@@ -99,9 +101,10 @@ int blocksFor(int n, int blockSize) { return (n + blockSize - 1) / blockSize; }
 
 namespace kernels {
 
-void jawLbs(const float* p, const float* s, const JawAffine& T, float* o, int V, int blockSize, cudaStream_t stream) {
+void jawLbs(const float* p, const float* s, const core::JawAffineF* d_T, const core::JawAffineF& T, float* o, int V,
+            int blockSize, cudaStream_t stream) {
   if (V <= 0) return;
-  jawLbsKernel<<<blocksFor(V, blockSize), blockSize, 0, stream>>>(p, s, T, o, V);
+  jawLbsKernel<<<blocksFor(V, blockSize), blockSize, 0, stream>>>(p, s, d_T, T, o, V);
   FPLAY_CUDA_CHECK_LAUNCH();
 }
 

@@ -36,8 +36,8 @@
 
 namespace fplay::gpu {
 
-/// core::jawTransform(jaw, core::jawParameters(jaw, x)) as a JawAffine (host). Throws what jawParameters throws.
-JawAffine jawAffine(const core::JawRig& jaw, const Eigen::VectorXf& x);
+/// core::jawTransform(jaw, core::jawParameters(jaw, x)) as [L | t] (host). Throws what jawParameters throws.
+core::JawAffineF jawAffine(const core::JawRig& jaw, const Eigen::VectorXf& x);
 
 /// Launch configuration of the frame kernels (one thread per vertex or triangle).
 struct FrameGpuOptions {
@@ -68,7 +68,10 @@ class FrameGpu {
   /// o = LBS_jaw(p) for the controls x (host; T is computed here). dP, dO: 3V device floats; dO may equal dP (in
   /// place), otherwise they must not overlap.
   void jawLbs(const float* dP, const Eigen::VectorXf& x, float* dO, cudaStream_t stream) const;
-  void jawLbs(const float* dP, const JawAffine& T, float* dO, cudaStream_t stream) const;
+  void jawLbs(const float* dP, const core::JawAffineF& T, float* dO, cudaStream_t stream) const;
+  /// The same with T read from device memory (d_T: one core::JawAffineF, e.g. written by ActivationGpu earlier on
+  /// the same stream): nothing is computed on the host, so a CUDA graph can capture it (gpu/frame_pipeline.h).
+  void jawLbs(const float* dP, const core::JawAffineF* d_T, float* dO, cudaStream_t stream) const;
   /// N = area-weighted vertex normals of o. dO, dN: 3V device floats, not overlapping.
   void normals(const float* dO, float* dN, cudaStream_t stream);
   /// The heatmap: e_v = ‖o_v − r_v‖₂ into dE (V device floats) and max_v e_v into *dMaxE (one device float; 0 for

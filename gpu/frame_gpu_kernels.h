@@ -3,19 +3,16 @@
 #pragma once
 #include <cuda_runtime.h>
 
+#include "core/activation_table.h"  // core::JawAffineF, [L | t] of T(x)
+
 namespace fplay::gpu {
 
-/// The jaw transform of one frame, [L | t] with L row-major: T p = L p + t. identity: no jaw, or T(x) = I exactly
-/// (the CPU skips LBS then, and so does the GPU).
-struct JawAffine {
-  float L[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  float t[3] = {0, 0, 0};
-  bool identity = true;
-};
-
 namespace kernels {
-/// o_v = p_v + s_v (L p_v + t − p_v) for v < V (o may equal p). One thread per vertex.
-void jawLbs(const float* p, const float* s, const JawAffine& T, float* o, int V, int blockSize, cudaStream_t stream);
+/// o_v = p_v + s_v (L p_v + t − p_v) for v < V (o may equal p); o = p when T is the identity. One thread per
+/// vertex. T is read from device memory at d_T when d_T is non-null (written by the activation kernel earlier in
+/// the same stream), else taken by value from T.
+void jawLbs(const float* p, const float* s, const core::JawAffineF* d_T, const core::JawAffineF& T, float* o, int V,
+            int blockSize, cudaStream_t stream);
 /// m_f = (o_b − o_a) × (o_c − o_a) for f < F; tris: F x 3 vertex indices. One thread per triangle.
 void faceNormals(const float* o, const int* tris, int F, float* m, int blockSize, cudaStream_t stream);
 /// N_v = normalize(Σ_{i in [offsets[v], offsets[v+1])} m_{faces[i]}), (0,0,1) when zero or not finite.

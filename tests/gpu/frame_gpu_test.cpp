@@ -179,7 +179,7 @@ TEST_CASE("frame_gpu: jawAffine is core::jawTransform of the jaw parameters", "[
   Eigen::VectorXf x = Eigen::VectorXf::Zero(5);
   REQUIRE(gpu::jawAffine(rig.jaw, x).identity);  // rest: the CPU skips LBS
   x << 0.8f, 0.3f, 0.1f, 0.5f, 0.0f;
-  const gpu::JawAffine a = gpu::jawAffine(rig.jaw, x);
+  const core::JawAffineF a = gpu::jawAffine(rig.jaw, x);
   const Eigen::Affine3f T = core::jawTransform(rig.jaw, core::jawParameters(rig.jaw, x));
   REQUIRE_FALSE(a.identity);
   for (int i = 0; i < 3; ++i) {
@@ -280,6 +280,42 @@ TEST_CASE("frame_gpu: in-place LBS and run-to-run determinism", "[gpu]") {
   const core::Positions inPlace = download(d.p.data(), V);
   INFO(diff(inPlace, o1).describe(inPlace, o1));
   REQUIRE(std::memcmp(inPlace.data(), o1.data(), sizeof(float) * 3 * V) == 0);
+}
+
+TEST_CASE("frame_gpu: LBS with T read from device memory equals LBS with T by value", "[gpu]") {
+  const core::Rig rig = gridRig(17, 5, 3);
+  const auto dense = core::makeDenseOperator(rig.B);
+  gpu::FrameGpu fg(rig);
+  const int V = rig.nVertices();
+  for (unsigned seed : {4u, 5u}) {
+    const Eigen::VectorXf x = randomControls(5, seed);
+    const CpuFrame ref = cpuFrame(rig, *dense, x);
+    DeviceFrame d(V);
+    d.upload(ref.p);
+    d.poison();
+    fg.jawLbs(d.p.data(), gpu::jawAffine(rig.jaw, x), d.o.data(), nullptr);
+    const core::Positions byValue = download(d.o.data(), V);
+    const core::JawAffineF T = gpu::jawAffine(rig.jaw, x);
+    REQUIRE_FALSE(T.identity);
+    gpu::DeviceBuffer<core::JawAffineF> dT = gpu::uploadBuffer(&T, 1);
+    d.poison();
+    fg.jawLbs(d.p.data(), dT.data(), d.o.data(), nullptr);
+    const core::Positions fromDevice = download(d.o.data(), V);
+    REQUIRE(std::memcmp(byValue.data(), fromDevice.data(), sizeof(float) * 3 * V) == 0);
+    REQUIRE(diff(fromDevice, ref.o).maxAbs <= 1e-5 * meshSize(rig.n));
+  }
+  // T = I on the device: o = p exactly (the CPU's early return), whatever the skin weights are
+  const core::JawAffineF I;
+  gpu::DeviceBuffer<core::JawAffineF> dI = gpu::uploadBuffer(&I, 1);
+  const CpuFrame rest = cpuFrame(rig, *dense, randomControls(5, 6));
+  DeviceFrame d(V);
+  d.upload(rest.p);
+  d.poison();
+  fg.jawLbs(d.p.data(), dI.data(), d.o.data(), nullptr);
+  const core::Positions o = download(d.o.data(), V);
+  REQUIRE(std::memcmp(o.data(), rest.p.data(), sizeof(float) * 3 * V) == 0);
+  REQUIRE_THROWS_WITH(fg.jawLbs(d.p.data(), static_cast<const core::JawAffineF*>(nullptr), d.o.data(), nullptr),
+                      Catch::Contains("d_T: expected a device pointer"));
 }
 
 TEST_CASE("frame_gpu: collapsed triangles get the (0,0,1) fallback like the CPU", "[gpu]") {
