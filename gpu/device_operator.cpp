@@ -18,7 +18,7 @@ void DeviceOperator::applyHost(const float* w, float* out, const float* base) {
   const cudaStream_t s = stream();
   FPLAY_CUDA_CHECK(cudaMemcpyAsync(d_w.data(), w, T * sizeof(float), cudaMemcpyHostToDevice, s));
   if (base) FPLAY_CUDA_CHECK(cudaMemcpyAsync(d_base.data(), base, R * sizeof(float), cudaMemcpyHostToDevice, s));
-  enqueueOnce(d_w.data(), d_out.data(), base ? d_base.data() : nullptr);
+  enqueue(d_w.data(), d_out.data(), base ? d_base.data() : nullptr);
   FPLAY_CUDA_CHECK(cudaMemcpyAsync(out, d_out.data(), R * sizeof(float), cudaMemcpyDeviceToHost, s));
   FPLAY_CUDA_CHECK(cudaStreamSynchronize(s));
 }

@@ -46,11 +46,10 @@ class DeviceOperator {
   void applyHost(const float* w, float* out, const float* base = nullptr);
   /// Waits for the work enqueued on stream().
   void synchronize() const;
-
- protected:
-  /// The launches of one product for pointers seen once (applyHost's staging buffers): by default apply();
-  /// HssGpu launches directly instead of capturing a CUDA graph it would never replay.
-  virtual void enqueueOnce(const float* d_w, float* d_out, const float* d_base) { apply(d_w, d_out, d_base); }
+  /// The launches of one product, enqueued directly on stream() — never through a graph of the operator's own, so
+  /// a caller's stream capture can record them (gpu/frame_pipeline.h) and pointers seen once (applyHost's staging
+  /// buffers) cost no graph. By default apply() (operators that launch directly anyway); HssGpu overrides it.
+  virtual void enqueue(const float* d_w, float* d_out, const float* d_base) { apply(d_w, d_out, d_base); }
 };
 
 /// The device operator of a representation: HssGpu(*H, options) when H is given (hss, hss-banded), else

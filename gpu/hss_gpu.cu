@@ -408,7 +408,7 @@ std::string HssGpu::describe() const {
   return "hss" + bases + " on the device: " + p.options.describe() + "; " + p.describe();
 }
 
-void HssGpu::enqueueOnce(const float* d_w, float* d_out, const float* d_base) {
+void HssGpu::enqueue(const float* d_w, float* d_out, const float* d_base) {
   // a fresh pointer triple: launch the kernels directly instead of capturing a graph for it
   impl_->enqueue(d_w, d_out, d_base);
 }

@@ -59,9 +59,8 @@ class HssGpu final : public DeviceOperator {
   /// out = base + P·H·Q·w, all device pointers (see DeviceOperator). Replays a cached CUDA graph when the pointers
   /// match an earlier call (options().graphCache > 0).
   void apply(const float* d_w, float* d_out, const float* d_base = nullptr) override;
-
- protected:
-  void enqueueOnce(const float* d_w, float* d_out, const float* d_base) override;
+  /// The launches of apply() without the graph (see DeviceOperator::enqueue).
+  void enqueue(const float* d_w, float* d_out, const float* d_base) override;
 
  private:
   struct Impl;
