@@ -1,6 +1,6 @@
 // gpu_matvec.cpp — the paper's GPU comparison (section 5, Table 4) on this machine's CUDA device: o = n + B·w by
-// cuBLAS SGEMV and by FacePlay's dense kernel against o = n + P·H·Q·w by the HSS sweeps (dense and banded bases),
-// on ICT-FaceKit and on the paper-scale SYNTHETIC rig (core/synth_rig.h, generated in-process from ICT).
+// cuBLAS SGEMV and by FacePlay's dense kernel against o = n + P·H·Q·w by the HSS sweeps (dense and banded bases) and by
+// the flat HSS form (two launches; fp32, fp16, bf16 storage), on ICT-FaceKit and on the paper-scale SYNTHETIC rig (core/synth_rig.h, generated in-process from ICT).
 // Every variant is checked against the CPU reference (relative error) before it is timed.
 //   fplay_bench_gpu_matvec [--ict DIR] [--synth paper.glb] [--iters 200] [--tau 1e-3] [--json F]
 // Timing: CUDA events around each product, median of `iters` (after 20 warm-up runs). "hot": back-to-back
@@ -18,19 +18,19 @@
 #include <vector>
 
 #include <cuda_runtime.h>
-#ifdef FPLAY_HAVE_CUBLAS
-#include <cublas_v2.h>
-#endif
 
 #include "bench/bench_inputs.h"
+#include "bench/cublas_operator.h"
 #include "core/file_io.h"
 #include "core/hss_build.h"
+#include "core/hss_flat.h"
 #include "core/hss_operator.h"
 #include "core/rig_io.h"
 #include "core/synth_rig.h"
 #include "gpu/cuda_check.h"
 #include "gpu/dense_gpu.h"
 #include "gpu/device_info.h"
+#include "gpu/hss_flat_gpu.h"
 #include "gpu/hss_gpu.h"
 
 using namespace fplay;
@@ -53,47 +53,6 @@ double relErr(const std::vector<float>& a, const std::vector<float>& b) {
   return (da - db).norm() / std::max(db.norm(), 1e-300);
 }
 
-#ifdef FPLAY_HAVE_CUBLAS
-/// cuBLAS SGEMV with DenseGpu's interface: out = base + B w.
-class CublasGemv {
- public:
-  CublasGemv(const float* B, int rows, int cols) : rows_(rows), cols_(cols), dB_(static_cast<std::size_t>(rows) * cols) {
-    FPLAY_CUDA_CHECK(cudaMemcpy(dB_.p, B, sizeof(float) * rows * static_cast<std::size_t>(cols), cudaMemcpyHostToDevice));
-    FPLAY_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
-    check(cublasCreate(&h_), "cublasCreate");
-    check(cublasSetStream(h_, stream_), "cublasSetStream");
-  }
-  ~CublasGemv() {
-    cublasDestroy(h_);
-    cudaStreamDestroy(stream_);
-  }
-  void apply(const float* dW, float* dOut, const float* dBase) {
-    const float one = 1.0f, zero = 0.0f;
-    if (dBase) FPLAY_CUDA_CHECK(cudaMemcpyAsync(dOut, dBase, sizeof(float) * rows_, cudaMemcpyDeviceToDevice, stream_));
-    check(cublasSgemv(h_, CUBLAS_OP_N, rows_, cols_, &one, dB_.p, rows_, dW, 1, dBase ? &one : &zero, dOut, 1),
-          "cublasSgemv");
-  }
-  void applyHost(const float* w, float* out, const float* base) {
-    DeviceVec dW(static_cast<std::size_t>(cols_)), dOut(static_cast<std::size_t>(rows_)), dBase(static_cast<std::size_t>(rows_));
-    FPLAY_CUDA_CHECK(cudaMemcpy(dW.p, w, sizeof(float) * cols_, cudaMemcpyHostToDevice));
-    FPLAY_CUDA_CHECK(cudaMemcpy(dBase.p, base, sizeof(float) * rows_, cudaMemcpyHostToDevice));
-    apply(dW.p, dOut.p, dBase.p);
-    synchronize();
-    FPLAY_CUDA_CHECK(cudaMemcpy(out, dOut.p, sizeof(float) * rows_, cudaMemcpyDeviceToHost));
-  }
-  cudaStream_t stream() const { return stream_; }
-  void synchronize() const { FPLAY_CUDA_CHECK(cudaStreamSynchronize(stream_)); }
-
- private:
-  static void check(cublasStatus_t st, const char* call) {
-    if (st != CUBLAS_STATUS_SUCCESS) throw std::runtime_error(std::string(call) + " failed: status " + std::to_string(st));
-  }
-  int rows_, cols_;
-  DeviceVec dB_;
-  cudaStream_t stream_ = nullptr;
-  cublasHandle_t h_ = nullptr;
-};
-#endif
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -160,7 +119,7 @@ nlohmann::json benchRig(const std::string& label, const core::Rig& rig, float ta
   const double denseMb = 4.0 * R * static_cast<double>(T) / 1e6;
 #ifdef FPLAY_HAVE_CUBLAS
   {
-    CublasGemv cublas(rig.B.data(), R, T);
+    bench::CublasOperator cublas(rig.B.data(), R, T);
     row("dense cuBLAS sgemv", cublas, denseMb, 0, 0.0);
   }
 #endif
@@ -188,6 +147,18 @@ nlohmann::json benchRig(const std::string& label, const core::Rig& rig, float ta
                 core::toString(m).c_str(), buildS, hssErr, relErr(got, cpu));
     row(std::string("hss ") + (m == core::BandedMode::None ? "(dense bases)" : "(banded)"), dev,
         static_cast<double>(H.storageBytes()) / 1e6, H.nLevels() - 1, hssErr);
+    {  // the flat form of the same H (docs/hss.md "Flat form"): two launches, in every storage precision
+      const core::HssFlat flat = core::flattenHss(H);
+      for (auto p : {gpu::HssFlatGpuOptions::Precision::Fp32, gpu::HssFlatGpuOptions::Precision::Fp16,
+                     gpu::HssFlatGpuOptions::Precision::Bf16}) {
+        gpu::HssFlatGpuOptions fo;
+        fo.precision = p;
+        gpu::HssFlatGpu dev(flat, fo);
+        row(std::string("hss flat ") + gpu::HssFlatGpuOptions::precisionName(p) +
+                (m == core::BandedMode::None ? " (of dense)" : " (of banded)"),
+            dev, static_cast<double>(dev.deviceBytes()) / 1e6, 1, hssErr);
+      }
+    }
     if (m == core::BandedMode::All) {
       gpu::HssGpuOptions expand;
       expand.expandBanded = true;

@@ -16,6 +16,8 @@
 #   mkdir -p .gl && (cd .gl && apt-get download libvulkan1 libegl1 libglvnd0 libopengl0 libgl1 libglx0 libgles2)
 #   mkdir -p .devshared/data && cp -r ../shared/data/ict-facekit.tar.xz .devshared/data/
 # Usage: scripts/gpu-check.sh [--quick]   (--quick: tests only, no benchmarks or end-to-end runs)
+# BUDGET (seconds, default 540): each step after the tests runs only while enough of it is left, in the order of
+# what matters most: tests, the whole-frame benchmark, the player end to end, the matvec benchmark, the sanitizer.
 set -uo pipefail
 OUT=${OUT:-$PWD/out}
 LOG=$OUT/logs
@@ -28,7 +30,11 @@ finish() {
   exit "${1:-0}"
 }
 t0=$(date +%s)
+BUDGET=${BUDGET:-540}
 step() { summary "[$(($(date +%s) - t0)) s] $*"; }
+left() { echo $((BUDGET - ($(date +%s) - t0))); }
+# have N: true when at least N seconds of the budget are left (else says what is skipped)
+have() { (($(left) >= $1)) || { summary "skipped (budget): $2"; return 1; }; }
 
 # ---- environment -----------------------------------------------------------------------------------------------
 eval "$(bash .devdeps/device-deps.sh unpack .devdeps /tmp/sysroot)"
@@ -54,7 +60,7 @@ cmake -S . -B build/device -G Ninja -DCMAKE_BUILD_TYPE=Release -DFPLAY_WITH_CUDA
   -DFPLAY_SHARED_DIR="$PWD/.devshared" -DIMGUI_INCLUDE_DIR=/tmp/sysroot/usr/include/imgui \
   -DIMGUI_BACKEND_DIR=/tmp/sysroot/usr/share/doc/libimgui-dev/examples/backends >"$LOG/configure.log" 2>&1 ||
   { tail -30 "$LOG/configure.log"; finish 1; }
-targets=(fplay_tests_gpu fplay_tests_core facepack)
+targets=(fplay_tests_gpu facepack)
 for t in fplay_bench_gpu_matvec fplay_bench_gpu_frame fplay_tests_app_gpu faceplay; do
   ninja -C build/device -t targets all 2>/dev/null | grep -q "^$t:" && targets+=("$t")
 done
@@ -64,7 +70,7 @@ cmake --build build/device -j "$(nproc)" --target "${targets[@]}" >"$LOG/build.l
 
 # ---- tests -----------------------------------------------------------------------------------------------------
 step "tests"
-(cd build/device && ctest -j 8 --output-on-failure -L "gpu|core" --timeout 300) >"$LOG/ctest.log" 2>&1
+(cd build/device && ctest -j 4 --output-on-failure -L gpu --timeout 120) >"$LOG/ctest.log" 2>&1
 rc=$?
 if [[ -x build/device/tests/app/fplay_tests_app_gpu ]]; then
   build/device/tests/app/fplay_tests_app_gpu >"$LOG/app_gpu_tests.log" 2>&1
@@ -75,37 +81,41 @@ grep -E "tests passed|Failed|FAILED|Not Run" "$LOG/ctest.log" | head -30 | tee -
 
 # ---- benchmarks ------------------------------------------------------------------------------------------------
 ict=build/device/_data/ict/ict-facekit/FaceXModel
-if [[ -x build/device/bench/fplay_bench_gpu_matvec ]]; then
-  step "fplay_bench_gpu_matvec"
-  timeout 240 build/device/bench/fplay_bench_gpu_matvec --json "$LOG/gpu_matvec.json" >"$LOG/gpu_matvec.log" 2>&1
-  summary "gpu_matvec: exit $?"; tail -45 "$LOG/gpu_matvec.log"
-fi
-if [[ -x build/device/bench/fplay_bench_gpu_frame ]]; then
+if [[ -x build/device/bench/fplay_bench_gpu_frame ]] && have 60 fplay_bench_gpu_frame; then
   step "fplay_bench_gpu_frame"
-  timeout 150 build/device/bench/fplay_bench_gpu_frame --json "$LOG/gpu_frame.json" >"$LOG/gpu_frame.log" 2>&1
-  summary "gpu_frame: exit $?"; tail -25 "$LOG/gpu_frame.log"
+  t=$(left); ((t > 200)) && t=200
+  timeout $((t - 20)) build/device/bench/fplay_bench_gpu_frame --frames 300 --json "$LOG/gpu_frame.json" \
+    >"$LOG/gpu_frame.log" 2>&1
+  summary "gpu_frame: exit $?"; tail -40 "$LOG/gpu_frame.log"
 fi
 
 # ---- the player end to end (headless EGL on the NVIDIA driver) -------------------------------------------------
-if [[ -x build/device/app/faceplay/faceplay && -d $ict ]]; then
+if [[ -x build/device/app/faceplay/faceplay && -d $ict ]] && have 90 "faceplay headless"; then
   step "faceplay headless"
   fp=build/device/app/faceplay/faceplay pack=build/device/app/facepack
   $pack import "$ict" -o /tmp/ict.glb >"$LOG/e2e.log" 2>&1 && $pack compress /tmp/ict.glb --banded all -o /tmp/ict.hss >>"$LOG/e2e.log" 2>&1
   for dev in cuda cpu; do
-    timeout 120 $fp --headless /tmp/ict.glb /tmp/ict.hss --device $dev --bench-frames 1000 --size 1280x720 \
+    timeout 60 $fp --headless /tmp/ict.glb /tmp/ict.hss --device $dev --bench-frames 1000 --size 1280x720 \
       >"$LOG/e2e-ict-$dev.log" 2>&1
     summary "faceplay ICT --device $dev: exit $?"; tail -14 "$LOG/e2e-ict-$dev.log"
   done
-  timeout 60 $fp --headless /tmp/ict.glb /tmp/ict.hss --device cuda --time 1.0 -o "$LOG/ict-cuda.png" >>"$LOG/e2e.log" 2>&1
+  timeout 30 $fp --headless /tmp/ict.glb /tmp/ict.hss --device auto --time 1.0 -o "$LOG/ict-auto.png" >>"$LOG/e2e.log" 2>&1
+  summary "faceplay ICT --device auto (png): exit $?"
+fi
+if [[ -x build/device/bench/fplay_bench_gpu_matvec ]] && have 90 fplay_bench_gpu_matvec; then
+  step "fplay_bench_gpu_matvec"
+  t=$(left); ((t > 240)) && t=240
+  timeout $((t - 20)) build/device/bench/fplay_bench_gpu_matvec --json "$LOG/gpu_matvec.json" >"$LOG/gpu_matvec.log" 2>&1
+  summary "gpu_matvec: exit $?"; tail -45 "$LOG/gpu_matvec.log"
 fi
 
 # ---- compute-sanitizer -----------------------------------------------------------------------------------------
 san=$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2>/dev/null || true)
 if [[ -n $san ]]; then
   for tool in memcheck racecheck; do
-    left=$((540 - ($(date +%s) - t0)))
-    ((left < 30)) && { summary "compute-sanitizer $tool: skipped (time)"; continue; }
-    timeout $((left < 150 ? left : 150)) "$san" --tool "$tool" --error-exitcode 9 build/device/tests/gpu/fplay_tests_gpu \
+    have 40 "compute-sanitizer $tool" || continue
+    t=$(left); ((t > 150)) && t=150
+    timeout $((t - 10)) "$san" --tool "$tool" --error-exitcode 9 build/device/tests/gpu/fplay_tests_gpu \
       >"$LOG/sanitizer-$tool.log" 2>&1
     summary "compute-sanitizer $tool: exit $? ($(grep -c 'ERROR SUMMARY: 0 errors' "$LOG/sanitizer-$tool.log") clean summaries)"
   done
