@@ -1,13 +1,12 @@
-// cuda_frame_evaluator.cpp — w on the CPU, a gpu::DeviceOperator + FrameGpu on the device (and the heatmap against
-// a device copy of the dense reference), results written into the GL VBOs through CUDA–GL interop
-// (cuda_gl_interop.h) or one device → host copy; see cuda_frame_evaluator.h.
+// cuda_frame_evaluator.cpp — the whole frame from x on the device (gpu::FramePipeline: f(x), the DeviceOperator,
+// LBS, normals in one CUDA graph), the heatmap against a device copy of the dense reference, results written into
+// the GL VBOs through CUDA–GL interop (cuda_gl_interop.h) or one device → host copy; see cuda_frame_evaluator.h.
 #include "app/faceplay/cuda_frame_evaluator.h"
 
 #include <cuda_runtime.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <functional>
 
 #include "app/faceplay/cuda_gl_interop.h"
@@ -22,6 +21,7 @@
 #include "gpu/device_info.h"
 #include "gpu/device_operator.h"
 #include "gpu/frame_gpu.h"
+#include "gpu/frame_pipeline.h"
 
 namespace fplay::app {
 
@@ -31,8 +31,9 @@ bool cudaRunsRepresentation(const std::string& name) {
 
 namespace {
 
-/// Stage boundaries of one frame on the stream: w copied | matvec | LBS | normals | heatmap | results in the sink.
-enum Stage { kStart, kUploaded, kMatvec, kLbs, kNormals, kHeatmap, kDone, kStages };
+/// Every this many frames (and on the first) the frame runs stage by stage with events between the stages, to
+/// refresh the per-stage timings; the other frames replay the pipeline's graph.
+constexpr int kStageSampleEvery = 30;
 
 /// Before first use of an uploaded matrix: its device product must match the CPU operator (the reference its
 /// kernels are tested against) on a fixed, fully populated w. A mismatch is an error, so --device auto falls back to
@@ -60,17 +61,19 @@ struct CudaFrameEvaluator::Impl {
   const core::BlendshapeOperator& M;
   const core::DenseOperator* reference;  ///< heatmap reference (CPU), or null: no heatmap
   std::string deviceName;
-  std::unique_ptr<gpu::DeviceOperator> op;         ///< M on the device (makeDeviceOperator: HssGpu or DenseGpu)
-  bool opIsRigB = false;                           ///< op is DenseGpu over rig.B (the dense representation)
+  std::unique_ptr<gpu::FramePipeline> pipe;        ///< x → w, T → p = n + M w → o → N: one graph per frame
+  bool opIsRigB = false;                           ///< the pipeline's operator is DenseGpu over rig.B (dense)
   std::unique_ptr<gpu::DenseGpu> referenceUpload;  ///< the reference's B when it is not op's (first heatmap frame)
-  gpu::DeviceOperator* referenceGpu = nullptr;     ///< op or referenceUpload once the heatmap has run
-  std::unique_ptr<gpu::FrameGpu> frame;
-  gpu::PinnedBuffer<float> hW, hMaxE;
-  gpu::DeviceBuffer<float> dW, dP, dO, dN;   // dO, dN: the host-copy path only (allocated on first use)
+  gpu::DeviceOperator* referenceGpu = nullptr;     ///< the pipeline's operator or referenceUpload once in use
+  gpu::PinnedBuffer<float> hMaxE;
+  gpu::DeviceBuffer<float> dO, dN;           // the host-copy path only (allocated on first use)
   gpu::DeviceBuffer<float> dRef, dE, dMaxE;  // heatmap: o_ref, e (host-copy path), max e (allocated on first use)
-  cudaEvent_t events[kStages] = {};
+  gpu::FramePipeline::StageEvents stages{};
+  cudaEvent_t frameStart = nullptr, frameEnd = nullptr, heatmapEnd = nullptr, done = nullptr;
   cudaEvent_t referenceDone = nullptr;
-  Eigen::VectorXf w;
+  FrameTimings sampled;  ///< the stage timings of the last stage-by-stage frame
+  long frameCount = 0;
+  Eigen::VectorXf w;     ///< f(x) on the host too, for weights() (the panels); the device computes its own
   CudaGlInterop interop;
   bool heatmap = false;
   float maxError = 0.0f;
@@ -79,21 +82,20 @@ struct CudaFrameEvaluator::Impl {
   Impl(const core::Rig& r, const core::BlendshapeOperator& m, const core::DenseOperator* ref)
       : rig(r), M(m), reference(ref) {}
   ~Impl() {
-    for (cudaEvent_t& e : events)
+    for (cudaEvent_t e : {stages.start, stages.uploaded, stages.weights, stages.matvec, stages.lbs, stages.normals,
+                          frameStart, frameEnd, heatmapEnd, done, referenceDone})
       if (e) cudaEventDestroy(e);
-    if (referenceDone) cudaEventDestroy(referenceDone);
   }
 
-  cudaStream_t stream() const { return op->stream(); }
-  void matvec() { op->apply(dW.data(), dP.data(), frame->neutral()); }
+  cudaStream_t stream() const { return pipe->stream(); }
 
-  /// The device copy of the heatmap reference: `op` when the representation is dense over the same B, else the
-  /// reference's matrix uploaded (and self-checked) once, on the first heatmap frame.
+  /// The device copy of the heatmap reference: the pipeline's operator when the representation is dense over the
+  /// same B, else the reference's matrix uploaded (and self-checked) once, on the first heatmap frame.
   gpu::DeviceOperator& ensureReference() {
     if (referenceGpu) return *referenceGpu;
     const Eigen::MatrixXf& B = reference->matrix();
     if (opIsRigB && B.data() == rig.B.data()) {
-      referenceGpu = op.get();
+      referenceGpu = &pipe->op();
     } else {
       referenceUpload =
           std::make_unique<gpu::DenseGpu>(B.data(), static_cast<int>(B.rows()), static_cast<int>(B.cols()));
@@ -109,32 +111,26 @@ struct CudaFrameEvaluator::Impl {
     return *referenceGpu;
   }
 
-  /// Enqueues one frame on stream s: w's copy, p = n + M w, o = LBS_jaw(p), N; with the heatmap also
-  /// o_ref = LBS_jaw(n + B w) (on the reference's stream, after N), e_v = ‖o_v − o_ref,v‖₂ into e and max_v e_v
-  /// into hMaxE. e may be null when the heatmap is off.
-  void enqueueFrame(cudaStream_t s, const gpu::JawAffine& T, float* o, float* N, float* e) {
-    FPLAY_CUDA_CHECK(cudaEventRecord(events[kStart], s));
-    FPLAY_CUDA_CHECK(cudaMemcpyAsync(dW.data(), hW.data(), sizeof(float) * static_cast<std::size_t>(rig.nTargets()),
-                                     cudaMemcpyHostToDevice, s));
-    FPLAY_CUDA_CHECK(cudaEventRecord(events[kUploaded], s));
-    matvec();
-    FPLAY_CUDA_CHECK(cudaEventRecord(events[kMatvec], s));
-    frame->jawLbs(dP.data(), T, o, s);
-    FPLAY_CUDA_CHECK(cudaEventRecord(events[kLbs], s));
-    frame->normals(o, N, s);
-    FPLAY_CUDA_CHECK(cudaEventRecord(events[kNormals], s));
+  /// Enqueues one frame on the pipeline's stream s: the pipeline (graph, or stage by stage on sampled frames) into
+  /// o, N; with the heatmap also o_ref = LBS_jaw(n + B w) from the device's w and T (on the reference's stream,
+  /// after the frame), e_v = ‖o_v − o_ref,v‖₂ into e and max_v e_v into hMaxE. e may be null when the heatmap is off.
+  void enqueueFrame(const Eigen::VectorXf& x, float* o, float* N, float* e, bool staged) {
+    const cudaStream_t s = stream();
+    FPLAY_CUDA_CHECK(cudaEventRecord(frameStart, s));
+    pipe->evaluate(x, o, N, staged ? &stages : nullptr);
+    FPLAY_CUDA_CHECK(cudaEventRecord(frameEnd, s));
     if (heatmap) {
       gpu::DeviceOperator& ref = *referenceGpu;
       const cudaStream_t rs = ref.stream();
-      FPLAY_CUDA_CHECK(cudaStreamWaitEvent(rs, events[kNormals], 0));
-      ref.apply(dW.data(), dRef.data(), frame->neutral());
-      frame->jawLbs(dRef.data(), T, dRef.data(), rs);
+      FPLAY_CUDA_CHECK(cudaStreamWaitEvent(rs, frameEnd, 0));
+      ref.apply(pipe->d_weights(), dRef.data(), pipe->frame().neutral());
+      pipe->frame().jawLbs(dRef.data(), pipe->d_jaw(), dRef.data(), rs);
       FPLAY_CUDA_CHECK(cudaEventRecord(referenceDone, rs));
       FPLAY_CUDA_CHECK(cudaStreamWaitEvent(s, referenceDone, 0));
-      frame->vertexDistances(o, dRef.data(), e, dMaxE.data(), s);
+      pipe->frame().vertexDistances(o, dRef.data(), e, dMaxE.data(), s);
       FPLAY_CUDA_CHECK(cudaMemcpyAsync(hMaxE.data(), dMaxE.data(), sizeof(float), cudaMemcpyDeviceToHost, s));
     }
-    FPLAY_CUDA_CHECK(cudaEventRecord(events[kHeatmap], s));
+    FPLAY_CUDA_CHECK(cudaEventRecord(heatmapEnd, s));
   }
 };
 
@@ -162,17 +158,16 @@ CudaFrameEvaluator::CudaFrameEvaluator(const core::Rig& rig, const core::Blendsh
   Impl& m = *impl_;
   m.deviceName = info.name;
   m.opIsRigB = name == "dense";
-  m.op = gpu::makeDeviceOperator(rig.B, m.opIsRigB ? nullptr : H);
-  if (m.op->nRows() != 3 * V || m.op->nCols() != T)
+  std::unique_ptr<gpu::DeviceOperator> op = gpu::makeDeviceOperator(rig.B, m.opIsRigB ? nullptr : H);
+  if (op->nRows() != 3 * V || op->nCols() != T)
     throw InvalidInput("CudaFrameEvaluator: " + name + " matrix: expected " + std::to_string(3 * V) + " x " +
-                       std::to_string(T) + ", got " + std::to_string(m.op->nRows()) + " x " +
-                       std::to_string(m.op->nCols()));
-  selfCheck(name, M, [&](const float* w, float* out) { m.op->applyHost(w, out); });
-  m.frame = std::make_unique<gpu::FrameGpu>(rig);
-  m.hW = gpu::PinnedBuffer<float>(static_cast<std::size_t>(std::max(T, 1)));
-  m.dW = gpu::DeviceBuffer<float>(static_cast<std::size_t>(std::max(T, 1)));
-  m.dP = gpu::DeviceBuffer<float>(3 * static_cast<std::size_t>(V));
-  for (cudaEvent_t& e : m.events) FPLAY_CUDA_CHECK(cudaEventCreate(&e));
+                       std::to_string(T) + ", got " + std::to_string(op->nRows()) + " x " +
+                       std::to_string(op->nCols()));
+  selfCheck(name, M, [&](const float* w, float* out) { op->applyHost(w, out); });
+  m.pipe = std::make_unique<gpu::FramePipeline>(rig, std::move(op));
+  for (cudaEvent_t* e : {&m.stages.start, &m.stages.uploaded, &m.stages.weights, &m.stages.matvec, &m.stages.lbs,
+                         &m.stages.normals, &m.frameStart, &m.frameEnd, &m.heatmapEnd, &m.done})
+    FPLAY_CUDA_CHECK(cudaEventCreate(e));
 }
 
 CudaFrameEvaluator::~CudaFrameEvaluator() = default;
@@ -193,7 +188,7 @@ std::string CudaFrameEvaluator::transfer() const { return impl_->transfer; }
 
 void CudaFrameEvaluator::evaluate(const Eigen::VectorXf& x, render::VertexSink& sink, FrameTimings& t) {
   Impl& m = *impl_;
-  const int V = m.rig.nVertices(), T = m.rig.nTargets();
+  const int V = m.rig.nVertices();
   if (sink.nVertices() != V)
     throw InvalidInput("CudaFrameEvaluator: sink: expected " + std::to_string(V) + " vertices, got " +
                        std::to_string(sink.nVertices()));
@@ -203,10 +198,9 @@ void CudaFrameEvaluator::evaluate(const Eigen::VectorXf& x, render::VertexSink& 
   if (m.heatmap) m.ensureReference();
 
   core::Stopwatch sw;
-  core::activate(m.rig.rules, x, m.w);
-  t.weights = sw.ms();
-  const gpu::JawAffine jaw = gpu::jawAffine(m.rig.jaw, x);  // T(x), on the host, for both LBS launches
-  std::memcpy(m.hW.data(), m.w.data(), sizeof(float) * T);
+  core::activate(m.rig.rules, x, m.w);  // host copy of w for weights(); also checks x (names a bad control)
+  const double hostWeightsMs = sw.ms();
+  const bool staged = m.frameCount++ % kStageSampleEvery == 0;
 
   const cudaStream_t s = m.stream();
   const render::GlBufferNames names = sink.glBuffers();
@@ -216,12 +210,12 @@ void CudaFrameEvaluator::evaluate(const Eigen::VectorXf& x, render::VertexSink& 
     sw.restart();
     CudaGlInterop::Mapping mapped = m.interop.map(V, m.heatmap, s);  // unmaps on an exception
     hostMs += sw.ms();
-    m.enqueueFrame(s, jaw, mapped.positions, mapped.normals, mapped.scalars);
+    m.enqueueFrame(x, mapped.positions, mapped.normals, mapped.scalars, staged);
     sw.restart();
     mapped.unmap();  // orders the writes before GL's next use
     hostMs += sw.ms();
-    FPLAY_CUDA_CHECK(cudaEventRecord(m.events[kDone], s));
-    FPLAY_CUDA_CHECK(cudaEventSynchronize(m.events[kDone]));
+    FPLAY_CUDA_CHECK(cudaEventRecord(m.done, s));
+    FPLAY_CUDA_CHECK(cudaEventSynchronize(m.done));
     m.transfer = "GL interop";
   } else {
     const std::size_t v3 = 3 * static_cast<std::size_t>(V);
@@ -230,16 +224,16 @@ void CudaFrameEvaluator::evaluate(const Eigen::VectorXf& x, render::VertexSink& 
       m.dN = gpu::DeviceBuffer<float>(v3);
     }
     if (m.heatmap && !m.dE.data()) m.dE = gpu::DeviceBuffer<float>(static_cast<std::size_t>(V));
-    m.enqueueFrame(s, jaw, m.dO.data(), m.dN.data(), m.heatmap ? m.dE.data() : nullptr);
-    render::HostVertexView v = sink.mapHost(m.heatmap);  // overlaps the kernels; a wait shows in kHeatmap → kDone
+    m.enqueueFrame(x, m.dO.data(), m.dN.data(), m.heatmap ? m.dE.data() : nullptr, staged);
+    render::HostVertexView v = sink.mapHost(m.heatmap);  // overlaps the kernels; a wait shows in heatmapEnd → done
     try {
       FPLAY_CUDA_CHECK(cudaMemcpyAsync(v.positions, m.dO.data(), sizeof(float) * v3, cudaMemcpyDeviceToHost, s));
       FPLAY_CUDA_CHECK(cudaMemcpyAsync(v.normals, m.dN.data(), sizeof(float) * v3, cudaMemcpyDeviceToHost, s));
       if (m.heatmap && v.scalars)
         FPLAY_CUDA_CHECK(cudaMemcpyAsync(v.scalars, m.dE.data(), sizeof(float) * static_cast<std::size_t>(V),
                                          cudaMemcpyDeviceToHost, s));
-      FPLAY_CUDA_CHECK(cudaEventRecord(m.events[kDone], s));
-      FPLAY_CUDA_CHECK(cudaEventSynchronize(m.events[kDone]));
+      FPLAY_CUDA_CHECK(cudaEventRecord(m.done, s));
+      FPLAY_CUDA_CHECK(cudaEventSynchronize(m.done));
     } catch (...) {
       sink.unmapHost();
       throw;
@@ -252,16 +246,30 @@ void CudaFrameEvaluator::evaluate(const Eigen::VectorXf& x, render::VertexSink& 
   }
   if (m.heatmap) m.maxError = m.hMaxE.data()[0];
 
-  auto ms = [&](Stage a, Stage b) {
+  auto ms = [](cudaEvent_t a, cudaEvent_t b) {
     float e = 0.0f;
-    FPLAY_CUDA_CHECK(cudaEventElapsedTime(&e, m.events[a], m.events[b]));
+    FPLAY_CUDA_CHECK(cudaEventElapsedTime(&e, a, b));
     return static_cast<double>(e);
   };
-  t.matvec = ms(kUploaded, kMatvec);
-  t.lbs = ms(kMatvec, kLbs);
-  t.normals = ms(kLbs, kNormals);
-  t.heatmap = m.heatmap ? ms(kNormals, kHeatmap) : 0.0;
-  t.upload = ms(kStart, kUploaded) + hostMs + (interop ? 0.0 : ms(kHeatmap, kDone));  // + the device → host copy
+  const gpu::FramePipeline::StageEvents& st = m.stages;
+  if (staged) {  // the device's own stages, measured on this frame
+    m.sampled.weights = ms(st.uploaded, st.weights);
+    m.sampled.matvec = ms(st.weights, st.matvec);
+    m.sampled.lbs = ms(st.matvec, st.lbs);
+    m.sampled.normals = ms(st.lbs, st.normals);
+  }
+  // Graph frames: the pipeline's device time (x's copy + f(x) + matvec + LBS + normals) split in the last sampled
+  // proportions, so the stats add up to what this frame took.
+  const double pipeMs = ms(m.frameStart, m.frameEnd);
+  const double xCopyMs = staged ? ms(st.start, st.uploaded) : 0.0;
+  const double sampledSum = m.sampled.weights + m.sampled.matvec + m.sampled.lbs + m.sampled.normals;
+  const double scale = staged || sampledSum <= 0.0 ? 1.0 : pipeMs / sampledSum;
+  t.weights = hostWeightsMs + m.sampled.weights * scale;
+  t.matvec = m.sampled.matvec * scale;
+  t.lbs = m.sampled.lbs * scale;
+  t.normals = m.sampled.normals * scale;
+  t.heatmap = m.heatmap ? ms(m.frameEnd, m.heatmapEnd) : 0.0;
+  t.upload = xCopyMs + hostMs + (interop ? 0.0 : ms(m.heatmapEnd, m.done));  // + the device → host copy
 }
 
 }  // namespace fplay::app

@@ -1,19 +1,24 @@
 // cuda_frame_evaluator.h — FrameEvaluator on a CUDA device (docs/player.md, "Evaluation interface"); built only when
-// FPLAY_HAVE_CUDA. Per frame:
-//   w = f(x)                       CPU (core::activate), copied to the device (pinned, async)
+// FPLAY_HAVE_CUDA. Per frame, the whole frame from x on the device (gpu::FramePipeline, one CUDA graph):
+//   x                              the only host → device copy (C floats, pinned)
+//   w = f(x), T = T(x)             gpu::ActivationGpu (in-betweens, correctives, the jaw's [L | t])
 //   p = n + M w                    a gpu::DeviceOperator from gpu::makeDeviceOperator: HssGpu (hss, hss-banded: the
 //                                  representation's HssMatrix) or DenseGpu (dense: rig.B), base = the device neutral
-//   o = LBS_jaw(p), N = normals(o) gpu::FrameGpu
-//   heatmap (when on):             o_ref = LBS_jaw(n + B w) with gpu::DenseGpu (the reference's B, uploaded on the
-//                                  first heatmap frame; the dense representation's own upload when it is the same B),
-//                                  e_v = ‖o_v − o_ref,v‖₂ and max_v e_v (FrameGpu::vertexDistances) — all on the device
+//   o = LBS_jaw(p), N = normals(o) gpu::FrameGpu, T read from device memory
+//   heatmap (when on):             o_ref = LBS_jaw(n + B w) with gpu::DenseGpu from the device's w and T (the
+//                                  reference's B, uploaded on the first heatmap frame; the dense representation's own
+//                                  upload when it is the same B), e_v = ‖o_v − o_ref,v‖₂ and max_v e_v
+//                                  (FrameGpu::vertexDistances) — all on the device
+// The host also computes w = f(x) (core::activate, microseconds) for weights() — the panels show it — and to check x.
 // o, N (and e) are written straight into the sink's GL VBOs through CUDA–GL interop (cuda_gl_interop.h). A sink
 // without GL buffers (render::HostVertexSink), or GL on another device than CUDA's (Mesa llvmpipe on a GPU machine:
 // registration fails), gets them through one device → mapHost() copy instead; transfer() says which.
 // Every uploaded matrix is self-checked once, when it is uploaded: its device product on a fixed w must match the
 // CPU operator's within 1e-4 (relative), else construction (or the first heatmap frame) throws.
-// Timings (FrameTimings): weights = host wall time of f(x); matvec / lbs / normals / heatmap = cudaEvent intervals
-// on the matvec's stream; upload = w's copy (event) + map/unmap or the device → host copy.
+// Timings (FrameTimings): every 30th frame (and the first) runs stage by stage with cudaEvents between the stages
+// (weights = host f(x) + the device's f(x); matvec; lbs; normals); the graph frames between split their measured
+// device time in the last sampled proportions. heatmap: its events; upload: x's copy + map/unmap or the device →
+// host copy.
 #pragma once
 #include <memory>
 #include <string>
