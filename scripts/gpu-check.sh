@@ -16,7 +16,7 @@
 #   mkdir -p .gl && (cd .gl && apt-get download libvulkan1 libegl1 libglvnd0 libopengl0 libgl1 libglx0 libgles2)
 #   mkdir -p .devshared/data && cp -r ../shared/data/ict-facekit.tar.xz .devshared/data/
 # Usage: scripts/gpu-check.sh [--quick]   (--quick: tests only, no benchmarks or end-to-end runs)
-# BUDGET (seconds, default 540): each step after the tests runs only while enough of it is left, in the order of
+# APP=0 skips the player's build and end-to-end run. BUDGET (seconds, default 540): each step after the tests runs only while enough of it is left, in the order of
 # what matters most: tests, the whole-frame benchmark, the player end to end, the matvec benchmark, the sanitizer.
 set -uo pipefail
 OUT=${OUT:-$PWD/out}
@@ -39,7 +39,7 @@ have() { (($(left) >= $1)) || { summary "skipped (budget): $2"; return 1; }; }
 # ---- environment -----------------------------------------------------------------------------------------------
 eval "$(bash .devdeps/device-deps.sh unpack .devdeps /tmp/sysroot)"
 app=OFF
-if [[ -d .devapp ]]; then
+if [[ -d .devapp && ${APP:-1} != 0 ]]; then  # APP=0: skip the player (a shorter build when device time is short)
   for f in .devapp/*.deb; do dpkg -x "$f" /tmp/sysroot; done
   app=ON
 fi
