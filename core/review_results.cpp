@@ -26,13 +26,6 @@ const char* assignmentWord(bool aFirst, ReviewMode m) {
   return aFirst ? "A-first" : "B-first";
 }
 
-const char* answerWord(ReviewAnswer a, ReviewMode m) {
-  if (a == ReviewAnswer::CantTell) return "cant-tell";
-  const bool first = a == ReviewAnswer::First;
-  if (m == ReviewMode::SideBySide) return first ? "left" : "right";
-  return first ? "first" : "second";
-}
-
 // [SECTION] number fields
 
 std::string fieldError(const std::string& where, int line, const std::string& field, const std::string& what,
@@ -63,6 +56,21 @@ void checkOneLine(const std::string& s, const char* field) {
 }
 
 }  // namespace
+
+const char* reviewAnswerWord(ReviewAnswer a, ReviewMode m) {
+  if (a == ReviewAnswer::CantTell) return "cant-tell";
+  const bool first = a == ReviewAnswer::First;
+  if (m == ReviewMode::SideBySide) return first ? "left" : "right";
+  return first ? "first" : "second";
+}
+
+ReviewAnswer parseReviewAnswer(const std::string& word, ReviewMode m, const std::string& what) {
+  for (ReviewAnswer a : {ReviewAnswer::First, ReviewAnswer::Second, ReviewAnswer::CantTell})
+    if (word == reviewAnswerWord(a, m)) return a;
+  throw InvalidInput(what + ": expected " + reviewAnswerWord(ReviewAnswer::First, m) + ", " +
+                     reviewAnswerWord(ReviewAnswer::Second, m) + " or cant-tell (" + enumName(kReviewModeNames, m) +
+                     "), got " + quoted(word));
+}
 
 std::optional<bool> ReviewRow::correct() const {
   if (answer == ReviewAnswer::CantTell) return std::nullopt;
@@ -114,7 +122,7 @@ std::string reviewCsvRow(const ReviewRow& r, ReviewMode mode) {
   checkOneLine(r.poseId, "pose_id");
   const std::optional<bool> c = r.correct();
   return csvLine({std::to_string(r.trial), std::to_string(r.seed), r.poseId, assignmentWord(r.aFirst, mode),
-                  answerWord(r.answer, mode), c ? (*c ? "1" : "0") : "", std::to_string(r.confidence),
+                  reviewAnswerWord(r.answer, mode), c ? (*c ? "1" : "0") : "", std::to_string(r.confidence),
                   describe(r.responseSeconds), r.reviewer, r.comment, describe(r.maxVertexError), r.answeredAt});
 }
 
@@ -193,11 +201,11 @@ ReviewResults parseReviewResults(const std::string& text, const std::string& whe
     }
     bool known = false;
     for (ReviewAnswer a : {ReviewAnswer::First, ReviewAnswer::Second, ReviewAnswer::CantTell})
-      if (f[4] == answerWord(a, h.mode)) r.answer = a, known = true;
+      if (f[4] == reviewAnswerWord(a, h.mode)) r.answer = a, known = true;
     if (!known)
       throw FileError(fieldError(where, line, "answer",
-                                 std::string(answerWord(ReviewAnswer::First, h.mode)) + ", " +
-                                     answerWord(ReviewAnswer::Second, h.mode) + " or cant-tell",
+                                 std::string(reviewAnswerWord(ReviewAnswer::First, h.mode)) + ", " +
+                                     reviewAnswerWord(ReviewAnswer::Second, h.mode) + " or cant-tell",
                                  f[4]));
     const std::optional<bool> c = r.correct();
     const std::string expectCorrect = c ? (*c ? "1" : "0") : "";

@@ -32,6 +32,11 @@ inline constexpr EnumName<ReviewMode> kReviewModeNames[] = {{ReviewMode::SideByS
 /// The reviewer's answer: which view they took for the original. First = the left view (side-by-side) or the one
 /// shown first (flip).
 enum class ReviewAnswer { First, Second, CantTell };
+/// The answer's word in the results file and in scripts: left / right (side-by-side), first / second (flip),
+/// cant-tell.
+const char* reviewAnswerWord(ReviewAnswer answer, ReviewMode mode);
+/// The inverse; InvalidInput "<what>: expected left, right or cant-tell (side-by-side), got \"x\"".
+ReviewAnswer parseReviewAnswer(const std::string& word, ReviewMode mode, const std::string& what);
 
 constexpr int kReviewFormatVersion = 1;
 

@@ -120,6 +120,25 @@ TEST_CASE("review_results: flip mode writes first/second; resume keeps the bytes
   REQUIRE(n == 1);
 }
 
+TEST_CASE("review_results: answer words follow the mode and parse back; other words are refused", "[core]") {
+  using core::ReviewAnswer;
+  using core::ReviewMode;
+  REQUIRE(std::string(core::reviewAnswerWord(ReviewAnswer::First, ReviewMode::SideBySide)) == "left");
+  REQUIRE(std::string(core::reviewAnswerWord(ReviewAnswer::Second, ReviewMode::SideBySide)) == "right");
+  REQUIRE(std::string(core::reviewAnswerWord(ReviewAnswer::First, ReviewMode::Flip)) == "first");
+  REQUIRE(std::string(core::reviewAnswerWord(ReviewAnswer::Second, ReviewMode::Flip)) == "second");
+  for (ReviewMode m : {ReviewMode::SideBySide, ReviewMode::Flip}) {
+    REQUIRE(std::string(core::reviewAnswerWord(ReviewAnswer::CantTell, m)) == "cant-tell");
+    for (ReviewAnswer a : {ReviewAnswer::First, ReviewAnswer::Second, ReviewAnswer::CantTell})
+      REQUIRE(core::parseReviewAnswer(core::reviewAnswerWord(a, m), m, "answer") == a);
+  }
+  // a flip word in side-by-side (and the reverse) is refused, naming what was expected
+  REQUIRE_THROWS_WITH(core::parseReviewAnswer("first", ReviewMode::SideBySide, "review_answer"),
+                      Catch::Contains("review_answer: expected left, right or cant-tell (side-by-side), got \"first\""));
+  REQUIRE_THROWS_AS(core::parseReviewAnswer("left", ReviewMode::Flip, "x"), InvalidInput);
+  REQUIRE_THROWS_AS(core::parseReviewAnswer("", ReviewMode::Flip, "x"), InvalidInput);
+}
+
 TEST_CASE("review_results: create refuses an existing file; bad rows are refused before writing", "[core]") {
   const std::string dir = test::tmpDir("review_results_refuse");
   const std::string path = dir + "/r.csv";
