@@ -1,13 +1,11 @@
-// app_window.cpp — the windowed player: GLFW window + ImGui backends (after imgui's
-// examples/example_glfw_opengl3/main.cpp) around the GLFW-free parts: the session start (player_session.h), the
-// 3D view (scene_view.h: evaluator lifecycle, fallback policy, layout, draw), the script player (script_player.h),
-// the panels (app_context.h) and the mesh's quantities (mesh_quantity.h).
+// app_window.cpp — the windowed player: the GLFW window + ImGui backends (glfw_window.h) around the GLFW-free
+// parts: the session start (player_session.h), the 3D view (scene_view.h: evaluator lifecycle, fallback policy,
+// layout, draw), the script player (script_player.h), the panels (app_context.h) and the mesh's quantities
+// (mesh_quantity.h).
 //
-// Index: [SECTION] GLFW window and callbacks · [SECTION] one frame · [SECTION] runWindow
+// Index: [SECTION] GLFW callbacks · [SECTION] one frame · [SECTION] runWindow
 #include "app/faceplay/app_window.h"
 
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
@@ -16,6 +14,7 @@
 #include <memory>
 
 #include "app/faceplay/app_context.h"
+#include "app/faceplay/glfw_window.h"
 #include "app/faceplay/scene_view.h"
 #include "app/faceplay/script_player.h"
 #include "app/faceplay/viewport_input.h"
@@ -26,7 +25,7 @@ namespace fplay::app {
 
 namespace {
 
-// [SECTION] GLFW window and callbacks
+// [SECTION] GLFW callbacks
 
 /// What the GLFW callbacks reach through the window's user pointer.
 struct WindowState {
@@ -71,73 +70,6 @@ void onKey(GLFWwindow* w, int key, int, int action, int mods) {
   if (key == GLFW_KEY_SPACE) k = ' ';
   s->input.key(*s->ctx, k, modsOf(mods));
 }
-
-/// GLFW + a GL 3.3 core context + the ImGui backends, torn down in reverse by the destructor.
-class GlfwWindow {
- public:
-  /// On failure error() says why (no display, no GL 3.3 core context).
-  GlfwWindow(int width, int height, bool vsync, WindowState& state) {
-    glfwSetErrorCallback([](int, const char*) {});
-    if (!glfwInit()) {
-      error_ = "cannot initialise GLFW (no display? set DISPLAY or use --headless): " + lastGlfwError();
-      return;
-    }
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-    window_ = glfwCreateWindow(width, height, "FacePlay", nullptr, nullptr);
-    if (!window_) {
-      error_ = "cannot create an OpenGL 3.3 core window: " + lastGlfwError();
-      glfwTerminate();
-      return;
-    }
-    glfwMakeContextCurrent(window_);
-    glfwSwapInterval(vsync ? 1 : 0);
-    glfwSetWindowUserPointer(window_, &state);
-    glfwSetMouseButtonCallback(window_, onMouseButton);
-    glfwSetCursorPosCallback(window_, onCursor);
-    glfwSetScrollCallback(window_, onScroll);
-    glfwSetKeyCallback(window_, onKey);
-    IMGUI_CHECKVERSION();
-    ImGui::CreateContext();
-    ImGui::GetIO().IniFilename = nullptr;  // deterministic layout (scripts, screenshots)
-    ImGui::StyleColorsDark();
-    ImGui::GetStyle().WindowRounding = 3.0f;
-    ImGui_ImplGlfw_InitForOpenGL(window_, true);
-    ImGui_ImplOpenGL3_Init("#version 330 core");
-  }
-  ~GlfwWindow() {
-    if (!window_) return;
-    ImGui_ImplOpenGL3_Shutdown();
-    ImGui_ImplGlfw_Shutdown();
-    ImGui::DestroyContext();
-    glfwDestroyWindow(window_);
-    glfwTerminate();
-  }
-  GlfwWindow(const GlfwWindow&) = delete;
-  GlfwWindow& operator=(const GlfwWindow&) = delete;
-
-  bool ok() const { return window_ != nullptr; }
-  const std::string& error() const { return error_; }
-  bool shouldClose() const { return glfwWindowShouldClose(window_); }
-  FrameSize size() const {
-    FrameSize s;
-    glfwGetFramebufferSize(window_, &s.fbWidth, &s.fbHeight);
-    glfwGetWindowSize(window_, &s.winWidth, &s.winHeight);
-    return s;
-  }
-  void swap() { glfwSwapBuffers(window_); }
-
- private:
-  static std::string lastGlfwError() {
-    const char* msg = nullptr;
-    glfwGetError(&msg);
-    return msg ? msg : "unknown";
-  }
-  GLFWwindow* window_ = nullptr;
-  std::string error_;
-};
 
 // [SECTION] one frame
 
@@ -226,7 +158,7 @@ int runWindow(const AppOptions& o, std::ostream& err) {
 
   WindowState ws;
   ws.ctx = &c;
-  GlfwWindow window(o.width, o.height, script.empty(), ws);
+  GlfwWindow window(o.width, o.height, script.empty(), &ws, {onMouseButton, onCursor, onScroll, onKey});
   if (!window.ok()) {
     err << "faceplay: error: " << window.error() << "\n";
     return 1;
