@@ -279,7 +279,10 @@ ReviewSession::ReviewSession(std::shared_ptr<const core::Rig> rig, const ReviewO
   } else {
     writer_ = std::make_unique<core::ReviewResultsWriter>(core::ReviewResultsWriter::create(o.out, h));
   }
-  reviewer_ = o.reviewer.empty() ? "anonymous" : oneLine(o.reviewer);
+  // resumed without --reviewer: the reviewer who answered last (`faceplay --resume ann.csv` goes on as ann)
+  reviewer_ = !o.reviewer.empty()            ? oneLine(o.reviewer)
+              : prev && !prev->rows.empty() ? prev->rows.back().reviewer
+                                            : "anonymous";
   prepare(0);
 }
 

@@ -88,7 +88,7 @@ struct ReviewOptions {
   std::optional<std::uint64_t> seed;       ///< default: drawn from std::random_device (and recorded)
   std::optional<core::ReviewMode> mode;    ///< default side-by-side
   std::optional<double> segmentSeconds;    ///< default 2
-  std::string reviewer;                    ///< recorded on each row; default "anonymous"
+  std::string reviewer;                    ///< recorded on each row; default: resume → the file's last row's, else "anonymous"
   std::string rigPath;                     ///< recorded in the header
 };
 

@@ -24,6 +24,7 @@
 #include "core/hss_build.h"
 #include "core/review_plan.h"
 #include "core/rig_io.h"
+#include "review_test_fixture.h"
 #include "review_test_script.h"
 #include "test_paths.h"
 
@@ -33,35 +34,8 @@ using Catch::Detail::Approx;
 
 namespace {
 
-/// demo-small as a .glb plus two hss-banded blobs at τ 1e-2 and 1e-4 and one plain hss blob; made once.
-struct Fixture {
-  std::string dir, glb, coarse, fine, plain;
-  std::shared_ptr<const core::Rig> rig;
-};
-
-const Fixture& fixture() {
-  static const Fixture f = [] {
-    Fixture x;
-    x.dir = test::tmpDir("review_session_fixture");
-    x.glb = x.dir + "/demo_small.glb";
-    core::DemoRigOptions d;
-    d.resolution = 0;
-    core::saveRig(core::makeDemoRig(d), x.glb);
-    x.rig = std::make_shared<const core::Rig>(core::loadRig(x.glb));
-    auto blob = [&](const std::string& name, float tau, core::BandedMode m) {
-      core::HssOptions o;
-      o.tau = tau;
-      o.banded = m;
-      core::saveHssBlob(x.dir + "/" + name, core::buildHss(x.rig->B, o), o, core::fingerprint(*x.rig));
-      return x.dir + "/" + name;
-    };
-    x.coarse = blob("coarse.hss", 1e-2f, core::BandedMode::All);
-    x.fine = blob("fine.hss", 1e-4f, core::BandedMode::All);
-    x.plain = blob("plain.hss", 1e-3f, core::BandedMode::None);
-    return x;
-  }();
-  return f;
-}
+using Fixture = test::ReviewFixture;
+const Fixture& fixture() { return test::reviewFixture(); }
 
 app::ReviewOptions options(const std::string& out, std::uint64_t seed, int trials) {
   app::ReviewOptions o;
@@ -287,8 +261,7 @@ TEST_CASE("review_session: resume skips the answered trials and refuses another 
   app::ReviewOptions o;  // only what resume needs: the rig, A, B and the file; seed and trials come from it
   o.a = "dense";
   o.b = f.coarse;
-  o.resume = out;
-  o.reviewer = "ann";
+  o.resume = out;  // no reviewer: the file's last row's ("ann")
   app::ReviewSession s(f.rig, o);
   REQUIRE(s.nAnswered() == 3);
   REQUIRE(s.trialNumber() == 4);
@@ -297,6 +270,7 @@ TEST_CASE("review_session: resume skips the answered trials and refuses another 
   const std::string after = core::readFileText(out);
   REQUIRE(after.rfind(before, 0) == 0);  // appended, earlier bytes untouched
   requireScriptedRows(core::loadReviewResults(out), 5, N, "random:1");
+  for (const core::ReviewRow& row : core::loadReviewResults(out).rows) REQUIRE(row.reviewer == "ann");
 }
 
 TEST_CASE("review_session: SIGKILL mid-session leaves a valid file with every answer given; resume finishes it",
