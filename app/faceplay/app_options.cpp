@@ -6,6 +6,7 @@
 #include <regex>
 
 #include "app/faceplay/evaluator_device.h"
+#include "core/review_results.h"
 
 namespace fplay::app {
 
@@ -35,6 +36,30 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
   cli.add_flag("--wireframe", o.wireframe, "wireframe overlay");
   cli.add_option("--script", o.scriptPath, "windowed: replay timed input events from a JSON file, then quit");
   cli.add_flag("--demo-small", demoSmall, "use the small (~2k vertices) demo rig");
+  // the blind A/B review window (docs/review.md)
+  std::vector<std::string> review;
+  ReviewArgs ra;
+  int trials = 0;
+  std::string source, mode;
+  std::uint64_t seed = 0;
+  double segment = 0.0;
+  auto* reviewOpt = cli.add_option("--review", review,
+                                   "blind A/B review: RIG A B (A the original; A, B: a representation name or a .hss "
+                                   "blob); needs --out or --resume")
+                        ->expected(3);
+  auto* outOpt = cli.add_option("--out", ra.out, "review: the results CSV to create (one row per answer)");
+  auto* resumeOpt = cli.add_option("--resume", ra.resume,
+                                   "review: continue this results file (alone: rig, A and B from the file)");
+  const std::vector<CLI::Option*> reviewOnly = {
+      cli.add_option("--trials", trials, "review: number of trials (default 20)")->check(CLI::PositiveNumber),
+      cli.add_option("--source", source, "review: random, random:<pose seed>, a poses .json file or a clip name"),
+      cli.add_option("--seed", seed, "review: the session seed (order and sides; default: drawn and recorded)"),
+      cli.add_option("--reviewer", ra.reviewer, "review: the reviewer's name, on every row"),
+      cli.add_option("--mode", mode, "review: side-by-side (default) or flip")
+          ->check(CLI::IsMember(core::enumNames(core::kReviewModeNames))),
+      cli.add_option("--segment", segment, "review: clip segment length in seconds (default 2)")
+          ->check(CLI::PositiveNumber),
+      outOpt};
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -57,6 +82,43 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
     o.sizeGiven = true;
   } else if (o.headless) {
     o.width = o.height = 512;
+  }
+  const bool reviewing = *reviewOpt || *resumeOpt;
+  if (reviewing) {
+    auto usage = [&](const std::string& what) {
+      r.exitCode = 2;
+      r.message = "faceplay: " + what + "\n";
+      return r;
+    };
+    if (o.headless) return usage("--review / --resume open the review window: expected no --headless");
+    if (!o.rigPath.empty())
+      return usage("--review / --resume: expected the rig as --review RIG A B (or none with --resume), got \"" +
+                   o.rigPath + "\" as well");
+    // the player's view options would show one side differently or name it: a review has none of them
+    for (const char* player : {"--repr", "--heatmap", "--wireframe", "--clip", "--demo-small"})
+      if (cli.count(player) > 0)
+        return usage(std::string(player) + " is the player's: a review shows both sides alike (expected none of "
+                     "--repr, --heatmap, --wireframe, --clip, --demo-small with --review / --resume)");
+    if (*reviewOpt && !*outOpt && !*resumeOpt) return usage("--review: expected --out results.csv or --resume results.csv");
+    if (*outOpt && *resumeOpt) return usage("--out and --resume: expected one (a resumed review appends to its file)");
+    if (*reviewOpt) {
+      ra.rigPath = review[0];
+      ra.a = review[1];
+      ra.b = review[2];
+    }
+    if (*reviewOnly[0]) ra.trials = trials;
+    if (*reviewOnly[1]) ra.source = source;
+    if (*reviewOnly[2]) ra.seed = seed;
+    if (*reviewOnly[4]) ra.mode = mode;
+    if (*reviewOnly[5]) ra.segmentSeconds = segment;
+    o.review = ra;
+  } else {
+    for (const CLI::Option* opt : reviewOnly)
+      if (*opt) {
+        r.exitCode = 2;
+        r.message = "faceplay: " + opt->get_name() + " is a review option: expected --review RIG A B or --resume\n";
+        return r;
+      }
   }
   if (o.headless && o.outPath.empty() && o.benchFrames == 0) {
     r.exitCode = 2;

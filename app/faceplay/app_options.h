@@ -3,11 +3,25 @@
 //   faceplay --headless (--pose p.json | --clip c.csv [--time 1.5]) -o out.png [--size WxH] [--repr NAME]
 //            [--bench-frames N] [--heatmap] [--wireframe] [--device cpu|cuda|auto]
 //   faceplay --script events.json [rig] ...       (windowed, replays timed input events; tests run it under Xvfb)
+//   faceplay --review rig.glb A B [--trials N] [--source S] [--seed S] [--reviewer NAME] [--mode M] [--segment SEC]
+//            (--out results.csv | --resume results.csv);  faceplay --resume results.csv   (docs/review.md)
 #pragma once
+#include <cstdint>
 #include <optional>
 #include <string>
 
 namespace fplay::app {
+
+/// The blind A/B review window's arguments (docs/review.md; review_screen.h's openReviewScreen reads them).
+struct ReviewArgs {
+  std::string rigPath, a, b;          ///< --review's three values; empty with --resume alone (then from the file)
+  std::string out, resume;            ///< exactly one of them
+  std::optional<int> trials;          ///< the options below: unset → the file's (--resume) or the default
+  std::optional<std::string> source, mode;
+  std::optional<std::uint64_t> seed;
+  std::optional<double> segmentSeconds;
+  std::string reviewer;
+};
 
 struct AppOptions {
   std::string rigPath;         ///< empty → the demo rig
@@ -23,6 +37,7 @@ struct AppOptions {
   bool heatmap = false, wireframe = false;
   std::string scriptPath;
   int demoResolution = 1;      ///< --demo-small: 0 (the ~2k-vertex demo rig, for tests)
+  std::optional<ReviewArgs> review;  ///< --review / --resume: the review window instead of the player
 };
 
 /// Result of parsing: options, or an exit code (0 for --help, 2 for a usage error) with the text to print.

@@ -8,6 +8,7 @@
 #include "app/faceplay/app_options.h"
 #include "app/faceplay/app_window.h"
 #include "app/faceplay/headless.h"
+#include "app/faceplay/review_window.h"
 
 int main(int argc, char** argv) {
   // OpenMP workers that spin-wait between parallel regions starve the GL driver's threads (llvmpipe rasterizes on
@@ -21,5 +22,6 @@ int main(int argc, char** argv) {
     return *args.exitCode;
   }
   if (args.options.headless) return fplay::app::runHeadless(args.options, std::cout, std::cerr);
+  if (args.options.review) return fplay::app::runReviewWindow(args.options, std::cout, std::cerr);
   return fplay::app::runWindow(args.options, std::cerr);
 }

@@ -21,7 +21,10 @@ const std::map<std::string, std::vector<std::pair<const char*, Arg>>>& actionTab
       {"toggle", {{"what", Arg::String}}}, {"frame", {}},
       {"screenshot", {{"path", Arg::String}}}, {"dump_state", {{"path", Arg::String}}},
       {"mouse_drag", {{"button", Arg::String}, {"from", Arg::Point}, {"to", Arg::Point}}},
-      {"scroll", {{"notches", Arg::Number}}}, {"press_key", {{"key", Arg::String}}}, {"quit", {}}};
+      {"scroll", {{"notches", Arg::Number}}}, {"press_key", {{"key", Arg::String}}}, {"quit", {}},
+      // the review window's (review_script.h)
+      {"review_answer", {{"answer", Arg::String}, {"confidence", Arg::Number}}},
+      {"review_comment", {{"text", Arg::String}}}};
   return t;
 }
 bool ofType(const nlohmann::json& v, Arg a) {

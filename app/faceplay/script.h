@@ -9,6 +9,8 @@
 //   representation, controls, fps, dropped frames, error messages)
 //   mouse_drag (button: "left"|"middle"|"right", from: [x,y], to: [x,y], alt: bool, steps: int)
 //   scroll (notches)    press_key (key: "F", "Space", "Left", "Right", "K", ctrl/shift: bool)    quit
+// In the review window (faceplay --review; review_script.h): review_answer (answer, confidence[, comment])
+//   review_comment (text), and press_key / mouse_drag / scroll / frame / screenshot / dump_state / quit.
 // The app quits one frame after the last event (or at "quit").
 #pragma once
 #include <nlohmann/json.hpp>

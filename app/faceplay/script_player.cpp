@@ -106,6 +106,7 @@ void runScriptEvent(AppContext& c, ViewportInput& input, int viewHeight, const S
       if (k == "Escape") code = ViewportInput::KeyEscape;
       if (!input.key(c, code, m)) reportError(c, "script: press_key: no binding for \"" + k + "\"");
     } else if (d == "quit") c.ui.quit = true;
+    else reportError(c, "script: \"" + d + "\" needs the review window (faceplay --review)");
   } catch (const std::exception& ex) {
     reportError(c, "script event \"" + d + "\" at t=" + std::to_string(e.t) + ": " + ex.what());
   }

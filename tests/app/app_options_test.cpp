@@ -62,3 +62,51 @@ TEST_CASE("app_options: usage errors exit 2 naming the option", "[app]") {
   REQUIRE(r.exitCode.value() == 0);
   REQUIRE_THAT(r.message, Catch::Contains("--headless"));
 }
+
+TEST_CASE("app_options: --review RIG A B and --resume; review-only and player-only options are refused", "[app]") {
+  auto r = parse({"--review", "face.glb", "dense", "face.hss", "--trials", "8", "--source", "random:2", "--seed", "7",
+                  "--reviewer", "ann", "--mode", "flip", "--segment", "1.5", "--out", "ann.csv"});
+  REQUIRE_FALSE(r.exitCode);
+  REQUIRE(r.options.review);
+  const app::ReviewArgs& a = *r.options.review;
+  REQUIRE(a.rigPath == "face.glb");
+  REQUIRE(a.a == "dense");
+  REQUIRE(a.b == "face.hss");
+  REQUIRE(a.out == "ann.csv");
+  REQUIRE(a.resume.empty());
+  REQUIRE(a.trials.value() == 8);
+  REQUIRE(a.source.value() == "random:2");
+  REQUIRE(a.seed.value() == 7);
+  REQUIRE(a.mode.value() == "flip");
+  REQUIRE(a.segmentSeconds.value() == Approx(1.5));
+  REQUIRE(a.reviewer == "ann");
+  // unset options stay unset (a resumed session takes them from its file)
+  r = parse({"--resume", "ann.csv"});
+  REQUIRE_FALSE(r.exitCode);
+  REQUIRE(r.options.review->resume == "ann.csv");
+  REQUIRE(r.options.review->rigPath.empty());
+  REQUIRE_FALSE(r.options.review->trials);
+  REQUIRE_FALSE(r.options.review->seed);
+  REQUIRE_FALSE(r.options.review->mode);
+  REQUIRE_FALSE(parse({"face.glb"}).options.review);
+
+  auto refused = [](std::vector<std::string> args, const std::string& says) {
+    const auto p = parse(std::move(args));
+    INFO(p.message);
+    REQUIRE(p.exitCode.value_or(0) == 2);
+    REQUIRE(p.message.find(says) != std::string::npos);
+  };
+  refused({"--review", "face.glb", "dense", "face.hss"}, "expected --out results.csv or --resume results.csv");
+  refused({"--review", "face.glb", "dense", "--out", "x.csv"}, "--review");
+  refused({"--review", "face.glb", "dense", "b.hss", "--out", "x.csv", "--resume", "y.csv"}, "expected one");
+  refused({"--review", "face.glb", "dense", "b.hss", "--out", "x.csv", "--headless"}, "expected no --headless");
+  refused({"--resume", "x.csv", "other.glb"}, "got \"other.glb\" as well");
+  refused({"--review", "face.glb", "dense", "b.hss", "--out", "x.csv", "--mode", "spin"}, "--mode");
+  refused({"--review", "face.glb", "dense", "b.hss", "--out", "x.csv", "--trials", "0"}, "--trials");
+  for (const char* player : {"--heatmap", "--wireframe", "--demo-small"})
+    refused({"--review", "face.glb", "dense", "b.hss", "--out", "x.csv", player}, std::string(player) + " is the player's");
+  refused({"--resume", "x.csv", "--repr", "hss"}, "--repr is the player's");
+  refused({"--resume", "x.csv", "--clip", "c.csv"}, "--clip is the player's");
+  refused({"face.glb", "--seed", "3"}, "--seed is a review option");
+  refused({"--trials", "3"}, "--trials is a review option");
+}

@@ -59,4 +59,11 @@ TEST_CASE("script_player: unknown toggles and representations go to the error po
   REQUIRE_THAT(c.ui.errors[1], Catch::StartsWith("makeOperator: unknown operator \"zip\": expected one of dense"));
   REQUIRE(c.session.representation() == core::Representation::Dense);
   REQUIRE(app::ScriptPlayer({}).empty());
+  // the review window's events mean nothing in the player
+  app::ScriptPlayer review(app::parseScript(
+      R"({"events": [{"t": 0, "do": "review_answer", "answer": "left", "confidence": 2}]})", "s.json"));
+  c.ui.errors.clear();
+  review.runDue(c, input, 100, 0.0);
+  REQUIRE(c.ui.errors.size() == 1);
+  REQUIRE_THAT(c.ui.errors[0], Catch::Contains("\"review_answer\" needs the review window (faceplay --review)"));
 }
