@@ -161,6 +161,19 @@ std::optional<ReviewSide> ReviewScreen::flipShown(double now) const {
 
 // [SECTION] opening
 
+namespace {
+/// A relative path from a results file's header, as given where that session ran: itself when it exists from here,
+/// else beside the results file when it exists there (a review resumed from another directory). Names that are no
+/// file (dense, pca, ...) stay as they are.
+std::string besideResults(const std::string& path, const std::string& results) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (path.empty() || fs::path(path).is_absolute() || fs::exists(path, ec)) return path;
+  const fs::path there = fs::path(results).parent_path() / path;
+  return fs::exists(there, ec) ? there.string() : path;
+}
+}  // namespace
+
 std::unique_ptr<ReviewScreen> openReviewScreen(const AppOptions& options, std::ostream* log, std::ostream& err) {
   if (!options.review) throw InvalidInput("openReviewScreen: expected --review or --resume options, got none");
   const ReviewArgs& r = *options.review;
@@ -172,9 +185,9 @@ std::unique_ptr<ReviewScreen> openReviewScreen(const AppOptions& options, std::o
     const core::ReviewHeader h = core::loadReviewResults(r.resume).header;
     if (h.rigPath.empty())
       throw InvalidInput("--resume " + r.resume + ": the file records no rig_path: give --review RIG A B as well");
-    rigPath = h.rigPath;
-    o.a = h.a;
-    o.b = h.b;
+    rigPath = besideResults(h.rigPath, r.resume);
+    o.a = besideResults(h.a, r.resume);
+    o.b = besideResults(h.b, r.resume);
   }
   o.out = r.out;
   o.resume = r.resume;

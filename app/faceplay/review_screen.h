@@ -123,7 +123,8 @@ class ReviewScreen {
 };
 
 /// What `faceplay --review` / `--resume` does before its window opens: loads the rig (core::loadRig; with --resume
-/// alone the rig path, A and B come from the file's header), opens the session (review_session.h; in-process HSS
+/// alone the rig path, A and B come from the file's header — a relative path that does not exist from the working
+/// directory is looked up beside the results file; the fingerprints decide whether it is the same), opens the session (review_session.h; in-process HSS
 /// builds report their stages to `err`) and checks that both sides run on one device (--device cuda: both need a
 /// CUDA path, else InvalidInput; auto: when only one has one, both run on the CPU, with a warning on `err`).
 /// Throws InvalidInput / FileError. log: see ReviewScreen. options.review must be set.

@@ -110,22 +110,26 @@ int runReviewWindow(const AppOptions& o, std::ostream& out, std::ostream& err) {
   ReviewScriptPlayer script(std::move(events));
   const core::Stopwatch clock;
   ReviewWindowState state{&s, &clock};
-  GlfwWindow window(o.width, o.height, script.empty(), &state, {onMouseButton, onCursor, onScroll, onKey});
-  if (!window.ok()) {
-    err << "faceplay: error: " << window.error() << "\n";
-    return 1;
-  }
-  ImGui::GetIO().ConfigInputTextCursorBlink = false;  // frames do not depend on the time a field was focused
-  try {
-    render::GlRenderer renderer;
-    runFrames(window, s, renderer, script, clock);
-    s.view().release();  // before the renderer and the GL context
-  } catch (const std::exception& e) {  // the shaders did not compile
-    err << "faceplay: error: " << e.what() << "\n";
-    return 1;
+  int exitCode = 0;
+  {
+    GlfwWindow window(o.width, o.height, script.empty(), &state, {onMouseButton, onCursor, onScroll, onKey});
+    if (!window.ok()) {
+      err << "faceplay: error: " << window.error() << "\n";
+      exitCode = 1;  // the results file exists now (its header): the closing line says how to go on
+    } else {
+      ImGui::GetIO().ConfigInputTextCursorBlink = false;  // frames do not depend on the time a field was focused
+      try {
+        render::GlRenderer renderer;
+        runFrames(window, s, renderer, script, clock);
+        s.view().release();  // before the renderer and the GL context
+      } catch (const std::exception& e) {  // the shaders did not compile
+        s.view().release();
+        err << "faceplay: error: " << e.what() << "\n";
+        exitCode = 1;
+      }
+    }
   }
 
-  int exitCode = 0;
   if (s.phase() == ReviewPhase::Stopped) {
     err << "faceplay: error: review stopped: " << s.failure() << "\n";
     exitCode = 1;

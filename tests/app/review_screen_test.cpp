@@ -5,6 +5,7 @@
 // calls with the two sides' meshes swapped.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <sstream>
 
 #include "app/faceplay/review_screen.h"
@@ -303,6 +304,38 @@ TEST_CASE("review_screen: --resume alone takes the rig, A and B from the file; -
   REQUIRE(s->session().header().a == "dense");
   REQUIRE(s->session().header().b == f.coarse);
   REQUIRE(s->session().header().rigPath == f.glb);
+  // a session started elsewhere with relative paths: resumed from here, they are found beside the results file
+  {
+    namespace fs = std::filesystem;
+    fs::create_directories(dir + "/there");
+    fs::copy_file(f.glb, dir + "/there/face.glb");
+    fs::copy_file(f.coarse, dir + "/there/face.hss");
+    const fs::path here = fs::current_path();
+    fs::current_path(dir + "/there");
+    app::ReviewArgs rel;
+    rel.rigPath = "face.glb";
+    rel.a = "dense";
+    rel.b = "face.hss";
+    rel.out = "rel.csv";
+    rel.trials = 2;
+    o.review = rel;
+    std::unique_ptr<app::ReviewScreen> started;
+    try {
+      started = app::openReviewScreen(o, nullptr, err);
+    } catch (...) {
+      fs::current_path(here);
+      throw;
+    }
+    fs::current_path(here);
+    REQUIRE(started->session().header().rigPath == "face.glb");
+    started.reset();
+    app::ReviewArgs back;
+    back.resume = dir + "/there/rel.csv";
+    o.review = back;
+    auto resumed = app::openReviewScreen(o, nullptr, err);
+    REQUIRE(resumed->nTrials() == 2);
+    REQUIRE(resumed->session().header().b == "face.hss");  // the file's header is kept as it was
+  }
   // a missing results file names itself
   resume.resume = dir + "/missing.csv";
   o.review = resume;

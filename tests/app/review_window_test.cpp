@@ -152,6 +152,18 @@ TEST_CASE("review_window: a scripted review in the real window writes the expect
     REQUIRE(rgb(trial, cx, cy) != background);
     REQUIRE(rgb(fin, cx, l.views[v].height / 4 + (kH - l.views[v].y - l.views[v].height)) == background);
   }
+
+  // no display: exit 1, and the header already written is a file to resume, which the last line says
+  const int noDisplay = test::runFaceplay("--review \"" + f.glb + "\" dense \"" + f.coarse + "\" --device cpu --out \"" +
+                                              dir + "/nodisplay.csv\"",
+                                          dir + "/nodisplay.log", "env -u DISPLAY -u WAYLAND_DISPLAY");
+  const std::string nd = test::slurp(dir + "/nodisplay.log");
+  INFO(nd);
+  REQUIRE(noDisplay == 1);
+  REQUIRE(nd.find("faceplay: error: cannot initialise GLFW") != std::string::npos);
+  REQUIRE(nd.find("review paused after 0 of 20 answers; continue with: faceplay --resume " + dir + "/nodisplay.csv") !=
+          std::string::npos);
+  REQUIRE(core::loadReviewResults(dir + "/nodisplay.csv").rows.empty());
 }
 
 TEST_CASE("review_window: SIGKILL mid-session keeps every answer given; --resume finishes it in the window",
