@@ -18,6 +18,7 @@ ReviewScreen::ReviewScreen(std::unique_ptr<ReviewSession> session, const std::st
   std::error_code ec;
   const std::filesystem::path abs = std::filesystem::absolute(session_->path(), ec);
   resultsPath_ = ec ? session_->path() : abs.lexically_normal().string();
+  view_.frameCamera(*session_);
   if (session_->finished()) phase_ = ReviewPhase::Finished;
 }
 
@@ -59,7 +60,7 @@ bool ReviewScreen::key(ReviewKey k, double now) {
     case ReviewKey::Confidence2: setConfidence(2); return true;
     case ReviewKey::Confidence3: setConfidence(3); return true;
     case ReviewKey::Submit: submit(now); return true;
-    case ReviewKey::Frame: view_.requestFraming(); return true;
+    case ReviewKey::Frame: view_.frameCamera(*session_); return true;
     case ReviewKey::Quit: break;
   }
   return false;

@@ -71,6 +71,9 @@ class ReviewScreen {
   ReviewForm& form() { return form_; }
   const ReviewForm& form() const { return form_; }
   bool canSubmit() const;
+  /// True once the trial on screen has had its first frame (its clock runs); false between an answer and the next
+  /// trial's first frame, and on the final and stopped screens.
+  bool trialOnScreen() const { return phase_ == ReviewPhase::Trial && trialStart_.has_value(); }
   /// Answers the trial on screen with the form (see the header). Returns false, with message() saying why, when
   /// nothing was chosen yet, the trial has not been drawn yet, or the write failed.
   bool submit(double now);

@@ -97,7 +97,13 @@ void runReviewScriptEvent(ReviewScreen& s, const ScriptEvent& e, double now) {
 }
 
 void ReviewScriptPlayer::runDue(ReviewScreen& s, double now) {
-  while (next_ < events_.size() && events_[next_].t <= now) runReviewScriptEvent(s, events_[next_++], now);
+  // events act on what is on screen: while a trial waits for its first frame (the window's start, or the frame
+  // after an answer), the due events wait too, so a slow first frame never makes an answer miss its trial
+  const bool waiting = s.phase() == ReviewPhase::Trial && !s.trialOnScreen();
+  while (!waiting && next_ < events_.size() && events_[next_].t <= now) {
+    runReviewScriptEvent(s, events_[next_++], now);
+    if (s.phase() == ReviewPhase::Trial && !s.trialOnScreen()) break;  // answered: the rest after the next frame
+  }
   if (!events_.empty() && next_ == events_.size() && ++framesAfterLast_ > 2) s.quit = true;
 }
 

@@ -24,8 +24,10 @@ class ReviewScriptPlayer {
  public:
   explicit ReviewScriptPlayer(std::vector<ScriptEvent> events) : events_(std::move(events)) {}
   bool empty() const { return events_.empty(); }
-  /// Runs every event with t <= `now` not run yet (failures go to screen.errors, never thrown); sets screen.quit on
-  /// the third call that finds every event run, like ScriptPlayer.
+  /// Runs every event with t <= `now` not run yet (failures go to screen.errors, never thrown), but none while the
+  /// trial on screen has not had its first frame (ReviewScreen::trialOnScreen) and none after an answer in the same
+  /// call: an event acts on the trial the reviewer would see, however slow a frame is. Sets screen.quit on the third
+  /// call that finds every event run, like ScriptPlayer.
   void runDue(ReviewScreen& screen, double now);
 
  private:

@@ -67,10 +67,6 @@ void ReviewView::build(ReviewSession& s, render::Renderer& renderer) {
 
 void ReviewView::evaluate(ReviewSession& s, render::Renderer& renderer, const Eigen::VectorXf& x) {
   if (operands_.size() < 2 || !operands_[0].evaluator || !operands_[1].evaluator) build(s, renderer);
-  if (frameRequested_) {
-    camera.frame(s.rig().n);
-    frameRequested_ = false;
-  }
   FrameTimings unused;  // timings are never shown in a review
   for (ReviewSide side : {ReviewSide::First, ReviewSide::Second}) {
     Operand& o = operand(s, side, renderer);

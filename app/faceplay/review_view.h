@@ -48,7 +48,7 @@ class ReviewView {
   explicit ReviewView(std::string device);
 
   /// Evaluates x through both sides' operators, First then Second, into their meshes (making each operand's mesh
-  /// and evaluator on first use, and framing the camera on the rig the first time). Throws what building or
+  /// and evaluator on first use). Throws what building or
   /// evaluating throws, and std::runtime_error for --device cuda when one side has no CUDA path.
   void evaluate(ReviewSession& session, render::Renderer& renderer, const Eigen::VectorXf& x);
   /// Clears the framebuffer and draws the views of reviewLayout(size, mode): side-by-side both sides, flip `shown`.
@@ -56,8 +56,9 @@ class ReviewView {
   void draw(ReviewSession& session, render::Renderer& renderer, const FrameSize& size, ReviewSide shown);
   /// Clears the framebuffer only (the final screen).
   void clear(render::Renderer& renderer, const FrameSize& size) const;
-  /// Frames the camera on the rig's neutral at the next evaluate() (the F key).
-  void requestFraming() { frameRequested_ = true; }
+  /// Frames the camera on the rig's neutral now (the screen's start and the F key; a drag that comes after it in
+  /// the same frame is kept).
+  void frameCamera(const ReviewSession& session) { camera.frame(session.rig().n); }
 
   /// The one camera of both views (orbit, pan, dolly move both).
   render::OrbitCamera camera;
@@ -81,7 +82,6 @@ class ReviewView {
 
   std::string device_;
   std::vector<Operand> operands_;  ///< at most two (A's and B's, in the order first seen)
-  bool frameRequested_ = true;
   render::DrawOptions draw_;       ///< the same for both views
 };
 

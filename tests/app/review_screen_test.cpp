@@ -23,19 +23,7 @@ namespace {
 
 const app::FrameSize kSize{1280, 800, 1280, 800};
 
-app::ReviewOptions reviewOptions(const std::string& out, std::uint64_t seed, int trials,
-                                 core::ReviewMode mode = core::ReviewMode::SideBySide) {
-  app::ReviewOptions o;
-  o.a = "dense";
-  o.b = test::reviewFixture().coarse;
-  o.out = out;
-  o.seed = seed;
-  o.trials = trials;
-  o.mode = mode;
-  o.reviewer = "ann";
-  o.rigPath = test::reviewFixture().glb;
-  return o;
-}
+using test::reviewOptions;
 
 std::unique_ptr<app::ReviewScreen> screen(const app::ReviewOptions& o, std::ostream* log = nullptr) {
   return std::make_unique<app::ReviewScreen>(std::make_unique<app::ReviewSession>(test::reviewFixture().rig, o), "cpu",

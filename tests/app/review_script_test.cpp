@@ -1,7 +1,7 @@
 // review_script_test.cpp — app/faceplay/review_script.h without a window (a ReviewScreen on render::NullRenderer):
-// review_answer answers through the form (the buttons' path) and the row is on disk; the keys by name; a word of
-// the other mode, a trial not drawn yet and the player's events are errors, never thrown; dump_state is as blind as
-// the screen; the window is asked to quit on the third frame after the last event.
+// review_answer answers through the form (the buttons' path) and the row is on disk; due events wait for the trial
+// on screen to be drawn; the keys by name; a word of the other mode, a trial not drawn yet and the player's events
+// are errors, never thrown; dump_state is as blind as the screen; the window quits on the third frame after the last.
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -18,14 +18,8 @@ namespace {
 const app::FrameSize kSize{1280, 800, 1280, 800};
 
 std::unique_ptr<app::ReviewScreen> screen(const std::string& out, core::ReviewMode mode) {
-  app::ReviewOptions o;
-  o.a = "dense";
-  o.b = test::reviewFixture().coarse;
-  o.out = out;
-  o.seed = 12;
-  o.trials = 4;
-  o.mode = mode;
-  return std::make_unique<app::ReviewScreen>(std::make_unique<app::ReviewSession>(test::reviewFixture().rig, o), "cpu");
+  return std::make_unique<app::ReviewScreen>(
+      std::make_unique<app::ReviewSession>(test::reviewFixture().rig, test::reviewOptions(out, 12, 4, mode)), "cpu");
 }
 
 }  // namespace
@@ -46,22 +40,29 @@ TEST_CASE("review_script: answers, keys and comments reach the session; the wind
       {"t": 1.7, "do": "scroll", "notches": 1},
       {"t": 1.8, "do": "dump_state", "path": ")" + dir + R"(/state.json"}]})",
                                              "s.json"));
-  // t = 0: the trial is not on screen yet, so the first answer is an error, and nothing is written
-  p.runDue(s, 0.0);
+  // run directly before the trial's first frame, an answer is an error and writes nothing ...
+  app::runReviewScriptEvent(s, app::parseScript(R"({"events": [{"t": 0, "do": "review_answer", "answer": "left",
+      "confidence": 1}]})", "s.json")[0], 0.0);
   REQUIRE(s.errors.size() == 1);
   REQUIRE_THAT(s.errors[0], Catch::Contains("review_answer") && Catch::Contains("not on screen"));
-  REQUIRE(s.nAnswered() == 0);
   s.errors.clear();
+  // ... while the player keeps due events until the trial on screen has had its first frame
+  p.runDue(s, 0.0);
+  REQUIRE(s.nAnswered() == 0);
+  REQUIRE(s.errors.empty());
   s.frame(r, kSize, 0.1);
-  p.runDue(s, 0.6);  // the trial drawn at 0.1 is answered at 0.6
+  p.runDue(s, 0.6);  // the t = 0 answer, to the trial drawn at 0.1; the t = 0.5 one waits for trial 2's frame
   REQUIRE(s.nAnswered() == 1);
   s.frame(r, kSize, 0.7);
   p.runDue(s, 1.2);
+  REQUIRE(s.nAnswered() == 2);
+  s.frame(r, kSize, 1.3);
+  p.runDue(s, 1.4);
   REQUIRE(s.form().answer == core::ReviewAnswer::CantTell);
   REQUIRE(s.form().confidence == 1);
   REQUIRE(s.form().comment == "typed");
   p.runDue(s, 1.55);
-  REQUIRE(s.nAnswered() == 2);
+  REQUIRE(s.nAnswered() == 3);
   s.frame(r, kSize, 1.6);
   const float distance = s.view().camera.distance;
   p.runDue(s, 2.0);
@@ -75,23 +76,26 @@ TEST_CASE("review_script: answers, keys and comments reach the session; the wind
   REQUIRE(s.quit);
 
   const core::ReviewResults res = core::loadReviewResults(dir + "/r.csv");
-  REQUIRE(res.rows.size() == 2);
-  REQUIRE(res.rows[0].answer == core::ReviewAnswer::Second);  // "right"
-  REQUIRE(res.rows[0].confidence == 3);
-  REQUIRE(res.rows[0].comment == "lips, \"corner\"");
+  REQUIRE(res.rows.size() == 3);
+  REQUIRE(res.rows[0].answer == core::ReviewAnswer::First);  // "left"
+  REQUIRE(res.rows[0].confidence == 2);
   REQUIRE(res.rows[0].responseSeconds == Approx(0.5));
-  REQUIRE(res.rows[1].answer == core::ReviewAnswer::CantTell);
-  REQUIRE(res.rows[1].confidence == 1);
-  REQUIRE(res.rows[1].comment == "typed");
-  REQUIRE(res.rows[1].responseSeconds == Approx(1.55 - 0.7));
+  REQUIRE(res.rows[1].answer == core::ReviewAnswer::Second);  // "right"
+  REQUIRE(res.rows[1].confidence == 3);
+  REQUIRE(res.rows[1].comment == "lips, \"corner\"");
+  REQUIRE(res.rows[1].responseSeconds == Approx(0.5));
+  REQUIRE(res.rows[2].answer == core::ReviewAnswer::CantTell);
+  REQUIRE(res.rows[2].confidence == 1);
+  REQUIRE(res.rows[2].comment == "typed");
+  REQUIRE(res.rows[2].responseSeconds == Approx(0.25));
 
   // dump_state: progress, form, camera — and nothing that names A, B or a representation
   const std::string dump = core::readFileText(dir + "/state.json");
   const auto j = nlohmann::json::parse(dump);
   REQUIRE(j["phase"] == "trial");
-  REQUIRE(j["trial"] == 3);
+  REQUIRE(j["trial"] == 4);
   REQUIRE(j["trials"] == 4);
-  REQUIRE(j["answered"] == 2);
+  REQUIRE(j["answered"] == 3);
   REQUIRE(j["results"] == dir + "/r.csv");
   REQUIRE(j["mode"] == "side-by-side");
   REQUIRE(j["showing"].is_null());

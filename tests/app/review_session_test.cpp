@@ -38,15 +38,7 @@ using Fixture = test::ReviewFixture;
 const Fixture& fixture() { return test::reviewFixture(); }
 
 app::ReviewOptions options(const std::string& out, std::uint64_t seed, int trials) {
-  app::ReviewOptions o;
-  o.a = "dense";
-  o.b = fixture().coarse;
-  o.out = out;
-  o.seed = seed;
-  o.trials = trials;
-  o.reviewer = "ann";
-  o.rigPath = fixture().glb;
-  return o;
+  return test::reviewOptions(out, seed, trials);
 }
 
 /// Answers every remaining trial with the scripted answers.

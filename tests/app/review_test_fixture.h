@@ -2,9 +2,14 @@
 // review_script, review_window): demo-small as a .glb plus two hss-banded blobs at τ 1e-2 and 1e-4 and one plain
 // hss blob, made once per test process.
 #pragma once
+#include <unistd.h>
+
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "app/faceplay/review_session.h"
 #include "core/demo_rig.h"
 #include "core/hss_blob.h"
 #include "core/hss_build.h"
@@ -21,7 +26,7 @@ struct ReviewFixture {
 inline const ReviewFixture& reviewFixture() {
   static const ReviewFixture f = [] {
     ReviewFixture x;
-    x.dir = tmpDir("review_session_fixture");
+    x.dir = tmpDir("review_fixture_" + std::to_string(getpid()));  // CTest runs test files in parallel
     x.glb = x.dir + "/demo_small.glb";
     core::DemoRigOptions d;
     d.resolution = 0;
@@ -40,6 +45,21 @@ inline const ReviewFixture& reviewFixture() {
     return x;
   }();
   return f;
+}
+
+/// A review of dense (A) against the coarse blob (B) by "ann", into a new file `out`; mode unset: the default.
+inline app::ReviewOptions reviewOptions(const std::string& out, std::uint64_t seed, int trials,
+                                        std::optional<core::ReviewMode> mode = std::nullopt) {
+  app::ReviewOptions o;
+  o.a = "dense";
+  o.b = reviewFixture().coarse;
+  o.out = out;
+  o.seed = seed;
+  o.trials = trials;
+  o.mode = mode;
+  o.reviewer = "ann";
+  o.rigPath = reviewFixture().glb;
+  return o;
 }
 
 }  // namespace fplay::test

@@ -18,16 +18,7 @@ using app::ReviewSide;
 
 namespace {
 
-app::ReviewOptions reviewOptions(const std::string& out, std::uint64_t seed, int trials, core::ReviewMode mode) {
-  app::ReviewOptions o;
-  o.a = "dense";
-  o.b = test::reviewFixture().coarse;
-  o.out = out;
-  o.seed = seed;
-  o.trials = trials;
-  o.mode = mode;
-  return o;
-}
+using test::reviewOptions;
 
 const render::NullMesh& nullMesh(const render::MeshBuffers* m) {
   REQUIRE(m);
