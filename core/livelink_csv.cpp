@@ -12,12 +12,15 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string_view>
 #include <unordered_set>
 
+#include "core/clip_binding.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/text.h"
 
 namespace fplay::core {
 
@@ -210,6 +213,104 @@ Clip loadLiveLinkCsv(const std::string& path) {
   }
   clip.values = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(values.data(), K, C);
   return clip;
+}
+
+// [SECTION] writing
+
+const std::vector<std::string>& liveLinkChannels() {
+  static const std::vector<std::string> kChannels = {
+      "EyeBlinkLeft",     "EyeLookDownLeft",   "EyeLookInLeft",     "EyeLookOutLeft",    "EyeLookUpLeft",
+      "EyeSquintLeft",    "EyeWideLeft",       "EyeBlinkRight",     "EyeLookDownRight",  "EyeLookInRight",
+      "EyeLookOutRight",  "EyeLookUpRight",    "EyeSquintRight",    "EyeWideRight",      "JawForward",
+      "JawRight",         "JawLeft",           "JawOpen",           "MouthClose",        "MouthFunnel",
+      "MouthPucker",      "MouthRight",        "MouthLeft",         "MouthSmileLeft",    "MouthSmileRight",
+      "MouthFrownLeft",   "MouthFrownRight",   "MouthDimpleLeft",   "MouthDimpleRight",  "MouthStretchLeft",
+      "MouthStretchRight", "MouthRollLower",   "MouthRollUpper",    "MouthShrugLower",   "MouthShrugUpper",
+      "MouthPressLeft",   "MouthPressRight",   "MouthLowerDownLeft", "MouthLowerDownRight", "MouthUpperUpLeft",
+      "MouthUpperUpRight", "BrowDownLeft",     "BrowDownRight",     "BrowInnerUp",       "BrowOuterUpLeft",
+      "BrowOuterUpRight", "CheekPuff",         "CheekSquintLeft",   "CheekSquintRight",  "NoseSneerLeft",
+      "NoseSneerRight",   "TongueOut",         "HeadYaw",           "HeadPitch",         "HeadRoll",
+      "LeftEyeYaw",       "LeftEyePitch",      "LeftEyeRoll",       "RightEyeYaw",       "RightEyePitch",
+      "RightEyeRoll"};
+  return kChannels;
+}
+
+Clip toLiveLinkClip(const Clip& controlClip, const RigRules& rules, std::vector<std::string>* unexported) {
+  const std::vector<int> control = controlIndices(controlClip.channels, rules, "Live Link export: clip " +
+                                                                                  quoted(controlClip.name));
+  std::vector<int> columnOfControl(static_cast<std::size_t>(rules.nControls()), -1);
+  for (std::size_t c = 0; c < control.size(); ++c)
+    if (columnOfControl[control[c]] < 0) columnOfControl[control[c]] = static_cast<int>(c);
+  Clip names;
+  names.channels = liveLinkChannels();
+  const ClipBinding b = bindClip(names, rules);
+  Clip out;
+  out.name = controlClip.name;
+  out.channels = names.channels;
+  out.times = controlClip.times;
+  out.interpolation = controlClip.interpolation;
+  const Eigen::Index K = controlClip.nKeys(), C = static_cast<Eigen::Index>(out.channels.size());
+  const bool cubic = controlClip.interpolation == Interpolation::CubicSpline;
+  out.values = Eigen::MatrixXf::Zero(K, C);
+  if (cubic) out.inTangents = out.outTangents = Eigen::MatrixXf::Zero(K, C);
+  std::vector<char> read(control.size(), 0);
+  for (Eigen::Index ch = 0; ch < C; ++ch)
+    for (int ci : b.controlsOfChannel[static_cast<std::size_t>(ch)]) {  // the first control of the clip it binds to
+      const int src = columnOfControl[static_cast<std::size_t>(ci)];
+      if (src < 0) continue;
+      out.values.col(ch) = controlClip.values.col(src);
+      if (cubic) {
+        out.inTangents.col(ch) = controlClip.inTangents.col(src);
+        out.outTangents.col(ch) = controlClip.outTangents.col(src);
+      }
+      read[static_cast<std::size_t>(src)] = 1;
+      break;
+    }
+  if (unexported) {
+    unexported->clear();
+    for (std::size_t c = 0; c < control.size(); ++c)
+      if (!read[c]) unexported->push_back(controlClip.channels[c]);
+  }
+  return out;
+}
+
+bool isLiveLinkRate(double fps) {
+  for (double r : {24.0, 25.0, 30.0, 48.0, 50.0, 60.0, 120.0, 240.0})
+    if (fps == r) return true;
+  return false;
+}
+
+std::string liveLinkCsvText(const Clip& clip, double fps, double length) {
+  if (!isLiveLinkRate(fps))
+    throw InvalidInput("Live Link CSV: fps: expected one of 24, 25, 30, 48, 50, 60, 120, 240, got " + describe(fps));
+  if (!std::isfinite(length) || length < 0.0)
+    throw InvalidInput("Live Link CSV: length: expected a finite number of seconds >= 0, got " + describe(length));
+  if (clip.nKeys() == 0) throw InvalidInput("Live Link CSV: clip " + quoted(clip.name) + ": expected keys, got none");
+  const int rate = static_cast<int>(fps);
+  const long long rows = static_cast<long long>(std::floor(length * fps + 1e-6)) + 1;
+  std::string text = "Timecode,BlendshapeCount";
+  for (const std::string& c : clip.channels) text += "," + c;
+  text += "\n";
+  text.reserve(text.size() + static_cast<std::size_t>(rows) * (24 + 13 * clip.channels.size()));
+  char buf[64];
+  for (long long i = 0; i < rows; ++i) {
+    const long long frame = i + rate - 1;  // the first row is the last frame of second 0
+    const long long s = frame / rate;
+    std::snprintf(buf, sizeof buf, "%02lld:%02lld:%02lld:%02lld.000,%d", s / 3600, (s / 60) % 60, s % 60, frame % rate,
+                  clip.nChannels());
+    text += buf;
+    const Eigen::VectorXf v = clip.sample(static_cast<double>(i) / fps);
+    for (Eigen::Index c = 0; c < v.size(); ++c) {
+      std::snprintf(buf, sizeof buf, ",%.10f", static_cast<double>(v[c]));
+      text += buf;
+    }
+    text += "\n";
+  }
+  return text;
+}
+
+void saveLiveLinkCsv(const Clip& clip, double fps, double length, const std::string& path) {
+  writeFileAtomic(path, liveLinkCsvText(clip, fps, length));
 }
 
 }  // namespace fplay::core

@@ -1,5 +1,6 @@
-// livelink_csv.h — Live Link Face CSV captures (Epic's iPhone app) → Clip. Binding its channels (ARKit names) to a
-// rig's controls is clip_binding.h's.
+// livelink_csv.h — Live Link Face CSV captures (Epic's iPhone app) → Clip, and a rig's clip → Live Link Face CSV
+// (the player's "Export clip as Live Link CSV"). Binding its channels (ARKit names) to a rig's controls is
+// clip_binding.h's.
 // Layout: header `Timecode,BlendshapeCount,EyeBlinkLeft,...(52 ARKit names)...,HeadYaw,HeadPitch,HeadRoll,
 // LeftEyeYaw,...`; rows `HH:MM:SS:FF.mmm,<count>,<values>`. Time of a row = its Timecode's wall-clock seconds
 // relative to the first row (HH:MM:SS plus the .mmm fraction; FF is the frame number at the capture rate).
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "core/clip.h"
+#include "core/rig_rules.h"
 
 namespace fplay::core {
 
@@ -18,5 +20,30 @@ namespace fplay::core {
 /// value for: missing header columns, a row with the wrong number of columns, unparsable numbers or timecodes,
 /// non-finite values, non-increasing times.
 Clip loadLiveLinkCsv(const std::string& path);
+
+// [SECTION] writing
+/// Live Link Face's 61 coefficient columns in the app's order: the 52 ARKit blendshapes (EyeBlinkLeft ...
+/// TongueOut), then HeadYaw, HeadPitch, HeadRoll, LeftEyeYaw ... RightEyeRoll.
+const std::vector<std::string>& liveLinkChannels();
+
+/// A control clip of `rules` (channels name its controls, clip_binding.h) as a clip over liveLinkChannels(): each
+/// column holds the value of the first control that the channel binds to (bindClip's name matching: JawOpen →
+/// jawOpen, EyeBlinkLeft → eyeBlink_L, BrowInnerUp → browInnerUp_L of a split pair), 0 where none does. Same times
+/// and interpolation (CUBICSPLINE tangents carried the same way). `unexported` (may be null) receives the clip's
+/// channels that no Live Link column reads, so they are reported, never dropped silently. Throws InvalidInput for a
+/// channel naming no control of `rules`.
+Clip toLiveLinkClip(const Clip& controlClip, const RigRules& rules, std::vector<std::string>* unexported);
+
+/// The frame rates a Live Link CSV can be written at: the reader infers the rate from the frame numbers.
+bool isLiveLinkRate(double fps);
+
+/// CSV text of `clip` (channels = column names) sampled at every frame of [0, length] at `fps`: row i holds
+/// clip.sample(i / fps), floor(length·fps + 1e-6) + 1 rows. Timecodes HH:MM:SS:FF.000 start at 00:00:00:<fps−1>, so
+/// the second boundary after the first row lets loadLiveLinkCsv infer `fps` again (it reads rows at i / fps).
+/// Values are written with 10 decimals, as the app does. Throws InvalidInput for an fps isLiveLinkRate rejects, a
+/// length < 0 or not finite, or a clip without keys.
+std::string liveLinkCsvText(const Clip& clip, double fps, double length);
+/// Writes liveLinkCsvText atomically (core::writeFileAtomic).
+void saveLiveLinkCsv(const Clip& clip, double fps, double length, const std::string& path);
 
 }  // namespace fplay::core

@@ -1,6 +1,7 @@
 // livelink_csv_test.cpp — Live Link Face CSV parsing on small files written by the test (every malformed case)
 // (livelink_csv.h; binding the channels to a rig is clip_binding_test.cpp).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -110,4 +111,45 @@ TEST_CASE("livelink_csv: malformed files name the file, line, column and value",
   REQUIRE_THROWS_WITH(load("norows.csv", std::string(kHeader)), Catch::Contains("norows.csv") && Catch::Contains("data row"));
   REQUIRE_THROWS_WITH(load("empty.csv", ""), Catch::Contains("empty.csv") && Catch::Contains("empty file"));
   REQUIRE_THROWS_WITH(core::loadLiveLinkCsv(dir + "/missing.csv"), Catch::Contains("missing.csv") && Catch::Contains("cannot open"));
+}
+
+TEST_CASE("livelink_csv: a control clip written as Live Link CSV reads back at its rate and values", "[core]") {
+  core::RigRules rules;
+  rules.controls = {"jawOpen", "eyeBlink_L", "browInnerUp_L", "browInnerUp_R", "tongueTwist"};
+  core::Clip c;
+  c.name = "take";
+  c.channels = rules.controls;
+  c.times = {0.0, 1.0, 2.0};
+  c.values.resize(3, 5);
+  c.values << 0.0f, 0.1f, 0.2f, 0.2f, 0.9f,  //
+      0.5f, 0.3f, 0.4f, 0.4f, 0.9f,           //
+      1.0f, 0.5f, 0.6f, 0.6f, 0.9f;
+  std::vector<std::string> unexported;
+  const core::Clip ll = core::toLiveLinkClip(c, rules, &unexported);
+  REQUIRE(ll.channels == core::liveLinkChannels());
+  REQUIRE(ll.channels.size() == 61);
+  REQUIRE(unexported == std::vector<std::string>{"browInnerUp_R", "tongueTwist"});  // BrowInnerUp reads _L
+  const std::string dir = test::tmpDir("livelink_write");
+  for (double fps : {30.0, 60.0}) {
+    CAPTURE(fps);
+    const std::string path = dir + "/take" + std::to_string(static_cast<int>(fps)) + ".csv";
+    core::saveLiveLinkCsv(ll, fps, 2.5, path);
+    const core::Clip back = core::loadLiveLinkCsv(path);
+    REQUIRE(back.nKeys() == static_cast<int>(2.5 * fps) + 1);
+    REQUIRE(back.times.back() == Approx(2.5).margin(1e-9));
+    REQUIRE(back.times[1] == Approx(1.0 / fps).margin(1e-9));
+    const auto col = [&](const char* name) {
+      return static_cast<int>(std::find(back.channels.begin(), back.channels.end(), name) - back.channels.begin());
+    };
+    REQUIRE(back.sample(0.5)[col("JawOpen")] == Approx(0.25f).margin(1e-6));
+    REQUIRE(back.sample(2.0)[col("EyeBlinkLeft")] == Approx(0.5f).margin(1e-6));
+    REQUIRE(back.sample(1.0)[col("BrowInnerUp")] == Approx(0.4f).margin(1e-6));
+    REQUIRE(back.sample(2.4)[col("JawOpen")] == Approx(1.0f).margin(1e-6));  // held after the last key
+    REQUIRE(back.sample(1.0)[col("CheekPuff")] == 0.0f);                   // no control behind it
+  }
+  REQUIRE_THROWS_WITH(core::liveLinkCsvText(ll, 29.97, 1.0), Catch::Contains("fps: expected one of 24, 25, 30"));
+  REQUIRE_THROWS_WITH(core::liveLinkCsvText(ll, 30.0, -1.0), Catch::Contains("length: expected a finite number"));
+  core::Clip bad = c;
+  bad.channels[4] = "nothere";
+  REQUIRE_THROWS_WITH(core::toLiveLinkClip(bad, rules, nullptr), Catch::Contains("nothere"));
 }
