@@ -21,6 +21,11 @@
 //     one animation per clip whose sampler output is w = f(x) for all T targets at each key (core::activate;
 //     CUBICSPLINE tangents: exact for primaries, J_f · tangent by central differences for the others).
 //   - every bufferView starts at a multiple of 4 bytes; accessor byteOffset is 0; the buffer is padded to 4.
+// Clip files (saveGltfClips): the clips of a rig without its geometry, for animators who keep one rig file and many
+// takes — a valid glTF 2.0 file whose one node and mesh carry the rig's name and target names (so a glTF tool binds
+// the animations to the rig by name), extras.fplay holds the rig's name, controls, rules and "clipsOnly": true, the
+// mesh is one degenerate placeholder triangle at the origin with T all-zero morph targets, and the animations are
+// what saveGltf writes for those clips (w = f(x) per key). loadGltfClips reads them; loadGltf refuses them.
 // Clips only (loadGltfClips): extras.fplay, the primitive signature (T, target names), the rules and the animations;
 // no vertex, index, morph-target, skin or identity accessor is decoded.
 // Code: gltf_read.cpp (import, one function per phase), gltf_write.cpp (export), gltf_extras.h (extras ↔ JSON).
@@ -52,6 +57,15 @@ Rig loadGltfFromMemory(const std::vector<std::uint8_t>& bytes, bool binary, cons
 /// extras.fplay schema, the rules (validateRules), every animation accessor (sizes, finite values) and each clip
 /// (Clip::validate). Throws FileError / InvalidInput like loadGltf; an empty vector when the file has no animation.
 std::vector<Clip> loadGltfClips(const std::string& path);
+
+/// A clip file for `rig` holding `clips` (control clips of rig, see above). Throws InvalidInput when a clip names a
+/// control the rig lacks or has no keys.
+std::vector<std::uint8_t> gltfClipBytes(const Rig& rig, const std::vector<Clip>& clips, bool binary);
+/// Writes gltfClipBytes to path (.glb or .gltf by extension) through writeFileAtomic.
+void saveGltfClips(const Rig& rig, const std::vector<Clip>& clips, const std::string& path);
+/// True when path is a clip file (extras.fplay.clipsOnly); reads only the JSON of the file. Throws FileError when it
+/// cannot be read or is not glTF.
+bool isGltfClipFile(const std::string& path);
 
 /// The file saveGltf would write: GLB bytes (binary) or glTF JSON text with an embedded buffer.
 std::vector<std::uint8_t> gltfBytes(const Rig& rig, bool binary);

@@ -8,9 +8,11 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -744,6 +746,9 @@ Rig importModel(const tinygltf::Model& m, const std::string& where, const Progre
   report(progress, "import glTF", 0.0);
   const json fx = readExtras(m, where);
   const std::string fxw = where + ": extras.fplay";
+  if (jsonGet<bool>(fx, "clipsOnly", fxw, false))
+    throw InvalidInput(where + ": a clip file for rig " + quoted(jsonGet<std::string>(fx, "name", fxw, "")) +
+                       " (animations only, no geometry): import it as a clip, or open the rig itself");
   const json fxJaw = fx.contains("jaw") ? fx["jaw"] : json();
   const PrimitiveSet ps = choosePrimitives(m, where);
   const MeshNodes mn = findMeshNodes(m, ps);
@@ -871,5 +876,33 @@ Rig loadGltf(const std::string& path, const Progress& progress) {
 }
 
 std::vector<Clip> loadGltfClips(const std::string& path) { return importClips(parseModelFile(path), path); }
+
+bool isGltfClipFile(const std::string& path) {
+  const std::string ext = fileExtension(path);
+  if (ext != ".glb" && ext != ".gltf")
+    throw FileError(path + ": expected a .glb or .gltf extension, got " + quoted(ext));
+  std::string text;
+  if (ext == ".gltf") {
+    text = readFileText(path);
+  } else {  // the JSON chunk only: 12-byte header, then chunk 0 = (length, "JSON", bytes)
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw FileError(path + ": cannot open: " + std::strerror(errno));
+    unsigned char head[20] = {};
+    in.read(reinterpret_cast<char*>(head), sizeof head);
+    if (in.gcount() != sizeof head || std::memcmp(head, "glTF", 4) != 0 || std::memcmp(head + 16, "JSON", 4) != 0)
+      throw FileError(path + ": not a GLB file: expected magic \"glTF\" and a JSON chunk first");
+    std::uint32_t len = 0;
+    std::memcpy(&len, head + 12, 4);
+    text.resize(len);
+    in.read(text.data(), static_cast<std::streamsize>(len));
+    if (static_cast<std::uint32_t>(in.gcount()) != len)
+      throw FileError(path + ": truncated GLB: the JSON chunk declares " + std::to_string(len) + " bytes");
+  }
+  const json j = json::parse(text, nullptr, false);
+  if (j.is_discarded()) throw FileError(path + ": invalid glTF: its JSON does not parse");
+  const json* fx = j.contains("extras") && j["extras"].is_object() && j["extras"].contains("fplay")
+                       ? &j["extras"]["fplay"] : nullptr;
+  return fx && fx->is_object() && fx->value("clipsOnly", false) == true;
+}
 
 }  // namespace fplay::core

@@ -325,4 +325,38 @@ void saveGltf(const Rig& rig, const std::string& path) {
   writeFileAtomic(path, gltfBytes(rig, ext == ".glb"));
 }
 
+std::vector<std::uint8_t> gltfClipBytes(const Rig& rig, const std::vector<Clip>& clips, bool binary) {
+  // the rig's name, target names and rules over a placeholder: one degenerate triangle, T zero targets
+  Rig stub;
+  stub.name = rig.name;
+  stub.n = Positions::Zero(3, 3);
+  stub.triangles.resize(1, 3);
+  stub.triangles << 0, 1, 2;
+  stub.B = Eigen::MatrixXf::Zero(9, rig.nTargets());
+  stub.targetNames = rig.targetNames;
+  stub.rules = rig.rules;
+  stub.synthetic = rig.synthetic;
+  stub.clips = clips;
+  for (const Clip& c : clips)
+    if (c.nKeys() == 0) throw InvalidInput("saveGltfClips: clip " + quoted(c.name) + ": expected keys, got none");
+  tinygltf::Model model = buildModel(stub);
+  json root = toJson(model.extras);
+  root["fplay"]["clipsOnly"] = true;
+  model.extras = toValue(root);
+  model.asset.generator = "FacePlay faceplay (clip file)";
+  tinygltf::TinyGLTF writer;
+  std::ostringstream os(std::ios::binary);
+  if (!writer.WriteGltfSceneToStream(&model, os, false, binary))
+    throw FileError("saveGltfClips: tinygltf failed to serialize the clips of rig " + quoted(rig.name));
+  const std::string bytes = os.str();
+  return std::vector<std::uint8_t>(bytes.begin(), bytes.end());
+}
+
+void saveGltfClips(const Rig& rig, const std::vector<Clip>& clips, const std::string& path) {
+  const std::string ext = fileExtension(path);
+  if (ext != ".glb" && ext != ".gltf")
+    throw FileError(path + ": expected a .glb or .gltf extension, got " + quoted(ext));
+  writeFileAtomic(path, gltfClipBytes(rig, clips, ext == ".glb"));
+}
+
 }  // namespace fplay::core

@@ -422,3 +422,30 @@ TEST_CASE("gltf_io: primitives sharing targets merge into one rig", "[core]") {
   REQUIRE(merged.B.bottomRows(3 * V) == rig.B);
   REQUIRE(merged.triangles.bottomRows(rig.nTriangles()) == (rig.triangles.array() + V).matrix());
 }
+
+TEST_CASE("gltf_io: a clip file holds the clips alone, names the rig, and loadGltf refuses it", "[core]") {
+  const core::Rig rig = test::makeIoTestRig();
+  const std::string dir = test::tmpDir("gltf_io_clip_file");
+  for (const char* ext : {".glb", ".gltf"}) {
+    CAPTURE(ext);
+    const std::string path = dir + "/take" + ext;
+    core::saveGltfClips(rig, {rig.clips[0], rig.clips[2]}, path);
+    REQUIRE(core::isGltfClipFile(path));
+    const std::vector<core::Clip> clips = core::loadGltfClips(path);
+    requireSameClips({rig.clips[0], rig.clips[2]}, clips);
+    REQUIRE_THROWS_WITH(core::loadGltf(path), Catch::Contains("a clip file for rig \"io-test\""));
+    // the rig's own file is no clip file, and the clip file is smaller than the rig
+    core::saveRig(rig, dir + "/rig" + ext);
+    REQUIRE_FALSE(core::isGltfClipFile(dir + "/rig" + ext));
+    REQUIRE(core::readFileBytes(path).size() < core::readFileBytes(dir + "/rig" + ext).size());
+  }
+  // the node and mesh carry the rig's name, so a glTF tool binds the animation by name
+  const nlohmann::json j = nlohmann::json::parse(core::readFileText(dir + "/take.gltf"));
+  REQUIRE(j["nodes"][0]["name"] == "io-test");
+  core::Clip empty = rig.clips[0];
+  empty.times.clear();
+  empty.values.resize(0, empty.nChannels());
+  REQUIRE_THROWS_WITH(core::saveGltfClips(rig, {empty}, dir + "/empty.glb"), Catch::Contains("expected keys, got none"));
+  REQUIRE_THROWS_WITH(core::saveGltfClips(rig, {rig.clips[0]}, dir + "/take.obj"), Catch::Contains("expected a .glb or .gltf"));
+  REQUIRE_THROWS_AS(core::isGltfClipFile(dir + "/none.glb"), FileError);
+}
