@@ -159,13 +159,7 @@ void actionUndo(AppContext& c) { c.ui.status = c.session.undo() ? "undo" : "noth
 void actionRedo(AppContext& c) { c.ui.status = c.session.redo() ? "redo" : "nothing to redo"; }
 
 void actionTogglePlay(AppContext& c) {
-  if (!c.session.clip()) return;
-  Playback& p = c.session.playback();
-  if (p.playing()) {
-    p.pause();
-  } else {
-    p.play();
-  }
+  if (c.session.clip()) c.session.togglePlay();
 }
 
 }  // namespace fplay::app

@@ -26,7 +26,7 @@ void drawTimelinePanel(AppContext& c) {
     if (ImGui::Selectable("(none)", !clip)) s.setActiveClip(-1);
     for (int i = 0; i < static_cast<int>(clips.size()); ++i) {
       ImGui::PushID(i);
-      if (ImGui::Selectable(clips[i].name.c_str(), i == s.activeClip())) s.setActiveClip(i);
+      if (ImGui::Selectable(clips[i].name().c_str(), i == s.activeClip())) s.setActiveClip(i);
       ImGui::PopID();
     }
     ImGui::EndCombo();

@@ -14,6 +14,7 @@
 #include "core/gltf_io.h"
 #include "core/livelink_csv.h"
 #include "core/rig_io.h"
+#include "core/text.h"
 
 namespace fplay::app {
 
@@ -62,6 +63,8 @@ void PlayerSession::openRig(const std::string& path, const std::string& hssPath,
   if (blob.empty() && !path.empty() && fs::exists(blobPathBeside(path))) blob = blobPathBeside(path);
   if (!blob.empty()) reps->attachBlob(blob);
   installRig(std::move(rig), std::move(reps), path);
+  demoResolution_ = demoResolution;
+  blobPath_ = blob;
 }
 
 void PlayerSession::openRig(core::Rig rig, const std::string& label) {
@@ -69,6 +72,8 @@ void PlayerSession::openRig(core::Rig rig, const std::string& label) {
   auto shared = std::make_shared<core::Rig>(std::move(rig));
   auto reps = std::make_unique<RepresentationSet>(shared);
   installRig(std::move(shared), std::move(reps), "");
+  demoResolution_ = 1;
+  blobPath_.clear();
 }
 
 void PlayerSession::installRig(std::shared_ptr<core::Rig> rig, std::unique_ptr<RepresentationSet> reps,
@@ -82,10 +87,14 @@ void PlayerSession::installRig(std::shared_ptr<core::Rig> rig, std::unique_ptr<R
   mirror_ = mirrorTable(rig_->rules.controls);
   clips_.clear();
   for (const core::Clip& c : rig_->clips)
-    clips_.push_back(core::toControlClip(c, core::bindClip(c, rig_->rules), rig_->rules, kTimelineClip));
+    clips_.push_back(importedClip(core::toControlClip(c, core::bindClip(c, rig_->rules), rig_->rules, kTimelineClip)));
+  clipPaths_.assign(clips_.size(), "");
   undo_.clear();
   playback_ = Playback();
   active_ = -1;
+  copiedKey_.reset();
+  poseEdited_ = clipsEdited_ = false;
+  ++changes_;
   setActiveClip(clips_.empty() ? -1 : 0);
 }
 
@@ -142,6 +151,7 @@ void PlayerSession::setControl(int c, float value) {
                        std::to_string(value));
   x_[c] = value;
   if (symmetryLock && mirror_[c] >= 0) x_[mirror_[c]] = value;
+  edited(false);
 }
 
 void PlayerSession::setControl(const std::string& name, float value) {
@@ -155,13 +165,20 @@ void PlayerSession::setControls(const Eigen::VectorXf& x) {
     throw InvalidInput("controls: expected " + std::to_string(rig_->nControls()) + " values, got " +
                        std::to_string(x.size()));
   x_ = x;
+  edited(false);
 }
 
 void PlayerSession::beginEdit(const std::string& label) { undo_.push(snapshot(), label); }
 
+void PlayerSession::edited(bool clips) {
+  (clips ? clipsEdited_ : poseEdited_) = true;
+  ++changes_;
+}
+
 void PlayerSession::resetControls() {
   beginEdit("reset controls");
   x_.setZero();
+  edited(false);
 }
 
 // [SECTION] startup and poses
@@ -175,7 +192,7 @@ std::vector<std::string> PlayerSession::applyStartupPose(const std::string& pose
     return warnings;
   }
   if (!clipPath.empty()) {
-    const auto unmapped = importClip(clipPath);
+    const auto unmapped = importClipFile(clipPath, /*asEdit=*/false);
     if (!unmapped.empty()) {
       std::string w = clipPath + ": " + std::to_string(unmapped.size()) + " channel(s) drive no control:";
       for (const auto& u : unmapped) w += " " + u;
@@ -183,6 +200,7 @@ std::vector<std::string> PlayerSession::applyStartupPose(const std::string& pose
     }
   }
   if (const core::Clip* c = clip()) seek(time ? *time : 0.5 * (c->startTime() + c->endTime()));
+  poseEdited_ = clipsEdited_ = false;  // the start is what the files hold
   return warnings;
 }
 
@@ -193,16 +211,23 @@ void startSession(PlayerSession& session, const AppOptions& o, std::ostream& err
     err << "faceplay: warning: " << w << "\n";
 }
 
-void PlayerSession::savePose(const std::string& path) const { app::savePose(path, *rig_, x_); }
+void PlayerSession::savePose(const std::string& path) {
+  app::savePose(path, *rig_, x_);
+  poseEdited_ = false;
+}
 
 std::vector<std::string> PlayerSession::loadPose(const std::string& path) {
   LoadedPose p = app::loadPose(path, *rig_);
   beginEdit("load pose");
   x_ = p.x;
+  edited(false);
+  poseEdited_ = false;  // the pose is the file's
   return p.unknown;
 }
 
-std::vector<std::string> PlayerSession::importClip(const std::string& path) {
+std::vector<std::string> PlayerSession::importClip(const std::string& path) { return importClipFile(path, true); }
+
+std::vector<std::string> PlayerSession::importClipFile(const std::string& path, bool asEdit) {
   const std::string ext = core::fileExtension(path);
   std::vector<core::Clip> imported;
   std::vector<std::string> unmapped;
@@ -223,8 +248,13 @@ std::vector<std::string> PlayerSession::importClip(const std::string& path) {
   } else {
     throw FileError(path + ": clip import: expected a .csv (Live Link Face) or .glb/.gltf file, got \"" + ext + "\"");
   }
+  if (asEdit) beginEdit("import clip");
   const int first = static_cast<int>(clips_.size());
-  for (auto& c : imported) clips_.push_back(std::move(c));
+  for (auto& c : imported) {
+    clips_.push_back(importedClip(std::move(c)));
+    clipPaths_.push_back(path);
+  }
+  ++changes_;
   setActiveClip(first);
   return unmapped;
 }
@@ -234,16 +264,38 @@ void PlayerSession::setActiveClip(int i) {
     throw InvalidInput("clip: expected -1.." + std::to_string(clips_.size() - 1) + ", got " + std::to_string(i));
   active_ = i;
   playback_.pause();
-  if (i >= 0) {
-    playback_.setRange(clips_[i].startTime(), clips_[i].endTime());
-    playback_.seek(clips_[i].startTime());
-  } else {
+  playback_.seek(0.0);
+  clampPlayback();
+}
+
+void PlayerSession::clampPlayback() {
+  if (active_ < 0) {
     playback_.setRange(0.0, 0.0);
+    return;
   }
+  TimelineClip& c = clips_[active_];
+  c.length = std::max(c.length, c.keys.endTime());
+  playback_.setRange(0.0, playback_.playing() ? c.length : std::max(c.length, playback_.time()));
 }
 
 void PlayerSession::sampleClip() {
-  if (active_ >= 0) x_ = clips_[active_].sample(playback_.time());
+  if (active_ < 0) return;
+  if (std::optional<Eigen::VectorXf> x = clips_[active_].sample(playback_.time())) x_ = std::move(*x);
+}
+
+double PlayerSession::frameRate() const { return active_ >= 0 ? clips_[active_].fps : playback_.targetFps; }
+
+void PlayerSession::play() {
+  if (active_ < 0) return;
+  playback_.setRange(0.0, clips_[active_].length);
+  playback_.play();
+}
+
+void PlayerSession::togglePlay() {
+  if (playback_.playing())
+    playback_.pause();
+  else
+    play();
 }
 
 bool PlayerSession::tick(double wallDt) {
@@ -254,43 +306,149 @@ bool PlayerSession::tick(double wallDt) {
 }
 
 void PlayerSession::seek(double t) {
+  if (active_ >= 0 && !playback_.playing() && std::isfinite(t))  // paused: past the end is allowed
+    playback_.setRange(0.0, std::max(clips_[active_].length, t));
   playback_.seek(t);
+  if (active_ >= 0) clampPlayback();
   sampleClip();
 }
 
 void PlayerSession::step(int frames) {
-  playback_.step(frames);
-  sampleClip();
+  playback_.pause();
+  const double fps = frameRate();
+  seek((std::round(playback_.time() * fps) + frames) / fps);
+}
+
+TimelineClip& PlayerSession::activeOrNew() {
+  if (active_ < 0) {
+    clips_.push_back(app::newClip(rig_->rules, "keyed", kDefaultClipLength, kDefaultClipFps));
+    clipPaths_.emplace_back();
+    active_ = static_cast<int>(clips_.size()) - 1;
+  }
+  return clips_[active_];
+}
+
+void PlayerSession::newClip(const std::string& name, double length, double fps) {
+  TimelineClip c = app::newClip(rig_->rules, name, length, fps);  // throws before anything changes
+  beginEdit("new clip");
+  clips_.push_back(std::move(c));
+  clipPaths_.emplace_back();
+  edited(true);
+  setActiveClip(static_cast<int>(clips_.size()) - 1);
+}
+
+void PlayerSession::setClipLength(double length) {
+  if (active_ < 0) throw InvalidInput("clip length: expected an active clip, got none");
+  if (!std::isfinite(length) || length <= 0.0)
+    throw InvalidInput("clip length: expected a finite number of seconds > 0, got " + core::describe(length));
+  beginEdit("clip length");
+  clips_[active_].length = std::max(length, clips_[active_].keys.endTime());
+  edited(true);
+  clampPlayback();
+}
+
+void PlayerSession::setClipFps(double fps) {
+  if (active_ < 0) throw InvalidInput("clip frame rate: expected an active clip, got none");
+  if (std::find(std::begin(kClipFrameRates), std::end(kClipFrameRates), fps) == std::end(kClipFrameRates))
+    throw InvalidInput("clip frame rate: expected one of 24, 25, 30, 48, 50, 60, 120, 240, got " + core::describe(fps));
+  beginEdit("clip frame rate");
+  clips_[active_].fps = fps;
+  edited(true);
 }
 
 int PlayerSession::keyCurrentPose() {
   beginEdit("key pose");
-  if (active_ < 0) {
-    clips_.push_back(singleKeyClip(rig_->rules, x_, "keyed"));
-    active_ = static_cast<int>(clips_.size()) - 1;
-    playback_.setRange(0.0, 0.0);
-    return 0;
+  TimelineClip& c = activeOrNew();
+  const double t = std::max(0.0, c.snap(playback_.time()));
+  int k;
+  if (c.dense) {
+    const Eigen::VectorXf current = *c.sample(t);
+    k = c.layer.offsetTo(t, current, x_, easeFrames, 0.5 / c.fps);
+  } else {
+    k = keyPose(c.keys, t, x_);
   }
-  const int k = keyPose(clips_[active_], playback_.time(), x_);
-  playback_.setRange(clips_[active_].startTime(), clips_[active_].endTime());
+  edited(true);
+  poseEdited_ = false;  // the pose is in the clip now
+  clampPlayback();
+  playback_.seek(t);
   return k;
 }
 
 bool PlayerSession::deleteKeyAtPlayhead() {
   if (active_ < 0) return false;
-  core::Clip& c = clips_[active_];
-  const int k = keyNear(c, playback_.time(), 0.5 / playback_.targetFps);
-  if (k < 0 || c.nKeys() <= 1) return false;
-  beginEdit("delete key");
-  deleteKey(c, k);
-  playback_.setRange(c.startTime(), c.endTime());
+  TimelineClip& c = clips_[active_];
+  const double tol = 0.5 / c.fps;
+  const int e = c.layer.editNear(playback_.time(), tol);
+  const int k = keyNear(c.keys, playback_.time(), tol);
+  if (e < 0 && (k < 0 || c.keys.nKeys() <= 1)) return false;
+  beginEdit(e >= 0 ? "delete offset" : "delete key");
+  if (e >= 0)
+    c.layer.edits.erase(c.layer.edits.begin() + e);
+  else
+    deleteKey(c.keys, k);
+  edited(true);
+  clampPlayback();
+  sampleClip();
   return true;
 }
 
-void PlayerSession::exportClip(const std::string& path) const {
+int PlayerSession::moveKey(int k, double t) {
+  if (active_ < 0) throw InvalidInput("move key: expected an active clip, got none");
+  TimelineClip& c = clips_[active_];
+  core::Clip moved = c.keys;
+  const int to = app::moveKey(moved, k, c.snap(t));  // throws before anything changes
+  beginEdit("move key");
+  c.keys = std::move(moved);
+  edited(true);
+  clampPlayback();
+  sampleClip();
+  return to;
+}
+
+void PlayerSession::copyKey(int k) {
+  if (active_ < 0 || k < 0 || k >= clips_[active_].keys.nKeys())
+    throw InvalidInput("copy key: key: expected 0.." + std::to_string(active_ < 0 ? -1 : clips_[active_].keys.nKeys() - 1) +
+                       ", got " + std::to_string(k));
+  copiedKey_ = clips_[active_].keys.values.row(k).transpose();
+}
+
+bool PlayerSession::pasteKey() {
+  if (!copiedKey_ || copiedKey_->size() != rig_->nControls()) return false;
+  x_ = *copiedKey_;
+  keyCurrentPose();
+  return true;
+}
+
+void PlayerSession::setInterpolation(core::Interpolation interpolation) {
+  if (active_ < 0) throw InvalidInput("interpolation: expected an active clip, got none");
+  beginEdit("interpolation");
+  app::setInterpolation(clips_[active_].keys, interpolation);
+  edited(true);
+  sampleClip();
+}
+
+void PlayerSession::bakeLayer() {
+  if (active_ < 0 || clips_[active_].layer.empty()) return;
+  beginEdit("bake layer");
+  clips_[active_].keys = clips_[active_].baked();
+  clips_[active_].layer.edits.clear();
+  edited(true);
+}
+
+void PlayerSession::clearLayer() {
+  if (active_ < 0 || clips_[active_].layer.empty()) return;
+  beginEdit("clear layer");
+  clips_[active_].layer.edits.clear();
+  edited(true);
+  sampleClip();
+}
+
+std::string PlayerSession::clipPath() const { return active_ >= 0 ? clipPaths_[active_] : std::string(); }
+
+void PlayerSession::exportClip(const std::string& path) {
   if (active_ < 0) throw InvalidInput("export clip: expected an active clip, got none");
   core::Rig out = *rig_;
-  const core::Clip& c = clips_[active_];
+  const core::Clip c = clips_[active_].baked();
   bool replaced = false;
   for (auto& existing : out.clips)
     if (existing.name == c.name) {
@@ -299,32 +457,88 @@ void PlayerSession::exportClip(const std::string& path) const {
     }
   if (!replaced) out.clips.push_back(c);
   core::saveRig(out, path);
+  clipsEdited_ = false;
+}
+
+std::vector<std::string> PlayerSession::exportClipOnly(const std::string& path) {
+  if (active_ < 0) throw InvalidInput("export clip: expected an active clip, got none");
+  const TimelineClip& tc = clips_[active_];
+  if (tc.keys.nKeys() == 0)
+    throw InvalidInput("export clip " + core::quoted(tc.name()) + ": expected at least one key, got none (press K)");
+  const core::Clip c = tc.baked();
+  const std::string ext = core::fileExtension(path);
+  std::vector<std::string> notCarried;
+  if (ext == ".glb" || ext == ".gltf") {
+    core::saveGltfClips(*rig_, {c}, path);
+  } else if (ext == ".csv") {
+    core::saveLiveLinkCsv(core::toLiveLinkClip(c, rig_->rules, &notCarried), tc.fps, tc.length, path);
+  } else {
+    throw FileError(path + ": export clip: expected .glb / .gltf (a clip file) or .csv (Live Link Face), got " +
+                    core::quoted(ext));
+  }
+  clipPaths_[active_] = path;
+  clipsEdited_ = false;
+  return notCarried;
+}
+
+PlayerSession::Work PlayerSession::work() const {
+  return {x_, clips_, active_, playback_.time(), poseEdited_, clipsEdited_};
+}
+
+void PlayerSession::restoreWork(Work w) {
+  if (w.x.size() != rig_->nControls())
+    throw InvalidInput("restore: controls: expected " + std::to_string(rig_->nControls()) + " values, got " +
+                       std::to_string(w.x.size()));
+  for (const TimelineClip& c : w.clips) {
+    if (c.keys.channels != rig_->rules.controls)
+      throw InvalidInput("restore: clip " + core::quoted(c.name()) + ": expected the controls of rig " +
+                         core::quoted(rig_->name) + ", got " + std::to_string(c.keys.nChannels()) + " other channels");
+    if (c.keys.nKeys() > 0) c.keys.validate("restore: clip " + core::quoted(c.name()));
+  }
+  if (w.active < -1 || w.active >= static_cast<int>(w.clips.size()))
+    throw InvalidInput("restore: active clip: expected -1.." + std::to_string(w.clips.size() - 1) + ", got " +
+                       std::to_string(w.active));
+  beginEdit("restore");
+  const std::size_t n = w.clips.size();
+  clips_ = std::move(w.clips);
+  clipPaths_.resize(n);
+  active_ = w.active;
+  playback_.pause();
+  clampPlayback();
+  seek(w.time);
+  x_ = std::move(w.x);
+  poseEdited_ = w.poseEdited;
+  clipsEdited_ = w.clipsEdited;
+  ++changes_;
 }
 
 EditState PlayerSession::snapshot() const {
   EditState s;
   s.x = x_;
   s.clipIndex = active_;
+  s.nClips = clips_.size();
   if (active_ >= 0) s.clip = clips_[active_];
   return s;
 }
 
 void PlayerSession::restore(EditState s) {
   x_ = std::move(s.x);
+  while (clips_.size() > s.nClips) {  // clips made or imported after the snapshot
+    clips_.pop_back();
+    clipPaths_.pop_back();
+  }
   if (s.clip && s.clipIndex >= 0) {
     if (s.clipIndex < static_cast<int>(clips_.size())) {
       clips_[s.clipIndex] = std::move(*s.clip);
     } else {
       clips_.push_back(std::move(*s.clip));
+      clipPaths_.emplace_back();
     }
-    active_ = s.clipIndex;
-    playback_.setRange(clips_[active_].startTime(), clips_[active_].endTime());
-  } else if (s.clipIndex < 0 && active_ >= 0 && active_ == static_cast<int>(clips_.size()) - 1 &&
-             clips_[active_].name == "keyed") {
-    clips_.pop_back();  // undoing the first key removes the clip it created
-    active_ = -1;
-    playback_.setRange(0.0, 0.0);
   }
+  active_ = s.clipIndex < static_cast<int>(clips_.size()) ? s.clipIndex : -1;
+  poseEdited_ = clipsEdited_ = true;
+  ++changes_;
+  clampPlayback();
 }
 
 bool PlayerSession::undo() {

@@ -3,11 +3,17 @@
 // undo/redo, pose files, clip import/export, and the startup policy (which pose a run starts on). The window
 // (app_window.h), the panels and the headless renderer all work through this.
 //
-// Conventions: x has nControls() values; a clip in the session is a control clip (clip_edit.h). When the playhead
-// moves (play, scrub, frame step) x ← clip.sample(t); slider edits then override x until the playhead moves again.
+// Conventions: x has nControls() values; a clip in the session is a TimelineClip (clip_edit.h: a control clip with
+// its length, frame rate and, for dense captures, an offset layer). When the playhead moves (play, scrub, frame step)
+// x ← clip(t) + layer(t); slider edits then override x until the playhead moves again. The playhead moves over
+// [0, length]; paused, it may also go past the end, and a key there extends the clip.
+// Unsaved work: every edit (sliders, keys, clips) marks the pose or the clips as edited until they are saved
+// (savePose, exportClip, exportClipOnly); unsaved() asks the window to confirm quitting. changeCount() counts every
+// change, so the recovery journal (recovery_journal.h) knows when to write.
 #pragma once
 #include <Eigen/Core>
 #include <memory>
+#include <cstdint>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -36,6 +42,9 @@ class PlayerSession {
   void openRig(const std::string& path, const std::string& hssPath = "", int demoResolution = 1);
   /// Opens a rig already in memory (validated; throws InvalidInput naming `label`). No blob.
   void openRig(core::Rig rig, const std::string& label);
+  /// The demo resolution and blob path the current rig was opened with ("" / 1 for a rig given in memory).
+  int demoResolution() const { return demoResolution_; }
+  const std::string& blobPath() const { return blobPath_; }
   /// Loads a blob for the current rig (fingerprint checked). Throws FileError; the session is unchanged on failure.
   void attachBlob(const std::string& path);
   const core::Rig& rig() const { return *rig_; }
@@ -66,7 +75,8 @@ class PlayerSession {
   // [SECTION] controls
   const Eigen::VectorXf& controls() const { return x_; }
   /// Sets control c (mirrors to its _L/_R partner when the symmetry lock is on). Throws InvalidInput naming the
-  /// control for an index out of range or a non-finite value. Does not record undo (see beginEdit).
+  /// control for an index out of range or a non-finite value. Does not record undo (see beginEdit). Marks the pose
+  /// edited.
   void setControl(int c, float value);
   /// By name (InvalidInput "control: expected a name of the rig, got \"x\"").
   void setControl(const std::string& name, float value);
@@ -84,30 +94,93 @@ class PlayerSession {
   /// warnings ("p.json: control \"x\" is not in the rig; ignored", "c.csv: 2 channel(s) drive no control: a b").
   std::vector<std::string> applyStartupPose(const std::string& posePath, const std::string& clipPath,
                                             std::optional<double> time);
-  void savePose(const std::string& path) const;
+  /// Saves x (marks the pose saved).
+  void savePose(const std::string& path);
   /// Applies a pose file (undoable); returns the control names it had that the rig lacks.
   std::vector<std::string> loadPose(const std::string& path);
 
   // [SECTION] clips and timeline
-  /// Imports a Live Link Face CSV (.csv) or the clips of a glTF file (.glb/.gltf) as control clips and makes the
-  /// first one active. Returns the unmapped channel names (shown in a popup). Throws FileError / InvalidInput.
+  /// Imports a Live Link Face CSV (.csv) or the clips of a glTF file (.glb/.gltf: a rig or a clip file) as timeline
+  /// clips (undoable) and makes the first one active. Returns the unmapped channel names (shown in a popup).
+  /// Throws FileError / InvalidInput.
   std::vector<std::string> importClip(const std::string& path);
-  const std::vector<core::Clip>& clips() const { return clips_; }
+  const std::vector<TimelineClip>& clips() const { return clips_; }
   int activeClip() const { return active_; }
-  void setActiveClip(int i);  ///< -1 = none; resets the playhead to the clip start
-  const core::Clip* clip() const { return active_ >= 0 ? &clips_[active_] : nullptr; }
+  void setActiveClip(int i);  ///< -1 = none; resets the playhead to 0
+  /// The active clip's keys / the whole timeline clip, or null.
+  const core::Clip* clip() const { return active_ >= 0 ? &clips_[active_].keys : nullptr; }
+  const TimelineClip* timelineClip() const { return active_ >= 0 ? &clips_[active_] : nullptr; }
+  /// A new keyless clip of `length` seconds at `fps` (clip_edit.h's newClip checks both), made active (undoable).
+  void newClip(const std::string& name, double length, double fps);
+  /// The active clip's length (clamped to >= its last key) and frame rate (kClipFrameRates), undoable.
+  void setClipLength(double length);
+  void setClipFps(double fps);
   Playback& playback() { return playback_; }
   const Playback& playback() const { return playback_; }
+  /// Play / pause the active clip (from 0 when at or past its end without loop).
+  void play();
+  void togglePlay();
   /// Advances playback by wall-clock dt; when the playhead moved, x ← clip(t). Returns true then.
   bool tick(double wallDt);
-  void seek(double t);        ///< scrub: moves the playhead and samples the clip
-  void step(int frames);      ///< frame step (pauses)
-  /// Keys the current x at the playhead (undoable). Creates a clip when none is active.
+  /// Scrub: moves the playhead and samples the clip. Paused, t may go past the clip's end (not before 0).
+  void seek(double t);
+  void step(int frames);      ///< frame step at the clip's frame rate (pauses)
+  /// The clip's frame rate, or the display rate (Playback::targetFps) without a clip.
+  double frameRate() const;
+
+  // [SECTION] keys
+  /// Keys the current x at the playhead, snapped to the clip's frames (undoable); a key past the end extends the
+  /// clip. Creates a clip ("keyed", kDefaultClipLength, kDefaultClipFps) when none is active. On a dense capture
+  /// it adds an offset to the layer instead, easing over easeFrames on each side. Returns the key's (or the
+  /// offset's) index.
   int keyCurrentPose();
-  /// Deletes the key at the playhead (within half a frame); returns false when there is none there.
+  /// Deletes the key at the playhead (within half a frame) — on a dense capture the layer's offset there first;
+  /// returns false when there is none there.
   bool deleteKeyAtPlayhead();
-  /// Writes the rig with the active clip added (replacing a clip of the same name) through core::saveRig.
-  void exportClip(const std::string& path) const;
+  /// Moves key k of the active clip to time t (snapped to its frames; undoable; past the end extends the clip).
+  /// Returns its new index. Throws InvalidInput (clip_edit.h's moveKey).
+  int moveKey(int k, double t);
+  /// Copies key k's pose; pastes it as a key at the playhead (undoable). pasteKey returns false with nothing copied.
+  void copyKey(int k);
+  bool pasteKey();
+  bool hasCopiedKey() const { return copiedKey_.has_value(); }
+  /// The active clip's interpolation (undoable).
+  void setInterpolation(core::Interpolation interpolation);
+  /// Frames over which an edit of a dense capture eases in and out (>= 1).
+  int easeFrames = 10;
+  /// Adds the layer into the keys of the active clip and clears it; clears it without that (undoable).
+  void bakeLayer();
+  void clearLayer();
+
+  // [SECTION] export
+  /// Writes the rig with the active clip (layer baked) added (replacing a clip of the same name) through
+  /// core::saveRig; marks the clips saved.
+  void exportClip(const std::string& path);
+  /// Writes the active clip alone (layer baked): .glb/.gltf a clip file for this rig (core::saveGltfClips), .csv a
+  /// Live Link Face CSV at the clip's frame rate over [0, length] (core::saveLiveLinkCsv). Returns the controls the
+  /// file does not carry (CSV: those no Live Link channel reads). Marks the clips saved. Throws FileError for another
+  /// extension, InvalidInput for a clip without keys.
+  std::vector<std::string> exportClipOnly(const std::string& path);
+  /// The path the active clip was last saved / exported to ("" when never).
+  std::string clipPath() const;
+
+  // [SECTION] unsaved work
+  bool unsaved() const { return poseEdited_ || clipsEdited_; }
+  bool poseEdited() const { return poseEdited_; }
+  bool clipsEdited() const { return clipsEdited_; }
+  /// Incremented by every change of x, the clips or the playhead the user made (not by playback).
+  std::uint64_t changeCount() const { return changes_; }
+  /// The user's work as the recovery journal saves and restores it.
+  struct Work {
+    Eigen::VectorXf x;
+    std::vector<TimelineClip> clips;
+    int active = -1;
+    double time = 0.0;
+    bool poseEdited = false, clipsEdited = false;
+  };
+  Work work() const;
+  /// Puts saved work back (undoable). Throws InvalidInput when x or a clip does not fit the current rig.
+  void restoreWork(Work w);
 
   // [SECTION] undo
   bool undo();
@@ -120,7 +193,13 @@ class PlayerSession {
   EditState snapshot() const;
   void restore(EditState s);
   void sampleClip();
+  TimelineClip& activeOrNew();
+  std::vector<std::string> importClipFile(const std::string& path, bool asEdit);
+  void clampPlayback();
+  void edited(bool clips);
 
+  int demoResolution_ = 1;
+  std::string blobPath_;
   std::shared_ptr<core::Rig> rig_;
   std::unique_ptr<RepresentationSet> reps_;
   std::string rigPath_;
@@ -129,10 +208,14 @@ class PlayerSession {
   std::vector<std::unique_ptr<BackgroundHssBuild>> dropped_;  ///< cancelled or for a replaced rig, maybe running
   Eigen::VectorXf x_;
   std::vector<int> mirror_;
-  std::vector<core::Clip> clips_;
+  std::vector<TimelineClip> clips_;
+  std::vector<std::string> clipPaths_;  ///< per clip: where it was last saved
   int active_ = -1;
   Playback playback_;
   UndoStack undo_;
+  std::optional<Eigen::VectorXf> copiedKey_;
+  bool poseEdited_ = false, clipsEdited_ = false;
+  std::uint64_t changes_ = 0;
 };
 
 /// "<dir>/<stem>.hss" for "<dir>/<stem>.<ext>" (or "<path>.hss" for a folder).

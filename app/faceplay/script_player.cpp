@@ -59,7 +59,7 @@ void runScriptEvent(AppContext& c, ViewportInput& input, int viewHeight, const S
   auto str = [&](const char* k) { return a[k].get<std::string>(); };
   try {
     if (d == "set_slider") actionSetSlider(c, str("control"), a["value"].get<float>());
-    else if (d == "play") { if (c.session.clip() && !c.session.playback().playing()) c.session.playback().play(); }
+    else if (d == "play") { if (!c.session.playback().playing()) c.session.play(); }
     else if (d == "pause") c.session.playback().pause();
     else if (d == "seek") c.session.seek(a["time"].get<double>());
     else if (d == "step") c.session.step(a["frames"].get<int>());

@@ -1,20 +1,23 @@
 // undo_stack.h — undo/redo for slider and key edits (Ctrl+Z / Ctrl+Shift+Z), as whole-state snapshots: an edit
 // pushes the state from BEFORE it; undo swaps the current state with the top of the undo list. Snapshots are the
-// controls x and the edited clip (a few KB to a few MB for long captures); the history is capped (oldest dropped).
+// controls x, the edited timeline clip (keys, length, frame rate, offset layer: a few KB to a few MB for long
+// captures) and how many clips the session had (undo removes clips made or imported after the snapshot); the history
+// is capped (oldest dropped).
 #pragma once
 #include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "core/clip.h"
+#include "app/faceplay/clip_edit.h"
 
 namespace fplay::app {
 
 struct EditState {
   Eigen::VectorXf x;               ///< primary controls
-  std::optional<core::Clip> clip;  ///< the timeline clip, if any
-  int clipIndex = -1;              ///< which clip of the session it is
+  std::optional<TimelineClip> clip;  ///< the active timeline clip, if any
+  int clipIndex = -1;                ///< which clip of the session it is (-1: none active)
+  std::size_t nClips = 0;            ///< the session's number of clips
 };
 
 class UndoStack {

@@ -7,6 +7,8 @@
 #include "app/faceplay/player_session.h"
 #include "app_test_rig.h"
 #include "core/file_io.h"
+#include "core/gltf_io.h"
+#include "core/livelink_csv.h"
 #include "core/rig_io.h"
 #include "test_paths.h"
 
@@ -213,4 +215,85 @@ TEST_CASE("player_session: the startup pose is the pose file, else the clip at -
   REQUIRE_THAT(err.str(), Catch::Contains("faceplay: warning: " + path + ": control \"nose\" is not in the rig"));
   o.representation = "zip";
   REQUIRE_THROWS_WITH(app::startSession(demo, o, err), Catch::Contains("unknown operator \"zip\""));
+}
+
+TEST_CASE("player_session: a new clip has the length set; a key past the end extends it", "[app]") {
+  app::PlayerSession s = tinySession();
+  s.newClip("take", 1.0, 30.0);
+  REQUIRE(s.timelineClip()->length == 1.0);
+  REQUIRE(s.clip()->nKeys() == 0);
+  s.seek(0.5);
+  REQUIRE(s.playback().time() == Approx(0.5));
+  s.seek(2.0);  // paused: the playhead may go past the end
+  REQUIRE(s.playback().time() == Approx(2.0));
+  s.setControl(0, 0.7f);
+  s.keyCurrentPose();
+  REQUIRE(s.clip()->nKeys() == 1);
+  REQUIRE(s.timelineClip()->length == Approx(2.0));
+  REQUIRE(s.clipsEdited());
+  REQUIRE(s.undo());
+  REQUIRE(s.clip()->nKeys() == 0);
+  REQUIRE(s.timelineClip()->length == 1.0);
+  REQUIRE_THROWS_WITH(s.newClip("bad", 2.0, 31.0), Catch::Contains("frame rate"));
+}
+
+TEST_CASE("player_session: three keys at 0, 1, 2 s export alone as a glTF clip file and as Live Link CSV", "[app]") {
+  app::PlayerSession s = tinySession();
+  s.setActiveClip(-1);
+  const float jaw[3] = {0.2f, 0.9f, 0.4f};
+  for (int k = 0; k < 3; ++k) {
+    s.seek(k);
+    s.setControl("jawOpen", jaw[k]);
+    s.keyCurrentPose();
+  }
+  REQUIRE(s.clip()->nKeys() == 3);
+  REQUIRE(s.timelineClip()->length == app::kDefaultClipLength);
+  s.setClipLength(2.0);
+  const std::string dir = test::tmpDir("session_export_clip");
+  REQUIRE(s.exportClipOnly(dir + "/take.glb").empty());
+  REQUIRE_FALSE(s.clipsEdited());
+  REQUIRE(s.clipPath() == dir + "/take.glb");
+  const std::vector<core::Clip> back = core::loadGltfClips(dir + "/take.glb");
+  REQUIRE(back.size() == 1);
+  REQUIRE(back[0].times == std::vector<double>{0.0, 1.0, 2.0});
+  REQUIRE(back[0].sample(1.0)[0] == Approx(0.9f).margin(1e-6));
+  const std::vector<std::string> notCarried = s.exportClipOnly(dir + "/take.csv");
+  REQUIRE(notCarried == std::vector<std::string>{"mouthSmile"});  // no Live Link column reads an unsided smile
+  const core::Clip csv = core::loadLiveLinkCsv(dir + "/take.csv");
+  REQUIRE(csv.nKeys() == 61);  // 2 s at 30 fps
+  REQUIRE(csv.sample(2.0)[17] == Approx(0.4f).margin(1e-6));  // JawOpen is column 17
+  REQUIRE_THROWS_WITH(s.exportClipOnly(dir + "/take.txt"), Catch::Contains("expected .glb / .gltf"));
+}
+
+TEST_CASE("player_session: editing a dense capture adds an eased offset, not a one-frame pop", "[app]") {
+  app::PlayerSession s = tinySession();
+  core::Clip dense;
+  dense.name = "capture";
+  dense.channels = {"jawOpen"};
+  for (int k = 0; k <= 60; ++k) dense.times.push_back(k / 30.0);
+  dense.values = Eigen::MatrixXf::Constant(61, 1, 0.1f);
+  core::Rig rig = test::tinyRig();
+  rig.clips = {dense};
+  s.openRig(rig, "dense");
+  REQUIRE(s.timelineClip()->dense);
+  s.easeFrames = 5;
+  s.seek(1.0);
+  s.setControl("jawOpen", 0.6f);
+  s.keyCurrentPose();
+  REQUIRE(s.clip()->nKeys() == 61);  // the keys stay the capture's
+  REQUIRE(s.timelineClip()->layer.edits.size() == 1);
+  s.seek(1.0);
+  REQUIRE(s.controls()[0] == Approx(0.6f));
+  s.seek(1.0 + 1.0 / 30);
+  REQUIRE(s.controls()[0] > 0.45f);  // eased, not popped back to 0.1
+  s.seek(1.0 + 5.0 / 30);
+  REQUIRE(s.controls()[0] == Approx(0.1f));
+  const std::string path = test::tmpDir("session_dense") + "/take.glb";
+  s.exportClipOnly(path);  // the layer is baked into the exported keys
+  const core::Clip back = core::loadGltfClips(path)[0];
+  REQUIRE(back.sample(1.0)[0] == Approx(0.6f).margin(1e-5));
+  s.seek(1.0);
+  REQUIRE(s.deleteKeyAtPlayhead());  // the offset there goes first, the capture's keys stay
+  REQUIRE(s.timelineClip()->layer.empty());
+  REQUIRE(s.clip()->nKeys() == 61);
 }
