@@ -22,7 +22,7 @@
 
 #include "app/facepack/chart.h"
 #include "app/facepack/command_registry.h"
-#include "app/facepack/mesh_unit.h"
+#include "core/mesh_unit.h"
 #include "app/facepack/progress_bar.h"
 #include "app/facepack/subprocess.h"
 #include "app/facepack/table_format.h"
@@ -178,7 +178,7 @@ void runReport(const ReportOptions& o) {
   const std::unique_ptr<core::BlendshapeOperator> hss = core::makeHssOperator(blob.H);
   const std::unique_ptr<core::BlendshapeOperator> dense = core::makeDenseOperator(rig.B);
   const std::string repr = hss->name();
-  const ReportUnit unit = reportUnit(rig.name, o.meshUnit);
+  const core::ReportUnit unit = core::reportUnit(rig.name, o.meshUnit);
   const std::string faceplay = o.noRenders ? "" : findFaceplay(o.faceplay);  // fail before the long work
   fs::create_directories(o.out);
   const std::string dir = fs::path(o.out).string();

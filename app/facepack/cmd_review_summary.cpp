@@ -11,7 +11,7 @@
 
 #include "app/facepack/chart.h"
 #include "app/facepack/command_registry.h"
-#include "app/facepack/mesh_unit.h"
+#include "core/mesh_unit.h"
 #include "core/review_summary.h"
 #include "core/text.h"
 
@@ -70,7 +70,7 @@ void runSummary(const SummaryOptions& o) {
   for (const auto& f : o.files) files.push_back(core::loadReviewResults(f));
   const core::ReviewSummary s = core::summarizeReview(files, o.files);
   const core::ReviewHeader& h = s.comparison;
-  const ReportUnit unit = reportUnit(h.rig, o.meshUnit);
+  const core::ReportUnit unit = core::reportUnit(h.rig, o.meshUnit);
   const std::size_t nPoses = std::min<std::size_t>(s.poses.size(), static_cast<std::size_t>(o.top));
 
   if (!o.png.empty()) {
