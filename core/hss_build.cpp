@@ -200,6 +200,24 @@ void parallelItems(int n, const CancelToken* cancel, F&& fn) {
   }
 }
 
+/// Progress within one level of the HSS pass: the U and V sides report after each node, so the bar moves during the
+/// leaf level (most of the build's time) instead of jumping once per level.
+/// fraction = (levels done + items done / (2 · items of the level)) / (L + 1).
+struct LevelProgress {
+  const Progress& progress;
+  int levelsDone, levels, items;
+  int done = 0;
+  void itemDone() {
+    if (!progress) return;
+#pragma omp critical(fplay_hss_progress)
+    {
+      ++done;
+      report(progress, "hss",
+             (levelsDone + static_cast<double>(done) / (2.0 * std::max(items, 1))) / static_cast<double>(levels));
+    }
+  }
+};
+
 int floorLog2(int n) {
   int L = 0;
   while (L < 30 && (2 << L) <= n) ++L;
@@ -283,6 +301,7 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
     throwIfCancelled(cancel, "hss");
     const std::vector<int>& lev = H.levels[static_cast<std::size_t>(l)];
     const int nl = static_cast<int>(lev.size());
+    LevelProgress levelProgress{progress, L - l, L + 1, nl};
     // U side
     parallelItems(nl, cancel, [&](int i) {
       const int id = lev[static_cast<std::size_t>(i)];
@@ -300,6 +319,7 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
         w.U = leftBasis(colsOutside(S, n.col0, n.nCols), tau, w.du);
         w.Ut = w.U.transpose() * S;
       }
+      levelProgress.itemDone();
     });
     throwIfCancelled(cancel, "hss");
     // V side
@@ -339,6 +359,7 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
         w.Vhat.topRows(na.nCols).noalias() = a.Vhat * w.V.topRows(ka);
         w.Vhat.bottomRows(n.nCols - na.nCols).noalias() = b.Vhat * w.V.bottomRows(kb);
       }
+      levelProgress.itemDone();
     });
     throwIfCancelled(cancel, "hss");
     // couplings of the parents (level l-1): B01 = Ũ_a(:, c_b) V̂_b, B10 = Ũ_b(:, c_a) V̂_a

@@ -215,16 +215,25 @@ TEST_CASE("hss_build: zero and rank-deficient blocks give empty bases, still exa
 
 TEST_CASE("hss_build: deterministic and reports progress and timings", "[core]") {
   const Eigen::MatrixXf B = test::localizedTargets(80, 20, 4);
-  int calls = 0;
-  double last = -1;
+  int calls = 0, hssCalls = 0;
+  double last = -1, lastHss = -1;
+  bool monotone = true;
   core::HssBuildTimings tm;
   const core::HssMatrix H1 = core::buildHss(B, plainOptions(1e-3f, core::BandedMode::All), [&](const std::string& s, double f) {
     ++calls;
     REQUIRE((s == "hss" || s == "banded"));
     REQUIRE(f >= 0.0);
     REQUIRE(f <= 1.0);
+    if (s == "hss") {
+      ++hssCalls;
+      monotone = monotone && f >= lastHss;
+      lastHss = f;
+    }
     last = f;
   }, &tm);
+  // the HSS pass reports after every node of a level (U and V sides), not once per level
+  REQUIRE(hssCalls >= 2 * static_cast<int>(H1.levels.back().size()));
+  REQUIRE(monotone);
   const core::HssMatrix H2 = core::buildHss(B, plainOptions(1e-3f, core::BandedMode::All));
   REQUIRE(calls > 2);
   REQUIRE(last == 1.0);
