@@ -159,8 +159,10 @@ std::string findFaceplay(const std::string& option) {
 double renderHeatmap(const std::string& faceplay, const ReportOptions& o, const std::string& repr,
                      const std::string& pose, const std::string& png) {
   const std::string size = std::to_string(o.size) + "x" + std::to_string(o.size);
-  const ProcessResult r = runProcess({faceplay, o.rig, o.blob, "--headless", "--heatmap", "--repr", repr, "--device",
-                                      "cpu", "--pose", pose, "--size", size, "-o", png});
+  // auto range: the colour scale's top is the pose's max error (the report draws its own legend beside the image)
+  const ProcessResult r = runProcess({faceplay, o.rig, o.blob, "--headless", "--heatmap", "--heatmap-range", "auto",
+                                      "--no-legend", "--repr", repr, "--device", "cpu", "--pose", pose, "--size", size,
+                                      "-o", png});
   if (r.exitCode != 0)
     throw FileError(png + ": faceplay --headless failed (exit " + std::to_string(r.exitCode) + "): " + r.output);
   const std::string key = "heatmap: max |o - o_dense| = ";

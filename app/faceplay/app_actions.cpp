@@ -3,22 +3,31 @@
 #include <exception>
 
 #include "app/faceplay/app_context.h"
+#include "app/faceplay/file_kind.h"
 #include "core/error.h"
 
 namespace fplay::app {
 
 void StatsState::add(const FrameTimings& t, double wallFrameMs) {
   last = t;
-  const double a = 0.1;
-  auto mix = [a](double& m, double v) { m = m == 0.0 ? v : (1 - a) * m + a * v; };
-  mix(avg.weights, t.weights);
-  mix(avg.matvec, t.matvec);
-  mix(avg.lbs, t.lbs);
-  mix(avg.normals, t.normals);
-  mix(avg.upload, t.upload);
-  mix(avg.heatmap, t.heatmap);
-  mix(avg.draw, t.draw);
-  mix(frameMs, wallFrameMs);
+  if (frames++ == 0) {  // the first frame sets every average (stages and wall time alike, so they add up)
+    avg = t;
+    frameMs = wallFrameMs;
+  } else {
+    const double a = 0.1;
+    auto mix = [a](double& m, double v) { m = (1 - a) * m + a * v; };
+    mix(avg.weights, t.weights);
+    mix(avg.matvec, t.matvec);
+    mix(avg.lbs, t.lbs);
+    mix(avg.normals, t.normals);
+    mix(avg.upload, t.upload);
+    mix(avg.heatmap, t.heatmap);
+    mix(avg.draw, t.draw);
+    mix(avg.imgui, t.imgui);
+    mix(avg.swap, t.swap);
+    mix(avg.events, t.events);
+    mix(frameMs, wallFrameMs);
+  }
   fps = frameMs > 0 ? 1000.0 / frameMs : 0.0;
 }
 
@@ -90,6 +99,34 @@ bool actionExportClip(AppContext& c, const std::string& path) {
     c.session.exportClip(path);
     c.ui.status = "exported clip to " + path;
   });
+}
+
+bool actionExportClipOnly(AppContext& c, const std::string& path) {
+  const bool ok = guarded(c, [&] {
+    const std::vector<std::string> notCarried = c.session.exportClipOnly(path);
+    c.ui.status = "exported clip to " + path;
+    if (!notCarried.empty()) {
+      c.ui.listTitle = "Controls a Live Link CSV cannot carry (" + std::to_string(notCarried.size()) + "), not in " + path;
+      c.ui.listLines = notCarried;
+    }
+  });
+  if (ok && c.ui.quitAfterSave) {
+    c.ui.quitAfterSave = false;
+    actionRequestQuit(c);
+  }
+  return ok;
+}
+
+bool actionOpenFile(AppContext& c, const std::string& path) {
+  OpenTarget t;
+  if (!guarded(c, [&] { t = classifyFile(path); })) return false;
+  switch (t.kind) {
+    case FileKind::Rig: return actionOpenRig(c, t.path);
+    case FileKind::Blob: return actionAttachBlob(c, t.path);
+    case FileKind::Clip: return actionImportClip(c, t.path);
+    case FileKind::Pose: return actionLoadPose(c, t.path);
+  }
+  return false;
 }
 
 bool actionSetRepresentation(AppContext& c, core::Representation r) {

@@ -5,12 +5,15 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "app/faceplay/file_browser.h"
 #include "app/faceplay/frame_evaluator.h"
 #include "app/faceplay/mesh_quantity.h"
 #include "app/faceplay/player_session.h"
+#include "app/faceplay/recovery_journal.h"
 #include "render/camera.h"
 #include "render/renderer.h"
 
@@ -20,10 +23,13 @@ namespace fplay::app {
 struct StatsState {
   FrameTimings last, avg;
   double frameMs = 0.0, fps = 0.0;  ///< wall time between displayed frames
+  long long frames = 0;
   void add(const FrameTimings& t, double wallFrameMs);
 };
 
-enum class PathAction { None, OpenRig, AttachBlob, ImportClip, SavePose, LoadPose, ExportClip, Screenshot };
+enum class PathAction {
+  None, OpenAny, OpenRig, AttachBlob, ImportClip, SavePose, LoadPose, ExportClip, ExportClipOnly, Screenshot
+};
 
 struct UiState {
   render::DrawOptions draw;          ///< wireframe and colours (the shown quantity adds its scalar colouring)
@@ -35,13 +41,25 @@ struct UiState {
   std::vector<std::string> listLines;
   PathAction pathAction = PathAction::None;   ///< asked for by a menu item or button: open the path prompt
   PathAction promptOpen = PathAction::None;   ///< the prompt on screen (drawPopups)
-  char pathBuffer[1024] = {};
+  char pathBuffer[1024] = {};                 ///< the browser's file name / path field
+  std::string browseDir;                      ///< the browser's folder ("" = the working folder)
+  RecentFiles recent;                         ///< File > Recent files and the browser's list (file_browser.h)
   std::string lastPosePath = "pose.json";
   char posePanelPath[1024] = {};              ///< the pose panel's text field
   std::string posePanelShown;                 ///< the lastPosePath that field last followed
   std::string screenshotPath;        ///< set → the window saves a screenshot after drawing the UI
   std::string status;                ///< one-line message in the status bar
-  bool quit = false;
+  bool quit = false;                 ///< leave the loop now (after the unsaved-work question, or a script's "quit")
+  bool quitAfterSave = false;        ///< the question's Save asked where to save the clip: quit once it is
+  bool confirmQuit = false;          ///< the Save / Discard / Cancel question is on screen (actionRequestQuit)
+  bool closePopups = false;          ///< Esc: close the open menu or dialog this frame (Esc never quits)
+  std::string openMenu;              ///< a script's open_menu: the main-menu entry to open next frame
+  std::vector<std::string> dropped;  ///< files dropped on the window, opened next frame (actionOpenFile)
+  bool showHelp = false, showHowTo = false;  ///< Help > Keyboard shortcuts / How to pose a face
+  bool newClipDialog = false;        ///< Timeline > New clip: length and frame rate
+  float newClipLength = 5.0f;
+  int newClipFps = 30;
+  int openPopups = 0;                ///< ImGui popups open after the last frame (menus, dialogs; dump_state)
   bool frameRequested = true;        ///< F: frame the model
   StatsState stats;
 };
@@ -53,6 +71,8 @@ struct AppContext {
   std::unique_ptr<FrameEvaluator> evaluator;
   std::string device = "auto";  ///< --device (evaluator_device.h); set to "cpu" after a CUDA evaluation failure
   render::OrbitCamera camera;
+  RecoveryJournal journal;                 ///< the crash journal (off in tests and headless)
+  std::optional<RecoveredWork> recovered;  ///< a previous run's unsaved work, offered at start (panel_work.cpp)
   /// Set by the actions: the 3D view (scene_view.h) rebuilds vertex buffers + evaluator after the rig or the
   /// representation changed.
   bool rigChanged = true, evaluatorChanged = true;
@@ -66,6 +86,28 @@ bool actionImportClip(AppContext& c, const std::string& path);
 bool actionSavePose(AppContext& c, const std::string& path);
 bool actionLoadPose(AppContext& c, const std::string& path);
 bool actionExportClip(AppContext& c, const std::string& path);
+/// The active clip alone: .glb/.gltf clip file or Live Link .csv (PlayerSession::exportClipOnly); controls the
+/// file cannot carry are listed in the popup.
+bool actionExportClipOnly(AppContext& c, const std::string& path);
+bool actionNewClip(AppContext& c, double length, double fps);
+/// A file dropped on the window or picked in the browser, opened by its type (file_kind.h): a rig (.glb/.gltf
+/// rig, .obj or an OBJ folder), a blob (.hss), a clip (.csv, a glTF clip file), a pose (.json).
+bool actionOpenFile(AppContext& c, const std::string& path);
+/// File > Quit, Ctrl+Q, the window's close button: quits at once without unsaved work, else asks Save / Discard /
+/// Cancel (drawPopups). Esc never quits.
+void actionRequestQuit(AppContext& c);
+/// The question's Save: saves the pose (to the last pose path) and the clips (to the active clip's path, or asks
+/// for one); true when everything was saved.
+bool actionSaveWork(AppContext& c);
+enum class QuitAnswer { Save, Discard, Cancel };
+/// The question's buttons (scripts' "answer"): Save quits once saved, Discard quits, Cancel stays.
+void answerQuit(AppContext& c, QuitAnswer a);
+/// At start: offers the journal a previous run left for this rig (errors go to the popup, the file is kept).
+void offerRecovery(AppContext& c);
+/// The offer's buttons: restore puts the work back (undoable), else the journal is removed.
+void answerRecovery(AppContext& c, bool restore);
+/// Once per frame: the journal follows the session (a write failure is reported once, the journal then stops).
+void updateJournal(AppContext& c);
 bool actionSetRepresentation(AppContext& c, core::Representation r);
 /// Interactive form: an HSS representation that is not built yet is built in the background (the session owns the
 /// build; the current representation stays on screen, the menu bar shows a progress bar and a Cancel button) and
@@ -101,7 +143,12 @@ void drawSecondariesPanel(AppContext& c);
 void drawPosePanel(AppContext& c);
 void drawStatsPanel(AppContext& c);
 void drawTimelinePanel(AppContext& c);
-void drawPopups(AppContext& c);  ///< error modal, unmapped-channels list, path prompt
+void drawPopups(AppContext& c);  ///< error modal, unmapped-channels list, the file browser (path prompt)
+void drawHelpWindows(AppContext& c);  ///< panel_help.cpp: Help > Keyboard shortcuts, How to pose a face
+void drawHelpMenu(AppContext& c);     ///< panel_help.cpp: the Help menu of the main menu bar
+void drawWorkDialogs(AppContext& c);  ///< panel_work.cpp: Save / Discard / Cancel, restore offer, New clip
+/// A tooltip for the last item (every control has one).
+void tip(const char* text);
 // Each quantity draws its own window (MeshQuantities::drawUi; the heatmap legend is in error_heatmap.cpp).
 
 }  // namespace fplay::app

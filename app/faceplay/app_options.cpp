@@ -2,7 +2,9 @@
 #include "app/faceplay/app_options.h"
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <regex>
 
 #include "app/faceplay/evaluator_device.h"
@@ -32,7 +34,16 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
   cli.add_option("--bench-frames", o.benchFrames, "headless: evaluate+draw N frames and print per-stage times")
       ->check(CLI::NonNegativeNumber);
   cli.add_flag("--heatmap", o.heatmap, "error heatmap (distance to the dense result)");
+  cli.add_option("--heatmap-range", o.heatmapRange,
+                 "heatmap colour-scale top in the readout unit (mm when the rig's unit is known), or auto (the "
+                 "frame's max error); default: a fixed range (error_heatmap.h)");
+  cli.add_option("--mesh-unit", o.meshUnit, "the rig's unit for readouts: mm, cm, m, none (default: known rigs)")
+      ->check(CLI::IsMember({"mm", "cm", "m", "none"}));
+  cli.add_flag("--no-legend", o.noLegend, "headless: no heatmap legend drawn into the image");
   cli.add_flag("--wireframe", o.wireframe, "wireframe overlay");
+  cli.add_option("--recovery-file", o.recoveryPath,
+                 "windowed: the crash journal of unsaved work (default ~/.local/state/faceplay/recovery.json; "
+                 "scripted runs keep none unless given)");
   cli.add_option("--script", o.scriptPath, "windowed: replay timed input events from a JSON file, then quit");
   cli.add_flag("--demo-small", demoSmall, "use the small (~2k vertices) demo rig");
   try {
@@ -72,6 +83,15 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
     r.exitCode = 2;
     r.message = "faceplay: --script drives the windowed app: expected no --headless\n";
     return r;
+  }
+  if (!o.heatmapRange.empty() && o.heatmapRange != "auto") {
+    char* end = nullptr;
+    const double v = std::strtod(o.heatmapRange.c_str(), &end);
+    if (end == o.heatmapRange.c_str() || *end != '\0' || !(v > 0.0) || !std::isfinite(v)) {
+      r.exitCode = 2;
+      r.message = "faceplay: --heatmap-range: expected auto or a number > 0, got \"" + o.heatmapRange + "\"\n";
+      return r;
+    }
   }
   return r;
 }

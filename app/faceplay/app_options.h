@@ -1,7 +1,9 @@
 // app_options.h — faceplay's command line (CLI11) parsed into AppOptions; main.cpp turns it into a run.
 //   faceplay [rig.glb|folder] [rig.hss]
 //   faceplay --headless (--pose p.json | --clip c.csv [--time 1.5]) -o out.png [--size WxH] [--repr NAME]
-//            [--bench-frames N] [--heatmap] [--wireframe] [--device cpu|cuda|auto]
+//            [--bench-frames N] [--heatmap [--heatmap-range auto|MAX] [--mesh-unit U] [--no-legend]] [--wireframe]
+//            [--device cpu|cuda|auto]
+//   faceplay [--recovery-file PATH] ...           (the crash journal, recovery_journal.h)
 //   faceplay --script events.json [rig] ...       (windowed, replays timed input events; tests run it under Xvfb)
 #pragma once
 #include <optional>
@@ -21,6 +23,10 @@ struct AppOptions {
   std::string device = "auto";  ///< --device: cpu | cuda | auto (app/faceplay/evaluator_device.h)
   int benchFrames = 0;
   bool heatmap = false, wireframe = false;
+  std::string heatmapRange;    ///< --heatmap-range: "" (the fixed default), "auto", or a number in the readout unit
+  std::string meshUnit;        ///< --mesh-unit: "" (known rigs, core/mesh_unit.h) or mm / cm / m / none
+  bool noLegend = false;       ///< --no-legend: headless heatmap PNGs without the legend
+  std::string recoveryPath;    ///< --recovery-file; "" → RecoveryJournal::defaultPath() (windowed, not scripted)
   std::string scriptPath;
   int demoResolution = 1;      ///< --demo-small: 0 (the ~2k-vertex demo rig, for tests)
 };

@@ -16,6 +16,8 @@
 #include <memory>
 
 #include "app/faceplay/app_context.h"
+#include "app/faceplay/error_heatmap.h"
+#include "app/faceplay/headless.h"
 #include "app/faceplay/scene_view.h"
 #include "app/faceplay/script_player.h"
 #include "app/faceplay/viewport_input.h"
@@ -71,6 +73,17 @@ void onKey(GLFWwindow* w, int key, int, int action, int mods) {
   if (key == GLFW_KEY_SPACE) k = ' ';
   s->input.key(*s->ctx, k, modsOf(mods));
 }
+// files dropped on the window: opened by type on the next frame (actionOpenFile)
+void onDrop(GLFWwindow* w, int count, const char** paths) {
+  auto* s = static_cast<WindowState*>(glfwGetWindowUserPointer(w));
+  for (int i = 0; i < count; ++i) s->ctx->ui.dropped.emplace_back(paths[i]);
+}
+// the window's close button: the same question as File > Quit (unsaved work)
+void onClose(GLFWwindow* w) {
+  auto* s = static_cast<WindowState*>(glfwGetWindowUserPointer(w));
+  glfwSetWindowShouldClose(w, GLFW_FALSE);
+  actionRequestQuit(*s->ctx);
+}
 
 /// GLFW + a GL 3.3 core context + the ImGui backends, torn down in reverse by the destructor.
 class GlfwWindow {
@@ -99,6 +112,8 @@ class GlfwWindow {
     glfwSetCursorPosCallback(window_, onCursor);
     glfwSetScrollCallback(window_, onScroll);
     glfwSetKeyCallback(window_, onKey);
+    glfwSetDropCallback(window_, onDrop);
+    glfwSetWindowCloseCallback(window_, onClose);
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;  // deterministic layout (scripts, screenshots)
@@ -153,6 +168,7 @@ void drawUi(AppContext& c) {
   drawPosePanel(c);
   drawTimelinePanel(c);
   c.quantities.drawUi(c);
+  drawHelpWindows(c);
   drawPopups(c);
   ImGui::Render();
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
@@ -177,23 +193,40 @@ int runFrames(GlfwWindow& window, WindowState& ws, render::Renderer& renderer, S
   AppContext& c = *ws.ctx;
   SceneView view;
   core::Stopwatch sinceStart, sincePrevious;
+  FrameTimings t;  // one frame's stages; they tile the time from one loop top to the next
+  bool firstFrame = true;
   while (!c.ui.quit && !window.shouldClose()) {
-    glfwPollEvents();
     const double dt = sincePrevious.lap() * 1e-3, elapsed = sinceStart.seconds();
+    if (!firstFrame) c.ui.stats.add(t, dt * 1000.0);  // the previous frame, now that its wall time is known
+    firstFrame = false;
+    const core::Stopwatch events;
+    glfwPollEvents();
+    t = FrameTimings();
     const FrameSize size = window.size();
     ws.viewHeight = std::max(size.fbHeight, 1);
     script.runDue(c, ws.input, ws.viewHeight, elapsed);
+    while (!c.ui.dropped.empty()) {  // dropped files, in the order they came
+      const std::string path = c.ui.dropped.front();
+      c.ui.dropped.erase(c.ui.dropped.begin());
+      if (actionOpenFile(c, path)) c.ui.recent.add(path);
+    }
     c.session.tick(dt);
     pollBackgroundBuild(c);
+    t.events = events.ms();
 
-    FrameTimings t;
     view.update(c, renderer, t);
     view.draw(c, renderer, size, t);
     ws.viewHeight = view.viewHeight();
-    c.ui.stats.add(t, dt * 1000.0);
+    const core::Stopwatch ui;
     drawUi(c);
+    t.imgui = ui.ms();
     saveRequestedScreenshot(c, renderer, size);
+    const core::Stopwatch journal;
+    updateJournal(c);
+    t.events += journal.ms();
+    const core::Stopwatch swap;
     window.swap();
+    t.swap = swap.ms();
   }
   int exitCode = 0;
   if (!script.empty() && !c.ui.errors.empty()) {
@@ -220,8 +253,16 @@ int runWindow(const AppOptions& o, std::ostream& err) {
     return 1;
   }
   c.ui.draw.wireframe = o.wireframe;
+  configureHeatmap(dynamic_cast<ErrorHeatmap&>(*c.quantities.find("heatmap")), o);
   c.quantities.show(*c.quantities.find("heatmap"), o.heatmap);
   c.device = o.device;
+  // the crash journal: on for a user's run; a scripted run journals only to a --recovery-file it names
+  const std::string journal = !o.recoveryPath.empty() ? o.recoveryPath
+                              : o.scriptPath.empty()  ? RecoveryJournal::defaultPath()
+                                                      : "";
+  c.journal = RecoveryJournal(journal);
+  offerRecovery(c);
+  if (o.scriptPath.empty()) c.ui.recent = RecentFiles(RecentFiles::defaultPath());
   ScriptPlayer script(std::move(events));
 
   WindowState ws;

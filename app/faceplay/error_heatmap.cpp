@@ -1,4 +1,4 @@
-// error_heatmap.cpp — the error heatmap quantity: evaluator hook, range, draw style and its legend window.
+// error_heatmap.cpp — the error heatmap quantity: evaluator hook, unit and range, draw style and its legend window.
 #include "app/faceplay/error_heatmap.h"
 
 #include <imgui.h>
@@ -9,6 +9,22 @@
 #include "render/colormap.h"
 
 namespace fplay::app {
+
+void ErrorHeatmap::setRig(const core::Rig& rig) {
+  unit_ = core::reportUnit(rig.name, meshUnitOption);
+  if (fixedTop) {
+    max = static_cast<float>(*fixedTop / unit_.perMeshUnit);
+  } else if (unit_.known()) {
+    max = static_cast<float>(kDefaultTopMm / unit_.perMeshUnit);
+  } else {
+    const float diagonal = rig.nVertices() > 0 ? (rig.n.colwise().maxCoeff() - rig.n.colwise().minCoeff()).norm() : 1.0f;
+    max = std::max(kDefaultTopOfDiagonal * diagonal, 1e-6f);
+  }
+}
+
+std::string ErrorHeatmap::legendTitle(const std::string& representation) {
+  return "|o - o_dense| (" + representation + " vs dense)";
+}
 
 void ErrorHeatmap::configure(FrameEvaluator& evaluator) const { evaluator.setHeatmap(shown()); }
 
@@ -28,8 +44,9 @@ void ErrorHeatmap::drawUi(const AppContext& c) {
     ImGui::End();
     return;
   }
-  ImGui::TextWrapped("|o - o_dense| per vertex, mesh units (%s vs dense)",
-                     core::representationName(c.session.representation()));
+  const char* u = unit_.name.c_str();
+  ImGui::TextWrapped("%s per vertex, %s", legendTitle(core::representationName(c.session.representation())).c_str(), u);
+  tip(unit_.source.c_str());
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
   const float w = ImGui::GetContentRegionAvail().x, h = 16;
@@ -41,14 +58,24 @@ void ErrorHeatmap::drawUi(const AppContext& c) {
                                 ImColor(a[0], a[1], a[2]));
   }
   ImGui::Dummy(ImVec2(w, h));
+  const float top = toReadout(max);
   ImGui::Text("0");
   ImGui::SameLine(w * 0.42f);
-  ImGui::Text("%.3g", max * 0.5f);
-  ImGui::SameLine(w - 50);
-  ImGui::Text("%.3g", max);
+  ImGui::Text("%.3g", top * 0.5f);
+  ImGui::SameLine(w - 70);
+  ImGui::Text("%.3g %s", top, u);
   ImGui::Checkbox("auto range", &autoRange);
-  if (!autoRange) ImGui::DragFloat("max", &max, max * 0.01f + 1e-7f, 1e-7f, 1e3f, "%.4g");
-  if (c.evaluator) ImGui::Text("frame max %.4g", frameMax_);
+  tip("On: the top of the colour scale follows this frame's largest error. Off: a fixed top, so colours compare "
+      "across frames and representations.");
+  if (!autoRange) {
+    float shownTop = top;
+    if (ImGui::DragFloat("max", &shownTop, shownTop * 0.01f + 1e-7f, 1e-7f, 1e4f, "%.4g")) {
+      fixedTop = shownTop;
+      max = static_cast<float>(shownTop / unit_.perMeshUnit);
+    }
+    tip("The error shown at the top of the colour scale (red), in the readout unit. Drag to change.");
+  }
+  if (c.evaluator) ImGui::Text("frame max %.4g %s", toReadout(frameMax_), u);
   ImGui::End();
 }
 

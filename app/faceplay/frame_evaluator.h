@@ -23,7 +23,14 @@ struct FrameTimings {
   double upload = 0;                                      ///< writing the sink (map + copy + unmap)
   double heatmap = 0;                                     ///< reference evaluation + distances (heatmap mode only)
   double draw = 0;                                        ///< GL draw + finish (filled by the caller)
+  // the window's own stages (0 headless): with these the split adds up to the wall time between frames
+  double imgui = 0;   ///< building and rendering the panels (ImGui)
+  double swap = 0;    ///< buffer swap: waiting for the display (vsync) or the GL driver
+  double events = 0;  ///< input events, script, playback, background-build poll, journal write
+  /// evaluation + upload + heatmap + draw
   double total() const { return weights + matvec + lbs + normals + upload + heatmap + draw; }
+  /// total() + the window's stages: the frame's measured time
+  double frame() const { return total() + imgui + swap + events; }
 };
 
 class FrameEvaluator {

@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <numeric>
 
+#include "app/faceplay/error_heatmap.h"
 #include "app/faceplay/evaluator_device.h"
 #include "app/faceplay/player_session.h"
 #include "app/faceplay/scene_view.h"
 #include "core/stopwatch.h"
 #include "render/egl_context.h"
 #include "render/gl_renderer.h"
+#include "render/heatmap_legend.h"
 #include "render/offscreen_target.h"
 
 namespace fplay::app {
@@ -23,6 +25,12 @@ StageStats stageStats(std::vector<double> s) {
   std::nth_element(s.begin(), s.begin() + s.size() / 2, s.end());
   r.median = s[s.size() / 2];
   return r;
+}
+
+void configureHeatmap(ErrorHeatmap& heat, const AppOptions& o) {
+  heat.meshUnitOption = o.meshUnit;
+  heat.autoRange = o.heatmapRange == "auto";
+  if (!o.heatmapRange.empty() && !heat.autoRange) heat.fixedTop = std::stof(o.heatmapRange);  // readout unit
 }
 
 int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
@@ -38,7 +46,10 @@ int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
     render::OrbitCamera camera;
     camera.frame(rig.n);
     MeshQuantities quantities;
-    quantities.show(*quantities.find("heatmap"), o.heatmap);
+    auto& heat = dynamic_cast<ErrorHeatmap&>(*quantities.find("heatmap"));
+    configureHeatmap(heat, o);
+    quantities.setRig(rig);
+    quantities.show(heat, o.heatmap);
     std::string note;
     const std::unique_ptr<FrameEvaluator> ev =
         makeFrameEvaluator(o.device, rig, session.representations(), session.representation(), &note);
@@ -59,9 +70,15 @@ int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
     };
     renderFrame(session.controls());
     if (!o.outPath.empty()) {
-      render::savePng(target.read(), o.outPath);
+      render::Image img = target.read();
+      const std::string title = ErrorHeatmap::legendTitle(evaluator.representation());
+      if (o.heatmap && !o.noLegend) render::drawHeatmapLegend(img, heat.toReadout(heat.max), heat.unit().name, title);
+      render::savePng(img, o.outPath);
       if (o.heatmap)
-        out << "heatmap: max |o - o_dense| = " << evaluator.maxError() << " mesh units (legend top)\n";
+        out << "heatmap: max |o - o_dense| = " << evaluator.maxError() << " mesh units = "
+            << heat.toReadout(evaluator.maxError()) << " " << heat.unit().name << "; colour scale 0.."
+            << heat.toReadout(heat.max) << " " << heat.unit().name << (heat.autoRange ? " (auto range)" : " (fixed)")
+            << " [" << heat.unit().source << "]\n";
     }
 
     if (o.benchFrames > 0) {

@@ -44,6 +44,10 @@ const MeshQuantity* MeshQuantities::shown() const {
   return nullptr;
 }
 
+void MeshQuantities::setRig(const core::Rig& rig) {
+  for (auto& q : list_) q->setRig(rig);
+}
+
 void MeshQuantities::configure(FrameEvaluator& evaluator) const {
   for (const auto& q : list_) q->configure(evaluator);
 }

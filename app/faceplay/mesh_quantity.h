@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/rig.h"
 #include "render/renderer.h"
 
 namespace fplay::app {
@@ -31,6 +32,9 @@ class MeshQuantity {
   virtual const char* title() const = 0;  ///< "Error heatmap": the View menu item
   virtual char shortcut() const = 0;      ///< 'H' in the viewport (0: none)
   bool shown() const { return shown_; }
+
+  /// A rig was opened (units, default ranges); also before the first frame.
+  virtual void setRig(const core::Rig& rig) { (void)rig; }
 
   // [SECTION] per frame
   /// Before the frame is evaluated, shown or not: what this quantity needs from the evaluator.
@@ -70,6 +74,8 @@ class MeshQuantities {
   void toggle(MeshQuantity& q) { show(q, !q.shown()); }
   /// The shown quantity, or null.
   const MeshQuantity* shown() const;
+
+  void setRig(const core::Rig& rig);
 
   // [SECTION] per frame (the order in the header comment)
   void configure(FrameEvaluator& evaluator) const;

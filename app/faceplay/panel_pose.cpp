@@ -24,9 +24,12 @@ void drawPosePanel(AppContext& c) {
   }
   ImGui::SetNextItemWidth(-1);
   ImGui::InputText("##posepath", path, sizeof c.ui.posePanelPath);
+  tip("The pose file (.json) the buttons below save to and load from.");
   if (ImGui::Button("Save pose")) actionSavePose(c, path);
+  tip("Save every slider value to the file above.");
   ImGui::SameLine();
   if (ImGui::Button("Load pose")) actionLoadPose(c, path);
+  tip("Set the sliders from the file above (undoable).");
   int nonzero = 0;
   for (int i = 0; i < c.session.controls().size(); ++i) nonzero += c.session.controls()[i] != 0.0f;
   ImGui::Text("%d of %d controls non-zero", nonzero, static_cast<int>(c.session.controls().size()));

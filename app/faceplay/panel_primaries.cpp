@@ -36,11 +36,15 @@ void drawPrimariesPanel(AppContext& c) {
   const core::Rig& rig = s.rig();
   ImGui::SetNextItemWidth(-1);
   ImGui::InputTextWithHint("##search", "search controls", c.ui.search, sizeof c.ui.search);
+  tip("Show only the controls whose name contains this text (\"smile\", \"blink\", \"_L\").");
   ImGui::Checkbox("L/R lock", &s.symmetryLock);
+  tip("Moving a _L control moves its _R partner too (and the other way round).");
   ImGui::SameLine();
   ImGui::Checkbox("by region", &c.ui.groupByRegion);
+  tip("Group the sliders by face region (eyes, nose, mouth...); off: by name prefix.");
   ImGui::SameLine();
   if (ImGui::Button("Reset")) s.resetControls();
+  tip("Every slider back to 0 (undoable).");
 
   std::map<std::string, std::vector<int>> groups;
   for (int i = 0; i < rig.nControls(); ++i) {
@@ -62,6 +66,7 @@ void drawPrimariesPanel(AppContext& c) {
       if (ImGui::IsItemActivated()) s.beginEdit("slider " + rig.rules.controls[i]);
       if (changed) s.setControl(i, v);
       if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(0)) s.setControl(i, 0.0f);
+      tip("Drag to set this control (0 = rest, 1 = full). Double-click: back to 0. Ctrl+click: type a value.");
       ImGui::PopID();
     }
   }

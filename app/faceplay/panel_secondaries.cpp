@@ -24,6 +24,7 @@ void drawSecondariesPanel(AppContext& c) {
   }
   ImGui::Text("%d in-betweens, %d correctives", nInBetween, nCorrective);
   ImGui::Checkbox("active only", &c.ui.showOnlyActiveSecondaries);
+  tip("List only the in-betweens and correctives your pose switches on (weight > 0).");
   ImGui::Separator();
   ImGui::BeginChild("secondaries");
   for (int j = 0; j < rig.nTargets(); ++j) {

@@ -1,4 +1,5 @@
-// panel_stats.cpp — fps, frame-time split (weights, matvec, LBS, normals, upload, heatmap, draw), memory of the
+// panel_stats.cpp — fps, frame-time split (weights, matvec, LBS, normals, upload, heatmap, draw, ImGui, swap/wait,
+// events: they add up to the frame time), memory of the
 // current representation against dense, representation/device switch, dropped frames, display toggles (wireframe
 // and the mesh's quantities).
 #include <imgui.h>
@@ -36,15 +37,26 @@ void drawStatsPanel(AppContext& c) {
   const FrameTimings& a = st.avg;
   const std::pair<const char*, double> stages[] = {{"weights", a.weights}, {"matvec", a.matvec}, {"LBS", a.lbs},
                                                    {"normals", a.normals}, {"upload", a.upload},
-                                                   {"heatmap", a.heatmap}, {"draw", a.draw}};
-  const double total = std::max(a.total(), 1e-9);
+                                                   {"heatmap", a.heatmap}, {"draw", a.draw},
+                                                   {"ImGui", a.imgui}, {"swap/wait", a.swap},
+                                                   {"events", a.events}};
+  const char* help[] = {"f(x): control values to target weights", "B w: the blendshape sum (the representation)",
+                        "jaw skinning", "vertex normals", "copying the frame into the GPU buffers",
+                        "the dense reference and the distances (heatmap on)", "drawing the face",
+                        "building and drawing these panels", "buffer swap: waiting for the display or the GL driver",
+                        "input, script, playback, build poll, crash journal"};
+  const double total = std::max(a.frame(), 1e-9);
+  int i = 0;
   for (const auto& [name, ms] : stages) {
     char label[64];
-    std::snprintf(label, sizeof label, "%-8s %7.3f ms", name, ms);
+    std::snprintf(label, sizeof label, "%-9s %7.3f ms", name, ms);
     ImGui::ProgressBar(float(ms / total), ImVec2(110, 0), "");
     ImGui::SameLine();
     ImGui::TextUnformatted(label);
+    tip(help[i++]);
   }
+  ImGui::TextDisabled("sum %.2f ms of %.2f ms measured", a.frame(), st.frameMs);
+  tip("The stages add up to the time between frames (the rest is timer resolution).");
   const Playback& p = c.session.playback();
   if (p.framesDropped() > 0)
   {
@@ -61,10 +73,13 @@ void drawStatsPanel(AppContext& c) {
   const core::Representation cur = c.session.representation();
   ImGui::SetNextItemWidth(140);
   if (ImGui::BeginCombo("representation", core::representationName(cur))) {
-    for (const core::RepresentationTraits& t : core::kRepresentations)
+    for (const core::RepresentationTraits& t : core::kRepresentations) {
       if (ImGui::Selectable(t.name, t.id == cur)) actionChooseRepresentation(c, t.id);
+      tip(t.description);
+    }
     ImGui::EndCombo();
   }
+  tip("How the blendshapes are stored and evaluated (dense is the reference; hss-banded is the compressed one).");
   const std::size_t denseBytes = reps.dense().storageBytes();
   const std::size_t curBytes = reps.get(cur).storageBytes();
   ImGui::Text("memory %s vs dense %s (%.1f%%)", bytesText(curBytes).c_str(), bytesText(denseBytes).c_str(),
@@ -75,6 +90,7 @@ void drawStatsPanel(AppContext& c) {
 
   ImGui::Separator();
   ImGui::Checkbox("wireframe (W)", &c.ui.draw.wireframe);
+  tip("Draw the mesh's edges over the surface.");
   for (std::size_t i = 0; i < c.quantities.size(); ++i) {  // "heatmap (H)"
     MeshQuantity& q = c.quantities[i];
     char label[64];
@@ -82,6 +98,7 @@ void drawStatsPanel(AppContext& c) {
     bool shown = q.shown();
     ImGui::SameLine();
     if (ImGui::Checkbox(label, &shown)) c.quantities.show(q, shown);
+    tip(q.title());
   }
   ImGui::End();
 }

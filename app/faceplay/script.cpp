@@ -21,7 +21,14 @@ const std::map<std::string, std::vector<std::pair<const char*, Arg>>>& actionTab
       {"toggle", {{"what", Arg::String}}}, {"frame", {}},
       {"screenshot", {{"path", Arg::String}}}, {"dump_state", {{"path", Arg::String}}},
       {"mouse_drag", {{"button", Arg::String}, {"from", Arg::Point}, {"to", Arg::Point}}},
-      {"scroll", {{"notches", Arg::Number}}}, {"press_key", {{"key", Arg::String}}}, {"quit", {}}};
+      {"scroll", {{"notches", Arg::Number}}}, {"press_key", {{"key", Arg::String}}}, {"quit", {}},
+      // timeline (clip_edit.h), files, quitting and help
+      {"new_clip", {{"length", Arg::Number}, {"fps", Arg::Number}}}, {"set_clip_length", {{"length", Arg::Number}}},
+      {"move_key", {{"key", Arg::Number}, {"time", Arg::Number}}}, {"copy_key", {{"key", Arg::Number}}},
+      {"paste_key", {}}, {"set_interpolation", {{"name", Arg::String}}}, {"set_ease", {{"frames", Arg::Number}}},
+      {"export_clip_only", {{"path", Arg::String}}}, {"drop", {{"path", Arg::String}}}, {"request_quit", {}},
+      {"answer", {{"button", Arg::String}}}, {"open_menu", {{"name", Arg::String}}},
+      {"show_help", {{"page", Arg::String}}}, {"next_frame", {}}};
   return t;
 }
 bool ofType(const nlohmann::json& v, Arg a) {

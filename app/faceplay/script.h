@@ -6,9 +6,18 @@
 //   save_pose (path)    load_pose (path)    import_clip (path)    export_clip (path)    open_rig (path[, hss])
 //   set_repr (name)    toggle (what: "wireframe" | "heatmap" | "symmetry")    frame
 //   screenshot (path: PNG of the whole window, UI included)    dump_state (path: JSON with time, playing,
-//   representation, controls, fps, dropped frames, error messages)
+//   representation, controls, fps, dropped frames, error messages, the clip's keys / length / fps / interpolation,
+//   unsaved flags, open popups, the quit question and the restore offer)
 //   mouse_drag (button: "left"|"middle"|"right", from: [x,y], to: [x,y], alt: bool, steps: int)
-//   scroll (notches)    press_key (key: "F", "Space", "Left", "Right", "K", ctrl/shift: bool)    quit
+//   scroll (notches)    press_key (key: "F", "Space", "Left", "Right", "K", "Escape", "Q", ctrl/shift: bool)
+//   quit (at once, unsaved work or not)    request_quit (as File > Quit: asks when something is unsaved)
+//   answer (button: "save" | "discard" | "cancel" for the quit question, "restore" | "discard" for the restore
+//   offer)    new_clip (length, fps)    set_clip_length (length)    move_key (key, time)    copy_key (key)
+//   paste_key    set_interpolation (name: "step" | "linear" | "cubic")    set_ease (frames)
+//   export_clip_only (path: .glb / .gltf / .csv)    drop (path: as a file dropped on the window)
+//   open_menu (name: "File", "Edit", "View", "Representation", "Help")    show_help (page: "shortcuts" | "howto")
+//   next_frame (the events due after it wait for the next frame, so they see this one drawn: a slow frame may
+//   otherwise run several events before drawing)
 // The app quits one frame after the last event (or at "quit").
 #pragma once
 #include <nlohmann/json.hpp>

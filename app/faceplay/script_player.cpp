@@ -8,6 +8,7 @@
 #include "app/faceplay/viewport_input.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/text.h"
 
 namespace fplay::app {
 
@@ -31,6 +32,20 @@ void dumpState(AppContext& c, const std::string& path) {
   for (int i = 0; i < c.session.rig().nControls(); ++i) x[c.session.rig().rules.controls[i]] = c.session.controls()[i];
   j["controls"] = x;
   j["errors"] = std::vector<std::string>(c.ui.errors.begin(), c.ui.errors.end());
+  j["rig"] = c.session.rig().name;
+  j["clips"] = c.session.clips().size();
+  if (const TimelineClip* tc = c.session.timelineClip()) {
+    j["clip_keys"] = tc->keys.times;
+    j["clip_length"] = tc->length;
+    j["clip_fps"] = tc->fps;
+    j["clip_interpolation"] = core::enumName(core::kInterpolationNames, tc->keys.interpolation);
+    j["clip_offsets"] = tc->layer.edits.size();
+  }
+  j["unsaved"] = c.session.unsaved();
+  j["open_popups"] = c.ui.openPopups;
+  j["quit_question"] = c.ui.confirmQuit;
+  j["restore_offered"] = c.recovered.has_value();
+  j["status"] = c.ui.status;
   core::writeFileAtomic(path, j.dump(2) + "\n");
 }
 
@@ -48,6 +63,26 @@ void toggle(AppContext& c, const std::string& what) {
     std::string list;
     for (std::size_t i = 0; i < valid.size(); ++i) list += (i ? ", " : "") + valid[i];
     reportError(c, "script: toggle: expected " + list + " or symmetry, got \"" + what + "\"");
+  }
+}
+
+/// The script names of the timeline's interpolations.
+core::Interpolation interpolationNamed(const std::string& name) {
+  static constexpr core::EnumName<core::Interpolation> kNames[] = {
+      {core::Interpolation::Step, "step"}, {core::Interpolation::Linear, "linear"},
+      {core::Interpolation::CubicSpline, "cubic"}};
+  return core::parseEnum(kNames, name, "script: set_interpolation: name");
+}
+
+/// answer (button): the quit question or the restore offer, whichever is on screen.
+void answer(AppContext& c, const std::string& button) {
+  if (c.recovered && (button == "restore" || button == "discard")) {
+    answerRecovery(c, button == "restore");
+  } else if (c.ui.confirmQuit && (button == "save" || button == "discard" || button == "cancel")) {
+    answerQuit(c, button == "save" ? QuitAnswer::Save : button == "discard" ? QuitAnswer::Discard : QuitAnswer::Cancel);
+  } else {
+    reportError(c, "script: answer: expected save / discard / cancel (quit question) or restore / discard (restore "
+                   "offer) while one is on screen, got " + core::quoted(button));
   }
 }
 
@@ -106,13 +141,30 @@ void runScriptEvent(AppContext& c, ViewportInput& input, int viewHeight, const S
       if (k == "Escape") code = ViewportInput::KeyEscape;
       if (!input.key(c, code, m)) reportError(c, "script: press_key: no binding for \"" + k + "\"");
     } else if (d == "quit") c.ui.quit = true;
+    else if (d == "request_quit") actionRequestQuit(c);
+    else if (d == "answer") answer(c, str("button"));
+    else if (d == "new_clip") actionNewClip(c, a["length"].get<double>(), a["fps"].get<double>());
+    else if (d == "set_clip_length") c.session.setClipLength(a["length"].get<double>());
+    else if (d == "move_key") c.session.moveKey(a["key"].get<int>(), a["time"].get<double>());
+    else if (d == "copy_key") c.session.copyKey(a["key"].get<int>());
+    else if (d == "paste_key") { if (!c.session.pasteKey()) reportError(c, "script: paste_key: no key copied"); }
+    else if (d == "set_interpolation") c.session.setInterpolation(interpolationNamed(str("name")));
+    else if (d == "set_ease") c.session.easeFrames = std::max(1, a["frames"].get<int>());
+    else if (d == "export_clip_only") actionExportClipOnly(c, str("path"));
+    else if (d == "drop") c.ui.dropped.push_back(str("path"));
+    else if (d == "open_menu") c.ui.openMenu = str("name");
+    else if (d == "show_help") (str("page") == "howto" ? c.ui.showHowTo : c.ui.showHelp) = true;
   } catch (const std::exception& ex) {
     reportError(c, "script event \"" + d + "\" at t=" + std::to_string(e.t) + ": " + ex.what());
   }
 }
 
 void ScriptPlayer::runDue(AppContext& c, ViewportInput& input, int viewHeight, double elapsed) {
-  while (next_ < events_.size() && events_[next_].t <= elapsed) runScriptEvent(c, input, viewHeight, events_[next_++]);
+  while (next_ < events_.size() && events_[next_].t <= elapsed) {
+    const ScriptEvent& e = events_[next_++];
+    if (e.action == "next_frame") break;  // the events after it see this frame drawn
+    runScriptEvent(c, input, viewHeight, e);
+  }
   if (!events_.empty() && next_ == events_.size() && ++framesAfterLast_ > 2) c.ui.quit = true;
 }
 

@@ -19,6 +19,7 @@ class ScriptPlayer {
   /// Runs every event with t <= elapsed seconds not run yet; an event's failure goes to the error popup (it never
   /// throws). Sets c.ui.quit on the third call that finds every event run (the one running the last event counts):
   /// the window draws a few frames after a script's last event. viewHeight: pixels, for pan drags.
+  /// Runs every event due at `elapsed` (in order), up to a "next_frame" event.
   void runDue(AppContext& c, ViewportInput& input, int viewHeight, double elapsed);
 
  private:

@@ -46,6 +46,18 @@ bool ViewportInput::key(AppContext& c, int key, Modifiers m) {
       actionUndo(c);
     return true;
   }
+  if (m.ctrl && !m.alt) {
+    switch (key) {
+      case 'Q': actionRequestQuit(c); return true;
+      case 'O': c.ui.pathAction = PathAction::OpenAny; return true;
+      case 'S':
+        if (!c.session.unsaved()) c.ui.status = "nothing to save";
+        else if (actionSaveWork(c)) c.ui.status = "saved";
+        else if (c.ui.pathAction == PathAction::None && c.session.poseEdited()) c.ui.pathAction = PathAction::SavePose;
+        return true;
+      default: return false;
+    }
+  }
   if (m.ctrl || m.alt) return false;
   switch (key) {
     case 'F': c.ui.frameRequested = true; return true;
@@ -54,7 +66,11 @@ bool ViewportInput::key(AppContext& c, int key, Modifiers m) {
     case ' ': actionTogglePlay(c); return true;
     case KeyLeft: c.session.step(-1); return true;
     case KeyRight: c.session.step(1); return true;
-    case KeyEscape: c.ui.quit = true; return true;
+    case KeyEscape:  // closes the open menu or dialog; never quits (File > Quit, Ctrl+Q)
+      c.ui.closePopups = true;
+      c.ui.confirmQuit = false;
+      c.ui.newClipDialog = false;
+      return true;
     default:
       if (MeshQuantity* q = c.quantities.withShortcut(key)) {  // H: the error heatmap (mesh_quantity.h)
         c.quantities.toggle(*q);

@@ -3,7 +3,9 @@
 //   LMB drag on empty space (not over a panel)  orbit;   MMB drag  pan
 //   F frame the model, W wireframe, a quantity's shortcut (H heatmap), Space play/pause, Left/Right frame step,
 //   K key pose,
-//   Ctrl+Z undo, Ctrl+Shift+Z (or Ctrl+Y) redo, Esc quit
+//   Ctrl+Z undo, Ctrl+Shift+Z (or Ctrl+Y) redo, Ctrl+S save (pose and clip), Ctrl+O open, Ctrl+Q quit (asks when
+//   something is unsaved), Esc closes the open menu or dialog and never quits. The Help > Keyboard shortcuts window
+//   (panel_help.cpp) lists these.
 #pragma once
 #include "app/faceplay/app_context.h"
 

@@ -11,6 +11,7 @@
 #include "core/hss_build.h"
 #include "core/rig_io.h"
 #include "core/file_io.h"
+#include "render/colormap.h"
 #include "render/image.h"
 #include "test_paths.h"
 
@@ -66,6 +67,46 @@ TEST_CASE("headless_render: --bench-frames prints every stage and fps; --heatmap
   REQUIRE(test::runFaceplay("--headless --demo-small --repr vblock-fp16 --heatmap -o " + dir + "/h.png --size 64x64",
                             dir + "/heat.log") == 0);
   REQUIRE_THAT(test::slurp(dir + "/heat.log"), Catch::Contains("heatmap: max |o - o_dense| = "));
+}
+
+TEST_CASE("headless_render: a --heatmap PNG carries the legend, in mm on a cm rig, over a fixed range", "[app]") {
+  const std::string dir = test::tmpDir("headless_legend");
+  const std::string common = "--headless --demo-small --repr vblock-fp16 --heatmap --size 256x256 -o ";
+  REQUIRE(test::runFaceplay(common + dir + "/legend.png", dir + "/legend.log") == 0);
+  REQUIRE(test::runFaceplay(common + dir + "/bare.png --no-legend", dir + "/bare.log") == 0);
+  const std::string log = test::slurp(dir + "/legend.log");
+  INFO(log);
+  REQUIRE_THAT(log, Catch::Contains(" mm; colour scale 0..0.5 mm (fixed)"));  // demo rigs are cm (core/mesh_unit.h)
+  const render::Image a = render::loadPng(dir + "/legend.png"), b = render::loadPng(dir + "/bare.png");
+  REQUIRE(a.width == 256);
+  // the two images differ only in the legend's box along the bottom edge
+  int above = 0, inBox = 0;
+  for (int y = 0; y < 256; ++y)
+    for (int x = 0; x < 256; ++x) {
+      const std::size_t i = (static_cast<std::size_t>(y) * 256 + x) * 4;
+      const bool differs = a.pixels[i] != b.pixels[i] || a.pixels[i + 1] != b.pixels[i + 1] || a.pixels[i + 2] != b.pixels[i + 2];
+      (y < 200 ? above : inBox) += differs;
+    }
+  REQUIRE(above == 0);
+  REQUIRE(inBox > 500);
+  // the colour bar runs through the colour map: its two ends are in the legend rows
+  auto found = [&](float t) {
+    const auto c = render::colormap(t);
+    for (int y = 200; y < 256; ++y)
+      for (int x = 0; x < 256; ++x) {
+        const std::uint8_t* p = &a.pixels[(static_cast<std::size_t>(y) * 256 + x) * 4];
+        if (std::abs(p[0] - 255.0f * c[0]) <= 3 && std::abs(p[1] - 255.0f * c[1]) <= 3 && std::abs(p[2] - 255.0f * c[2]) <= 3)
+          return true;
+      }
+    return false;
+  };
+  REQUIRE(found(0.0f));
+  REQUIRE(found(1.0f));
+  // auto range follows the frame's error instead
+  REQUIRE(test::runFaceplay(common + dir + "/auto.png --heatmap-range auto", dir + "/auto.log") == 0);
+  REQUIRE_THAT(test::slurp(dir + "/auto.log"), Catch::Contains("(auto range)"));
+  REQUIRE(test::runFaceplay(common + dir + "/x.png --heatmap-range -1", dir + "/bad.log") == 2);
+  REQUIRE_THAT(test::slurp(dir + "/bad.log"), Catch::Contains("--heatmap-range: expected auto or a number > 0"));
 }
 
 TEST_CASE("headless_render: bad input exits nonzero with the reason on stderr", "[app]") {

@@ -68,6 +68,8 @@ TEST_CASE("mesh_quantity: the error heatmap is |o - o_dense| per vertex, its ran
   x << 0.0f, 1.0f, 1.0f, 1.0f;
   app::FrameTimings t;
 
+  REQUIRE_FALSE(heat.autoRange);  // a fixed range by default (the auto range is tested here)
+  heat.autoRange = true;
   app::evaluateInto(ev, x, mesh, q, t);  // hidden: no reference frame, no scalars
   REQUIRE(t.heatmap == 0.0);
   REQUIRE(heat.max == 0.01f);
@@ -90,6 +92,26 @@ TEST_CASE("mesh_quantity: the error heatmap is |o - o_dense| per vertex, its ran
   heat.autoRange = true;
   app::evaluateInto(ev, Eigen::VectorXf::Zero(4), mesh, q, t);
   REQUIRE(heat.max == 1e-6f);  // the floor of the auto range
+}
+
+TEST_CASE("mesh_quantity: the heatmap reads out in mm on a known cm rig, over a fixed range by default", "[app]") {
+  app::ErrorHeatmap heat;
+  core::Rig rig = test::tinyRig();
+  heat.setRig(rig);  // "tiny": unit unknown → mesh units, top = 1e-3 of the bounding-box diagonal
+  REQUIRE_FALSE(heat.unit().known());
+  const float diagonal = (rig.n.colwise().maxCoeff() - rig.n.colwise().minCoeff()).norm();
+  REQUIRE(heat.max == Approx(app::ErrorHeatmap::kDefaultTopOfDiagonal * diagonal));
+  rig.name = "demo-small";  // the demo rigs are cm
+  heat.setRig(rig);
+  REQUIRE(heat.unit().name == "mm");
+  REQUIRE(heat.max == Approx(app::ErrorHeatmap::kDefaultTopMm / 10.0f));  // 0.5 mm = 0.05 cm
+  REQUIRE(heat.toReadout(heat.max) == Approx(app::ErrorHeatmap::kDefaultTopMm));
+  heat.fixedTop = 2.0f;  // the user's top (readout unit) survives a new rig
+  heat.setRig(rig);
+  REQUIRE(heat.max == Approx(0.2f));
+  heat.meshUnitOption = "m";
+  heat.setRig(rig);
+  REQUIRE(heat.max == Approx(0.002f));
 }
 
 TEST_CASE("mesh_quantity: a quantity of its own writes the mesh's scalars and styles the draw", "[app]") {

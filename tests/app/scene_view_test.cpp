@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "app/faceplay/app_context.h"
+#include "app/faceplay/error_heatmap.h"
 #include "app/faceplay/scene_view.h"
 #include "app_test_rig.h"
 #include "core/dense_operator.h"
@@ -83,7 +84,16 @@ TEST_CASE("scene_view: one clear and one draw per frame, in the view between the
   view.update(c, r, t);
   view.draw(c, r, {1280, 800, 1280, 800}, t);
   REQUIRE(r.draws().at(0).options.scalars);
-  REQUIRE(r.draws()[0].options.scalars->max == 1e-6f);  // dense vs dense: no error, the range's floor
+  // the fixed default range for this rig (set when the view installed it), not the frame's error
+  const auto& eh = dynamic_cast<const app::ErrorHeatmap&>(heat);
+  REQUIRE(r.draws()[0].options.scalars->max == eh.max);
+  REQUIRE(eh.max > 1e-6f);
+  c.quantities.show(heat, true);
+  dynamic_cast<app::ErrorHeatmap&>(heat).autoRange = true;
+  r.forget();
+  view.update(c, r, t);
+  view.draw(c, r, {1280, 800, 1280, 800}, t);
+  REQUIRE(r.draws()[0].options.scalars->max == 1e-6f);  // auto range, dense vs dense: no error, the range's floor
 }
 
 TEST_CASE("scene_view: layout keeps the panels' room, scales on HiDPI, and uses the whole framebuffer when small",

@@ -60,3 +60,17 @@ TEST_CASE("script_player: unknown toggles and representations go to the error po
   REQUIRE(c.session.representation() == core::Representation::Dense);
   REQUIRE(app::ScriptPlayer({}).empty());
 }
+
+TEST_CASE("script_player: next_frame holds the events after it for the next frame", "[app]") {
+  app::AppContext c;
+  c.session.openRig(test::tinyRig(), "tiny");
+  app::ViewportInput input;
+  app::ScriptPlayer p(app::parseScript(R"({"events": [
+      {"t": 0, "do": "set_slider", "control": "jawOpen", "value": 0.5},
+      {"t": 0, "do": "next_frame"},
+      {"t": 0, "do": "set_slider", "control": "jawOpen", "value": 0.75}]})", "s.json"));
+  p.runDue(c, input, 100, 1.0);  // a slow frame: every event is due, the first runs
+  REQUIRE(c.session.controls()[0] == Approx(0.5f));
+  p.runDue(c, input, 100, 1.1);
+  REQUIRE(c.session.controls()[0] == Approx(0.75f));
+}
