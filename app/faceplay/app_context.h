@@ -52,7 +52,7 @@ struct UiState {
   bool quit = false;                 ///< leave the loop now (after the unsaved-work question, or a script's "quit")
   bool quitAfterSave = false;        ///< the question's Save asked where to save the clip: quit once it is
   bool confirmQuit = false;          ///< the Save / Discard / Cancel question is on screen (actionRequestQuit)
-  bool closePopups = false;          ///< Esc: close the open menu or dialog this frame (Esc never quits)
+  bool closePopups = false;          ///< Esc: close the open menu, or cancel the dialog, this frame (never quits)
   std::string openMenu;              ///< a script's open_menu: the main-menu entry to open next frame
   std::vector<std::string> dropped;  ///< files dropped on the window, opened next frame (actionOpenFile)
   bool showHelp = false, showHowTo = false;  ///< Help > Keyboard shortcuts / How to pose a face
@@ -149,6 +149,8 @@ void drawHelpMenu(AppContext& c);     ///< panel_help.cpp: the Help menu of the 
 void drawWorkDialogs(AppContext& c);  ///< panel_work.cpp: Save / Discard / Cancel, restore offer, New clip
 /// A tooltip for the last item (every control has one).
 void tip(const char* text);
+/// Esc this frame: a key press ImGui saw (a modal has the keyboard) or the viewport's / a script's (ui.closePopups).
+bool escape(const AppContext& c);
 // Each quantity draws its own window (MeshQuantities::drawUi; the heatmap legend is in error_heatmap.cpp).
 
 }  // namespace fplay::app

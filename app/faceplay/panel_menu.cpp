@@ -17,6 +17,10 @@ namespace fplay::app {
 
 namespace fs = std::filesystem;
 
+bool escape(const AppContext& c) {
+  return c.ui.closePopups || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape));
+}
+
 float layoutTop() { return ImGui::GetMainViewport()->Pos.y + ImGui::GetFrameHeight() + 6.0f; }
 
 namespace {
@@ -39,10 +43,7 @@ void closeMenus() {
 }  // namespace
 
 void drawMenuBar(AppContext& c) {
-  if (c.ui.closePopups) {
-    closeMenus();
-    c.ui.closePopups = false;
-  }
+  if (c.ui.closePopups) closeMenus();  // the dialogs see the flag too (drawPopups clears it)
   if (!ImGui::BeginMainMenuBar()) return;
   if (!c.ui.openMenu.empty()) {  // a script's open_menu (the menu's popup id is its label in the bar)
     ImGui::OpenPopup(c.ui.openMenu.c_str());
@@ -265,7 +266,7 @@ void drawPopups(AppContext& c) {
     tip(saves(open) ? "The file to write (its extension picks the format)." : "The file to open; or pick it above.");
     const bool ok = ImGui::Button(saves(open) ? "Save" : "Open", ImVec2(100, 0)) || enter || picked;
     ImGui::SameLine();
-    const bool cancel = ImGui::Button("Cancel", ImVec2(100, 0)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape));
+    const bool cancel = ImGui::Button("Cancel", ImVec2(100, 0)) || escape(c);
     if (ok || cancel) {
       const std::string path = c.ui.pathBuffer;
       const PathAction a = open;
@@ -288,8 +289,7 @@ void drawPopups(AppContext& c) {
       ImGui::TextDisabled("The current rig was kept. (%zu more message(s) after this one)", c.ui.errors.size() - 1);
     else
       ImGui::TextDisabled("The current rig was kept.");
-    if (ImGui::Button("OK", ImVec2(120, 0)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter)) ||
-        ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) {
+    if (ImGui::Button("OK", ImVec2(120, 0)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter)) || escape(c)) {
       if (!c.ui.errors.empty()) c.ui.errors.pop_front();
       ImGui::CloseCurrentPopup();
     }
@@ -303,13 +303,14 @@ void drawPopups(AppContext& c) {
     ImGui::BeginChild("lines", ImVec2(420, 200), true);
     for (const auto& l : c.ui.listLines) ImGui::TextUnformatted(l.c_str());
     ImGui::EndChild();
-    if (ImGui::Button("OK", ImVec2(120, 0)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) {
+    if (ImGui::Button("OK", ImVec2(120, 0)) || escape(c)) {
       c.ui.listLines.clear();
       ImGui::CloseCurrentPopup();
     }
     ImGui::EndPopup();
   }
   drawWorkDialogs(c);
+  c.ui.closePopups = false;  // Esc is handled for this frame
   c.ui.openPopups = GImGui->OpenPopupStack.Size;
 }
 

@@ -104,7 +104,7 @@ bool actionNewClip(AppContext& c, double length, double fps) {
 // [SECTION] dialogs
 
 void drawWorkDialogs(AppContext& c) {
-  const bool esc = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape));
+  const bool esc = escape(c);
   if (c.ui.confirmQuit && !ImGui::IsPopupOpen("Unsaved changes")) ImGui::OpenPopup("Unsaved changes");
   if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     const PlayerSession& s = c.session;

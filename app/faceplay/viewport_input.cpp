@@ -67,9 +67,7 @@ bool ViewportInput::key(AppContext& c, int key, Modifiers m) {
     case KeyLeft: c.session.step(-1); return true;
     case KeyRight: c.session.step(1); return true;
     case KeyEscape:  // closes the open menu or dialog; never quits (File > Quit, Ctrl+Q)
-      c.ui.closePopups = true;
-      c.ui.confirmQuit = false;
-      c.ui.newClipDialog = false;
+      c.ui.closePopups = true;  // menus close; an open dialog takes it as Cancel (drawPopups)
       return true;
     default:
       if (MeshQuantity* q = c.quantities.withShortcut(key)) {  // H: the error heatmap (mesh_quantity.h)

@@ -98,6 +98,7 @@ TEST_CASE("scripted_work: Esc with a menu open closes it and the window stays; q
     {"t": 0.6, "do": "dump_state", "path": ")" + dir + R"(/after_esc.json"},
     {"t": 0.7, "do": "set_slider", "control": "jawOpen", "value": 0.5},
     {"t": 0.8, "do": "press_key", "key": "Escape"},
+    {"t": 0.85, "do": "next_frame"},
     {"t": 0.9, "do": "request_quit"},
     {"t": 0.95, "do": "next_frame"}, {"t": 0.95, "do": "next_frame"},
     {"t": 1.0, "do": "dump_state", "path": ")" + dir + R"(/question.json"},
@@ -105,6 +106,12 @@ TEST_CASE("scripted_work: Esc with a menu open closes it and the window stays; q
     {"t": 1.1, "do": "answer", "button": "cancel"},
     {"t": 1.15, "do": "next_frame"}, {"t": 1.15, "do": "next_frame"},
     {"t": 1.2, "do": "dump_state", "path": ")" + dir + R"(/cancelled.json"},
+    {"t": 1.21, "do": "press_key", "key": "O", "ctrl": true},
+    {"t": 1.22, "do": "next_frame"}, {"t": 1.22, "do": "next_frame"},
+    {"t": 1.23, "do": "dump_state", "path": ")" + dir + R"(/browser.json"},
+    {"t": 1.24, "do": "press_key", "key": "Escape"},
+    {"t": 1.25, "do": "next_frame"}, {"t": 1.25, "do": "next_frame"},
+    {"t": 1.26, "do": "dump_state", "path": ")" + dir + R"(/browser_closed.json"},
     {"t": 1.3, "do": "request_quit"},
     {"t": 1.4, "do": "answer", "button": "discard"},
     {"t": 5.0, "do": "dump_state", "path": ")" + dir + R"(/never.json"}]})");
@@ -121,6 +128,8 @@ TEST_CASE("scripted_work: Esc with a menu open closes it and the window stays; q
   const auto cancelled = state(dir + "/cancelled.json");
   REQUIRE(cancelled["quit_question"] == false);
   REQUIRE(cancelled["controls"]["jawOpen"].get<float>() == Approx(0.5f));
+  REQUIRE(state(dir + "/browser.json")["open_popups"] == 1);         // Ctrl+O opened the file browser
+  REQUIRE(state(dir + "/browser_closed.json")["open_popups"] == 0);  // and Esc cancelled it
   REQUIRE_FALSE(std::filesystem::exists(dir + "/never.json"));  // Discard quit before the last event
 }
 
@@ -134,9 +143,11 @@ TEST_CASE("scripted_work: SIGKILL after an edit, restart, restore: the edit is t
     {"t": 0.2, "do": "set_slider", "control": "jawOpen", "value": 0.625},
     {"t": 0.3, "do": "set_slider", "control": "mouthSmile_L", "value": 0.375},
     {"t": 0.4, "do": "key"},
+    {"t": 0.5, "do": "next_frame"},
     {"t": 0.6, "do": "dump_state", "path": ")" + marker + R"("},
     {"t": 60.0, "do": "quit"}]})");
-  // start it in the background, wait for the edit, then SIGKILL it (no chance to save or clean up)
+  // start it in the background, wait for the edit, then SIGKILL it (no chance to save or clean up); the journal is
+  // written at the end of each frame, and the marker is dumped a frame after the last edit
   const std::string pidFile = dir + "/pid";
   const std::string cmd = x.env() + " " + q(test::faceplayExe()) + " --demo-small --recovery-file " + q(journal) +
                           " --script " + q(dir + "/edit.json") + " > " + q(dir + "/run1.log") + " 2>&1 & echo $! > " +
@@ -192,7 +203,9 @@ TEST_CASE("scripted_work: dropping each file type opens it (rig, OBJ folder, blo
   core::writeFileAtomic(dir + "/objs/neutral.obj", tri);
   core::writeFileAtomic(dir + "/objs/jawOpen.obj", "v 0 0 0\nv 1 0 0\nv 0 1.5 0\nv 1 1 0\nf 1 2 4 3\n");
   auto drop = [&](double t, const std::string& path, const std::string& dump) {
-    return R"({"t": )" + std::to_string(t) + R"(, "do": "drop", "path": ")" + path + R"("},
+    // the window opens dropped files after the frame's events: the dump waits a frame
+    return R"({"t": )" + std::to_string(t) + R"(, "do": "drop", "path": ")" + path + R"("}, {"t": )" +
+           std::to_string(t) + R"(, "do": "next_frame"}, {"t": )" + std::to_string(t) + R"(, "do": "next_frame"},
     {"t": )" + std::to_string(t + 0.1) + R"(, "do": "dump_state", "path": ")" + dir + "/" + dump + R"("},)";
   };
   core::writeFileAtomic(dir + "/events.json", R"({"events": [
