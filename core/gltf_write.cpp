@@ -308,14 +308,20 @@ tinygltf::Model buildModel(const Rig& rig) {
 // public API
 // =============================================================================================================
 
-std::vector<std::uint8_t> gltfBytes(const Rig& rig, bool binary) {
-  const tinygltf::Model model = buildModel(rig);
+namespace {
+/// The model as GLB (binary) or glTF JSON bytes; `what` names it in the error.
+std::vector<std::uint8_t> serialize(const tinygltf::Model& model, bool binary, const std::string& what) {
   tinygltf::TinyGLTF writer;
   std::ostringstream os(std::ios::binary);
   if (!writer.WriteGltfSceneToStream(&model, os, false, binary))
-    throw FileError("saveGltf: tinygltf failed to serialize rig " + quoted(rig.name));
+    throw FileError(what + ": tinygltf failed to serialize it");
   const std::string s = os.str();
   return std::vector<std::uint8_t>(s.begin(), s.end());
+}
+}  // namespace
+
+std::vector<std::uint8_t> gltfBytes(const Rig& rig, bool binary) {
+  return serialize(buildModel(rig), binary, "saveGltf: rig " + quoted(rig.name));
 }
 
 void saveGltf(const Rig& rig, const std::string& path) {
@@ -344,12 +350,7 @@ std::vector<std::uint8_t> gltfClipBytes(const Rig& rig, const std::vector<Clip>&
   root["fplay"]["clipsOnly"] = true;
   model.extras = toValue(root);
   model.asset.generator = "FacePlay faceplay (clip file)";
-  tinygltf::TinyGLTF writer;
-  std::ostringstream os(std::ios::binary);
-  if (!writer.WriteGltfSceneToStream(&model, os, false, binary))
-    throw FileError("saveGltfClips: tinygltf failed to serialize the clips of rig " + quoted(rig.name));
-  const std::string bytes = os.str();
-  return std::vector<std::uint8_t>(bytes.begin(), bytes.end());
+  return serialize(model, binary, "saveGltfClips: the clips of rig " + quoted(rig.name));
 }
 
 void saveGltfClips(const Rig& rig, const std::vector<Clip>& clips, const std::string& path) {

@@ -1,7 +1,8 @@
 // app_test_rig.h — a tiny hand-made rig for player tests: a 3x3-vertex grid quad (8 triangles), four primaries
 // (jawOpen, eyeBlink_L, eyeBlink_R, mouthSmile) each moving some vertices along z, one corrective
-// (eyeBlink_L * eyeBlink_R), and a 3-key linear clip over jawOpen and eyeBlink_L.
+// (eyeBlink_L * eyeBlink_R), and a 3-key linear clip over jawOpen and eyeBlink_L. tinySession(): a PlayerSession on it.
 #pragma once
+#include "app/faceplay/player_session.h"
 #include "core/rig.h"
 
 namespace fplay::test {
@@ -42,6 +43,13 @@ inline core::Rig tinyRig() {
   c.values << 0.0f, 0.0f, 1.0f, 0.5f, 0.0f, 1.0f;
   r.clips.push_back(c);
   return r;
+}
+
+/// A player session on tinyRig().
+inline app::PlayerSession tinySession() {
+  app::PlayerSession s;
+  s.openRig(tinyRig(), "tiny");
+  return s;
 }
 
 }  // namespace fplay::test

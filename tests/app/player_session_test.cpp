@@ -14,13 +14,7 @@
 
 using namespace fplay;
 
-namespace {
-app::PlayerSession tinySession() {
-  app::PlayerSession s;
-  s.openRig(test::tinyRig(), "tiny");
-  return s;
-}
-}  // namespace
+using test::tinySession;
 
 TEST_CASE("player_session: the symmetry lock mirrors _L/_R edits", "[app]") {
   app::PlayerSession s = tinySession();

@@ -12,13 +12,7 @@
 
 using namespace fplay;
 
-namespace {
-app::PlayerSession tinySession() {
-  app::PlayerSession s;
-  s.openRig(test::tinyRig(), "tiny");
-  return s;
-}
-}  // namespace
+using test::tinySession;
 
 TEST_CASE("recovery_journal: the unsaved work round-trips through the journal", "[app]") {
   app::PlayerSession s = tinySession();
