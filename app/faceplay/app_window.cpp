@@ -220,10 +220,10 @@ int runFrames(GlfwWindow& window, WindowState& ws, render::Renderer& renderer, S
     const core::Stopwatch ui;
     drawUi(c);
     t.imgui = ui.ms();
+    const core::Stopwatch after;  // screenshot and journal: counted with the events
     saveRequestedScreenshot(c, renderer, size);
-    const core::Stopwatch journal;
     updateJournal(c);
-    t.events += journal.ms();
+    t.events += after.ms();
     const core::Stopwatch swap;
     window.swap();
     t.swap = swap.ms();

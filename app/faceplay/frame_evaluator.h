@@ -26,7 +26,7 @@ struct FrameTimings {
   // the window's own stages (0 headless): with these the split adds up to the wall time between frames
   double imgui = 0;   ///< building and rendering the panels (ImGui)
   double swap = 0;    ///< buffer swap: waiting for the display (vsync) or the GL driver
-  double events = 0;  ///< input events, script, playback, background-build poll, journal write
+  double events = 0;  ///< input events, script, dropped files, playback, build poll, screenshot, journal write
   /// evaluation + upload + heatmap + draw
   double total() const { return weights + matvec + lbs + normals + upload + heatmap + draw; }
   /// total() + the window's stages: the frame's measured time

@@ -44,7 +44,7 @@ void drawStatsPanel(AppContext& c) {
                         "jaw skinning", "vertex normals", "copying the frame into the GPU buffers",
                         "the dense reference and the distances (heatmap on)", "drawing the face",
                         "building and drawing these panels", "buffer swap: waiting for the display or the GL driver",
-                        "input, script, playback, build poll, crash journal"};
+                        "input, script, dropped files, playback, build poll, screenshots, crash journal"};
   const double total = std::max(a.frame(), 1e-9);
   int i = 0;
   for (const auto& [name, ms] : stages) {
