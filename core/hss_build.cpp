@@ -385,6 +385,24 @@ Eigen::MatrixXf permutedMatrix(const Eigen::MatrixXf& B, const std::vector<int>&
   return A;
 }
 
+/// Progress within one level of the HSS pass: the row and column sides report after each node, so the bar moves
+/// during the leaf level (most of the build's time) instead of jumping once per level.
+/// fraction = (levels done + items done / (2 · nodes of the level)) / (L + 1).
+struct LevelProgress {
+  const Progress& progress;
+  int levelsDone, levels, items;
+  int done = 0;
+  void itemDone() {
+    if (!progress) return;
+#pragma omp critical(fplay_hss_progress)
+    {
+      ++done;
+      report(progress, "hss",
+             (levelsDone + static_cast<double>(done) / (2.0 * std::max(items, 1))) / static_cast<double>(levels));
+    }
+  }
+};
+
 /// Per level l = L..1 (all nodes of a level in parallel): the row bases, the column bases, then the couplings of
 /// the parents (level l-1); the children's projections are freed once their parents are done.
 void compressLevels(Builder& b, const Progress& progress, const CancelToken* cancel) {
@@ -393,9 +411,16 @@ void compressLevels(Builder& b, const Progress& progress, const CancelToken* can
   for (int id : H.levels[static_cast<std::size_t>(L)]) b.diagonalBlock(id);
   for (int l = L; l >= 1; --l) {
     const std::vector<int>& level = H.levels[static_cast<std::size_t>(l)];
-    forEachNode(level, cancel, [&](int id) { b.rowBasis(id); });
+    LevelProgress levelProgress{progress, L - l, L + 1, static_cast<int>(level.size())};
+    forEachNode(level, cancel, [&](int id) {
+      b.rowBasis(id);
+      levelProgress.itemDone();
+    });
     throwIfCancelled(cancel, "hss");
-    forEachNode(level, cancel, [&](int id) { b.columnBasis(id, level); });
+    forEachNode(level, cancel, [&](int id) {
+      b.columnBasis(id, level);
+      levelProgress.itemDone();
+    });
     throwIfCancelled(cancel, "hss");
     forEachNode(H.levels[static_cast<std::size_t>(l) - 1], cancel, [&](int id) { b.couplings(id); });
     throwIfCancelled(cancel, "hss");

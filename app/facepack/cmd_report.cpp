@@ -22,7 +22,7 @@
 
 #include "app/facepack/chart.h"
 #include "app/facepack/command_registry.h"
-#include "app/facepack/mesh_unit.h"
+#include "core/mesh_unit.h"
 #include "app/facepack/progress_bar.h"
 #include "app/facepack/subprocess.h"
 #include "app/facepack/table_format.h"
@@ -159,8 +159,10 @@ std::string findFaceplay(const std::string& option) {
 double renderHeatmap(const std::string& faceplay, const ReportOptions& o, const std::string& repr,
                      const std::string& pose, const std::string& png) {
   const std::string size = std::to_string(o.size) + "x" + std::to_string(o.size);
-  const ProcessResult r = runProcess({faceplay, o.rig, o.blob, "--headless", "--heatmap", "--repr", repr, "--device",
-                                      "cpu", "--pose", pose, "--size", size, "-o", png});
+  // auto range: the colour scale's top is the pose's max error (the report draws its own legend beside the image)
+  const ProcessResult r = runProcess({faceplay, o.rig, o.blob, "--headless", "--heatmap", "--heatmap-range", "auto",
+                                      "--no-legend", "--repr", repr, "--device", "cpu", "--pose", pose, "--size", size,
+                                      "-o", png});
   if (r.exitCode != 0)
     throw FileError(png + ": faceplay --headless failed (exit " + std::to_string(r.exitCode) + "): " + r.output);
   const std::string key = "heatmap: max |o - o_dense| = ";
@@ -178,7 +180,7 @@ void runReport(const ReportOptions& o) {
   const std::unique_ptr<core::BlendshapeOperator> hss = core::makeHssOperator(blob.H);
   const std::unique_ptr<core::BlendshapeOperator> dense = core::makeDenseOperator(rig.B);
   const std::string repr = hss->name();
-  const ReportUnit unit = reportUnit(rig.name, o.meshUnit);
+  const core::ReportUnit unit = core::reportUnit(rig.name, o.meshUnit);
   const std::string faceplay = o.noRenders ? "" : findFaceplay(o.faceplay);  // fail before the long work
   fs::create_directories(o.out);
   const std::string dir = fs::path(o.out).string();

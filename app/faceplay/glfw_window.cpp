@@ -38,6 +38,8 @@ GlfwWindow::GlfwWindow(int width, int height, bool vsync, void* user, const Glfw
   glfwSetCursorPosCallback(window_, callbacks.cursor);
   glfwSetScrollCallback(window_, callbacks.scroll);
   glfwSetKeyCallback(window_, callbacks.key);
+  if (callbacks.drop) glfwSetDropCallback(window_, callbacks.drop);
+  if (callbacks.close) glfwSetWindowCloseCallback(window_, callbacks.close);
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // deterministic layout (scripts, screenshots)

@@ -18,6 +18,8 @@ struct GlfwCallbacks {
   GLFWcursorposfun cursor = nullptr;
   GLFWscrollfun scroll = nullptr;
   GLFWkeyfun key = nullptr;
+  GLFWdropfun drop = nullptr;          ///< files dropped on the window
+  GLFWwindowclosefun close = nullptr;  ///< the window's close button (the owner may veto: glfwSetWindowShouldClose)
 };
 
 /// GLFW + a GL 3.3 core context + the ImGui backends, torn down in reverse by the destructor. No imgui.ini is read

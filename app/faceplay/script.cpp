@@ -24,7 +24,14 @@ const std::map<std::string, std::vector<std::pair<const char*, Arg>>>& actionTab
       {"scroll", {{"notches", Arg::Number}}}, {"press_key", {{"key", Arg::String}}}, {"quit", {}},
       // the review window's (review_script.h)
       {"review_answer", {{"answer", Arg::String}, {"confidence", Arg::Number}}},
-      {"review_comment", {{"text", Arg::String}}}};
+      {"review_comment", {{"text", Arg::String}}},
+      // timeline (clip_edit.h), files, quitting and help
+      {"new_clip", {{"length", Arg::Number}, {"fps", Arg::Number}}}, {"set_clip_length", {{"length", Arg::Number}}},
+      {"move_key", {{"key", Arg::Number}, {"time", Arg::Number}}}, {"copy_key", {{"key", Arg::Number}}},
+      {"paste_key", {}}, {"set_interpolation", {{"name", Arg::String}}}, {"set_ease", {{"frames", Arg::Number}}},
+      {"export_clip_only", {{"path", Arg::String}}}, {"drop", {{"path", Arg::String}}}, {"request_quit", {}},
+      {"answer", {{"button", Arg::String}}}, {"open_menu", {{"name", Arg::String}}},
+      {"show_help", {{"page", Arg::String}}}, {"next_frame", {}}};
   return t;
 }
 bool ofType(const nlohmann::json& v, Arg a) {
