@@ -1,11 +1,9 @@
 // handle_model.cpp — o_h(x) = LBS_jaw(n_h + B̄ f(x)) for handle vertices (handle_model.h).
 #include "core/handle_model.h"
 
-#include <cmath>
 #include <string>
 
 #include "core/error.h"
-#include "core/text.h"
 
 namespace fplay::core {
 

@@ -99,7 +99,7 @@ struct Objective {
   Eigen::VectorXd offset;  ///< 3k
   std::vector<Eigen::Matrix3d> A;  ///< per constraint: p ↦ A p + b is the jaw LBS at this event
   std::vector<Eigen::Vector3d> b;
-  Eigen::VectorXd w, p;
+  Eigen::VectorXd w, p, rv;
   int evaluations = 0;
   bool profile = false;
   double activationMs = 0, productMs = 0;
@@ -110,7 +110,7 @@ struct Objective {
       for (int i : (*groups)[g]) x[i] = (*x0)[i] + y[g];
   }
 
-  /// Weighted residuals r = sqrt(γ_c / ℓ²) (o_c − m_c), 3k values: the data term is ½‖r‖².
+  /// Weighted residuals r = sqrt(γ_c / ℓ²) (o_c − m_c), 3k values: the data term is ½‖r‖². Counts one evaluation.
   void residuals(const double* y, Eigen::VectorXd& r) {
     ++evaluations;
     setVariables(y);
@@ -125,6 +125,17 @@ struct Objective {
       r.segment<3>(i) = std::sqrt((*gamma)[c] * dataWeight) * (A[c] * p.segment<3>(i) + b[c] - goals->segment<3>(i));
     }
     if (profile) productMs += sw.lap();
+  }
+
+  /// E(y): ½‖r‖² + α‖x − x0‖² + β‖x − xd‖² + µ‖x‖² over the free controls.
+  double value(const double* y) {
+    residuals(y, rv);
+    double reg = 0.0;
+    for (int i : *freeControls) {
+      const double xi = x[i], a = xi - (*x0)[i], d = xi - (*xd)[i];
+      reg += alpha * a * a + beta * d * d + mu * xi * xi;
+    }
+    return 0.5 * rv.squaredNorm() + reg;
   }
 
   /// Gauss–Newton steps from y (n values, updated), for a piecewise-smooth f: the in-between hats make f piecewise
@@ -195,8 +206,8 @@ struct Objective {
           if (k > yg) above = std::min(above, k - yg);
         }
         J.col(g) = column(g, 1.0);
-        dlo[g] = below;
-        dhi[g] = above;
+        dlo[g] = std::min(below, 0.0);  // y sits in [lo, hi] up to rounding
+        dhi[g] = std::max(above, 0.0);
         if (!atKey[gi]) continue;
         const Eigen::VectorXd back = column(g, -1.0);
         const double up = J.col(g).dot(r0) + regGrad[g], down = back.dot(r0) + regGrad[g];  // one-sided slopes of E
@@ -221,7 +232,10 @@ struct Objective {
       }
       bool accepted = false;
       for (double sc = 1.0; sc >= 1.0 / 256 && !accepted; sc *= 0.5) {
-        for (Eigen::Index g = 0; g < n; ++g) trial[static_cast<std::size_t>(g)] = y[static_cast<std::size_t>(g)] + sc * d[g];
+        for (Eigen::Index g = 0; g < n; ++g) {
+          const std::size_t gi = static_cast<std::size_t>(g);
+          trial[gi] = std::clamp(y[gi] + sc * d[g], lo[gi], hi[gi]);
+        }
         const double e = value(trial.data());
         if (e < e0) {
           y = trial;
@@ -234,29 +248,6 @@ struct Objective {
     }
   }
 
-  double value(const double* y) {
-    ++evaluations;
-    setVariables(y);
-    Stopwatch sw;
-    split->varPlan.evaluate(x.data(), w.data());
-    if (profile) activationMs += sw.lap();
-    p.noalias() = offset;
-    p.noalias() += split->varRows * w;
-    double data = 0.0;
-    const std::size_t k = A.size();
-    for (std::size_t c = 0; c < k; ++c) {
-      const Eigen::Index r = 3 * static_cast<Eigen::Index>(c);
-      const Eigen::Vector3d o = A[c] * p.segment<3>(r) + b[c];
-      data += (*gamma)[c] * (o - goals->segment<3>(r)).squaredNorm();
-    }
-    if (profile) productMs += sw.lap();
-    double reg = 0.0;
-    for (int i : *freeControls) {
-      const double xi = x[i], a = xi - (*x0)[i], d = xi - (*xd)[i];
-      reg += alpha * a * a + beta * d * d + mu * xi * xi;
-    }
-    return 0.5 * dataWeight * data + reg;
-  }
 };
 
 double objectiveThunk(unsigned /*n*/, const double* y, double* grad, void* data) {

@@ -1,7 +1,7 @@
 // manipulation_ict_test.cpp — core/manipulation.h on ICT-FaceKit (../shared; 57 sculpted expressions, the jaw
 // fitted as `facepack import` does): a reachable goal at a cheek is met, the symmetry plane is the mesh's x = 0 and
-// the _L/_R and Left/Right controls pair up, a chin handle drives the fitted jaw, and a symmetric drag of an
-// eyebrow moves both brows.
+// the _L/_R and Left/Right controls pair up, the chin drives the fitted jaw, and a symmetric drag of an eyebrow
+// moves the other brow by the mirrored displacement.
 #include <catch2/catch.hpp>
 
 #include "core/dense_operator.h"
@@ -103,7 +103,9 @@ TEST_CASE("manipulation on ICT: a reachable goal is met; the jaw; symmetry", "[s
     const Eigen::Vector3d dm = mm.positions(man.x()) - q0;
     CAPTURE(dh.transpose(), dm.transpose());
     REQUIRE(dh.y() > 0.2);
-    // ICT is sculpted, not exactly symmetric: the mirror brow follows to within a fifth of the drag.
-    REQUIRE((dm - s.plane.linear() * dh).norm() < 0.2 * dh.norm());
+    // ICT's neutral is symmetric to 2e-4 cm RMS and its brow shapes are mirror images where the brow moves most
+    // (L and R differ by up to 4% of the shape elsewhere): the mirror brow follows the mirrored drag.
+    REQUIRE(s.rmsError < 1e-3);
+    REQUIRE((dm - s.plane.linear() * dh).norm() < 1e-2 * dh.norm());
   }
 }
