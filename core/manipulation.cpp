@@ -736,6 +736,7 @@ Eigen::Vector3d Manipulator::handlePosition() const {
 
 Eigen::Vector3d Manipulator::mirrorPosition() const {
   if (mirror_ < 0) throw InvalidInput("Manipulator::mirrorPosition: the handle has no mirror (symmetry off or on the plane)");
+  if (problem_) return problem_->model.positions(x_).segment<3>(3);  // constraint 1 is the mirror
   return HandleModel(rig_, *op_, {mirror_}).positions(x_);
 }
 
