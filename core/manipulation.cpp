@@ -289,7 +289,11 @@ Eigen::VectorXd defaultBound(const Eigen::VectorXd& b, int C, double value) {
   return b.size() == 0 ? Eigen::VectorXd::Constant(C, value) : b;
 }
 
-void checkPose(const char* who, const Eigen::VectorXd& x, int C) {
+void checkVertexAndPose(const char* who, int vertex, const Eigen::VectorXd& x, const Rig& rig) {
+  const int V = rig.nVertices(), C = rig.nControls();
+  if (vertex < 0 || vertex >= V)
+    throw InvalidInput(std::string(who) + ": vertex: expected 0.." + std::to_string(V - 1) + ", got " +
+                       std::to_string(vertex));
   if (x.size() != C)
     throw InvalidInput(std::string(who) + ": x: expected " + std::to_string(C) + " control values, got " +
                        std::to_string(x.size()));
@@ -363,11 +367,7 @@ void Manipulator::setInfluence(double t) {
 }
 
 void Manipulator::click(int vertex, const Eigen::VectorXd& x) {
-  const int V = rig_.nVertices();
-  if (vertex < 0 || vertex >= V)
-    throw InvalidInput("Manipulator::click: vertex: expected 0.." + std::to_string(V - 1) + ", got " +
-                       std::to_string(vertex));
-  checkPose("Manipulator::click", x, rig_.nControls());
+  checkVertexAndPose("Manipulator::click", vertex, x, rig_);
   if (active_) release();
   handle_ = vertex;
   x0_ = x;
@@ -697,11 +697,7 @@ ManipulationRecord Manipulator::release(bool keepAsPin) {
 }
 
 int Manipulator::addPin(int vertex, const Eigen::VectorXd& x) {
-  const int V = rig_.nVertices();
-  if (vertex < 0 || vertex >= V)
-    throw InvalidInput("Manipulator::addPin: vertex: expected 0.." + std::to_string(V - 1) + ", got " +
-                       std::to_string(vertex));
-  checkPose("Manipulator::addPin", x, rig_.nControls());
+  checkVertexAndPose("Manipulator::addPin", vertex, x, rig_);
   Pin pin;
   pin.vertex = vertex;
   pin.goal = HandleModel(rig_, *op_, {vertex}).positions(x);
