@@ -47,8 +47,8 @@ Eigen::VectorXd importance(const HandleModel& model, int handle, const Eigen::Ve
 }
 
 std::vector<int> influenceSet(const Eigen::VectorXd& c, double t, double minFraction) {
-  if (!(t >= 0.0 && t <= 1.0)) throw InvalidInput("influenceSet: t: expected a value in [0, 1], got " + describe(t));
-  if (!(minFraction >= 0.0 && minFraction <= 1.0))
+  if (!(std::isfinite(t) && t >= 0.0 && t <= 1.0)) throw InvalidInput("influenceSet: t: expected a value in [0, 1], got " + describe(t));
+  if (!(std::isfinite(minFraction) && minFraction >= 0.0 && minFraction <= 1.0))
     throw InvalidInput("influenceSet: minFraction: expected a value in [0, 1], got " + describe(minFraction));
   for (Eigen::Index i = 0; i < c.size(); ++i)
     if (!std::isfinite(c[i]) || c[i] < 0)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/finite.h"
 
 namespace fplay::core {
 
@@ -17,7 +18,7 @@ constexpr int kLeafSize = 8;
 
 KdTree::KdTree(const Positions& points) : points_(points) {
   for (Eigen::Index i = 0; i < points_.rows(); ++i)
-    if (!points_.row(i).allFinite())
+    if (!allFinite(points_.row(i).data(), 3))  // rows of a row-major V x 3 are contiguous
       throw InvalidInput("KdTree: point " + std::to_string(i) + ": expected finite coordinates");
   order_.resize(static_cast<std::size_t>(points_.rows()));
   std::iota(order_.begin(), order_.end(), 0);

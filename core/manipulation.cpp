@@ -26,24 +26,25 @@ void ManipulationOptions::validate(int nControls) const {
     throw InvalidInput("ManipulationOptions: " + field + ": expected " + range + ", got " + describe(v));
   };
   auto nonNegative = [&](const char* field, double v) {
-    if (!(v >= 0.0 && std::isfinite(v))) bad(field, "a finite value >= 0", v);
+    if (!(std::isfinite(v) && v >= 0.0)) bad(field, "a finite value >= 0", v);
   };
   nonNegative("alpha", alpha);
   nonNegative("beta", beta);
   nonNegative("mu", mu);
-  if (!(pinWeight > 0.0 && std::isfinite(pinWeight))) bad("pinWeight", "a finite value > 0", pinWeight);
+  if (!(std::isfinite(pinWeight) && pinWeight > 0.0)) bad("pinWeight", "a finite value > 0", pinWeight);
   if (!std::isfinite(lengthScale)) bad("lengthScale", "a finite value (<= 0: automatic)", lengthScale);
-  if (!(autoLengthFraction > 0.0 && autoLengthFraction <= 1.0))
+  // isfinite first everywhere: an ordered comparison with NaN raises FE_INVALID (Debug tests trap it)
+  if (!(std::isfinite(autoLengthFraction) && autoLengthFraction > 0.0 && autoLengthFraction <= 1.0))
     bad("autoLengthFraction", "a value in (0, 1]", autoLengthFraction);
-  if (!(influence >= 0.0 && influence <= 1.0)) bad("influence", "a value in [0, 1]", influence);
-  if (!(minImportance >= 0.0 && minImportance <= 1.0)) bad("minImportance", "a value in [0, 1]", minImportance);
-  if (!(jawRegion > 0.0 && jawRegion <= 1.0)) bad("jawRegion", "a value in (0, 1]", jawRegion);
-  if (!(initialStep > 0.0 && std::isfinite(initialStep))) bad("initialStep", "a finite value > 0", initialStep);
-  if (!(xTolerance > 0.0 && std::isfinite(xTolerance))) bad("xTolerance", "a finite value > 0", xTolerance);
-  if (!(fTolerance >= 0.0 && std::isfinite(fTolerance))) bad("fTolerance", "a finite value >= 0", fTolerance);
+  if (!(std::isfinite(influence) && influence >= 0.0 && influence <= 1.0)) bad("influence", "a value in [0, 1]", influence);
+  if (!(std::isfinite(minImportance) && minImportance >= 0.0 && minImportance <= 1.0)) bad("minImportance", "a value in [0, 1]", minImportance);
+  if (!(std::isfinite(jawRegion) && jawRegion > 0.0 && jawRegion <= 1.0)) bad("jawRegion", "a value in (0, 1]", jawRegion);
+  if (!(std::isfinite(initialStep) && initialStep > 0.0)) bad("initialStep", "a finite value > 0", initialStep);
+  if (!(std::isfinite(xTolerance) && xTolerance > 0.0)) bad("xTolerance", "a finite value > 0", xTolerance);
+  if (!(std::isfinite(fTolerance) && fTolerance >= 0.0)) bad("fTolerance", "a finite value >= 0", fTolerance);
   if (maxEvaluations < 1) bad("maxEvaluations", ">= 1", maxEvaluations);
   if (predictorSteps < 0) bad("predictorSteps", ">= 0", predictorSteps);
-  if (!(predictorStep > 0.0 && std::isfinite(predictorStep))) bad("predictorStep", "a finite value > 0", predictorStep);
+  if (!(std::isfinite(predictorStep) && predictorStep > 0.0)) bad("predictorStep", "a finite value > 0", predictorStep);
   if (lower.size() != upper.size() || (lower.size() != 0 && lower.size() != nControls))
     throw InvalidInput("ManipulationOptions: lower/upper: expected both empty or " + std::to_string(nControls) +
                        " values each, got " + std::to_string(lower.size()) + " and " + std::to_string(upper.size()));
@@ -493,7 +494,8 @@ void Manipulator::rebuild() {
 }
 
 void Manipulator::postGoal(const Eigen::Vector3d& m) {
-  if (!m.allFinite()) throw InvalidInput("Manipulator::postGoal: m: expected finite coordinates");
+  if (!std::isfinite(m.x()) || !std::isfinite(m.y()) || !std::isfinite(m.z()))
+    throw InvalidInput("Manipulator::postGoal: m: expected finite coordinates");
   std::lock_guard<std::mutex> lock(mailbox_);
   pendingGoal_ = m;
   ++postedSeq_;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/finite.h"
 
 namespace fplay::core {
 
@@ -53,8 +54,8 @@ bool hitsBox(const Eigen::AlignedBox3f& box, const Eigen::Vector3f& o, const Eig
 }
 
 void checkRay(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction) {
-  if (!origin.allFinite()) throw InvalidInput("raycast: origin: expected finite coordinates");
-  if (!direction.allFinite() || direction.isZero(0.0f))
+  if (!allFinite(origin)) throw InvalidInput("raycast: origin: expected finite coordinates");
+  if (!allFinite(direction) || direction.isZero(0.0f))
     throw InvalidInput("raycast: direction: expected a finite non-zero vector");
 }
 
@@ -86,7 +87,7 @@ void checkMesh(const Triangles& tris, const Positions& P) {
         throw InvalidInput("MeshBvh: triangle " + std::to_string(f) + ": vertex index expected 0.." +
                            std::to_string(V - 1) + ", got " + std::to_string(tris(f, k)));
   for (Eigen::Index v = 0; v < V; ++v)
-    if (!P.row(v).allFinite()) throw InvalidInput("MeshBvh: position " + std::to_string(v) + ": expected finite coordinates");
+    if (!allFinite(P.row(v).data(), 3)) throw InvalidInput("MeshBvh: position " + std::to_string(v) + ": expected finite coordinates");
 }
 }  // namespace
 
@@ -131,7 +132,7 @@ void MeshBvh::refit(const Positions& positions) {
                        " rows (the mesh's vertices), got " + std::to_string(positions.rows()));
   if (&positions != &positions_) {
     for (Eigen::Index v = 0; v < positions.rows(); ++v)
-      if (!positions.row(v).allFinite())
+      if (!allFinite(positions.row(v).data(), 3))
         throw InvalidInput("MeshBvh::refit: position " + std::to_string(v) + ": expected finite coordinates");
     positions_ = positions;
   }

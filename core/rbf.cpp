@@ -15,10 +15,16 @@ BiharmonicRbf::BiharmonicRbf(const Eigen::MatrixX3d& centres, const Eigen::Matri
   if (values.rows() != K)
     throw InvalidInput("BiharmonicRbf: values: expected " + std::to_string(K) + " rows (one per centre), got " +
                        std::to_string(values.rows()));
+  // std::isfinite, not Eigen's allFinite (x − x raises FE_INVALID on ±inf: Debug tests trap FP exceptions)
+  auto finiteRow = [](const auto& M, Eigen::Index i) {
+    for (Eigen::Index j = 0; j < M.cols(); ++j)
+      if (!std::isfinite(M(i, j))) return false;
+    return true;
+  };
   for (Eigen::Index i = 0; i < K; ++i) {
-    if (!centres.row(i).allFinite())
+    if (!finiteRow(centres, i))
       throw InvalidInput("BiharmonicRbf: centre " + std::to_string(i) + ": expected finite coordinates");
-    if (!values.row(i).allFinite())
+    if (!finiteRow(values, i))
       throw InvalidInput("BiharmonicRbf: values row " + std::to_string(i) + ": expected finite values");
   }
   mean_ = centres.colwise().mean().transpose();

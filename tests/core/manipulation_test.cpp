@@ -4,6 +4,7 @@
 // a jaw handle drives the jaw through the RBF; latest-goal-only posting; the UI queries; option errors.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 #include "core/error.h"
@@ -346,6 +347,8 @@ TEST_CASE("manipulation: bad input names the field", "[core]") {
   o = core::ManipulationOptions();
   o.influence = 2;
   REQUIRE_THROWS_WITH(core::Manipulator(rig, M, o), Catch::Contains("influence: expected a value in [0, 1], got 2"));
+  o.influence = std::numeric_limits<double>::quiet_NaN();  // no FP exception on the way (Debug tests trap them)
+  REQUIRE_THROWS_WITH(core::Manipulator(rig, M, o), Catch::Contains("influence: expected a value in [0, 1], got NaN"));
   o = core::ManipulationOptions();
   o.lower = Eigen::VectorXd::Zero(3);
   REQUIRE_THROWS_WITH(core::Manipulator(rig, M, o), Catch::Contains("lower/upper: expected both empty or"));
@@ -363,6 +366,8 @@ TEST_CASE("manipulation: bad input names the field", "[core]") {
   REQUIRE_THROWS_WITH(man.removePin(42), Catch::Contains("id: expected a pin's id, got 42"));
   man.click(0, Eigen::VectorXd::Zero(rig.nControls()));
   REQUIRE_THROWS_WITH(man.postGoal(Eigen::Vector3d(0, std::nan(""), 0)), Catch::Contains("m: expected finite"));
+  REQUIRE_THROWS_WITH(man.postGoal(Eigen::Vector3d(std::numeric_limits<double>::infinity(), 0, 0)),
+                      Catch::Contains("m: expected finite"));
   const auto wrong = core::makeDenseOperator(Eigen::MatrixXf::Zero(3, 1));
   REQUIRE_THROWS_WITH(man.setOperator(*wrong), Catch::Contains("got 3 x 1"));
 }
