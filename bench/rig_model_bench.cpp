@@ -10,6 +10,7 @@
 
 #include "core/demo_rig.h"
 #include "core/dense_operator.h"
+#include "core/clip_binding.h"
 #include "core/livelink_csv.h"
 #include "core/rig_eval.h"
 
@@ -63,12 +64,12 @@ int main(int argc, char** argv) {
   const auto M = makeDenseOperator(rig.B);
   const Clip& clip = rig.clips[0];
   std::vector<double> w, mv, lbs, nrm, total;
-  Positions P, N;
+  Frame frame;
   for (int f = 0; f < frames; ++f) {
     const double t = clip.startTime() + clip.duration() * f / std::max(1, frames - 1);
     const Eigen::VectorXf x = clip.sample(t);
-    EvalTimings et;
-    total.push_back(timeMs([&] { evaluateFrame(rig, *M, x, P, N, &et); }));
+    total.push_back(timeMs([&] { evaluateFrame(rig, *M, x, frame); }));
+    const EvalTimings& et = frame.timings;
     w.push_back(et.weights);
     mv.push_back(et.matvec);
     lbs.push_back(et.lbs);

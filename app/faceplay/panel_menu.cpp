@@ -39,21 +39,27 @@ void drawMenuBar(AppContext& c) {
   if (ImGui::BeginMenu("View")) {
     if (ImGui::MenuItem("Frame model", "F")) c.ui.frameRequested = true;
     ImGui::MenuItem("Wireframe", "W", &c.ui.draw.wireframe);
-    ImGui::MenuItem("Error heatmap", "H", &c.ui.heatmap);
+    for (std::size_t i = 0; i < c.quantities.size(); ++i) {  // the mesh's quantities (mesh_quantity.h)
+      MeshQuantity& q = c.quantities[i];
+      const char shortcut[2] = {q.shortcut(), '\0'};
+      bool shown = q.shown();
+      if (ImGui::MenuItem(q.title(), shortcut, &shown)) c.quantities.show(q, shown);
+    }
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Representation")) {
-    for (const auto& n : c.session.representations().names())
-      if (ImGui::MenuItem(n.c_str(), nullptr, n == c.session.representation())) actionChooseRepresentation(c, n);
+    for (const core::RepresentationTraits& t : core::kRepresentations)
+      if (ImGui::MenuItem(t.name, nullptr, t.id == c.session.representation())) actionChooseRepresentation(c, t.id);
     ImGui::EndMenu();
   }
-  if (c.pendingBuild) {  // background HSS build: stage, fraction and elapsed time
-    const auto [stage, f] = c.pendingBuild->progress();
+  if (const BackgroundHssBuild* b = c.session.build()) {  // background HSS build: stage, fraction, time, Cancel
+    const auto [stage, f] = b->progress();
     char label[96];
-    std::snprintf(label, sizeof label, "%s: %s %.0f%% (%.1f s)", c.pendingBuild->name().c_str(), stage.c_str(),
-                  100.0 * f, c.pendingBuild->seconds());
+    std::snprintf(label, sizeof label, "%s: %s %.0f%% (%.1f s)", b->name(), stage.c_str(), 100.0 * f, b->seconds());
     ImGui::SameLine(ImGui::GetWindowWidth() * 0.45f);
     ImGui::ProgressBar(static_cast<float>(f), ImVec2(ImGui::GetWindowWidth() * 0.25f, 0), label);
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Cancel")) actionCancelBuild(c);
   } else if (!c.ui.status.empty()) {
     ImGui::SameLine(ImGui::GetWindowWidth() - ImGui::CalcTextSize(c.ui.status.c_str()).x - 16);
     ImGui::TextDisabled("%s", c.ui.status.c_str());
@@ -78,7 +84,7 @@ const char* promptTitle(PathAction a) {
 
 void drawPopups(AppContext& c) {
   // path prompt
-  static PathAction open = PathAction::None;
+  PathAction& open = c.ui.promptOpen;
   if (c.ui.pathAction != PathAction::None && open == PathAction::None) {
     open = c.ui.pathAction;
     if (open == PathAction::SavePose || open == PathAction::LoadPose)

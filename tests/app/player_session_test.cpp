@@ -1,9 +1,12 @@
 // player_session_test.cpp — the player's model without GL: symmetry lock, undo/redo of slider and key edits,
-// keying / deleting at the playhead, clip playback sampling, bad input keeping the current rig, clip export.
+// keying / deleting at the playhead, clip playback sampling, bad input keeping the current rig, clip import from a
+// .glb and clip export.
 #include <catch2/catch.hpp>
+#include <sstream>
 
 #include "app/faceplay/player_session.h"
 #include "app_test_rig.h"
+#include "core/file_io.h"
 #include "core/rig_io.h"
 #include "test_paths.h"
 
@@ -111,17 +114,17 @@ TEST_CASE("player_session: bad input keeps the current rig and representation", 
   REQUIRE_THROWS_WITH(s.openRig("/nonexistent/rig.glb"), Catch::Contains("/nonexistent/rig.glb"));
   REQUIRE(s.rig().name == "tiny");
   REQUIRE(s.controls()[0] == Approx(0.4f));
-  REQUIRE_THROWS_WITH(s.setRepresentation("zip"), Catch::Contains("\"zip\"") && Catch::Contains("hss-banded"));
-  REQUIRE(s.representation() == "dense");
+  REQUIRE_THROWS_WITH(s.setRepresentation(core::parseRepresentation("zip")), Catch::Contains("\"zip\"") && Catch::Contains("hss-banded"));
+  REQUIRE(s.representation() == core::Representation::Dense);
   REQUIRE_THROWS_WITH(s.importClip("clip.txt"), Catch::Contains("expected a .csv (Live Link Face) or .glb/.gltf"));
   REQUIRE_THROWS_WITH(s.attachBlob("/nonexistent/x.hss"), Catch::Contains("/nonexistent/x.hss"));
   core::Rig bad = test::tinyRig();
   bad.n(0, 0) = std::nanf("");
   REQUIRE_THROWS(s.openRig(bad, "bad.glb"));
   REQUIRE(s.rig().name == "tiny");
-  s.setRepresentation("csr");
-  REQUIRE(s.representation() == "csr");
-  REQUIRE(s.representations().get("csr").name() == "csr");
+  s.setRepresentation(core::Representation::Csr);
+  REQUIRE(s.representation() == core::Representation::Csr);
+  REQUIRE(s.representations().get(core::Representation::Csr).name() == "csr");
 }
 
 TEST_CASE("player_session: exported clip loads back as a glTF animation with the keyed values", "[app]") {
@@ -141,6 +144,28 @@ TEST_CASE("player_session: exported clip loads back as a glTF animation with the
   REQUIRE(x[smile] == Approx(0.6f).margin(1e-5));
 }
 
+TEST_CASE("player_session: importing a .glb's clips adds them as control clips of the session's rig", "[app]") {
+  app::PlayerSession s = tinySession();
+  const std::size_t before = s.clips().size();
+  const std::string dir = test::tmpDir("session_import_glb");
+  core::Rig other = test::tinyRig();
+  other.clips[0].name = "fromFile";
+  core::saveRig(other, dir + "/other.glb");
+  REQUIRE(s.importClip(dir + "/other.glb").empty());  // every channel drives a control
+  REQUIRE(s.clips().size() == before + 1);
+  const core::Clip& c = *s.clip();
+  REQUIRE(c.name == "fromFile");
+  REQUIRE(c.channels == s.rig().rules.controls);
+  REQUIRE(c.times == other.clips[0].times);
+  REQUIRE(c.values(1, 0) == Approx(1.0f));  // jawOpen at t=1
+  REQUIRE(c.values(2, 1) == Approx(1.0f));  // eyeBlink_L at t=2
+  REQUIRE(c.values.col(2).isZero());         // eyeBlink_R undriven
+  other.clips.clear();
+  core::saveRig(other, dir + "/still.glb");
+  REQUIRE_THROWS_WITH(s.importClip(dir + "/still.glb"), dir + "/still.glb: expected at least one animation, got none");
+  REQUIRE(s.clips().size() == before + 1);
+}
+
 TEST_CASE("player_session: pose files round-trip through the session", "[app]") {
   app::PlayerSession s = tinySession();
   s.setActiveClip(-1);
@@ -158,4 +183,34 @@ TEST_CASE("player_session: pose files round-trip through the session", "[app]") 
 TEST_CASE("player_session: blobPathBeside replaces the extension", "[app]") {
   REQUIRE(app::blobPathBeside("/a/b/face.glb") == "/a/b/face.hss");
   REQUIRE(app::blobPathBeside("face.gltf") == "face.hss");
+}
+
+TEST_CASE("player_session: the startup pose is the pose file, else the clip at --time or its midpoint", "[app]") {
+  app::PlayerSession s = tinySession();
+  REQUIRE(s.applyStartupPose("", "", std::nullopt).empty());
+  REQUIRE(s.playback().time() == Approx(1.0));  // the rig's clip (0..2 s) at its midpoint
+  REQUIRE(s.controls()[0] == Approx(1.0f));     // jawOpen keys 0, 1, 0
+  REQUIRE(s.applyStartupPose("", "", 2.0).empty());
+  REQUIRE(s.playback().time() == Approx(2.0));
+  REQUIRE(s.controls()[1] == Approx(1.0f));  // eyeBlink_L keys 0, 0.5, 1
+
+  const std::string path = test::tmpDir("session_startup") + "/pose.json";
+  core::writeFileAtomic(path, R"({"version": 1, "rig": "tiny", "controls": {"mouthSmile": 0.3, "nose": 1}})");
+  const auto warnings = s.applyStartupPose(path, "", 0.5);  // a pose wins over the clip and --time
+  REQUIRE(warnings == std::vector<std::string>{path + ": control \"nose\" is not in the rig; ignored"});
+  REQUIRE(s.controls()[3] == Approx(0.3f));
+  REQUIRE(s.controls()[0] == 0.0f);
+
+  app::AppOptions o;
+  o.demoResolution = 0;
+  o.representation = "csr";
+  o.posePath = path;
+  std::ostringstream err;
+  app::PlayerSession demo;
+  app::startSession(demo, o, err);
+  REQUIRE(demo.rig().name == "demo-small");
+  REQUIRE(demo.representation() == core::Representation::Csr);
+  REQUIRE_THAT(err.str(), Catch::Contains("faceplay: warning: " + path + ": control \"nose\" is not in the rig"));
+  o.representation = "zip";
+  REQUIRE_THROWS_WITH(app::startSession(demo, o, err), Catch::Contains("unknown operator \"zip\""));
 }

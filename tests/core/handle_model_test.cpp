@@ -1,6 +1,7 @@
 // handle_model_test.cpp — core/handle_model.h: o_h(x) equals the evaluated frame (rig_eval.h) at the handle
 // vertices, jaw-skinned ones included; B̄ from every representation (operator_registry.h, HSS and banded HSS built
-// here) matches dense B's rows within that representation's error; split() reproduces positions; errors.
+// here; every entry of core/representation.h) matches dense B's rows within that representation's error; split()
+// reproduces positions; errors.
 #include <catch2/catch.hpp>
 
 #include "core/error.h"
@@ -34,11 +35,9 @@ TEST_CASE("handle_model: positions equal the evaluated frame, jaw LBS included",
   Eigen::VectorXd x = test::genericPose(rig.nControls());
   x[rig.jaw.openControl] = 0.8;  // a wide-open jaw: LBS moves the skinned handles by centimetres
   x[rig.jaw.leftControl] = 0.4;
-  core::Positions P, N;
-  core::evaluateFrame(rig, M, x.cast<float>(), P, N);
+  const core::Positions P = core::evaluateFrame(rig, M, x.cast<float>()).positions;
   const Eigen::VectorXd o = model.positions(x);
-  core::Positions P0, N0;
-  core::evaluateFrame(rig, M, Eigen::VectorXf::Zero(rig.nControls()), P0, N0);
+  const core::Positions P0 = core::evaluateFrame(rig, M, Eigen::VectorXf::Zero(rig.nControls())).positions;
   double moved = 0;
   for (std::size_t i = 0; i < vs.size(); ++i) {
     CAPTURE(vs[i]);
@@ -71,9 +70,11 @@ TEST_CASE("handle_model: B̄ from every representation matches dense B's rows wi
   const core::HssMatrix Hb = core::buildHss(rig.B, ho);
   const Eigen::Index T = rig.nTargets(), R = rig.B.rows();
   const Eigen::MatrixXf I = Eigen::MatrixXf::Identity(T, T);
-  for (const std::string& name : core::operatorNames()) {
+  for (const core::Representation r : core::allRepresentations()) {
+    const std::string name = core::representationName(r);
     CAPTURE(name);
-    const auto M = core::makeOperator(name, rig, name == "hss" ? &H : name == "hss-banded" ? &Hb : nullptr);
+    const auto M = core::makeOperator(r, rig, r == core::Representation::Hss ? &H
+                                              : r == core::Representation::HssBanded ? &Hb : nullptr);
     // The representation's error, measured through apply() (what the frame draws), independently of vertexRows.
     Eigen::MatrixXf D(R, T);
     M->applyBatch(I.data(), static_cast<int>(T), D.data());
@@ -95,7 +96,8 @@ TEST_CASE("handle_model: B̄ from every representation matches dense B's rows wi
     // … so it is within the representation's error of dense B's rows.
     const double rowError = (Bbar - Bref).norm();
     REQUIRE(rowError <= repError + 1e-5 * scale);
-    if (name == "dense" || name == "csr" || name == "vblock" || name == "active-dense") REQUIRE(rowError <= 1e-6 * scale);
+    using R = core::Representation;
+    if (r == R::Dense || r == R::Csr || r == R::VBlock || r == R::ActiveDense) REQUIRE(rowError <= 1e-6 * scale);
     else REQUIRE(repError > 0);  // the lossy ones really are lossy here
   }
 }

@@ -39,8 +39,7 @@ TEST_CASE("jaw_rbf: reproduces its training samples; the forward model is the ev
   REQUIRE(x[rig.jaw.rightControl] == 0.3);
   REQUIRE(x[rig.jaw.forwardControl] == 0.4);
   REQUIRE((core::jawParameters(rig.jaw, x.cast<float>()).cast<double>() - p).norm() < 1e-6);
-  core::Positions P, N;
-  core::evaluateFrame(rig, test::smallDemoDense(), x.cast<float>(), P, N);
+  const core::Positions P = core::evaluateFrame(rig, test::smallDemoDense(), x.cast<float>()).positions;
   REQUIRE((rbf.position(p) - P.row(rbf.vertex()).transpose().cast<double>()).norm() < 1e-4);
 }
 

@@ -58,8 +58,7 @@ TEST_CASE("manipulation: a reachable goal is met to within 1e-3 of the handle's 
     CAPTURE(r.stats.evaluations, r.stats.variables);
     REQUIRE(r.stats.residual <= 1e-3 * range);
     // and the evaluated frame agrees: the handle is where the solver says.
-    core::Positions P, N;
-    core::evaluateFrame(rig, M, r.x.cast<float>(), P, N);
+    const core::Positions P = core::evaluateFrame(rig, M, r.x.cast<float>()).positions;
     REQUIRE((P.row(h).transpose().cast<double>() - m).norm() <= 1e-3 * range);
   }
   SECTION("the trained jaw vertex, dragged to another jaw pose (RBF, then the non-jaw solve)") {

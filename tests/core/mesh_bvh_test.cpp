@@ -15,8 +15,7 @@ namespace {
 core::Positions frame(const core::Rig& rig, float open) {
   Eigen::VectorXf x = test::genericPose(rig.nControls()).cast<float>();
   x[rig.jaw.openControl] = open;
-  core::Positions P, N;
-  core::evaluateFrame(rig, test::smallDemoDense(), x, P, N);
+  const core::Positions P = core::evaluateFrame(rig, test::smallDemoDense(), x).positions;
   return P;
 }
 

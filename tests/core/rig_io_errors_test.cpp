@@ -12,6 +12,7 @@
 #include "core/gltf_io.h"
 #include "core/obj_folder_io.h"
 #include "core/rig_io.h"
+#include "glb_bytes.h"
 #include "io_test_rig.h"
 #include "test_paths.h"
 
@@ -48,28 +49,9 @@ std::string gridObj(int cols, int rows, float offset, int dropVertices = 0, bool
   return s;
 }
 
-struct Glb {
-  json j;
-  std::vector<std::uint8_t> bin;
-  size_t binOffset = 0;  ///< where the BIN chunk's data starts in the file
-};
-
-Glb splitGlb(const std::vector<std::uint8_t>& bytes) {
-  Glb g;
-  std::uint32_t jsonLen;
-  std::memcpy(&jsonLen, bytes.data() + 12, 4);
-  g.j = json::parse(bytes.begin() + 20, bytes.begin() + 20 + jsonLen);
-  g.binOffset = 20 + jsonLen + 8;
-  g.bin.assign(bytes.begin() + static_cast<long>(g.binOffset), bytes.end());
-  return g;
-}
-
-/// Byte offset in the file of element `e` of accessor `a` (tightly packed, as FacePlay exports).
-size_t elementOffset(const Glb& g, int a, size_t e, size_t elemBytes) {
-  const auto& acc = g.j["accessors"][static_cast<size_t>(a)];
-  const auto& bv = g.j["bufferViews"][acc["bufferView"].get<size_t>()];
-  return g.binOffset + bv.value("byteOffset", size_t(0)) + acc.value("byteOffset", size_t(0)) + e * elemBytes;
-}
+using test::elementOffset;
+using test::Glb;
+using test::splitGlb;
 
 std::string gltfText(const core::Rig& rig) {
   const auto b = core::gltfBytes(rig, false);
@@ -141,7 +123,7 @@ TEST_CASE("rig_io: OBJ folder errors: no neutral, non-finite coordinates, not a 
   writeText(dir + "/neutral.obj", gridObj(4, 3, 0.0f));
   writeText(dir + "/b.obj", "v 0 0 0\nv 1 1e999 0\n");
   REQUIRE_THROWS_AS(core::loadRig(dir), InvalidInput);
-  REQUIRE_THROWS_WITH(core::loadRig(dir), Contains(dir + "/b.obj: vertex 1: expected finite coordinates, got Inf"));
+  REQUIRE_THROWS_WITH(core::loadRig(dir), Contains(dir + "/b.obj: vertex 1: expected finite coordinates, got inf"));
   REQUIRE_THROWS_WITH(core::loadObjFolder(dir + "/missing"), Contains("missing: expected a folder of OBJ files"));
   const std::string empty = test::tmpDir("rig_io_obj_empty");
   REQUIRE_THROWS_WITH(core::loadRig(empty), Contains(empty + ": expected OBJ files in the folder, found none"));
@@ -171,7 +153,50 @@ TEST_CASE("rig_io: NaN or Inf in an accessor names the accessor, the value and t
     std::memcpy(bad.data() + elementOffset(g, aT, 4, 12), &inf, 4);
     REQUIRE_THROWS_WITH(core::loadGltfFromMemory(bad, true, "rig.glb"),
                         "rig.glb: accessor " + std::to_string(aT) +
-                            " (target 2 POSITION): expected finite values, got Inf at element 4");
+                            " (target 2 POSITION): expected finite values, got inf at element 4");
+  }
+}
+
+TEST_CASE("rig_io: loadGltfClips decodes no vertex data, but checks the rules and the animations it reads", "[core]") {
+  const auto good = core::gltfBytes(test::makeIoTestRig(), true);
+  const Glb g = splitGlb(good);
+  const std::string dir = test::tmpDir("rig_io_clips");
+  {  // A NaN in a morph target: the rig is rejected, its clips still load (B is never read).
+    auto bad = good;
+    const int aT = g.j["meshes"][0]["primitives"][0]["targets"][1]["POSITION"].get<int>();
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    std::memcpy(bad.data() + elementOffset(g, aT, 3, 12), &nan, 4);
+    core::writeFileAtomic(dir + "/nan_target.glb", bad);
+    REQUIRE_THROWS_WITH(core::loadRig(dir + "/nan_target.glb"), Contains("(target 1 POSITION): expected finite values"));
+    REQUIRE(core::loadGltfClips(dir + "/nan_target.glb").size() == 3);
+  }
+  {  // A NaN weight in a clip's key (a pose) is rejected, naming the accessor, the value and the element.
+    auto bad = good;
+    const int aOut = g.j["animations"][0]["samplers"][0]["output"].get<int>();
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    std::memcpy(bad.data() + elementOffset(g, aOut, 5, 4), &nan, 4);
+    const std::string path = dir + "/nan_pose.glb";
+    core::writeFileAtomic(path, bad);
+    REQUIRE_THROWS_AS(core::loadGltfClips(path), InvalidInput);
+    REQUIRE_THROWS_WITH(core::loadGltfClips(path), path + ": accessor " + std::to_string(aOut) +
+                                                       " (animation output (weights)): expected finite values, "
+                                                       "got NaN at element 5");
+  }
+  const json text = json::parse(gltfText(test::makeIoTestRig()));
+  {  // The rules are validated (an in-between's w0 outside (0,1)).
+    json j = text;
+    j["extras"]["fplay"]["targets"][1]["w0"] = 1.5;
+    core::writeFileAtomic(dir + "/w0.gltf", j.dump());
+    REQUIRE_THROWS_WITH(core::loadGltfClips(dir + "/w0.gltf"),
+                        dir + "/w0.gltf: target 1 'smile_half': in-between w0 expected in (0,1), got 1.5");
+  }
+  {  // A clip channel naming no control: the same message as loadGltf's.
+    json j = text;
+    j["extras"]["fplay"]["clips"][1]["channels"][0] = "frown";
+    core::writeFileAtomic(dir + "/frown.gltf", j.dump());
+    REQUIRE_THROWS_WITH(core::loadGltfClips(dir + "/frown.gltf"),
+                        dir + "/frown.gltf: animation 1 (\"blink-step\"): clip channel \"frown\" names no rig control "
+                              "(controls: smile, jawOpen)");
   }
 }
 

@@ -61,8 +61,7 @@ TEST_CASE("manipulation on ICT: a reachable goal is met; the jaw; symmetry", "[s
     REQUIRE((m - man.clickPosition()).norm() > 0.05 * range);
     const core::SolveResult r = man.drag(m);
     REQUIRE(r.stats.residual <= 1e-3 * range);
-    core::Positions P, N;
-    core::evaluateFrame(rig, ictDense(), r.x.cast<float>(), P, N);
+    const core::Positions P = core::evaluateFrame(rig, ictDense(), r.x.cast<float>()).positions;
     REQUIRE((P.row(h).transpose().cast<double>() - m).norm() <= 1e-3 * range);
   }
   SECTION("the chin drives the fitted jaw") {
