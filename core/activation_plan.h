@@ -3,6 +3,12 @@
 // that move the handle. rig_rules.h activate() is the float reference; tests/core/activation_plan_test.cpp
 // compares the two.
 //
+// Relation to activation_table.h (the per-frame float table the GPU reads): the rules are walked there once —
+// compileActivation resolves every in-between's neighbouring keys (a, b) and every corrective's drivers — and this
+// plan is built from that table, and evaluates the same hat (hatWeight<double>, the one copy of its branches). What
+// stays here is what the solver needs and the frame does not: a SUBSET of targets in the order the handle's rows
+// use, each flattened to its list of factors (so split() can ask which controls a target depends on), in double.
+//
 // Every target is a product of factors, each factor a function of one control x_c:
 //   Primary(c)              1 factor   x_c
 //   InBetween(c, w0)        1 factor   hat(x_c; a, w0, b)   a, b = the neighbouring keys of control c (rig_rules.h)
@@ -15,6 +21,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "core/activation_table.h"
 #include "core/rig_rules.h"
 
 namespace fplay::core {
@@ -29,8 +36,10 @@ class ActivationPlan {
   };
 
   ActivationPlan() = default;
-  /// Plan for `targets` (indices into rules.targets, any order, no duplicates; else InvalidInput naming the index).
-  /// The rules must be well-formed (validateRules); a bad control or driver index throws InvalidInput.
+  /// Plan for `targets` (indices into the table's targets, any order, no duplicates; else InvalidInput naming the
+  /// index), from a compiled table (compileActivation validated its controls and drivers).
+  ActivationPlan(const ActivationTable& table, std::vector<int> targets);
+  /// The same through compileActivation(rules, no jaw): a bad control or driver index throws InvalidInput.
   ActivationPlan(const RigRules& rules, std::vector<int> targets);
 
   /// w[k] = f(x)[targets()[k]]. x: nControls values; w: nTargets() values (overwritten). No checks (hot path).

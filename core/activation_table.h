@@ -71,14 +71,20 @@ ActivationTable compileActivation(const RigRules& rules, const JawRig& jaw);
 
 // [SECTION] evaluation (host and device)
 
+/// The in-between hat of the formula above at x (finite), in the caller's precision: float here and on the device,
+/// double in direct manipulation's solver (activation_plan.h). The one copy of the hat's branches.
+template <class S>
+FPLAY_HOST_DEVICE inline S hatWeight(S x, S a, S w0, S b) {
+  if (x >= a && x <= w0) return (x - a) / (w0 - a);
+  if (x > w0 && x <= b) return (b - x) / (b - w0);
+  return S(0);
+}
+
 /// w_j of a Primary or InBetween target j.
 FPLAY_HOST_DEVICE inline float directWeight(const ActivationView& t, const float* x, int j) {
   const float xc = x[t.control[j]];
   if (t.kind[j] == static_cast<std::int32_t>(ActivationKind::Primary)) return xc;
-  const float a = t.a[j], w0 = t.w0[j], b = t.b[j];
-  if (xc >= a && xc <= w0) return (xc - a) / (w0 - a);
-  if (xc > w0 && xc <= b) return (b - xc) / (b - w0);
-  return 0.0f;
+  return hatWeight(xc, t.a[j], t.w0[j], t.b[j]);
 }
 
 /// w_j = f(x)_j for any target j.

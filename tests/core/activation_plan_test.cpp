@@ -74,5 +74,5 @@ TEST_CASE("activation_plan: a subset in any order, dependencies, hand-computed h
   x[1] = std::numeric_limits<double>::quiet_NaN();
   REQUIRE_THROWS_WITH(plan.evaluate(x), Catch::Contains("control 1: expected a finite value, got NaN"));
   r.targets[4].drivers = {1, 4};
-  REQUIRE_THROWS_WITH(core::ActivationPlan(r, {4}), Catch::Contains("expected a Primary/InBetween"));
+  REQUIRE_THROWS_WITH(core::ActivationPlan(r, {4}), Catch::Contains("driver 4 is not a Primary/InBetween"));
 }
