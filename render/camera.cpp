@@ -40,6 +40,16 @@ Eigen::Vector3f OrbitCamera::eye() const {
                                               std::cos(pitch) * std::cos(yaw));
 }
 
+Eigen::Vector3f OrbitCamera::forward() const { return (target - eye()).normalized(); }
+
+Eigen::Vector3f OrbitCamera::rayDirection(float ndcX, float ndcY, float aspect) const {
+  const Eigen::Vector3f f = forward();
+  const Eigen::Vector3f s = f.cross(Eigen::Vector3f::UnitY()).normalized();  // as view()
+  const Eigen::Vector3f u = s.cross(f);
+  const float h = std::tan(0.5f * fovY);
+  return (f + ndcX * h * std::max(aspect, 1e-6f) * s + ndcY * h * u).normalized();
+}
+
 Eigen::Matrix4f OrbitCamera::view() const {
   const Eigen::Vector3f e = eye();
   const Eigen::Vector3f f = (target - e).normalized();

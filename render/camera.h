@@ -29,6 +29,13 @@ class OrbitCamera {
   Eigen::Matrix4f view() const;
   Eigen::Matrix4f projection(float aspect) const;
   Eigen::Vector3f eye() const;
+  /// The unit vector from the eye to the target (the view direction).
+  Eigen::Vector3f forward() const;
+  /// The ray from the eye through a point of the view given in normalized device coordinates (ndcX, ndcY in
+  /// [-1, 1], x right, y up) of a viewport of this aspect (width / height): direction = normalize(f + ndcX·tan(fovY/2)·
+  /// aspect·s + ndcY·tan(fovY/2)·u), s, u the view's right and up axes — the inverse of view() and projection().
+  /// Picking (app/faceplay/direct_manipulation.h) casts it into the mesh.
+  Eigen::Vector3f rayDirection(float ndcX, float ndcY, float aspect) const;
 
   // [SECTION] state (public for tests and the stats panel)
   Eigen::Vector3f target = Eigen::Vector3f::Zero();

@@ -32,7 +32,7 @@ void MeshRenderer::draw(const VertexBuffers& mesh, const OrbitCamera& camera, co
   program_->set("uProjection",
                 camera.projection(float(viewport.width) / float(viewport.height > 0 ? viewport.height : 1)));
   program_->set("uNormalMatrix", nm);
-  program_->set("uMode", o.scalars ? 2 : 0);
+  program_->set("uMode", o.scalars ? (o.scalars->tint ? 3 : 2) : 0);
   program_->set("uBaseColor", o.baseColor);
   program_->set("uScalarMax", o.scalars ? o.scalars->max : 1.0f);
   glEnable(GL_POLYGON_OFFSET_FILL);

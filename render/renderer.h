@@ -29,6 +29,9 @@ struct Viewport {
 /// red). What a scalar quantity of the mesh (app/faceplay/mesh_quantity.h) asks for while it is shown.
 struct ScalarColoring {
   float max = 1.0f;  ///< scalar mapped to the top of the colour map (> 0)
+  /// false: the colour map; true: the lit base colour tinted toward red by value / max (the region of influence,
+  /// paper Figure 7; app/faceplay/influence_region.h)
+  bool tint = false;
 };
 
 struct DrawOptions {

@@ -1,6 +1,7 @@
 // mesh_renderer.frag — MeshRenderer shading modes: 0 = lit (two lights, Blinn-Phong, two-sided), 1 = flat colour
 // (wireframe overlay), 2 = scalars (a quantity's value / uScalarMax through the colour map of render/colormap.h,
-// lightly lit; the error heatmap is one such quantity).
+// lightly lit; the error heatmap is one such quantity), 3 = tint (the lit base colour blended toward red by
+// value / uScalarMax: the region of influence).
 #version 330 core
 in vec3 vViewPos;
 in vec3 vViewNormal;
@@ -45,6 +46,9 @@ void main() {
     if (dot(n, normalize(-vViewPos)) < 0.0) n = -n;
     float d = max(dot(n, normalize(vec3(0.4, 0.6, 1.0))), 0.0);
     fragColor = vec4(colormap(t) * (0.55 + 0.45 * d), 1.0);
+  } else if (uMode == 3) {
+    float t = uScalarMax > 0.0 ? clamp(vScalar / uScalarMax, 0.0, 1.0) : 0.0;
+    fragColor = vec4(shade(mix(uBaseColor, vec3(0.92, 0.12, 0.08), t)), 1.0);
   } else {
     fragColor = vec4(shade(uBaseColor), 1.0);
   }

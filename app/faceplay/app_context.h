@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/faceplay/direct_manipulation.h"
 #include "app/faceplay/frame_evaluator.h"
 #include "app/faceplay/mesh_quantity.h"
 #include "app/faceplay/player_session.h"
@@ -50,6 +51,7 @@ struct AppContext {
   PlayerSession session;
   UiState ui;
   MeshQuantities quantities;  ///< what the mesh shows besides its shading (mesh_quantity.h)
+  DirectManipulation manipulation;  ///< pick and drag a vertex (direct_manipulation.h)
   std::unique_ptr<FrameEvaluator> evaluator;
   std::string device = "auto";  ///< --device (evaluator_device.h); set to "cpu" after a CUDA evaluation failure
   render::OrbitCamera camera;
@@ -101,6 +103,7 @@ void drawSecondariesPanel(AppContext& c);
 void drawPosePanel(AppContext& c);
 void drawStatsPanel(AppContext& c);
 void drawTimelinePanel(AppContext& c);
+void drawManipulationPanel(AppContext& c);  ///< α, β, µ, t, symmetry, pins, the shapes of S(t), the last solve
 void drawPopups(AppContext& c);  ///< error modal, unmapped-channels list, path prompt
 // Each quantity draws its own window (MeshQuantities::drawUi; the heatmap legend is in error_heatmap.cpp).
 

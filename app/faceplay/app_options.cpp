@@ -35,6 +35,13 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
   cli.add_flag("--wireframe", o.wireframe, "wireframe overlay");
   cli.add_option("--script", o.scriptPath, "windowed: replay timed input events from a JSON file, then quit");
   cli.add_flag("--demo-small", demoSmall, "use the small (~2k vertices) demo rig");
+  cli.add_option("--alpha", o.alpha, "direct manipulation: weight of |x - x0|^2, x0 = the pose at the click (0.3)")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_option("--beta", o.beta, "direct manipulation: weight of |x - xd|^2, xd = the previous drag event's pose (0.6)")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_option("--mu", o.mu, "direct manipulation: weight of |x|^2 (0.001)")->check(CLI::NonNegativeNumber);
+  cli.add_option("--influence", o.influence, "direct manipulation: region of influence t in [0, 1] (1: every shape)")
+      ->check(CLI::Range(0.0, 1.0));
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -3,6 +3,7 @@
 //   faceplay --headless (--pose p.json | --clip c.csv [--time 1.5]) -o out.png [--size WxH] [--repr NAME]
 //            [--bench-frames N] [--heatmap] [--wireframe] [--device cpu|cuda|auto]
 //   faceplay --script events.json [rig] ...       (windowed, replays timed input events; tests run it under Xvfb)
+//   faceplay [--alpha A] [--beta B] [--mu M] [--influence T]   direct manipulation's weights and t (window)
 #pragma once
 #include <optional>
 #include <string>
@@ -23,6 +24,8 @@ struct AppOptions {
   bool heatmap = false, wireframe = false;
   std::string scriptPath;
   int demoResolution = 1;      ///< --demo-small: 0 (the ~2k-vertex demo rig, for tests)
+  /// Direct manipulation's weights (core/manipulation.h, paper 4.2) and region of influence t (4.3).
+  double alpha = 0.3, beta = 0.6, mu = 0.001, influence = 1.0;
 };
 
 /// Result of parsing: options, or an exit code (0 for --help, 2 for a usage error) with the text to print.

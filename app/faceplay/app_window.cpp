@@ -47,9 +47,9 @@ void onMouseButton(GLFWwindow* w, int button, int action, int mods) {
   if (action == GLFW_PRESS) {
     double x, y;
     glfwGetCursorPos(w, &x, &y);
-    s->input.press(b, modsOf(mods), x, y, ImGui::GetIO().WantCaptureMouse);
+    s->input.press(*s->ctx, b, modsOf(mods), x, y, ImGui::GetIO().WantCaptureMouse);
   } else {
-    s->input.release(b);
+    s->input.release(*s->ctx, b);
   }
 }
 void onCursor(GLFWwindow* w, double x, double y) {
@@ -152,6 +152,7 @@ void drawUi(AppContext& c) {
   drawSecondariesPanel(c);
   drawPosePanel(c);
   drawTimelinePanel(c);
+  drawManipulationPanel(c);
   c.quantities.drawUi(c);
   drawPopups(c);
   ImGui::Render();
@@ -182,9 +183,11 @@ int runFrames(GlfwWindow& window, WindowState& ws, render::Renderer& renderer, S
     const double dt = sincePrevious.lap() * 1e-3, elapsed = sinceStart.seconds();
     const FrameSize size = window.size();
     ws.viewHeight = std::max(size.fbHeight, 1);
+    c.manipulation.setView(pickView(size));
     script.runDue(c, ws.input, ws.viewHeight, elapsed);
     c.session.tick(dt);
     pollBackgroundBuild(c);
+    c.manipulation.update(c);  // the latest drag goal, solved within the frame (direct_manipulation.h)
 
     FrameTimings t;
     view.update(c, renderer, t);
@@ -222,6 +225,10 @@ int runWindow(const AppOptions& o, std::ostream& err) {
   c.ui.draw.wireframe = o.wireframe;
   c.quantities.show(*c.quantities.find("heatmap"), o.heatmap);
   c.device = o.device;
+  c.manipulation.options.alpha = o.alpha;
+  c.manipulation.options.beta = o.beta;
+  c.manipulation.options.mu = o.mu;
+  c.manipulation.options.influence = o.influence;
   ScriptPlayer script(std::move(events));
 
   WindowState ws;

@@ -2,11 +2,13 @@
 #include "app/faceplay/mesh_quantity.h"
 
 #include "app/faceplay/error_heatmap.h"
+#include "app/faceplay/influence_region.h"
 
 namespace fplay::app {
 
 MeshQuantities::MeshQuantities() {
   add(std::make_unique<ErrorHeatmap>());
+  add(std::make_unique<InfluenceRegion>());
 }
 
 MeshQuantity& MeshQuantities::add(std::unique_ptr<MeshQuantity> q) {

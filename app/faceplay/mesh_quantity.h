@@ -6,6 +6,7 @@
 // MeshQuantities constructor.
 //
 //   error_heatmap.h   "heatmap" (H): per-vertex ‖o − o_dense‖₂, written into the mesh by the evaluator
+//   influence_region.h "influence" (I): the selected handle's region of influence S(t), a red tint (issue 9)
 //
 // At most one quantity is shown at a time (it colours the surface): showing one hides the others.
 // Per frame:  quantities.configure(evaluator) → evaluator.evaluate(x, mesh) → quantities.update(evaluator, mesh)

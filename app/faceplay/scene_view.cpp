@@ -33,6 +33,15 @@ render::Viewport viewLayout(const FrameSize& s) {
   return {left, bottom, s.fbWidth - left - right, s.fbHeight - bottom - top};
 }
 
+PickView pickView(const FrameSize& s) {
+  PickView v;
+  v.viewport = viewLayout(s);
+  v.pixelsPerUnitX = float(s.fbWidth) / float(std::max(s.winWidth, 1));
+  v.pixelsPerUnitY = float(s.fbHeight) / float(std::max(s.winHeight, 1));
+  v.fbHeight = s.fbHeight;
+  return v;
+}
+
 void SceneView::rebuildEvaluator(AppContext& c, bool& creatingCuda) {
   std::string note;
   c.evaluator.reset();  // a CUDA evaluator unregisters the VBOs before another registers them
@@ -89,6 +98,7 @@ void SceneView::draw(AppContext& c, render::Renderer& renderer, const FrameSize&
   const render::Viewport vp = viewLayout(size);
   viewHeight_ = std::max(vp.height, 1);
   if (mesh_) renderer.drawMesh(*mesh_, c.camera, vp, sceneDrawOptions(c.ui.draw, c.quantities));
+  if (mesh_) markers_.draw(c, renderer, vp);
   t.draw = sw.ms();
 }
 

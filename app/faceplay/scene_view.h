@@ -12,7 +12,9 @@
 #include <Eigen/Core>
 #include <memory>
 
+#include "app/faceplay/direct_manipulation.h"
 #include "app/faceplay/frame_evaluator.h"
+#include "app/faceplay/manipulation_markers.h"
 #include "app/faceplay/mesh_quantity.h"
 #include "render/renderer.h"
 
@@ -35,6 +37,9 @@ struct FrameSize {
   int fbWidth = 1, fbHeight = 1, winWidth = 1, winHeight = 1;
 };
 
+/// What DirectManipulation needs to turn cursor positions into rays: viewLayout(size) and the HiDPI scale.
+PickView pickView(const FrameSize& size);
+
 /// The 3D view's rectangle in framebuffer pixels: between the side panels (kLeftColumnWidth, kRightColumnWidth)
 /// and above the timeline (kTimelineHeight), each + kPanelGap, below the menu bar; the whole framebuffer when
 /// that would leave a quarter of its width or height or less.
@@ -45,20 +50,25 @@ class SceneView {
   /// Evaluator lifecycle, framing request and this frame's evaluation with the fallback policy (header). Fills
   /// the evaluation stages of `timings`.
   void update(AppContext& c, render::Renderer& renderer, FrameTimings& timings);
-  /// Clears the framebuffer and draws the mesh into viewLayout(size); fills timings.draw.
+  /// Clears the framebuffer and draws the mesh, then the manipulation's markers (manipulation_markers.h), into
+  /// viewLayout(size); fills timings.draw.
   void draw(AppContext& c, render::Renderer& renderer, const FrameSize& size, FrameTimings& timings);
   /// The mesh's buffers (null before the first update); the view's height in pixels after the last draw.
   const render::MeshBuffers* mesh() const { return mesh_.get(); }
   render::MeshBuffers* mesh() { return mesh_.get(); }
   int viewHeight() const { return viewHeight_; }
   /// Frees the buffers (before the GL context goes).
-  void release() { mesh_.reset(); }
+  void release() {
+    mesh_.reset();
+    markers_.release();
+  }
 
  private:
   void rebuildEvaluator(AppContext& c, bool& creatingCuda);
   void fallBack(AppContext& c, const std::exception& e, bool onCuda);
 
   std::unique_ptr<render::MeshBuffers> mesh_;
+  ManipulationMarkers markers_;
   bool evaluationStopped_ = false;  ///< dense failed too: nothing is evaluated until another rig is opened
   int viewHeight_ = 1;
 };

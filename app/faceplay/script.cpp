@@ -9,7 +9,7 @@
 namespace fplay::app {
 
 namespace {
-enum class Arg { String, Number, Bool, Point };
+enum class Arg { String, Number, Bool, Point, Point3 };
 const std::map<std::string, std::vector<std::pair<const char*, Arg>>>& actionTable() {
   static const std::map<std::string, std::vector<std::pair<const char*, Arg>>> t = {
       {"set_slider", {{"control", Arg::String}, {"value", Arg::Number}}},
@@ -21,7 +21,23 @@ const std::map<std::string, std::vector<std::pair<const char*, Arg>>>& actionTab
       {"toggle", {{"what", Arg::String}}}, {"frame", {}},
       {"screenshot", {{"path", Arg::String}}}, {"dump_state", {{"path", Arg::String}}},
       {"mouse_drag", {{"button", Arg::String}, {"from", Arg::Point}, {"to", Arg::Point}}},
-      {"scroll", {{"notches", Arg::Number}}}, {"press_key", {{"key", Arg::String}}}, {"quit", {}}};
+      {"scroll", {{"notches", Arg::Number}}}, {"press_key", {{"key", Arg::String}}}, {"quit", {}},
+      {"pick", {}}, {"drag", {}}, {"release", {}}, {"pin", {}}, {"set_manipulation", {}}};
+  return t;
+}
+/// Actions that take exactly one of several arguments, and optional typed ones.
+const std::map<std::string, std::vector<std::pair<const char*, Arg>>>& oneOfTable() {
+  static const std::map<std::string, std::vector<std::pair<const char*, Arg>>> t = {
+      {"pick", {{"at", Arg::Point}, {"vertex", Arg::Number}}},
+      {"pin", {{"at", Arg::Point}, {"vertex", Arg::Number}}},
+      {"drag", {{"to", Arg::Point}, {"goal", Arg::Point3}, {"by", Arg::Point3}}}};
+  return t;
+}
+const std::map<std::string, std::vector<std::pair<const char*, Arg>>>& optionalTable() {
+  static const std::map<std::string, std::vector<std::pair<const char*, Arg>>> t = {
+      {"drag", {{"steps", Arg::Number}}},
+      {"set_manipulation", {{"alpha", Arg::Number}, {"beta", Arg::Number}, {"mu", Arg::Number},
+                            {"influence", Arg::Number}}}};
   return t;
 }
 bool ofType(const nlohmann::json& v, Arg a) {
@@ -30,6 +46,8 @@ bool ofType(const nlohmann::json& v, Arg a) {
     case Arg::Number: return v.is_number();
     case Arg::Bool: return v.is_boolean();
     case Arg::Point: return v.is_array() && v.size() == 2 && v[0].is_number() && v[1].is_number();
+    case Arg::Point3:
+      return v.is_array() && v.size() == 3 && v[0].is_number() && v[1].is_number() && v[2].is_number();
   }
   return false;
 }
@@ -39,6 +57,7 @@ const char* typeName(Arg a) {
     case Arg::Number: return "a number";
     case Arg::Bool: return "true or false";
     case Arg::Point: return "[x, y]";
+    case Arg::Point3: return "[x, y, z]";
   }
   return "";
 }
@@ -81,6 +100,22 @@ std::vector<ScriptEvent> parseScript(const std::string& text, const std::string&
       if (!e.contains(name) || !ofType(e[name], type))
         throw FileError(atA + ": \"" + name + "\": expected " + typeName(type) + ", got " +
                         (e.contains(name) ? e[name].dump() : "nothing"));
+    if (const auto one = oneOfTable().find(action); one != oneOfTable().end()) {
+      std::string names;
+      int given = 0;
+      for (const auto& [name, type] : one->second) {
+        names += std::string(names.empty() ? "" : " or ") + "\"" + name + "\"";
+        if (!e.contains(name)) continue;
+        ++given;
+        if (!ofType(e[name], type))
+          throw FileError(atA + ": \"" + name + "\": expected " + typeName(type) + ", got " + e[name].dump());
+      }
+      if (given != 1) throw FileError(atA + ": expected exactly one of " + names + ", got " + std::to_string(given));
+    }
+    if (const auto opt = optionalTable().find(action); opt != optionalTable().end())
+      for (const auto& [name, type] : opt->second)
+        if (e.contains(name) && !ofType(e[name], type))
+          throw FileError(atA + ": \"" + name + "\": expected " + typeName(type) + ", got " + e[name].dump());
     out.push_back({t, action, e});
   }
   return out;

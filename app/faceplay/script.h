@@ -9,6 +9,11 @@
 //   representation, controls, fps, dropped frames, error messages)
 //   mouse_drag (button: "left"|"middle"|"right", from: [x,y], to: [x,y], alt: bool, steps: int)
 //   scroll (notches)    press_key (key: "F", "Space", "Left", "Right", "K", ctrl/shift: bool)    quit
+// Direct manipulation (direct_manipulation.h; a drag's goals are solved on the following frames, latest first):
+//   pick (at: [x,y] window pixels, through the ray cast | vertex: index)   starts dragging that vertex
+//   drag (to: [x,y] pixels on the drag plane | goal: [x,y,z] mesh units | by: [dx,dy,dz] from the click position;
+//         steps: int, motion events from the last one, for "to")
+//   release    pin (at: [x,y] | vertex: index; toggles)    set_manipulation (alpha, beta, mu, influence: numbers)
 // The app quits one frame after the last event (or at "quit").
 #pragma once
 #include <nlohmann/json.hpp>

@@ -13,6 +13,37 @@ namespace fplay::app {
 
 namespace {
 
+nlohmann::ordered_json point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+
+/// dump_state's "manipulation": the selection, its goal and position, pins, t, S(t), goals posted and solved.
+nlohmann::ordered_json manipulationState(const AppContext& c) {
+  nlohmann::ordered_json j;
+  const DirectManipulation& d = c.manipulation;
+  const core::Manipulator* m = d.manipulator();
+  const bool on = m && m->active();
+  j["handle"] = on ? m->handleVertex() : -1;
+  j["mirror"] = on ? m->mirrorVertex() : -1;
+  if (on) {
+    j["click_position"] = point(m->clickPosition());
+    j["goal"] = point(m->goal());
+    j["handle_position"] = point(m->handlePosition());
+    nlohmann::ordered_json shapes = nlohmann::ordered_json::array();
+    for (const core::ActiveShape& s : m->activeShapes()) shapes.push_back(s.name);
+    j["shapes"] = shapes;
+  }
+  nlohmann::ordered_json pins = nlohmann::ordered_json::array();
+  if (m)
+    for (const core::Pin& p : m->pins()) pins.push_back({{"vertex", p.vertex}, {"goal", point(p.goal)}});
+  j["pins"] = pins;
+  j["alpha"] = d.options.alpha;
+  j["beta"] = d.options.beta;
+  j["mu"] = d.options.mu;
+  j["influence"] = d.options.influence;
+  j["goals_posted"] = d.goalsPosted();
+  j["goals_solved"] = d.goalsSolved();
+  return j;
+}
+
 void dumpState(AppContext& c, const std::string& path) {
   nlohmann::ordered_json j;
   j["time"] = c.session.playback().time();
@@ -30,8 +61,59 @@ void dumpState(AppContext& c, const std::string& path) {
   nlohmann::ordered_json x = nlohmann::ordered_json::object();
   for (int i = 0; i < c.session.rig().nControls(); ++i) x[c.session.rig().rules.controls[i]] = c.session.controls()[i];
   j["controls"] = x;
+  j["manipulation"] = manipulationState(c);
   j["errors"] = std::vector<std::string>(c.ui.errors.begin(), c.ui.errors.end());
   core::writeFileAtomic(path, j.dump(2) + "\n");
+}
+
+/// The manipulation events (script.h): pick, drag, release, pin, set_manipulation.
+void manipulationEvent(AppContext& c, ViewportInput& input, const ScriptEvent& e) {
+  const auto& a = e.args;
+  DirectManipulation& d = c.manipulation;
+  const std::string& what = e.action;
+  if (what == "pick" || what == "pin") {
+    if (a.contains("vertex")) {
+      const int v = a["vertex"].get<int>();
+      if (what == "pick") d.pickVertex(c, v);
+      else d.togglePin(c, v);
+      return;
+    }
+    Modifiers m;
+    m.shift = what == "pin";
+    input.press(c, MouseButton::Left, m, a["at"][0].get<double>(), a["at"][1].get<double>(), false);
+    if (what == "pin") input.release(c, MouseButton::Left);
+    if (what == "pick" && !d.dragging()) {
+      input.release(c, MouseButton::Left);  // it orbited instead: end that gesture
+      throw InvalidInput("pick: no face under [" + a["at"][0].dump() + ", " + a["at"][1].dump() + "]");
+    }
+  } else if (what == "drag") {
+    if (!d.dragging()) throw InvalidInput("drag: no vertex is being dragged (pick one first)");
+    const core::Manipulator& m = *d.manipulator();
+    if (a.contains("goal")) {
+      d.postGoal(c, Eigen::Vector3d(a["goal"][0].get<double>(), a["goal"][1].get<double>(), a["goal"][2].get<double>()));
+    } else if (a.contains("by")) {
+      d.postGoal(c, m.clickPosition() + Eigen::Vector3d(a["by"][0].get<double>(), a["by"][1].get<double>(),
+                                                        a["by"][2].get<double>()));
+    } else {  // mouse motion events through ViewportInput, from the last cursor position
+      const Eigen::Vector2d from = d.cursor(), to(a["to"][0].get<double>(), a["to"][1].get<double>());
+      const int steps = std::max(1, a.value("steps", 10));
+      for (int i = 1; i <= steps; ++i) {
+        const Eigen::Vector2d p = from + (to - from) * double(i) / steps;
+        input.move(c, p.x(), p.y(), 1);
+      }
+    }
+  } else if (what == "release") {
+    if (d.dragging()) input.release(c, MouseButton::Left);
+    if (d.dragging()) d.release(c);  // picked by vertex: no button is down
+  } else if (what == "set_manipulation") {
+    core::ManipulationOptions o = d.options;
+    for (const auto& [name, field] : {std::pair<const char*, double*>{"alpha", &o.alpha}, {"beta", &o.beta},
+                                      {"mu", &o.mu}, {"influence", &o.influence}})
+      if (a.contains(name)) *field = a[name].get<double>();
+    o.validate(c.session.rig().nControls());  // InvalidInput naming the field
+    d.options = o;
+    d.applyOptions(c);
+  }
 }
 
 /// toggle "what": wireframe, a quantity's key, or symmetry.
@@ -90,9 +172,9 @@ void runScriptEvent(AppContext& c, ViewportInput& input, int viewHeight, const S
       m.alt = a.value("alt", false);
       const double x0 = a["from"][0], y0 = a["from"][1], x1 = a["to"][0], y1 = a["to"][1];
       const int steps = std::max(1, a.value("steps", 10));
-      input.press(mb, m, x0, y0, false);
+      input.press(c, mb, m, x0, y0, false);
       for (int i = 1; i <= steps; ++i) input.move(c, x0 + (x1 - x0) * i / steps, y0 + (y1 - y0) * i / steps, viewHeight);
-      input.release(mb);
+      input.release(c, mb);
     } else if (d == "scroll") input.scroll(c, a["notches"].get<double>(), false);
     else if (d == "press_key") {
       const std::string k = str("key");
@@ -105,6 +187,8 @@ void runScriptEvent(AppContext& c, ViewportInput& input, int viewHeight, const S
       if (k == "Right") code = ViewportInput::KeyRight;
       if (k == "Escape") code = ViewportInput::KeyEscape;
       if (!input.key(c, code, m)) reportError(c, "script: press_key: no binding for \"" + k + "\"");
+    } else if (d == "pick" || d == "drag" || d == "release" || d == "pin" || d == "set_manipulation") {
+      manipulationEvent(c, input, e);
     } else if (d == "quit") c.ui.quit = true;
   } catch (const std::exception& ex) {
     reportError(c, "script event \"" + d + "\" at t=" + std::to_string(e.t) + ": " + ex.what());

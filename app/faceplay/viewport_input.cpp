@@ -3,10 +3,12 @@
 
 namespace fplay::app {
 
-void ViewportInput::press(MouseButton b, Modifiers m, double x, double y, bool overUi) {
+void ViewportInput::press(AppContext& c, MouseButton b, Modifiers m, double x, double y, bool overUi) {
   if (drag_ != Drag::None) return;
   Drag d = Drag::None;
-  if (m.alt) {
+  if (b == MouseButton::Left && !m.alt && !overUi && c.manipulation.press(c, x, y, m.shift, m.ctrl)) {
+    d = Drag::Manipulate;
+  } else if (m.alt) {
     d = b == MouseButton::Left ? Drag::Orbit : b == MouseButton::Middle ? Drag::Pan : Drag::Dolly;
   } else if (!overUi) {
     d = b == MouseButton::Left ? Drag::Orbit : b == MouseButton::Middle ? Drag::Pan : Drag::None;
@@ -18,8 +20,10 @@ void ViewportInput::press(MouseButton b, Modifiers m, double x, double y, bool o
   lastY_ = y;
 }
 
-void ViewportInput::release(MouseButton b) {
-  if (b == dragButton_) drag_ = Drag::None;
+void ViewportInput::release(AppContext& c, MouseButton b) {
+  if (b != dragButton_ || drag_ == Drag::None) return;
+  if (drag_ == Drag::Manipulate) c.manipulation.release(c);
+  drag_ = Drag::None;
 }
 
 void ViewportInput::move(AppContext& c, double x, double y, int viewportHeight) {
@@ -30,6 +34,7 @@ void ViewportInput::move(AppContext& c, double x, double y, int viewportHeight) 
     case Drag::Orbit: c.camera.orbit(dx, dy); break;
     case Drag::Pan: c.camera.pan(dx, dy, viewportHeight); break;
     case Drag::Dolly: c.camera.dolly(dx - dy); break;
+    case Drag::Manipulate: c.manipulation.move(c, x, y); break;
     case Drag::None: break;
   }
 }

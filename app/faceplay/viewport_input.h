@@ -1,5 +1,7 @@
 // viewport_input.h — Maya-like camera navigation, independent of GLFW so scripts and tests drive it directly:
 //   Alt+LMB drag  orbit (tumble)      Alt+MMB drag  pan (track)      Alt+RMB drag  dolly      wheel  zoom
+//   LMB press on the face (no Alt; Shift, Ctrl allowed)  direct manipulation (direct_manipulation.h): drag a vertex,
+//                Shift+click pins, Ctrl+drag the region of influence
 //   LMB drag on empty space (not over a panel)  orbit;   MMB drag  pan
 //   F frame the model, W wireframe, a quantity's shortcut (H heatmap), Space play/pause, Left/Right frame step,
 //   K key pose,
@@ -17,8 +19,8 @@ struct Modifiers {
 class ViewportInput {
  public:
   /// overUi: the press happened over an ImGui window (ImGuiIO::WantCaptureMouse) — plain drags are then ignored.
-  void press(MouseButton b, Modifiers m, double x, double y, bool overUi);
-  void release(MouseButton b);
+  void press(AppContext& c, MouseButton b, Modifiers m, double x, double y, bool overUi);
+  void release(AppContext& c, MouseButton b);
   void move(AppContext& c, double x, double y, int viewportHeight);
   void scroll(AppContext& c, double notches, bool overUi);
   /// Keys by character ('F', 'W', ' ', ...) or the named constants below; returns true when handled.
@@ -26,7 +28,7 @@ class ViewportInput {
   enum : int { KeyLeft = 1000, KeyRight, KeyEscape };
 
  private:
-  enum class Drag { None, Orbit, Pan, Dolly };
+  enum class Drag { None, Orbit, Pan, Dolly, Manipulate };
   Drag drag_ = Drag::None;
   MouseButton dragButton_ = MouseButton::Left;
   double lastX_ = 0, lastY_ = 0;

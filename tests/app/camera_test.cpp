@@ -1,4 +1,5 @@
-// camera_test.cpp — orbit camera: framing, orbit keeps the distance, pan moves the target, dolly scales distance.
+// camera_test.cpp — orbit camera: framing, orbit keeps the distance, pan moves the target, dolly scales distance, the
+// picking ray inverts view and projection.
 #include <catch2/catch.hpp>
 
 #include <Eigen/Geometry>
@@ -59,4 +60,20 @@ TEST_CASE("camera: framing points frames their bounding box", "[app]") {
   REQUIRE(a.radius == b.radius);
   REQUIRE(a.yaw == 0.0f);
   REQUIRE(a.pitch == 0.0f);
+}
+
+TEST_CASE("camera: the ray through a projected point passes through it (picking)", "[app]") {
+  render::OrbitCamera c;
+  c.frame(Eigen::Vector3f(-1, -2, -1), Eigen::Vector3f(3, 2, 1));
+  c.orbit(40, -25);
+  const float aspect = 1.6f;
+  REQUIRE(c.rayDirection(0, 0, aspect).isApprox(c.forward()));
+  REQUIRE(c.forward().isApprox((c.target - c.eye()).normalized()));
+  for (const Eigen::Vector3f& p : {Eigen::Vector3f(0.5f, 1.0f, -0.3f), Eigen::Vector3f(-1, -2, 1)}) {
+    const Eigen::Vector4f q = c.projection(aspect) * c.view() * Eigen::Vector4f(p.x(), p.y(), p.z(), 1);
+    const Eigen::Vector3f d = c.rayDirection(q.x() / q.w(), q.y() / q.w(), aspect);
+    REQUIRE(d.norm() == Approx(1.0f));
+    const Eigen::Vector3f toP = (p - c.eye()).normalized();
+    REQUIRE((d - toP).norm() < 1e-5f);
+  }
 }

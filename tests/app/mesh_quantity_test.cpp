@@ -34,8 +34,9 @@ class VertexIndexTint final : public app::MeshQuantity {
 
 TEST_CASE("mesh_quantity: the player's quantities, one shown at a time", "[app]") {
   app::MeshQuantities q;
-  REQUIRE(q.size() == 1);
-  REQUIRE(q.keys() == std::vector<std::string>{"heatmap"});
+  REQUIRE(q.size() == 2);
+  REQUIRE(q.keys() == std::vector<std::string>{"heatmap", "influence"});
+  REQUIRE(q.withShortcut('I') == q.find("influence"));
   app::MeshQuantity* heat = q.find("heatmap");
   REQUIRE(heat);
   REQUIRE(std::string(heat->title()) == "Error heatmap");

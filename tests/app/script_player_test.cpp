@@ -55,7 +55,7 @@ TEST_CASE("script_player: unknown toggles and representations go to the error po
       {"t": 0, "do": "set_repr", "name": "zip"}]})", "s.json"));
   p.runDue(c, input, 100, 0.0);
   REQUIRE(c.ui.errors.size() == 2);
-  REQUIRE(c.ui.errors[0] == "script: toggle: expected wireframe, heatmap or symmetry, got \"sparkles\"");
+  REQUIRE(c.ui.errors[0] == "script: toggle: expected wireframe, heatmap, influence or symmetry, got \"sparkles\"");
   REQUIRE_THAT(c.ui.errors[1], Catch::StartsWith("makeOperator: unknown operator \"zip\": expected one of dense"));
   REQUIRE(c.session.representation() == core::Representation::Dense);
   REQUIRE(app::ScriptPlayer({}).empty());
