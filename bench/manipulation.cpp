@@ -50,6 +50,12 @@ double percentile(std::vector<double> v, double p) {
   return v[i];
 }
 
+/// Median, 95th percentile and maximum of a sample.
+struct Spread {
+  double median = 0, p95 = 0, max = 0;
+};
+Spread spread(const std::vector<double>& v) { return {percentile(v, 0.5), percentile(v, 0.95), percentile(v, 1.0)}; }
+
 /// Grows `rig` to >= `primaries` primaries: each new target is an existing primary's shape restricted to one side
 /// of its support (a smooth window across its principal axis), the "inner / outer" splits artists sculpt. New
 /// controls and Primary rules are appended; existing indices are unchanged. Marked synthetic.
@@ -109,11 +115,10 @@ struct Config {
 struct Row {
   std::string rig, config;
   int handles = 0, events = 0;
-  double wallMedian = 0, wallP95 = 0, wallMax = 0, cpuMedian = 0, cpuP95 = 0, cpuMax = 0;
-  double evalMedian = 0, evalP95 = 0, predMedian = 0, nMedian = 0, nMax = 0;
+  Spread wall, cpu, evals, preds, n;  ///< ms, ms, BOBYQA evaluations, predictor evaluations, free variables
   double fxShare = 0, productShare = 0, predictorShare = 0, optimizerShare = 0, setupShare = 0;
-  double residualMedian = 0;  ///< handle-to-goal distance / c_max
-  double clickMedian = 0;     ///< click(): vertexRows, importance, S(t), the problem
+  Spread residual;  ///< handle-to-goal distance / c_max
+  Spread click;     ///< ms of click(): vertexRows, importance, S(t), the problem
 };
 
 std::vector<int> pickHandles(const Rig& rig, int count, unsigned seed) {
@@ -207,19 +212,13 @@ Row run(const std::string& rigName, const Rig& rig, const BlendshapeOperator& M,
   row.config = cf.name;
   row.handles = static_cast<int>(handles.size());
   row.events = static_cast<int>(wall.size());
-  row.wallMedian = percentile(wall, 0.5);
-  row.wallP95 = percentile(wall, 0.95);
-  row.wallMax = percentile(wall, 1.0);
-  row.cpuMedian = percentile(cpu, 0.5);
-  row.cpuP95 = percentile(cpu, 0.95);
-  row.cpuMax = percentile(cpu, 1.0);
-  row.evalMedian = percentile(evals, 0.5);
-  row.evalP95 = percentile(evals, 0.95);
-  row.predMedian = percentile(preds, 0.5);
-  row.nMedian = percentile(nvar, 0.5);
-  row.nMax = percentile(nvar, 1.0);
-  row.residualMedian = percentile(resid, 0.5);
-  row.clickMedian = percentile(click, 0.5);
+  row.wall = spread(wall);
+  row.cpu = spread(cpu);
+  row.evals = spread(evals);
+  row.preds = spread(preds);
+  row.n = spread(nvar);
+  row.residual = spread(resid);
+  row.click = spread(click);
   double sf = 0, sp = 0, sg = 0, so = 0, ss = 0;
   for (std::size_t i = 0; i < fx.size(); ++i) sf += fx[i], sp += prod[i], sg += pred[i], so += optm[i], ss += setup[i];
   const double tot = sf + sp + sg + so + ss;
@@ -314,9 +313,9 @@ int main(int argc, char** argv) {
   for (const Row& r : rows)
     std::printf("| %s | %s | %d | %.3f / %.2f / %.1f | %.3f / %.2f / %.1f | %.0f / %.0f | %.0f | %.0f / %.0f | %.0f%% | "
                 "%.0f%% | %.0f%% | %.0f%% | %.0f%% | %.4f | %.2f |\n",
-                r.rig.c_str(), r.config.c_str(), r.events, r.wallMedian, r.wallP95, r.wallMax, r.cpuMedian, r.cpuP95,
-                r.cpuMax, r.evalMedian, r.evalP95, r.predMedian, r.nMedian, r.nMax, 100 * r.fxShare,
+                r.rig.c_str(), r.config.c_str(), r.events, r.wall.median, r.wall.p95, r.wall.max, r.cpu.median,
+                r.cpu.p95, r.cpu.max, r.evals.median, r.evals.p95, r.preds.median, r.n.median, r.n.max, 100 * r.fxShare,
                 100 * r.productShare, 100 * r.predictorShare, 100 * r.optimizerShare, 100 * r.setupShare,
-                r.residualMedian, r.clickMedian);
+                r.residual.median, r.click.median);
   return 0;
 }

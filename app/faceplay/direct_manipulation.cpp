@@ -87,7 +87,28 @@ void DirectManipulation::select(AppContext& c, int vertex) {
   ++version_;
 }
 
+namespace {
+/// Runs an input handler; an exception (a bad option, a failing evaluation) goes to the error popup instead of out of
+/// the window's GLFW callback. Returns false then.
+template <class F>
+bool guarded(AppContext& c, const char* what, F&& f) {
+  try {
+    f();
+    return true;
+  } catch (const std::exception& e) {
+    reportError(c, std::string("direct manipulation (") + what + "): " + e.what());
+    return false;
+  }
+}
+}  // namespace
+
 bool DirectManipulation::press(AppContext& c, double x, double y, bool shift, bool ctrl) {
+  bool started = false;
+  if (!guarded(c, "press", [&] { started = pressUnguarded(c, x, y, shift, ctrl); })) gesture_ = Gesture::None;
+  return started;
+}
+
+bool DirectManipulation::pressUnguarded(AppContext& c, double x, double y, bool shift, bool ctrl) {
   if (gesture_ != Gesture::None || !ensure(c)) return false;
   cursor_ = {x, y};
   const std::optional<core::RayHit> hit = pick(c, x, y);
@@ -142,16 +163,23 @@ void DirectManipulation::postGoal(AppContext& c, const Eigen::Vector3d& m) {
 
 void DirectManipulation::move(AppContext& c, double x, double y) {
   cursor_ = {x, y};
-  if (gesture_ == Gesture::Drag) {
-    postGoal(c, goalAt(c, x, y));
-  } else if (gesture_ == Gesture::Influence) {
-    options.influence = std::clamp(influenceAtPress_ + (x - pressX_) / kInfluencePixels, 0.0, 1.0);
-    man_->setInfluence(options.influence);
-    ++version_;
-  }
+  guarded(c, "drag", [&] {
+    if (gesture_ == Gesture::Drag) {
+      postGoal(c, goalAt(c, x, y));
+    } else if (gesture_ == Gesture::Influence) {
+      options.influence = std::clamp(influenceAtPress_ + (x - pressX_) / kInfluencePixels, 0.0, 1.0);
+      man_->setInfluence(options.influence);
+      ++version_;
+    }
+  });
 }
 
 void DirectManipulation::release(AppContext& c) {
+  guarded(c, "release", [&] { releaseUnguarded(c); });
+  gesture_ = Gesture::None;
+}
+
+void DirectManipulation::releaseUnguarded(AppContext& c) {
   if (gesture_ == Gesture::Drag && man_ && man_->active()) {
     update(c);  // a goal posted since the last frame is solved: the release never loses the last motion
     const Eigen::VectorXf after = c.session.controls();
@@ -191,6 +219,13 @@ void DirectManipulation::deselect() {
 }
 
 void DirectManipulation::update(AppContext& c) {
+  if (!guarded(c, "solve", [&] { updateUnguarded(c); })) {  // reported once: the manipulation ends
+    if (man_ && man_->active()) man_->release();
+    gesture_ = Gesture::None;
+  }
+}
+
+void DirectManipulation::updateUnguarded(AppContext& c) {
   if (man_ && rig_ != c.session.rigPtr()) {  // another rig: drop the old one's manipulator (built at the next press)
     man_.reset();
     rig_.reset();

@@ -84,6 +84,7 @@ class DirectManipulation {
 
   // [SECTION] per frame
   /// Follows rig / representation / pose changes, then solves the latest posted goal (if any) and writes x.
+  /// press / move / release / update never throw: an error goes to the popup (and ends the gesture).
   void update(AppContext& c);
   /// options (+ the session's symmetry lock) to the manipulator; InvalidInput with the field for bad values (the
   /// previous options stay).
@@ -107,6 +108,11 @@ class DirectManipulation {
 
  private:
   enum class Gesture { None, Drag, Influence };
+  // The input handlers and update() report exceptions to the error popup (the window calls them from GLFW
+  // callbacks and its frame loop); these are their bodies.
+  bool pressUnguarded(AppContext& c, double x, double y, bool shift, bool ctrl);
+  void releaseUnguarded(AppContext& c);
+  void updateUnguarded(AppContext& c);
   bool ensure(AppContext& c);  ///< the manipulator for the session's rig and representation; false: no rig
   std::optional<core::RayHit> pick(AppContext& c, double x, double y);
   void select(AppContext& c, int vertex);

@@ -290,3 +290,22 @@ TEST_CASE("direct_manipulation: a representation switch and a new rig reach the 
   REQUIRE(f.c.manipulation.manipulator() == nullptr);  // dropped with the old rig; built again at the next press
   REQUIRE_FALSE(f.c.manipulation.selected());
 }
+
+TEST_CASE("direct_manipulation: an error in a press or a solve goes to the popup, never out of the input handler",
+          "[app]") {
+  Fixture f;
+  const Eigen::Vector2d at = f.project(f.position(f.movableFrontVertex()));
+  f.c.manipulation.options.alpha = -1;  // refused when the manipulator is built at the press
+  const float yaw = f.c.camera.yaw;
+  f.input.press(f.c, app::MouseButton::Left, {}, at.x(), at.y(), false);  // does not throw
+  REQUIRE_FALSE(f.c.manipulation.dragging());
+  REQUIRE(f.c.ui.errors.size() == 1);
+  REQUIRE_THAT(f.c.ui.errors.back(), Catch::Contains("direct manipulation (press)") && Catch::Contains("alpha"));
+  f.input.move(f.c, at.x() + 30, at.y(), 1);  // the press fell through to the camera
+  f.input.release(f.c, app::MouseButton::Left);
+  REQUIRE(f.c.camera.yaw != yaw);
+  f.c.manipulation.options.alpha = 0.3;
+  f.input.press(f.c, app::MouseButton::Left, {}, at.x(), at.y(), false);
+  REQUIRE(f.c.manipulation.dragging());
+  f.input.release(f.c, app::MouseButton::Left);
+}
