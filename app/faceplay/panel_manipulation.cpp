@@ -8,12 +8,11 @@
 namespace fplay::app {
 
 void drawManipulationPanel(AppContext& c) {
+  // Default place: the left edge of the 3D view, below a quantity's window (the face is in the middle of the view).
   const ImGuiViewport* vp = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + vp->Size.x - kRightColumnWidth - 18 - 270, layoutTop()),
-                          ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(270, 0), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowCollapsed(false, ImGuiCond_FirstUseEver);
-  if (!ImGui::Begin("Direct manipulation", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+  ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + kLeftColumnWidth + 12, layoutTop() + 110), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(188, 420), ImGuiCond_FirstUseEver);
+  if (!ImGui::Begin("Direct manipulation")) {
     ImGui::End();
     return;
   }
@@ -21,7 +20,7 @@ void drawManipulationPanel(AppContext& c) {
   ImGui::TextWrapped("Drag a vertex to pose. Ctrl+drag: region t. Shift+click: pin. Alt+drag: camera.");
   core::ManipulationOptions& o = d.options;
   bool changed = false;
-  ImGui::PushItemWidth(110);
+  ImGui::PushItemWidth(90);
   changed |= ImGui::InputDouble("alpha (x0)", &o.alpha, 0.05, 0.1, "%.3f");
   changed |= ImGui::InputDouble("beta (xd)", &o.beta, 0.05, 0.1, "%.3f");
   changed |= ImGui::InputDouble("mu", &o.mu, 0.0005, 0.01, "%.4f");
@@ -52,32 +51,32 @@ void drawManipulationPanel(AppContext& c) {
   }
   if (m && m->active()) {
     ImGui::Separator();
-    ImGui::Text("vertex %d%s%s", m->handleVertex(), m->drivesJaw() ? "  (drives the jaw)" : "",
-                m->mirrorVertex() >= 0 ? "  (+ mirror)" : "");
+    ImGui::TextWrapped("vertex %d%s%s", m->handleVertex(), m->drivesJaw() ? " (drives the jaw)" : "",
+                       m->mirrorVertex() >= 0 ? " (+ mirror)" : "");
     const std::vector<core::ActiveShape> shapes = m->activeShapes();
     if (ImGui::BeginTable("shapes", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY,
                           ImVec2(0, 18.0f * float(std::min<std::size_t>(shapes.size(), 10) + 1)))) {
-      ImGui::TableSetupColumn("shape");
-      ImGui::TableSetupColumn("c_i");
-      ImGui::TableSetupColumn("x_i");
+      ImGui::TableSetupColumn("shape", ImGuiTableColumnFlags_WidthStretch);
+      ImGui::TableSetupColumn("c_i", ImGuiTableColumnFlags_WidthFixed, 46.0f);
+      ImGui::TableSetupColumn("x_i", ImGuiTableColumnFlags_WidthFixed, 30.0f);
       ImGui::TableHeadersRow();
       for (const core::ActiveShape& s : shapes) {
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
         ImGui::TextUnformatted(s.name.c_str());
         ImGui::TableNextColumn();
-        ImGui::Text("%.3g", s.importance);
+        ImGui::Text("%.2g", s.importance);
         ImGui::TableNextColumn();
-        ImGui::Text("%.3f", s.value);
+        ImGui::Text("%.2f", s.value);
       }
       ImGui::EndTable();
     }
   }
   if (const auto& s = d.lastSolve()) {
     ImGui::Separator();
-    ImGui::Text("last solve %.2f ms, n = %d", s->ms, s->variables);
-    ImGui::Text("BOBYQA %d + predictor %d evals", s->evaluations, s->predictorEvaluations);
-    ImGui::Text("residual %.3g;  goals %lld posted, %lld solved", s->residual, d.goalsPosted(), d.goalsSolved());
+    ImGui::TextWrapped("last solve %.2f ms, n = %d", s->ms, s->variables);
+    ImGui::TextWrapped("BOBYQA %d + predictor %d evaluations", s->evaluations, s->predictorEvaluations);
+    ImGui::TextWrapped("residual %.3g; goals %lld posted, %lld solved", s->residual, d.goalsPosted(), d.goalsSolved());
   }
   ImGui::End();
 }
