@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/faceplay/file_browser.h"
+#include "app/faceplay/direct_manipulation.h"
 #include "app/faceplay/frame_evaluator.h"
 #include "app/faceplay/mesh_quantity.h"
 #include "app/faceplay/player_session.h"
@@ -68,6 +69,7 @@ struct AppContext {
   PlayerSession session;
   UiState ui;
   MeshQuantities quantities;  ///< what the mesh shows besides its shading (mesh_quantity.h)
+  DirectManipulation manipulation;  ///< pick and drag a vertex (direct_manipulation.h)
   std::unique_ptr<FrameEvaluator> evaluator;
   std::string device = "auto";  ///< --device (evaluator_device.h); set to "cpu" after a CUDA evaluation failure
   render::OrbitCamera camera;
@@ -143,6 +145,7 @@ void drawSecondariesPanel(AppContext& c);
 void drawPosePanel(AppContext& c);
 void drawStatsPanel(AppContext& c);
 void drawTimelinePanel(AppContext& c);
+void drawManipulationPanel(AppContext& c);  ///< α, β, µ, t, symmetry, pins, the shapes of S(t), the last solve
 void drawPopups(AppContext& c);  ///< error modal, unmapped-channels list, the file browser (path prompt)
 void drawHelpWindows(AppContext& c);  ///< panel_help.cpp: Help > Keyboard shortcuts, How to pose a face
 void drawHelpMenu(AppContext& c);     ///< panel_help.cpp: the Help menu of the main menu bar

@@ -7,6 +7,7 @@
 //   faceplay --script events.json [rig] ...       (windowed, replays timed input events; tests run it under Xvfb)
 //   faceplay --review rig.glb A B [--trials N] [--source S] [--seed S] [--reviewer NAME] [--mode M] [--segment SEC]
 //            (--out results.csv | --resume results.csv);  faceplay --resume results.csv   (docs/review.md)
+//   faceplay [--alpha A] [--beta B] [--mu M] [--influence T]   direct manipulation's weights and t (window)
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -44,6 +45,8 @@ struct AppOptions {
   std::string scriptPath;
   int demoResolution = 1;      ///< --demo-small: 0 (the ~2k-vertex demo rig, for tests)
   std::optional<ReviewArgs> review;  ///< --review / --resume: the review window instead of the player
+  /// Direct manipulation's weights (core/manipulation.h, paper 4.2) and region of influence t (4.3).
+  double alpha = 0.3, beta = 0.6, mu = 0.001, influence = 1.0;
 };
 
 /// Result of parsing: options, or an exit code (0 for --help, 2 for a usage error) with the text to print.

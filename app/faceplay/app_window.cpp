@@ -48,9 +48,9 @@ void onMouseButton(GLFWwindow* w, int button, int action, int mods) {
   if (action == GLFW_PRESS) {
     double x, y;
     glfwGetCursorPos(w, &x, &y);
-    s->input.press(b, modsOf(mods), x, y, ImGui::GetIO().WantCaptureMouse);
+    s->input.press(*s->ctx, b, modsOf(mods), x, y, ImGui::GetIO().WantCaptureMouse);
   } else {
-    s->input.release(b);
+    s->input.release(*s->ctx, b);
   }
 }
 void onCursor(GLFWwindow* w, double x, double y) {
@@ -97,6 +97,7 @@ void drawUi(AppContext& c) {
   drawSecondariesPanel(c);
   drawPosePanel(c);
   drawTimelinePanel(c);
+  drawManipulationPanel(c);
   c.quantities.drawUi(c);
   drawHelpWindows(c);
   drawPopups(c);
@@ -134,6 +135,7 @@ int runFrames(GlfwWindow& window, WindowState& ws, render::Renderer& renderer, S
     t = FrameTimings();
     const FrameSize size = window.size();
     ws.viewHeight = std::max(size.fbHeight, 1);
+    c.manipulation.setView(pickView(size));
     script.runDue(c, ws.input, ws.viewHeight, elapsed);
     while (!c.ui.dropped.empty()) {  // dropped files, in the order they came
       const std::string path = c.ui.dropped.front();
@@ -142,6 +144,7 @@ int runFrames(GlfwWindow& window, WindowState& ws, render::Renderer& renderer, S
     }
     c.session.tick(dt);
     pollBackgroundBuild(c);
+    c.manipulation.update(c);  // the latest drag goal, solved within the frame (direct_manipulation.h)
     t.events = events.ms();
 
     view.update(c, renderer, t);
@@ -193,6 +196,10 @@ int runWindow(const AppOptions& o, std::ostream& err) {
   c.journal = RecoveryJournal(journal);
   offerRecovery(c);
   if (o.scriptPath.empty()) c.ui.recent = RecentFiles(RecentFiles::defaultPath());
+  c.manipulation.options.alpha = o.alpha;
+  c.manipulation.options.beta = o.beta;
+  c.manipulation.options.mu = o.mu;
+  c.manipulation.options.influence = o.influence;
   ScriptPlayer script(std::move(events));
 
   WindowState ws;

@@ -18,6 +18,11 @@
 //   open_menu (name: "File", "Edit", "View", "Representation", "Help")    show_help (page: "shortcuts" | "howto")
 //   next_frame (the events due after it wait for the next frame, so they see this one drawn: a slow frame may
 //   otherwise run several events before drawing)
+// Direct manipulation (direct_manipulation.h; a drag's goals are solved on the following frames, latest first):
+//   pick (at: [x,y] window pixels, through the ray cast | vertex: index)   starts dragging that vertex
+//   drag (to: [x,y] pixels on the drag plane | goal: [x,y,z] mesh units | by: [dx,dy,dz] from the click position;
+//         steps: int, motion events from the last one, for "to")
+//   release    pin (at: [x,y] | vertex: index; toggles)    set_manipulation (alpha, beta, mu, influence: numbers)
 // In the review window (faceplay --review; review_script.h): review_answer (answer, confidence[, comment])
 //   review_comment (text), and press_key / mouse_drag / scroll / frame / screenshot / dump_state / quit.
 // The app quits one frame after the last event (or at "quit").
