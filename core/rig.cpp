@@ -152,6 +152,24 @@ void Rig::validate(const std::string& where) const {
         throw InvalidInput(cw + ": channel " + std::to_string(c) + ": expected the name of a rig control, got '" +
                            clip.channels[c] + "'");
   }
+
+  // Rest pose, skin and its clips.
+  if (restPose.size() != 0) {
+    if (restPose.size() != nControls())
+      throw InvalidInput(where + ": rest pose: expected 0 or " + std::to_string(nControls()) +
+                         " values (one per control), got " + std::to_string(restPose.size()));
+    for (Eigen::Index c = 0; c < restPose.size(); ++c)
+      if (!std::isfinite(restPose[c]))
+        throw InvalidInput(where + ": rest pose: control " + std::to_string(c) + ": expected a finite value, got " +
+                           describe(restPose[c]));
+  }
+  if (!allFinite(meshTransform)) throw InvalidInput(where + ": mesh transform: expected finite values");
+  skin.validate(V, where);
+  for (const SkeletalClip& sc : skeletalClips) {
+    if (!skin.present())
+      throw InvalidInput(where + ": skeletal clip " + quoted(sc.name) + ": the rig has no skin to animate");
+    sc.validate(skin, where);
+  }
 }
 
 double blockDensity(const Eigen::MatrixXf& B, float eps) {

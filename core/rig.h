@@ -21,6 +21,8 @@
 #include "core/jaw.h"
 #include "core/mesh_arrays.h"
 #include "core/rig_rules.h"
+#include "core/skeletal_clip.h"
+#include "core/skin.h"
 
 namespace fplay::core {
 
@@ -29,6 +31,13 @@ struct IdentityBasis {
   std::vector<std::string> names;  ///< K mode names
   Eigen::MatrixXf I;               ///< 3V x K, same row layout as B
   int nModes() const { return static_cast<int>(names.size()); }
+};
+
+/// The surface colour of the rig (glTF pbrMetallicRoughness.baseColorFactor of the rig mesh's first material).
+struct Material {
+  bool present = false;
+  std::string name;
+  Eigen::Vector4f baseColor = Eigen::Vector4f::Ones();  ///< linear RGBA in [0, 1]
 };
 
 struct Rig {
@@ -43,6 +52,19 @@ struct Rig {
   IdentityBasis identity;
   std::vector<Clip> clips;
   bool synthetic = false;      ///< generated content (demo rig, facepack synth): reports must say so
+  /// The rest pose x0 (nControls values; empty = all 0): a glTF file's default mesh weights. The player and the
+  /// headless render start on it when no clip or pose is given; the writer stores f(x0) as the mesh weights.
+  Eigen::VectorXf restPose;
+  /// The file's world transform of the rig's mesh node. n and B are already in world space (gltf_read applies node
+  /// transforms); the writer stores n and B in the node's space and this matrix on the node, so a re-export sits
+  /// where the file had it. Identity for rigs not read from glTF. Affine, decomposable into TRS.
+  Eigen::Matrix4f meshTransform = Eigen::Matrix4f::Identity();
+  Skin skin;                                ///< a skeleton other than the jaw (skin.h): o = LBS_skin(LBS_jaw(...))
+  std::vector<SkeletalClip> skeletalClips;  ///< its animations (skeletal_clip.h), named like their glTF animation
+  Material material;
+  /// What the file held that FacePlay does not use, one line each ("mesh 2 primitive 0: mode LINES (only TRIANGLES
+  /// is read)", "extension \"KHR_materials_sheen\" (not read; ignored)"): facepack info and the player list it.
+  std::vector<std::string> unused;
 
   int nVertices() const { return static_cast<int>(n.rows()); }
   int nTriangles() const { return static_cast<int>(triangles.rows()); }
