@@ -17,6 +17,7 @@
 #include "core/clip_binding.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/gltf_decode.h"
 #include "core/gltf_extras.h"
 #include "core/gltf_io.h"
 #include "core/text.h"
@@ -72,23 +73,19 @@ Interpolation parseInterpolation(const std::string& s, const std::string& ctx) {
   return parseEnum(kInterpolationNames, s, ctx + ": interpolation");
 }
 
-Eigen::Matrix4f nodeLocalMatrix(const tinygltf::Node& n) {
-  Eigen::Matrix4f M = Eigen::Matrix4f::Identity();
+/// The node's local matrix: `matrix` (column-major), else T · R · S (glTF 2.0 §3.5.3), in double precision.
+Eigen::Matrix4d nodeLocalMatrix(const tinygltf::Node& n) {
+  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
   if (n.matrix.size() == 16) {
     for (int c = 0; c < 4; ++c)
-      for (int r = 0; r < 4; ++r) M(r, c) = static_cast<float>(n.matrix[static_cast<size_t>(c * 4 + r)]);
+      for (int r = 0; r < 4; ++r) M(r, c) = n.matrix[static_cast<size_t>(c * 4 + r)];
     return M;
   }
-  Eigen::Affine3f A = Eigen::Affine3f::Identity();
-  if (n.translation.size() == 3)
-    A.translate(Eigen::Vector3f(static_cast<float>(n.translation[0]), static_cast<float>(n.translation[1]),
-                                static_cast<float>(n.translation[2])));
+  Eigen::Affine3d A = Eigen::Affine3d::Identity();
+  if (n.translation.size() == 3) A.translate(Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]));
   if (n.rotation.size() == 4)
-    A.rotate(Eigen::Quaternionf(static_cast<float>(n.rotation[3]), static_cast<float>(n.rotation[0]),
-                                static_cast<float>(n.rotation[1]), static_cast<float>(n.rotation[2])));
-  if (n.scale.size() == 3)
-    A.scale(Eigen::Vector3f(static_cast<float>(n.scale[0]), static_cast<float>(n.scale[1]),
-                            static_cast<float>(n.scale[2])));
+    A.rotate(Eigen::Quaterniond(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]).normalized());
+  if (n.scale.size() == 3) A.scale(Eigen::Vector3d(n.scale[0], n.scale[1], n.scale[2]));
   return A.matrix();
 }
 
@@ -315,65 +312,187 @@ json readExtras(const tinygltf::Model& m, const std::string& where) {
   return fx;
 }
 
+/// Parent and world matrix G = G_parent · L of every node (double precision: a quantized file's dequantization
+/// scale is applied to integers of up to 16 bits).
+struct NodeGraph {
+  std::vector<int> parent;
+  std::vector<Eigen::Matrix4d> world;
+};
+
+/// Phase 2a: the node hierarchy; a child out of range, a node with two parents or a cycle is an InvalidInput.
+NodeGraph nodeGraph(const tinygltf::Model& m, const std::string& where) {
+  const size_t N = m.nodes.size();
+  NodeGraph g;
+  g.parent.assign(N, -1);
+  for (size_t i = 0; i < N; ++i)
+    for (const int c : m.nodes[i].children) {
+      if (c < 0 || c >= static_cast<int>(N))
+        throw InvalidInput(where + ": node " + std::to_string(i) + ": child " + std::to_string(c) +
+                           " out of range [0, " + std::to_string(N) + ")");
+      if (g.parent[static_cast<size_t>(c)] >= 0)
+        throw InvalidInput(where + ": node " + std::to_string(c) + " is a child of both node " +
+                           std::to_string(g.parent[static_cast<size_t>(c)]) + " and node " + std::to_string(i));
+      g.parent[static_cast<size_t>(c)] = static_cast<int>(i);
+    }
+  g.world.assign(N, Eigen::Matrix4d::Identity());
+  std::vector<char> done(N, 0);
+  for (size_t i = 0; i < N; ++i) {
+    std::vector<size_t> chain;
+    for (size_t n = i; !done[n]; n = static_cast<size_t>(g.parent[n])) {
+      chain.push_back(n);
+      if (chain.size() > N)
+        throw InvalidInput(where + ": node " + std::to_string(i) + ": the node hierarchy has a cycle");
+      if (g.parent[n] < 0) break;
+    }
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      const int p = g.parent[*it];
+      const Eigen::Matrix4d L = nodeLocalMatrix(m.nodes[*it]);
+      g.world[*it] = p >= 0 ? Eigen::Matrix4d(g.world[static_cast<size_t>(p)] * L) : L;
+      done[*it] = 1;
+    }
+  }
+  return g;
+}
+
+/// One placement of a mesh: the node that instances it (or -1 for a mesh no node instances, taken as is).
+struct MeshInstance {
+  int mesh = -1, node = -1;
+  Eigen::Matrix4d world = Eigen::Matrix4d::Identity();
+  int skin = -1;  ///< the node's skin: a skinned mesh ignores the node's transform (glTF 2.0 §3.7.3.3)
+  /// The transform applied to the instance's positions (identity for skinned meshes).
+  Eigen::Matrix4d placement() const { return skin >= 0 ? Eigen::Matrix4d::Identity() : world; }
+};
+
 struct PrimRef {
   int mesh = -1, prim = -1;
+  size_t instance = 0;  ///< into PrimitiveSet::instances
 };
 
-/// The primitives merged into the rig: the morph-target signature of the primitive with the most targets.
+/// The primitives merged into the rig and the rig's targets: every TRIANGLES primitive of every mesh instance;
+/// morph targets matched by name across meshes.
 struct PrimitiveSet {
-  int bestMesh = -1;                     ///< the mesh holding that primitive
-  int T = 0;                             ///< its number of morph targets
-  std::vector<std::string> targetNames;  ///< T names (mesh.extras.targetNames, else "target<j>")
-  std::vector<PrimRef> prims;            ///< every TRIANGLES primitive with that signature or no targets
-  std::vector<bool> meshIncluded;        ///< per mesh: holds one of prims
+  int bestMesh = -1;                       ///< the mesh with the most morph targets
+  int T = 0;                               ///< the rig's targets: bestMesh's, then new names of the other meshes
+  std::vector<std::string> targetNames;    ///< T names (mesh.extras.targetNames, else "target<j>")
+  std::vector<MeshInstance> instances;
+  std::vector<PrimRef> prims;
+  std::vector<std::vector<int>> columns;   ///< per mesh: the rig target (column of B) of each of its morph targets
+  std::vector<bool> meshIncluded;          ///< per mesh: holds one of prims
+  std::vector<std::string> unused;         ///< primitives that are not read
 };
 
-/// Phase 2: choose the primitives (gltf_io.h, "Import").
-PrimitiveSet choosePrimitives(const tinygltf::Model& m, const std::string& where) {
+const char* modeName(int mode) {
+  switch (mode) {
+    case TINYGLTF_MODE_POINTS:
+      return "POINTS";
+    case TINYGLTF_MODE_LINE:
+      return "LINES";
+    case TINYGLTF_MODE_LINE_LOOP:
+      return "LINE_LOOP";
+    case TINYGLTF_MODE_LINE_STRIP:
+      return "LINE_STRIP";
+    case TINYGLTF_MODE_TRIANGLE_STRIP:
+      return "TRIANGLE_STRIP";
+    case TINYGLTF_MODE_TRIANGLE_FAN:
+      return "TRIANGLE_FAN";
+    default:
+      return "unknown";
+  }
+}
+
+bool isTriangles(const tinygltf::Primitive& p) { return p.mode == TINYGLTF_MODE_TRIANGLES || p.mode == -1; }
+
+/// Phase 2b: choose the primitives and the rig's targets (gltf_io.h, "Import"). A mesh whose primitives have
+/// different morph-target counts is refused (glTF requires one count per mesh).
+PrimitiveSet choosePrimitives(const tinygltf::Model& m, const std::string& where, const NodeGraph& graph) {
   PrimitiveSet s;
   std::vector<std::vector<std::string>> namesOfMesh(m.meshes.size());
+  std::vector<int> countOfMesh(m.meshes.size(), 0);
+  std::vector<bool> hasTriangles(m.meshes.size(), false);
   int bestCount = -1;
   for (size_t mi = 0; mi < m.meshes.size(); ++mi) {
     const auto& mesh = m.meshes[mi];
-    const std::string ctx = where + ": mesh " + std::to_string(mi) + " (" + quoted(mesh.name) + ")";
+    const std::string ctx = where + ": mesh " + std::to_string(mi) + " (" + core::quoted(mesh.name) + ")";
     namesOfMesh[mi] = meshTargetNames(mesh, ctx);
+    std::string counts;
+    bool differ = false;
+    int firstWithTargets = -1;
     for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
-      const auto& prim = mesh.primitives[pi];
-      const int nt = static_cast<int>(prim.targets.size());
-      if (!namesOfMesh[mi].empty() && nt > 0 && static_cast<int>(namesOfMesh[mi].size()) != nt)
-        throw InvalidInput(ctx + ": extras.targetNames: expected " + std::to_string(nt) +
-                           " names (one per morph target of primitive " + std::to_string(pi) + "), got " +
-                           std::to_string(namesOfMesh[mi].size()));
-      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;
-      if (nt > bestCount) {
-        bestCount = nt;
-        s.bestMesh = static_cast<int>(mi);
-      }
+      const int nt = static_cast<int>(mesh.primitives[pi].targets.size());
+      if (pi > 0 && nt != countOfMesh[mi]) differ = true;
+      if (pi == 0) countOfMesh[mi] = nt;
+      if (nt > 0 && firstWithTargets < 0) firstWithTargets = static_cast<int>(pi);
+      counts += (pi ? ", primitive " : "primitive ") + std::to_string(pi) + ": " + std::to_string(nt);
+      if (isTriangles(mesh.primitives[pi])) hasTriangles[mi] = true;
+    }
+    if (differ)
+      throw InvalidInput(ctx + ": primitives have different morph target counts (" + counts +
+                         "); glTF requires the same count in every primitive of a mesh");
+    const int nt = countOfMesh[mi];
+    if (!namesOfMesh[mi].empty() && nt > 0 && static_cast<int>(namesOfMesh[mi].size()) != nt)
+      throw InvalidInput(ctx + ": extras.targetNames: expected " + std::to_string(nt) +
+                         " names (one per morph target of primitive " + std::to_string(firstWithTargets) + "), got " +
+                         std::to_string(namesOfMesh[mi].size()));
+    if (namesOfMesh[mi].empty())
+      for (int j = 0; j < nt; ++j) namesOfMesh[mi].push_back("target" + std::to_string(j));
+    if (hasTriangles[mi] && nt > bestCount) {
+      bestCount = nt;
+      s.bestMesh = static_cast<int>(mi);
     }
   }
   if (s.bestMesh < 0) throw InvalidInput(where + ": expected at least one TRIANGLES mesh primitive, found none");
-  s.T = bestCount;
+  // The rig's targets: the best mesh's in its order, then the names the other meshes add.
   s.targetNames = namesOfMesh[static_cast<size_t>(s.bestMesh)];
-  if (s.targetNames.empty())
-    for (int j = 0; j < s.T; ++j) s.targetNames.push_back("target" + std::to_string(j));
-  s.meshIncluded.assign(m.meshes.size(), false);
+  std::map<std::string, int> column;
+  for (size_t j = 0; j < s.targetNames.size(); ++j) column.emplace(s.targetNames[j], static_cast<int>(j));
+  s.columns.resize(m.meshes.size());
   for (size_t mi = 0; mi < m.meshes.size(); ++mi) {
-    const auto& mesh = m.meshes[mi];
-    std::vector<std::string> names = namesOfMesh[mi];
-    for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
-      const auto& prim = mesh.primitives[pi];
-      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;
-      const int nt = static_cast<int>(prim.targets.size());
-      bool same = nt == 0;
-      if (nt == s.T) {
-        if (names.empty())
-          for (int j = 0; j < s.T; ++j) names.push_back("target" + std::to_string(j));
-        same = names == s.targetNames;
+    if (!hasTriangles[mi]) continue;
+    for (size_t j = 0; j < namesOfMesh[mi].size(); ++j) {
+      const std::string& name = namesOfMesh[mi][j];
+      if (static_cast<int>(mi) == s.bestMesh) {
+        s.columns[mi].push_back(static_cast<int>(j));
+        continue;
       }
-      if (!same) continue;
-      s.prims.push_back({static_cast<int>(mi), static_cast<int>(pi)});
-      s.meshIncluded[mi] = true;
+      auto it = column.find(name);
+      if (it == column.end()) {
+        it = column.emplace(name, static_cast<int>(s.targetNames.size())).first;
+        s.targetNames.push_back(name);
+      }
+      s.columns[mi].push_back(it->second);
     }
+  }
+  s.T = static_cast<int>(s.targetNames.size());
+  // Instances: each node with a mesh, then each mesh no node instances (in mesh space).
+  std::vector<bool> instanced(m.meshes.size(), false);
+  for (size_t ni = 0; ni < m.nodes.size(); ++ni) {
+    const int mi = m.nodes[ni].mesh;
+    if (mi < 0) continue;
+    if (mi >= static_cast<int>(m.meshes.size()))
+      throw InvalidInput(where + ": node " + std::to_string(ni) + ": mesh " + std::to_string(mi) +
+                         " out of range [0, " + std::to_string(m.meshes.size()) + ")");
+    instanced[static_cast<size_t>(mi)] = true;
+    s.instances.push_back({mi, static_cast<int>(ni), graph.world[ni], m.nodes[ni].skin});
+  }
+  for (size_t mi = 0; mi < m.meshes.size(); ++mi)
+    if (!instanced[mi]) s.instances.push_back({static_cast<int>(mi), -1, Eigen::Matrix4d::Identity(), -1});
+  s.meshIncluded.assign(m.meshes.size(), false);
+  std::vector<bool> reported(m.meshes.size(), false);
+  for (size_t k = 0; k < s.instances.size(); ++k) {
+    const int mi = s.instances[k].mesh;
+    const auto& mesh = m.meshes[static_cast<size_t>(mi)];
+    for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+      if (!isTriangles(mesh.primitives[pi])) {
+        if (!reported[static_cast<size_t>(mi)])
+          s.unused.push_back("mesh " + std::to_string(mi) + " (" + core::quoted(mesh.name) + ") primitive " +
+                             std::to_string(pi) + ": mode " + modeName(mesh.primitives[pi].mode) +
+                             " (only TRIANGLES is read)");
+        continue;
+      }
+      s.prims.push_back({mi, static_cast<int>(pi), k});
+      s.meshIncluded[static_cast<size_t>(mi)] = true;
+    }
+    reported[static_cast<size_t>(mi)] = true;
   }
   return s;
 }
@@ -403,6 +522,7 @@ MeshNodes findMeshNodes(const tinygltf::Model& m, const PrimitiveSet& ps) {
 /// The jaw joint of the mesh node's skin.
 struct JawJoint {
   const tinygltf::Skin* skin = nullptr;
+  int skinIndex = -1;
   int slot = -1;  ///< index into skin->joints, -1 when no joint is the jaw
   int node = -1;  ///< its node, or extras.fplay.jaw.joint when that names no joint (then an error)
 };
@@ -416,7 +536,10 @@ JawJoint findJawJoint(const tinygltf::Model& m, const MeshNodes& mn, const json&
     if (si >= static_cast<int>(m.skins.size()))
       throw InvalidInput(where + ": node " + std::to_string(mn.meshNode) + ": skin " + std::to_string(si) +
                          " out of range [0, " + std::to_string(m.skins.size()) + ")");
-    if (si >= 0) jj.skin = &m.skins[static_cast<size_t>(si)];
+    if (si >= 0) {
+      jj.skin = &m.skins[static_cast<size_t>(si)];
+      jj.skinIndex = si;
+    }
   }
   if (!jj.skin) return jj;
   if (fxJaw.is_object() && fxJaw.contains("joint")) jj.node = jsonGet<int>(fxJaw, "joint", fxw + ".jaw", -1);
@@ -439,15 +562,19 @@ JawJoint findJawJoint(const tinygltf::Model& m, const MeshNodes& mn, const json&
   return jj;
 }
 
-/// Positions and triangle indices of each chosen primitive, read and checked before anything is allocated.
+bool isIdentity(const Eigen::Matrix4d& M) { return M == Eigen::Matrix4d::Identity(); }
+
+/// Positions and triangle indices of each chosen primitive, read, placed and checked before anything is allocated.
 struct PrimitiveGeometry {
-  std::vector<std::vector<float>> P;          ///< per primitive: nv x 3
+  std::vector<std::vector<float>> P;          ///< per primitive: nv x 3, placed (MeshInstance::placement)
   std::vector<std::vector<std::uint32_t>> I;  ///< per primitive: 3 F_k local vertex indices
   size_t V = 0, F = 0;                        ///< totals
   bool allUv = true;                          ///< every primitive has TEXCOORD_0
 };
 
-/// Phase 4a: POSITION and indices of every chosen primitive (non-indexed primitives get 0..nv-1).
+/// Phase 4a: POSITION and indices of every chosen primitive (non-indexed primitives get 0..nv-1); positions go
+/// through the instance's placement p' = G p; a mirroring placement (det < 0) reverses the triangles' winding, as
+/// glTF requires, so that normals keep pointing out.
 PrimitiveGeometry readPrimitiveGeometry(const Reader& rd, const PrimitiveSet& ps) {
   const tinygltf::Model& m = rd.m;
   PrimitiveGeometry g;
@@ -461,6 +588,13 @@ PrimitiveGeometry readPrimitiveGeometry(const Reader& rd, const PrimitiveSet& ps
     if (it == prim.attributes.end()) throw InvalidInput(rd.where + ": " + pctx + ": expected a POSITION attribute");
     g.P[k] = rd.floats(it->second, "POSITION", TINYGLTF_TYPE_VEC3);
     const size_t nv = g.P[k].size() / 3;
+    const Eigen::Matrix4d G = ps.instances[pr.instance].placement();
+    if (!isIdentity(G))
+      for (size_t i = 0; i < nv; ++i) {
+        const Eigen::Vector4d p(g.P[k][3 * i], g.P[k][3 * i + 1], g.P[k][3 * i + 2], 1.0);
+        const Eigen::Vector4d q = G * p;
+        for (int c = 0; c < 3; ++c) g.P[k][3 * i + static_cast<size_t>(c)] = static_cast<float>(q(c));
+      }
     if (prim.indices >= 0) {
       g.I[k] = rd.indices(prim.indices, "indices", nv);
     } else {
@@ -470,6 +604,8 @@ PrimitiveGeometry readPrimitiveGeometry(const Reader& rd, const PrimitiveSet& ps
     if (g.I[k].size() % 3 != 0)
       throw InvalidInput(rd.where + ": " + pctx + ": expected a multiple of 3 indices for TRIANGLES, got " +
                          std::to_string(g.I[k].size()));
+    if (G.topLeftCorner<3, 3>().determinant() < 0)
+      for (size_t t = 0; t + 2 < g.I[k].size(); t += 3) std::swap(g.I[k][t + 1], g.I[k][t + 2]);
     if (prim.attributes.find("TEXCOORD_0") == prim.attributes.end()) g.allUv = false;
     g.V += nv;
     g.F += g.I[k].size() / 3;
@@ -477,15 +613,37 @@ PrimitiveGeometry readPrimitiveGeometry(const Reader& rd, const PrimitiveSet& ps
   return g;
 }
 
-/// The jaw skin weights s_v gathered with the geometry.
+/// The skin weights gathered with the geometry: the jaw's s_v and the 4 strongest influences of every vertex.
 struct SkinWeights {
   Eigen::VectorXf s;  ///< V values (0 on primitives without JOINTS_0/WEIGHTS_0)
   bool any = false;   ///< some primitive had them
+  JointIndices joints;   ///< V x 4 glTF joint slots of the mesh node's skin (0 where unweighted)
+  JointWeights weights;  ///< V x 4, renormalized to sum 1 (all 0 on primitives of no skin)
 };
 
-/// Phase 4b: concatenate the primitives into rig.n, rig.triangles, rig.uv and B; gather the jaw's skin weights.
-SkinWeights fillGeometry(const Reader& rd, const PrimitiveSet& ps, const PrimitiveGeometry& g, int jawSlot, Rig& rig,
-                         const Progress& progress) {
+/// The 4 strongest (joint slot, weight) pairs of vertex i over every JOINTS_n / WEIGHTS_n set, renormalized.
+void strongestInfluences(const std::vector<std::vector<float>>& J, const std::vector<std::vector<float>>& W, size_t i,
+                         int* joints, float* weights) {
+  std::vector<std::pair<float, int>> inf;
+  for (size_t set = 0; set < J.size(); ++set)
+    for (size_t c = 0; c < 4; ++c) {
+      const float w = W[set][4 * i + c];
+      if (w > 0.0f) inf.emplace_back(w, static_cast<int>(J[set][4 * i + c]));
+    }
+  std::stable_sort(inf.begin(), inf.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  float sum = 0.0f;
+  for (size_t c = 0; c < 4 && c < inf.size(); ++c) sum += inf[c].first;
+  for (size_t c = 0; c < 4; ++c) {
+    joints[c] = c < inf.size() ? inf[c].second : 0;
+    weights[c] = c < inf.size() && sum > 0.0f ? inf[c].first / sum : 0.0f;
+  }
+}
+
+/// Phase 4b: concatenate the primitives into rig.n, rig.triangles, rig.uv and B (morph deltas by the rig column
+/// of their name, through the linear part of the placement: d' = L d, no translation); gather the skin weights of
+/// the instances skinned by the mesh node's skin.
+SkinWeights fillGeometry(const Reader& rd, const PrimitiveSet& ps, const PrimitiveGeometry& g, const JawJoint& jj,
+                         Rig& rig, const Progress& progress) {
   const tinygltf::Model& m = rd.m;
   rig.n.resize(static_cast<Eigen::Index>(g.V), 3);
   rig.triangles.resize(static_cast<Eigen::Index>(g.F), 3);
@@ -493,10 +651,13 @@ SkinWeights fillGeometry(const Reader& rd, const PrimitiveSet& ps, const Primiti
   if (g.allUv) rig.uv.resize(static_cast<Eigen::Index>(g.V), 2);
   SkinWeights sw;
   sw.s = Eigen::VectorXf::Zero(static_cast<Eigen::Index>(g.V));
+  sw.joints = JointIndices::Zero(static_cast<Eigen::Index>(g.V), 4);
+  sw.weights = JointWeights::Zero(static_cast<Eigen::Index>(g.V), 4);
   size_t v0 = 0, f0 = 0;
   for (size_t k = 0; k < ps.prims.size(); ++k) {
-    const auto& prim =
-        m.meshes[static_cast<size_t>(ps.prims[k].mesh)].primitives[static_cast<size_t>(ps.prims[k].prim)];
+    const PrimRef& pr = ps.prims[k];
+    const auto& prim = m.meshes[static_cast<size_t>(pr.mesh)].primitives[static_cast<size_t>(pr.prim)];
+    const MeshInstance& inst = ps.instances[pr.instance];
     const size_t nv = g.P[k].size() / 3;
     for (size_t i = 0; i < nv; ++i)
       for (int c = 0; c < 3; ++c) rig.n(static_cast<Eigen::Index>(v0 + i), c) = g.P[k][3 * i + static_cast<size_t>(c)];
@@ -509,20 +670,37 @@ SkinWeights fillGeometry(const Reader& rd, const PrimitiveSet& ps, const Primiti
       for (size_t i = 0; i < nv; ++i)
         for (int c = 0; c < 2; ++c) rig.uv(static_cast<Eigen::Index>(v0 + i), c) = uv[2 * i + static_cast<size_t>(c)];
     }
+    const Eigen::Matrix3d L = inst.placement().topLeftCorner<3, 3>();
+    const bool linear = !L.isIdentity(0.0);
+    const std::vector<int>& column = ps.columns[static_cast<size_t>(pr.mesh)];
     for (size_t j = 0; j < prim.targets.size(); ++j) {
       auto it = prim.targets[j].find("POSITION");
       if (it == prim.targets[j].end()) continue;
-      const auto d = rd.floats(it->second, "target " + std::to_string(j) + " POSITION", TINYGLTF_TYPE_VEC3, nv);
-      std::memcpy(rig.B.col(static_cast<Eigen::Index>(j)).data() + 3 * v0, d.data(), d.size() * sizeof(float));
+      auto d = rd.floats(it->second, "target " + std::to_string(j) + " POSITION", TINYGLTF_TYPE_VEC3, nv);
+      if (linear)
+        for (size_t i = 0; i < nv; ++i) {
+          const Eigen::Vector3d q = L * Eigen::Vector3d(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
+          for (int c = 0; c < 3; ++c) d[3 * i + static_cast<size_t>(c)] = static_cast<float>(q(c));
+        }
+      std::memcpy(rig.B.col(column[j]).data() + 3 * v0, d.data(), d.size() * sizeof(float));
     }
-    if (jawSlot >= 0 && prim.attributes.count("JOINTS_0") && prim.attributes.count("WEIGHTS_0")) {
-      const auto J = rd.floats(prim.attributes.at("JOINTS_0"), "JOINTS_0", TINYGLTF_TYPE_VEC4, nv);
-      const auto W = rd.floats(prim.attributes.at("WEIGHTS_0"), "WEIGHTS_0", TINYGLTF_TYPE_VEC4, nv);
+    if (jj.skinIndex >= 0 && inst.skin == jj.skinIndex && prim.attributes.count("JOINTS_0") &&
+        prim.attributes.count("WEIGHTS_0")) {
+      std::vector<std::vector<float>> J, W;
+      for (int set = 0;; ++set) {
+        const std::string js = "JOINTS_" + std::to_string(set), ws = "WEIGHTS_" + std::to_string(set);
+        if (!prim.attributes.count(js) || !prim.attributes.count(ws)) break;
+        J.push_back(rd.floats(prim.attributes.at(js), js, TINYGLTF_TYPE_VEC4, nv));
+        W.push_back(rd.floats(prim.attributes.at(ws), ws, TINYGLTF_TYPE_VEC4, nv));
+      }
       for (size_t i = 0; i < nv; ++i) {
+        const auto row = static_cast<Eigen::Index>(v0 + i);
         float s = 0.0f;
-        for (int c = 0; c < 4; ++c)
-          if (static_cast<int>(J[4 * i + static_cast<size_t>(c)]) == jawSlot) s += W[4 * i + static_cast<size_t>(c)];
-        sw.s(static_cast<Eigen::Index>(v0 + i)) = s;
+        for (size_t set = 0; set < J.size(); ++set)
+          for (size_t c = 0; c < 4; ++c)
+            if (static_cast<int>(J[set][4 * i + c]) == jj.slot) s += W[set][4 * i + c];
+        sw.s(row) = s;
+        strongestInfluences(J, W, i, sw.joints.row(row).data(), sw.weights.row(row).data());
       }
       sw.any = true;
     }
@@ -579,7 +757,7 @@ JawRig readJaw(const Reader& rd, const JawJoint& jj, const SkinWeights& sw, cons
       for (int r = 0; r < 4; ++r) M(r, c) = ibm[static_cast<size_t>(jj.slot) * 16 + static_cast<size_t>(c * 4 + r)];
     jaw.pivot = M.inverse().block<3, 1>(0, 3);
   } else if (jj.node >= 0) {
-    jaw.pivot = nodeLocalMatrix(rd.m.nodes[static_cast<size_t>(jj.node)]).block<3, 1>(0, 3);
+    jaw.pivot = nodeLocalMatrix(rd.m.nodes[static_cast<size_t>(jj.node)]).block<3, 1>(0, 3).cast<float>();
   }
   if (!fxJaw.is_object()) {
     jaw.openControl = rules.controlIndex("jawOpen");
@@ -603,7 +781,7 @@ JawRig readJaw(const Reader& rd, const JawJoint& jj, const SkinWeights& sw, cons
     if (name.empty()) return -1;
     const int c = rules.controlIndex(name);
     if (c < 0)
-      throw InvalidInput(jw + "." + key + ": " + quoted(name) +
+      throw InvalidInput(jw + "." + key + ": " + core::quoted(name) +
                          " names no rig control (controls: " + listNames(rules.controls) + ")");
     return c;
   };
@@ -626,7 +804,7 @@ IdentityBasis readIdentity(const Reader& rd, const json& id, const std::string& 
   basis.names = names;
   basis.I.resize(static_cast<Eigen::Index>(3 * V), static_cast<Eigen::Index>(names.size()));
   for (size_t k = 0; k < accs.size(); ++k) {
-    const auto d = rd.floats(accs[k], "identity " + quoted(names[k]), TINYGLTF_TYPE_VEC3, V);
+    const auto d = rd.floats(accs[k], "identity " + core::quoted(names[k]), TINYGLTF_TYPE_VEC3, V);
     std::memcpy(basis.I.col(static_cast<Eigen::Index>(k)).data(), d.data(), d.size() * sizeof(float));
   }
   return basis;
@@ -661,21 +839,250 @@ std::vector<int> primaryTargets(const RigRules& rules) {
   return primaryOf;
 }
 
-/// One animation's `weights` channel as a control clip: x_c at key k = the output weight of c's primary target.
-Clip readClip(const Reader& rd, const tinygltf::Animation& anim, const tinygltf::AnimationChannel& ch,
-              const std::string& aw, const std::string& defaultName, const json& decl, const RigRules& rules,
-              const std::vector<int>& primaryOf, int T) {
-  if (ch.sampler < 0 || ch.sampler >= static_cast<int>(anim.samplers.size()))
-    throw InvalidInput(aw + ": channel sampler " + std::to_string(ch.sampler) + " out of range [0, " +
-                       std::to_string(anim.samplers.size()) + ")");
-  const auto& smp = anim.samplers[static_cast<size_t>(ch.sampler)];
+/// A node's TRS; a matrix node is decomposed (T · R · S, exact for the TRS-decomposable matrices glTF allows).
+NodePose nodePose(const tinygltf::Node& n) {
+  NodePose p;
+  if (n.matrix.size() == 16) {
+    const Eigen::Matrix4d M = nodeLocalMatrix(n);
+    p.t = M.block<3, 1>(0, 3).cast<float>();
+    Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
+    Eigen::Vector3d s(R.col(0).norm(), R.col(1).norm(), R.col(2).norm());
+    if (R.determinant() < 0) s.x() = -s.x();
+    for (int c = 0; c < 3; ++c)
+      if (s(c) != 0.0) R.col(c) /= s(c);
+    p.s = s.cast<float>();
+    p.r = Eigen::Quaternionf(Eigen::Quaterniond(R).normalized().cast<float>());
+    return p;
+  }
+  if (n.translation.size() == 3) p.t = Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]).cast<float>();
+  if (n.rotation.size() == 4)
+    p.r = Eigen::Quaternionf(static_cast<float>(n.rotation[3]), static_cast<float>(n.rotation[0]),
+                             static_cast<float>(n.rotation[1]), static_cast<float>(n.rotation[2]));
+  if (n.scale.size() == 3) p.s = Eigen::Vector3d(n.scale[0], n.scale[1], n.scale[2]).cast<float>();
+  return p;
+}
+
+/// The glTF node → Skin::nodes index of a kept skin (-1: not a skeleton node).
+struct SkinNodes {
+  std::vector<int> skinNodeOf;  ///< per glTF node
+};
+
+/// Animation channels on a TRS path of a skeleton node of skin `skinIndex` (which nodes they move).
+bool animatesSkeleton(const tinygltf::Model& m, const std::vector<bool>& inSkeleton) {
+  for (const auto& a : m.animations)
+    for (const auto& c : a.channels)
+      if (c.target_path != "weights" && c.target_node >= 0 && c.target_node < static_cast<int>(inSkeleton.size()) &&
+          inSkeleton[static_cast<size_t>(c.target_node)])
+        return true;
+  return false;
+}
+
+/// Phase 6b: the mesh node's skin as a Skin (skin.h), unless it is only the jaw: kept when a joint other than the
+/// jaw and its ancestors carries weight or an animation moves a skeleton node. Fills `map` (glTF node → skin node).
+Skin readSkin(const Reader& rd, const NodeGraph& graph, const JawJoint& jj, const SkinWeights& sw, SkinNodes& map) {
+  const tinygltf::Model& m = rd.m;
+  Skin skin;
+  map.skinNodeOf.assign(m.nodes.size(), -1);
+  if (!jj.skin || !sw.any) return skin;
+  const auto& joints = jj.skin->joints;
+  // The skeleton: every joint and its ancestors.
+  std::vector<bool> inSkeleton(m.nodes.size(), false);
+  for (const int jn : joints)
+    for (int n = jn; n >= 0 && !inSkeleton[static_cast<size_t>(n)]; n = graph.parent[static_cast<size_t>(n)])
+      inSkeleton[static_cast<size_t>(n)] = true;
+  // Only the jaw? (the jaw joint and its ancestors carry all the weight, and nothing is animated)
+  std::vector<bool> jawChain(m.nodes.size(), false);
+  for (int n = jj.node; n >= 0; n = graph.parent[static_cast<size_t>(n)]) jawChain[static_cast<size_t>(n)] = true;
+  bool more = animatesSkeleton(m, inSkeleton);
+  for (Eigen::Index v = 0; v < sw.weights.rows() && !more; ++v)
+    for (int c = 0; c < 4; ++c) {
+      const int slot = sw.joints(v, c);
+      if (sw.weights(v, c) > 0.0f && slot >= 0 && slot < static_cast<int>(joints.size()) &&
+          !jawChain[static_cast<size_t>(joints[static_cast<size_t>(slot)])])
+        more = true;
+    }
+  if (!more) return skin;
+  // Parents before children: by depth, then by node index.
+  std::vector<std::pair<int, int>> order;  // (depth, node)
+  for (size_t n = 0; n < m.nodes.size(); ++n)
+    if (inSkeleton[n]) {
+      int depth = 0;
+      for (int p = graph.parent[n]; p >= 0; p = graph.parent[static_cast<size_t>(p)]) ++depth;
+      order.emplace_back(depth, static_cast<int>(n));
+    }
+  std::sort(order.begin(), order.end());
+  for (const auto& [depth, n] : order) {
+    map.skinNodeOf[static_cast<size_t>(n)] = static_cast<int>(skin.nodes.size());
+    SkinNode sn;
+    sn.name = m.nodes[static_cast<size_t>(n)].name.empty() ? "node" + std::to_string(n)
+                                                           : m.nodes[static_cast<size_t>(n)].name;
+    const int p = graph.parent[static_cast<size_t>(n)];
+    sn.parent = p >= 0 ? map.skinNodeOf[static_cast<size_t>(p)] : -1;
+    sn.rest = nodePose(m.nodes[static_cast<size_t>(n)]);
+    skin.nodes.push_back(sn);
+  }
+  skin.name = jj.skin->name.empty() ? "skin" + std::to_string(jj.skinIndex) : jj.skin->name;
+  for (const int jn : joints) skin.joints.push_back(map.skinNodeOf[static_cast<size_t>(jn)]);
+  skin.inverseBind.assign(joints.size(), Eigen::Matrix4f::Identity());
+  if (jj.skin->inverseBindMatrices >= 0) {
+    const auto ibm = rd.floats(jj.skin->inverseBindMatrices, "inverseBindMatrices", TINYGLTF_TYPE_MAT4, joints.size());
+    for (size_t j = 0; j < joints.size(); ++j)
+      for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) skin.inverseBind[j](r, c) = ibm[16 * j + static_cast<size_t>(4 * c + r)];
+  }
+  skin.vertexJoints = sw.joints;
+  skin.vertexWeights = sw.weights;
+  for (Eigen::Index v = 0; v < sw.joints.rows(); ++v)
+    for (int c = 0; c < 4; ++c)
+      if (sw.joints(v, c) < 0 || sw.joints(v, c) >= static_cast<int>(joints.size()))
+        throw InvalidInput(rd.where + ": skin " + core::quoted(skin.name) + ": vertex " + std::to_string(v) + ": joint " +
+                           std::to_string(sw.joints(v, c)) + " out of range [0, " + std::to_string(joints.size()) +
+                           ")");
+  return skin;
+}
+
+/// Phase 8b: the translation / rotation / scale channels of each animation on the kept skin's nodes, as skeletal
+/// clips (named like the animation); channels on other nodes are listed as unused.
+std::vector<SkeletalClip> readSkeletalClips(const Reader& rd, const Skin& skin, const SkinNodes& map,
+                                            std::vector<std::string>& unused) {
+  const tinygltf::Model& m = rd.m;
+  std::vector<SkeletalClip> clips;
+  for (size_t ai = 0; ai < m.animations.size(); ++ai) {
+    const auto& anim = m.animations[ai];
+    const std::string aw = rd.where + ": animation " + std::to_string(ai) + " (" + core::quoted(anim.name) + ")";
+    SkeletalClip sc;
+    sc.name = anim.name.empty() ? "animation" + std::to_string(ai) : anim.name;
+    size_t other = 0;
+    for (const auto& ch : anim.channels) {
+      if (ch.target_path == "weights") continue;
+      const int sn = ch.target_node >= 0 && ch.target_node < static_cast<int>(map.skinNodeOf.size())
+                         ? map.skinNodeOf[static_cast<size_t>(ch.target_node)]
+                         : -1;
+      if (sn < 0 || !skin.present()) {
+        ++other;
+        continue;
+      }
+      if (ch.sampler < 0 || ch.sampler >= static_cast<int>(anim.samplers.size()))
+        throw InvalidInput(aw + ": channel sampler " + std::to_string(ch.sampler) + " out of range [0, " +
+                           std::to_string(anim.samplers.size()) + ")");
+      NodeTrack tr;
+      tr.node = sn;
+      tr.path = parseEnum(kNodePathNames, ch.target_path, aw + ": channel target path");
+      const auto& smp = anim.samplers[static_cast<size_t>(ch.sampler)];
+      Clip& k = tr.keys;
+      k.name = sc.name;
+      k.interpolation = parseInterpolation(smp.interpolation, aw);
+      const auto times = rd.floats(smp.input, "animation input", TINYGLTF_TYPE_SCALAR);
+      const int nc = tr.path == NodePath::Rotation ? 4 : 3;
+      const size_t K = times.size(), per = k.interpolation == Interpolation::CubicSpline ? 3 : 1;
+      const auto out = rd.floats(smp.output, "animation output (" + ch.target_path + ")",
+                                 nc == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, K * per);
+      k.channels = nc == 4 ? std::vector<std::string>{"x", "y", "z", "w"} : std::vector<std::string>{"x", "y", "z"};
+      k.times.assign(times.begin(), times.end());
+      k.values.resize(static_cast<Eigen::Index>(K), nc);
+      if (per == 3) {
+        k.inTangents.resize(static_cast<Eigen::Index>(K), nc);
+        k.outTangents.resize(static_cast<Eigen::Index>(K), nc);
+      }
+      for (size_t e = 0; e < K; ++e)
+        for (int c = 0; c < nc; ++c) {
+          const auto ek = static_cast<Eigen::Index>(e);
+          const size_t nc_ = static_cast<size_t>(nc), cc = static_cast<size_t>(c);
+          if (per == 3) {
+            k.inTangents(ek, c) = out[(3 * e + 0) * nc_ + cc];
+            k.values(ek, c) = out[(3 * e + 1) * nc_ + cc];
+            k.outTangents(ek, c) = out[(3 * e + 2) * nc_ + cc];
+          } else {
+            k.values(ek, c) = out[e * nc_ + cc];
+          }
+        }
+      sc.tracks.push_back(std::move(tr));
+    }
+    if (other > 0)
+      unused.push_back("animation " + std::to_string(ai) + " (" + core::quoted(anim.name) + "): " + std::to_string(other) +
+                       " channel(s) on nodes outside the rig's skeleton (node animation is not played)");
+    if (sc.tracks.empty()) continue;
+    sc.validate(skin, aw);
+    clips.push_back(std::move(sc));
+  }
+  return clips;
+}
+
+/// Phase 9: the rest pose from the default weights (the mesh node's `weights`, else the mesh's): x_c = the
+/// default weight of control c's primary target; empty when every default is 0.
+Eigen::VectorXf readRestPose(const tinygltf::Model& m, const PrimitiveSet& ps, const MeshNodes& mn,
+                             const RigRules& rules, const std::string& where) {
+  std::vector<double> w = m.meshes[static_cast<size_t>(ps.bestMesh)].weights;
+  if (mn.meshNode >= 0 && !m.nodes[static_cast<size_t>(mn.meshNode)].weights.empty())
+    w = m.nodes[static_cast<size_t>(mn.meshNode)].weights;
+  if (w.empty()) return Eigen::VectorXf();
+  const size_t nt = ps.columns[static_cast<size_t>(ps.bestMesh)].size();
+  if (w.size() != nt)
+    throw InvalidInput(where + ": mesh " + std::to_string(ps.bestMesh) + ": weights: expected " + std::to_string(nt) +
+                       " default weights (one per morph target), got " + std::to_string(w.size()));
+  Eigen::VectorXf x = Eigen::VectorXf::Zero(rules.nControls());
+  bool any = false;
+  for (int j = 0; j < rules.nTargets() && j < static_cast<int>(nt); ++j) {
+    const auto& r = rules.targets[static_cast<size_t>(j)];
+    if (r.kind != TargetKind::Primary || r.control < 0 || r.control >= rules.nControls()) continue;
+    if (!std::isfinite(w[static_cast<size_t>(j)]))
+      throw InvalidInput(where + ": mesh " + std::to_string(ps.bestMesh) + ": weights[" + std::to_string(j) +
+                         "]: expected a finite value, got " + describe(w[static_cast<size_t>(j)]));
+    x(r.control) = static_cast<float>(w[static_cast<size_t>(j)]);
+    any = any || x(r.control) != 0.0f;
+  }
+  return any ? x : Eigen::VectorXf();
+}
+
+/// Phase 10: the base colour of the rig mesh's first primitive's material; textures are listed as unused.
+Material readMaterial(const tinygltf::Model& m, const PrimitiveSet& ps, std::vector<std::string>& unused) {
+  Material mat;
+  int mi = -1;
+  for (const PrimRef& pr : ps.prims)
+    if (pr.mesh == ps.bestMesh) {
+      mi = m.meshes[static_cast<size_t>(pr.mesh)].primitives[static_cast<size_t>(pr.prim)].material;
+      break;
+    }
+  if (mi < 0 || mi >= static_cast<int>(m.materials.size())) return mat;
+  const auto& gm = m.materials[static_cast<size_t>(mi)];
+  mat.present = true;
+  mat.name = gm.name;
+  const auto& f = gm.pbrMetallicRoughness.baseColorFactor;
+  if (f.size() == 4)
+    for (int c = 0; c < 4; ++c) mat.baseColor(c) = std::isfinite(f[static_cast<size_t>(c)])
+                                                      ? static_cast<float>(std::clamp(f[static_cast<size_t>(c)], 0.0, 1.0))
+                                                      : 1.0f;
+  if (gm.pbrMetallicRoughness.baseColorTexture.index >= 0)
+    unused.push_back("material " + std::to_string(mi) + " (" + core::quoted(gm.name) +
+                     "): baseColorTexture (textures are not drawn; the base colour factor is)");
+  for (size_t k = 0; k < m.materials.size(); ++k)
+    if (static_cast<int>(k) != mi) {
+      bool used = false;
+      for (const PrimRef& pr : ps.prims)
+        used = used || m.meshes[static_cast<size_t>(pr.mesh)].primitives[static_cast<size_t>(pr.prim)].material ==
+                           static_cast<int>(k);
+      if (used)
+        unused.push_back("material " + std::to_string(k) + " (" + core::quoted(m.materials[k].name) +
+                         "): one material is drawn for the whole rig (material " + std::to_string(mi) + ")");
+    }
+  return mat;
+}
+
+/// The weights keys of one animation on the rig's targets: the weights channels of its mesh nodes merged by the
+/// rig column of each mesh's targets (first channel wins); channels with other key times are listed as unused.
+struct WeightKeys {
+  Interpolation interpolation = Interpolation::Linear;
+  std::vector<float> times;
+  std::vector<float> out;  ///< K · per · T (per = 3 for CUBICSPLINE: in-tangent, value, out-tangent)
+};
+
+/// One animation's `weights` channels as a control clip: x_c at key k = the output weight of c's primary target.
+Clip readClip(const WeightKeys& wk, const std::string& aw, const std::string& defaultName, const json& decl,
+              const RigRules& rules, const std::vector<int>& primaryOf, int T) {
   Clip clip;
-  clip.interpolation = parseInterpolation(smp.interpolation, aw);
-  const auto times = rd.floats(smp.input, "animation input", TINYGLTF_TYPE_SCALAR);
-  const size_t K = times.size();
+  clip.interpolation = wk.interpolation;
+  const size_t K = wk.times.size();
   const size_t per = clip.interpolation == Interpolation::CubicSpline ? 3 : 1;
-  const auto out =
-      rd.floats(smp.output, "animation output (weights)", TINYGLTF_TYPE_SCALAR, K * per * static_cast<size_t>(T));
   clip.name = jsonGet<std::string>(decl, "name", aw, defaultName);
   if (decl.contains("channels")) {
     clip.channels = jsonGet<std::vector<std::string>>(decl, "channels", aw + ": extras.fplay.clips", {});
@@ -690,13 +1097,14 @@ Clip readClip(const Reader& rd, const tinygltf::Animation& anim, const tinygltf:
     target[c] = primaryOf[static_cast<size_t>(target[c])];
   }
   const Eigen::Index C = static_cast<Eigen::Index>(target.size());
-  clip.times.assign(times.begin(), times.end());
+  clip.times.assign(wk.times.begin(), wk.times.end());
   clip.values.resize(static_cast<Eigen::Index>(K), C);
   if (per == 3) {
     clip.inTangents.resize(static_cast<Eigen::Index>(K), C);
     clip.outTangents.resize(static_cast<Eigen::Index>(K), C);
   }
   const size_t Ts = static_cast<size_t>(T);
+  const auto& out = wk.out;
   for (size_t k = 0; k < K; ++k)
     for (Eigen::Index c = 0; c < C; ++c) {
       const size_t j = static_cast<size_t>(target[static_cast<size_t>(c)]);
@@ -713,51 +1121,105 @@ Clip readClip(const Reader& rd, const tinygltf::Animation& anim, const tinygltf:
   return clip;
 }
 
-/// Phase 8: every animation with a `weights` channel on a mesh node becomes a control clip (readClip), named and
+/// The merged weights keys of animation `anim` (false when it has no weights channel on a mesh node).
+bool readWeightKeys(const Reader& rd, const tinygltf::Animation& anim, const std::string& aw, const PrimitiveSet& ps,
+                    const MeshNodes& mn, WeightKeys& wk, std::vector<std::string>& unused) {
+  const tinygltf::Model& m = rd.m;
+  bool first = true;
+  std::vector<char> written;
+  for (const auto& ch : anim.channels) {
+    if (ch.target_path != "weights" || ch.target_node < 0 || ch.target_node >= static_cast<int>(m.nodes.size()) ||
+        !mn.isMesh[static_cast<size_t>(ch.target_node)])
+      continue;
+    if (ch.sampler < 0 || ch.sampler >= static_cast<int>(anim.samplers.size()))
+      throw InvalidInput(aw + ": channel sampler " + std::to_string(ch.sampler) + " out of range [0, " +
+                         std::to_string(anim.samplers.size()) + ")");
+    const auto& smp = anim.samplers[static_cast<size_t>(ch.sampler)];
+    const Interpolation interp = parseInterpolation(smp.interpolation, aw);
+    const auto times = rd.floats(smp.input, "animation input", TINYGLTF_TYPE_SCALAR);
+    const int mesh = m.nodes[static_cast<size_t>(ch.target_node)].mesh;
+    const std::vector<int>& column = ps.columns[static_cast<size_t>(mesh)];
+    const size_t per = interp == Interpolation::CubicSpline ? 3 : 1, K = times.size(), Tm = column.size();
+    const auto out = rd.floats(smp.output, "animation output (weights)", TINYGLTF_TYPE_SCALAR, K * per * Tm);
+    if (first) {
+      wk.interpolation = interp;
+      wk.times = times;
+      wk.out.assign(K * per * static_cast<size_t>(ps.T), 0.0f);
+      written.assign(static_cast<size_t>(ps.T), 0);
+      first = false;
+    } else if (times != wk.times || interp != wk.interpolation) {
+      unused.push_back(aw.substr(rd.where.size() + 2) + ": weights channel on node " +
+                       std::to_string(ch.target_node) +
+                       " has other key times or interpolation than the animation's first (not merged)");
+      continue;
+    }
+    const size_t T = static_cast<size_t>(ps.T);
+    for (size_t j = 0; j < Tm; ++j) {
+      const size_t col = static_cast<size_t>(column[j]);
+      if (written[col]) continue;
+      written[col] = 1;
+      for (size_t r = 0; r < K * per; ++r) wk.out[r * T + col] = out[r * Tm + j];
+    }
+  }
+  return !first;
+}
+
+/// Phase 8: every animation with `weights` channels on mesh nodes becomes a control clip (readClip), named and
 /// given channels by extras.fplay.clips[i] (default: the animation's name, every control). Each is validated.
 std::vector<Clip> readClips(const Reader& rd, const json& fx, const std::string& fxw, const RigRules& rules,
-                            const MeshNodes& mn, int T) {
+                            const PrimitiveSet& ps, const MeshNodes& mn, std::vector<std::string>& unused) {
   const tinygltf::Model& m = rd.m;
   const std::map<int, json> decls = clipDeclarations(fx, fxw, m.animations.size());
   const std::vector<int> primaryOf = primaryTargets(rules);
   std::vector<Clip> clips;
   for (size_t ai = 0; ai < m.animations.size(); ++ai) {
     const auto& anim = m.animations[ai];
-    const tinygltf::AnimationChannel* ch = nullptr;
-    for (const auto& c : anim.channels)
-      if (c.target_path == "weights" && c.target_node >= 0 && c.target_node < static_cast<int>(m.nodes.size()) &&
-          mn.isMesh[static_cast<size_t>(c.target_node)]) {
-        ch = &c;
-        break;
-      }
-    if (!ch) continue;
-    const std::string aw = rd.where + ": animation " + std::to_string(ai) + " (" + quoted(anim.name) + ")";
+    const std::string aw = rd.where + ": animation " + std::to_string(ai) + " (" + core::quoted(anim.name) + ")";
+    WeightKeys wk;
+    if (!readWeightKeys(rd, anim, aw, ps, mn, wk, unused)) continue;
     const auto it = decls.find(static_cast<int>(ai));
-    clips.push_back(readClip(rd, anim, *ch, aw, anim.name.empty() ? "animation" + std::to_string(ai) : anim.name,
-                             it != decls.end() ? it->second : json::object(), rules, primaryOf, T));
+    clips.push_back(readClip(wk, aw, anim.name.empty() ? "animation" + std::to_string(ai) : anim.name,
+                             it != decls.end() ? it->second : json::object(), rules, primaryOf, ps.T));
   }
   return clips;
 }
 
-Rig importModel(const tinygltf::Model& m, const std::string& where, const Progress& progress) {
+/// The parsed model with what the extension decoding found unused.
+struct ParsedModel {
+  tinygltf::Model m;
+  std::vector<std::string> unused;
+};
+
+Rig importModel(const ParsedModel& pm, const std::string& where, const Progress& progress) {
+  const tinygltf::Model& m = pm.m;
   const Reader rd{m, where};
   report(progress, "import glTF", 0.0);
   const json fx = readExtras(m, where);
   const std::string fxw = where + ": extras.fplay";
   const json fxJaw = fx.contains("jaw") ? fx["jaw"] : json();
-  const PrimitiveSet ps = choosePrimitives(m, where);
+  const NodeGraph graph = nodeGraph(m, where);
+  const PrimitiveSet ps = choosePrimitives(m, where, graph);
   const MeshNodes mn = findMeshNodes(m, ps);
   const JawJoint jj = findJawJoint(m, mn, fxJaw, where, fxw);
   const PrimitiveGeometry g = readPrimitiveGeometry(rd, ps);
   report(progress, "import glTF", 0.2);
 
   Rig rig;
-  const SkinWeights sw = fillGeometry(rd, ps, g, jj.slot, rig, progress);
+  rig.unused = pm.unused;
+  rig.unused.insert(rig.unused.end(), ps.unused.begin(), ps.unused.end());
+  const SkinWeights sw = fillGeometry(rd, ps, g, jj, rig, progress);
   rig.targetNames = ps.targetNames;
   rig.rules = readRules(fx, fxw, ps);
   if (jj.slot >= 0 || fxJaw.is_object()) rig.jaw = readJaw(rd, jj, sw, fxJaw, fxw, rig.rules);
+  SkinNodes skinNodes;
+  rig.skin = readSkin(rd, graph, jj, sw, skinNodes);
   if (fx.contains("identity")) rig.identity = readIdentity(rd, fx["identity"], fxw, g.V);
-  rig.clips = readClips(rd, fx, fxw, rig.rules, mn, ps.T);
+  rig.clips = readClips(rd, fx, fxw, rig.rules, ps, mn, rig.unused);
+  rig.skeletalClips = readSkeletalClips(rd, rig.skin, skinNodes, rig.unused);
+  rig.restPose = readRestPose(m, ps, mn, rig.rules, where);
+  rig.material = readMaterial(m, ps, rig.unused);
+  if (mn.meshNode >= 0 && m.nodes[static_cast<size_t>(mn.meshNode)].skin < 0)
+    rig.meshTransform = graph.world[static_cast<size_t>(mn.meshNode)].cast<float>();
   rig.name = jsonGet<std::string>(fx, "name", fxw, "");
   if (rig.name.empty()) rig.name = m.meshes[static_cast<size_t>(ps.bestMesh)].name;
   if (rig.name.empty()) rig.name = std::filesystem::path(where).stem().string();
@@ -770,15 +1232,18 @@ Rig importModel(const tinygltf::Model& m, const std::string& where, const Progre
 
 /// The clips phase alone, with what it depends on (extras, primitive signature, mesh nodes, rules) read and
 /// validated; no vertex data is decoded.
-std::vector<Clip> importClips(const tinygltf::Model& m, const std::string& where) {
+std::vector<Clip> importClips(const ParsedModel& pm, const std::string& where) {
+  const tinygltf::Model& m = pm.m;
   const Reader rd{m, where};
   const json fx = readExtras(m, where);
   const std::string fxw = where + ": extras.fplay";
-  const PrimitiveSet ps = choosePrimitives(m, where);
+  const NodeGraph graph = nodeGraph(m, where);
+  const PrimitiveSet ps = choosePrimitives(m, where, graph);
   const MeshNodes mn = findMeshNodes(m, ps);
   const RigRules rules = readRules(fx, fxw, ps);
   validateRules(rules, ps.targetNames, where);
-  return readClips(rd, fx, fxw, rules, mn, ps.T);
+  std::vector<std::string> unused;
+  return readClips(rd, fx, fxw, rules, ps, mn, unused);
 }
 
 // =============================================================================================================
@@ -815,16 +1280,19 @@ void checkGlbContainer(const std::vector<std::uint8_t>& bytes, const std::string
   }
 }
 
-tinygltf::Model parseModel(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& where,
-                           const std::string& baseDir) {
-  if (binary) checkGlbContainer(bytes, where);
+/// tinygltf's model of the bytes, its extensions decoded into plain bufferViews (gltf_decode.h).
+ParsedModel parseModel(const std::vector<std::uint8_t>& rawBytes, bool binary, const std::string& where,
+                       const std::string& baseDir) {
+  if (binary) checkGlbContainer(rawBytes, where);
+  const std::vector<std::uint8_t> bytes = prepareForTinygltf(rawBytes, binary, where);
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(
       [](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
         return true;  // textures are not part of a rig; skip decoding
       },
       nullptr);
-  tinygltf::Model model;
+  ParsedModel pm;
+  tinygltf::Model& model = pm.m;
   std::string err, warn;
   bool ok = false;
   try {
@@ -841,14 +1309,15 @@ tinygltf::Model parseModel(const std::vector<std::uint8_t>& bytes, bool binary, 
     while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
     throw FileError(where + ": invalid glTF: " + (err.empty() ? std::string("parse failed") : err));
   }
-  return model;
+  decodeGltfExtensions(model, where, pm.unused);
+  return pm;
 }
 
 /// The model in `path` (.glb or .gltf by extension; external URIs resolve beside it).
-tinygltf::Model parseModelFile(const std::string& path) {
+ParsedModel parseModelFile(const std::string& path) {
   const std::string ext = fileExtension(path);
   if (ext != ".glb" && ext != ".gltf")
-    throw FileError(path + ": expected a .glb or .gltf extension, got " + quoted(ext));
+    throw FileError(path + ": expected a .glb or .gltf extension, got " + core::quoted(ext));
   const auto bytes = readFileBytes(path);
   std::string baseDir = std::filesystem::path(path).parent_path().string();
   if (baseDir.empty()) baseDir = ".";

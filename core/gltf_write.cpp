@@ -6,6 +6,7 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -84,13 +85,41 @@ json rulesJson(const RigRules& rules) {
   return targets;
 }
 
-/// POSITION (min/max), TEXCOORD_0, indices and one dense POSITION morph target per column of B.
-void addGeometry(Builder& b, const Rig& rig, tinygltf::Primitive& prim) {
+/// The mesh node's transform as TRS (meshTransform decomposed), or false when the geometry is written in world
+/// space: an identity transform, a rig with a jaw or skin (a skinned mesh's node transform is ignored by glTF), or
+/// a matrix that is not T · R · S (shear).
+bool meshNodePose(const Rig& rig, NodePose& pose) {
+  const Eigen::Matrix4f& M = rig.meshTransform;
+  if (M == Eigen::Matrix4f::Identity() || rig.jaw.present || rig.skin.present()) return false;
+  const Eigen::Matrix4d Md = M.cast<double>();
+  Eigen::Matrix3d R = Md.topLeftCorner<3, 3>();
+  Eigen::Vector3d s(R.col(0).norm(), R.col(1).norm(), R.col(2).norm());
+  if (R.determinant() < 0) s.x() = -s.x();
+  if (s.cwiseAbs().minCoeff() == 0.0) return false;
+  for (int c = 0; c < 3; ++c) R.col(c) /= s(c);
+  if (!(R.transpose() * R).isIdentity(1e-5)) return false;
+  pose.t = Md.block<3, 1>(0, 3).cast<float>();
+  pose.r = Eigen::Quaternionf(Eigen::Quaterniond(R).normalized().cast<float>());
+  pose.s = s.cast<float>();
+  return true;
+}
+
+/// POSITION (min/max), TEXCOORD_0, indices and one dense POSITION morph target per column of B; with a mesh node
+/// pose G, positions G⁻¹ n and deltas L⁻¹ d (L = G's linear part), so the file's world geometry is the rig's.
+void addGeometry(Builder& b, const Rig& rig, tinygltf::Primitive& prim, const NodePose* nodePose) {
   const size_t V = static_cast<size_t>(rig.nVertices());
+  Eigen::Matrix4d Ginv = Eigen::Matrix4d::Identity();
+  if (nodePose) Ginv = nodePose->matrix().cast<double>().inverse();
+  const Eigen::Matrix3d Linv = Ginv.topLeftCorner<3, 3>();
   {
     std::vector<float> pos(V * 3);
     for (size_t v = 0; v < V; ++v)
       for (int c = 0; c < 3; ++c) pos[3 * v + static_cast<size_t>(c)] = rig.n(static_cast<Eigen::Index>(v), c);
+    if (nodePose)
+      for (size_t v = 0; v < V; ++v) {
+        const Eigen::Vector4d q = Ginv * Eigen::Vector4d(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2], 1.0);
+        for (int c = 0; c < 3; ++c) pos[3 * v + static_cast<size_t>(c)] = static_cast<float>(q(c));
+      }
     prim.attributes["POSITION"] =
         b.addFloats(pos.data(), V, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true, "POSITION");
   }
@@ -114,10 +143,20 @@ void addGeometry(Builder& b, const Rig& rig, tinygltf::Primitive& prim) {
     b.m.accessors.push_back(a);
     prim.indices = static_cast<int>(b.m.accessors.size()) - 1;
   }
-  for (int j = 0; j < rig.nTargets(); ++j)
-    prim.targets.push_back(
-        {{"POSITION", b.addFloats(rig.B.col(j).data(), V, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true,
-                                  rig.targetNames[static_cast<size_t>(j)])}});
+  std::vector<float> d;
+  for (int j = 0; j < rig.nTargets(); ++j) {
+    const float* col = rig.B.col(j).data();
+    if (nodePose) {
+      d.assign(col, col + 3 * V);
+      for (size_t v = 0; v < V; ++v) {
+        const Eigen::Vector3d q = Linv * Eigen::Vector3d(d[3 * v], d[3 * v + 1], d[3 * v + 2]);
+        for (int c = 0; c < 3; ++c) d[3 * v + static_cast<size_t>(c)] = static_cast<float>(q(c));
+      }
+      col = d.data();
+    }
+    prim.targets.push_back({{"POSITION", b.addFloats(col, V, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true,
+                                                     rig.targetNames[static_cast<size_t>(j)])}});
+  }
 }
 
 /// extras.fplay.jaw: the hinge parameters, the controls by name, the fit residuals, and the joint node (2).
@@ -152,7 +191,7 @@ void addJawSkin(Builder& b, const Rig& rig, tinygltf::Primitive& prim, tinygltf:
   std::vector<float> weights(V * 4, 0.0f);
   for (size_t v = 0; v < V; ++v) {
     const float s = jaw.skinWeights(static_cast<Eigen::Index>(v));
-    joints[4 * v + 1] = 1;
+    joints[4 * v + 1] = s != 0.0f ? 1 : 0;  // a joint used with zero weight must be 0 (glTF-Validator)
     weights[4 * v + 0] = 1.0f - s;
     weights[4 * v + 1] = s;
   }
@@ -186,6 +225,145 @@ void addJawSkin(Builder& b, const Rig& rig, tinygltf::Primitive& prim, tinygltf:
   sk.inverseBindMatrices = b.addFloats(ibm, 2, TINYGLTF_TYPE_MAT4, 0, false, "inverseBindMatrices");
   b.m.skins.push_back(sk);
   b.m.nodes[0].skin = 0;
+}
+
+/// A node's TRS, only the components that differ from the default.
+void setNodePose(tinygltf::Node& n, const NodePose& p) {
+  if (p.t != Eigen::Vector3f::Zero()) n.translation = {p.t.x(), p.t.y(), p.t.z()};
+  if (!p.r.coeffs().isApprox(Eigen::Quaternionf::Identity().coeffs(), 0.0f))
+    n.rotation = {p.r.x(), p.r.y(), p.r.z(), p.r.w()};
+  if (p.s != Eigen::Vector3f::Ones()) n.scale = {p.s.x(), p.s.y(), p.s.z()};
+}
+
+/// The rig's skin (skin.h) as glTF: its nodes after the mesh node (children from the parents, roots in the scene),
+/// skin 0 with the inverse bind matrices, JOINTS_0 / WEIGHTS_0 (a joint slot of weight 0 is written as joint 0:
+/// glTF-Validator warns otherwise). A vertex the skin leaves unweighted gets weight 1 on an extra "static" joint
+/// at the scene root with an identity inverse bind matrix (K = I: the vertex stays put), since glTF requires every
+/// vertex of a skinned mesh to be weighted. Returns the glTF node of each skin node.
+std::vector<int> addSkin(Builder& b, const Rig& rig, tinygltf::Primitive& prim, tinygltf::Scene& scene) {
+  const Skin& sk = rig.skin;
+  const size_t V = static_cast<size_t>(rig.nVertices());
+  std::vector<int> nodeOf(sk.nodes.size());
+  const int first = static_cast<int>(b.m.nodes.size());
+  for (size_t i = 0; i < sk.nodes.size(); ++i) {
+    nodeOf[i] = first + static_cast<int>(i);
+    tinygltf::Node n;
+    n.name = sk.nodes[i].name;
+    setNodePose(n, sk.nodes[i].rest);
+    b.m.nodes.push_back(n);
+  }
+  std::vector<int> roots;
+  for (size_t i = 0; i < sk.nodes.size(); ++i) {
+    const int p = sk.nodes[i].parent;
+    if (p >= 0)
+      b.m.nodes[static_cast<size_t>(nodeOf[static_cast<size_t>(p)])].children.push_back(nodeOf[i]);
+    else
+      roots.push_back(nodeOf[i]);
+  }
+  bool unweighted = false;
+  for (Eigen::Index v = 0; v < sk.vertexWeights.rows(); ++v) unweighted = unweighted || sk.vertexWeights.row(v).sum() == 0.0f;
+  std::vector<int> joints;
+  for (const int j : sk.joints) joints.push_back(nodeOf[static_cast<size_t>(j)]);
+  std::vector<Eigen::Matrix4f> ibm = sk.inverseBind;
+  int staticSlot = -1;
+  if (unweighted) {
+    tinygltf::Node n;
+    n.name = "static";
+    b.m.nodes.push_back(n);
+    staticSlot = static_cast<int>(joints.size());
+    joints.push_back(static_cast<int>(b.m.nodes.size()) - 1);
+    roots.push_back(joints.back());
+    ibm.push_back(Eigen::Matrix4f::Identity());
+  }
+  for (const int r : roots) scene.nodes.push_back(r);
+  const bool wide = joints.size() > 256;
+  std::vector<unsigned char> j8;
+  std::vector<std::uint16_t> j16;
+  std::vector<float> weights(V * 4, 0.0f);
+  (wide ? j16.resize(V * 4) : j8.resize(V * 4));
+  for (size_t v = 0; v < V; ++v) {
+    const auto vv = static_cast<Eigen::Index>(v);
+    const bool none = sk.vertexWeights.row(vv).sum() == 0.0f;
+    for (int c = 0; c < 4; ++c) {
+      const float w = none ? (c == 0 ? 1.0f : 0.0f) : sk.vertexWeights(vv, c);
+      const int j = none ? (c == 0 ? staticSlot : 0) : (w != 0.0f ? sk.vertexJoints(vv, c) : 0);
+      weights[4 * v + static_cast<size_t>(c)] = w;
+      if (wide)
+        j16[4 * v + static_cast<size_t>(c)] = static_cast<std::uint16_t>(j);
+      else
+        j8[4 * v + static_cast<size_t>(c)] = static_cast<unsigned char>(j);
+    }
+  }
+  tinygltf::Accessor ja;
+  ja.bufferView = wide ? b.addView(j16.data(), j16.size() * 2, TINYGLTF_TARGET_ARRAY_BUFFER)
+                       : b.addView(j8.data(), j8.size(), TINYGLTF_TARGET_ARRAY_BUFFER);
+  ja.componentType = wide ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+  ja.count = V;
+  ja.type = TINYGLTF_TYPE_VEC4;
+  ja.name = "JOINTS_0";
+  b.m.accessors.push_back(ja);
+  prim.attributes["JOINTS_0"] = static_cast<int>(b.m.accessors.size()) - 1;
+  prim.attributes["WEIGHTS_0"] =
+      b.addFloats(weights.data(), V, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, false, "WEIGHTS_0");
+  std::vector<float> ibmData(ibm.size() * 16);
+  for (size_t j = 0; j < ibm.size(); ++j)
+    std::memcpy(ibmData.data() + 16 * j, ibm[j].data(), 16 * sizeof(float));  // column-major, as glTF
+  tinygltf::Skin gs;
+  gs.name = sk.name;
+  gs.joints = joints;
+  if (roots.size() == 1) gs.skeleton = roots[0];
+  gs.inverseBindMatrices = b.addFloats(ibmData.data(), ibm.size(), TINYGLTF_TYPE_MAT4, 0, false, "inverseBindMatrices");
+  b.m.skins.push_back(gs);
+  b.m.nodes[0].skin = 0;
+  return nodeOf;
+}
+
+/// Each skeletal clip's tracks as translation / rotation / scale channels, added to the animation of the same name
+/// (a control clip's) or to a new one.
+void addSkeletalClips(Builder& b, const Rig& rig, const std::vector<int>& nodeOf) {
+  for (const SkeletalClip& sc : rig.skeletalClips) {
+    tinygltf::Animation* anim = nullptr;
+    for (auto& a : b.m.animations)
+      if (a.name == sc.name) anim = &a;
+    if (!anim) {
+      b.m.animations.emplace_back();
+      anim = &b.m.animations.back();
+      anim->name = sc.name;
+    }
+    for (const NodeTrack& tr : sc.tracks) {
+      const Clip& k = tr.keys;
+      const bool cubic = k.interpolation == Interpolation::CubicSpline;
+      const size_t K = static_cast<size_t>(k.nKeys()), nc = static_cast<size_t>(k.nChannels());
+      std::vector<float> times(K), out(K * nc * (cubic ? 3 : 1));
+      for (size_t e = 0; e < K; ++e) {
+        const auto ek = static_cast<Eigen::Index>(e);
+        times[e] = static_cast<float>(k.times[e]);
+        for (size_t c = 0; c < nc; ++c) {
+          const auto cc = static_cast<Eigen::Index>(c);
+          if (cubic) {
+            out[(3 * e + 0) * nc + c] = k.inTangents(ek, cc);
+            out[(3 * e + 1) * nc + c] = k.values(ek, cc);
+            out[(3 * e + 2) * nc + c] = k.outTangents(ek, cc);
+          } else {
+            out[e * nc + c] = k.values(ek, cc);
+          }
+        }
+      }
+      const std::string label = sc.name + " " + rig.skin.nodes[static_cast<size_t>(tr.node)].name + " " +
+                                enumName(kNodePathNames, tr.path);
+      tinygltf::AnimationSampler smp;
+      smp.input = b.addFloats(times.data(), K, TINYGLTF_TYPE_SCALAR, 0, true, label + " times");
+      smp.output = b.addFloats(out.data(), out.size() / nc, nc == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, 0,
+                               false, label);
+      smp.interpolation = enumName(kInterpolationNames, k.interpolation);
+      anim->samplers.push_back(smp);
+      tinygltf::AnimationChannel ch;
+      ch.sampler = static_cast<int>(anim->samplers.size()) - 1;
+      ch.target_node = nodeOf[static_cast<size_t>(tr.node)];
+      ch.target_path = enumName(kNodePathNames, tr.path);
+      anim->channels.push_back(ch);
+    }
+  }
 }
 
 /// One plain VEC3 accessor per identity mode. Returns extras.fplay.identity.
@@ -269,22 +447,52 @@ tinygltf::Model buildModel(const Rig& rig) {
 
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
-  addGeometry(b, rig, prim);
+  NodePose nodePose;
+  const bool placed = meshNodePose(rig, nodePose);
+  addGeometry(b, rig, prim, placed ? &nodePose : nullptr);
   tinygltf::Node meshNode;
   meshNode.name = rig.name.empty() ? "face" : rig.name;
   meshNode.mesh = 0;
+  if (placed) setNodePose(meshNode, nodePose);
   b.m.nodes.push_back(meshNode);
   tinygltf::Scene scene;
   scene.nodes.push_back(0);
-  if (rig.jaw.present) {
+  std::vector<int> skinNodes;
+  if (rig.skin.present()) {
+    skinNodes = addSkin(b, rig, prim, scene);
+  } else if (rig.jaw.present) {
     addJawSkin(b, rig, prim, scene);
+  }
+  if (rig.jaw.present) {
     fx["jaw"] = jawJson(rig);
+    if (rig.skin.present()) {  // the jaw joint is the skin's joint named like one (as the reader finds it)
+      fx["jaw"].erase("joint");
+      for (const int j : rig.skin.joints) {
+        const std::string lower = toLower(rig.skin.nodes[static_cast<size_t>(j)].name);
+        if (lower.find("jaw") != std::string::npos && lower.find("root") == std::string::npos) {
+          fx["jaw"]["joint"] = skinNodes[static_cast<size_t>(j)];
+          break;
+        }
+      }
+    }
+  }
+  if (rig.material.present) {
+    tinygltf::Material mat;
+    mat.name = rig.material.name;
+    const Eigen::Vector4f& c = rig.material.baseColor;
+    mat.pbrMetallicRoughness.baseColorFactor = {c(0), c(1), c(2), c(3)};
+    b.m.materials.push_back(mat);
+    prim.material = 0;
   }
 
   tinygltf::Mesh mesh;
   mesh.name = rig.name;
   mesh.primitives.push_back(prim);
   mesh.weights.assign(static_cast<size_t>(rig.nTargets()), 0.0);
+  if (rig.restPose.size() == rig.nControls() && rig.nControls() > 0) {
+    const Eigen::VectorXf w0 = activate(rig.rules, rig.restPose);
+    for (int j = 0; j < rig.nTargets(); ++j) mesh.weights[static_cast<size_t>(j)] = w0(j);
+  }
   if (rig.nTargets() > 0) mesh.extras = toValue(json{{"targetNames", rig.targetNames}});
   b.m.meshes.push_back(mesh);
   b.m.scenes.push_back(scene);
@@ -293,6 +501,7 @@ tinygltf::Model buildModel(const Rig& rig) {
   if (rig.identity.nModes() > 0) fx["identity"] = addIdentity(b, rig);
   const json clips = addClips(b, rig);
   if (!clips.empty()) fx["clips"] = clips;
+  if (rig.skin.present()) addSkeletalClips(b, rig, skinNodes);
 
   while (b.buf.size() % 4 != 0) b.buf.push_back(0);
   tinygltf::Buffer buffer;

@@ -8,7 +8,7 @@ if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
 PKGS=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libnlopt-cxx-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
-  libcli11-dev libxxhash-dev libtinyobjloader-dev libmetis-dev
+  libcli11-dev libxxhash-dev libtinyobjloader-dev libmetis-dev libmeshoptimizer-dev libdraco-dev
   catch2
   libglfw3-dev libglm-dev libimgui-dev libepoxy-dev
   libegl-dev libgl-dev libegl1-mesa-dev libgl1-mesa-dri libegl-mesa0 libgles-dev
@@ -25,4 +25,17 @@ if ((${#missing[@]})); then
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 else
   echo "install-deps: all ${#PKGS[@]} packages present"
+fi
+
+# The Khronos glTF-Validator (npm package gltf-validator) for the tests that validate every file FacePlay writes
+# (tests/cli/gltf_validator_test.cpp; skipped with a message when node or the package is absent).
+if command -v npm >/dev/null 2>&1; then
+  if npm ls -g gltf-validator >/dev/null 2>&1; then
+    echo "install-deps: gltf-validator present"
+  else
+    echo "install-deps: installing gltf-validator (npm, global)"
+    npm install -g --no-audit --no-fund gltf-validator@2.0.0-dev.3.10
+  fi
+else
+  echo "install-deps: npm not found: the glTF-Validator tests will be skipped"
 fi

@@ -37,6 +37,7 @@ endfunction()
 
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/_test_tmp)
 fplay_test_group(core fplay_tests_core main_core.cpp)
+target_link_libraries(fplay_tests_core PRIVATE meshoptimizer::meshoptimizer draco::draco)  # gltf_decode_test encodes
 fplay_test_group(shared fplay_tests_shared main_shared.cpp)
 if(TARGET fplay_tests_shared)
   target_compile_definitions(fplay_tests_shared PRIVATE FPLAY_FACEPACK_EXE="$<TARGET_FILE:facepack>")
