@@ -1,0 +1,85 @@
+// gltf_validator_test.cpp — every kind of file FacePlay writes passes the Khronos glTF-Validator with 0 errors and
+// 0 warnings: the demo rig, the io test rig (.glb and .gltf: every schema feature), a rig without jaw, identity, UVs
+// or clips, a skinned rig with a skeletal clip, a rig with a rest pose, a material and a node transform, and what
+// `facepack import` writes. Needs node and the npm package gltf-validator (scripts/install-deps.sh); exits 77
+// (Skipped) saying so when they are absent.
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <cstdlib>
+
+#include "core/demo_rig.h"
+#include "core/gltf_io.h"
+#include "core/rig_io.h"
+#include "facepack_run.h"
+#include "gltf_corpus.h"
+#include "gltf_validator.h"
+#include "io_test_rig.h"
+#include "test_paths.h"
+
+using namespace fplay;
+
+namespace {
+
+void requireValidator() {
+  if (test::validatorAvailable()) return;
+  std::fprintf(stderr,
+               "gltf_validator_test: SKIPPED: node or the npm package gltf-validator is not installed "
+               "(scripts/install-deps.sh installs it)\n");
+  std::exit(77);
+}
+
+void requireClean(const core::Rig& rig, const std::string& dir, const std::string& name) {
+  for (const char* ext : {".glb", ".gltf"}) {
+    const std::string path = dir + "/" + name + ext;
+    core::saveRig(rig, path);
+    const test::ValidatorReport r = test::validateGltf(path, dir);
+    INFO(path << "\n" << r.text);
+    REQUIRE(r.ran);
+    CHECK(r.errors == 0);
+    CHECK(r.warnings == 0);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("glTF-Validator: the demo rig and the io test rig have no errors and no warnings", "[cli]") {
+  requireValidator();
+  const std::string dir = test::tmpDir("validator_rigs");
+  requireClean(core::makeDemoRig({0}), dir, "demo");
+  requireClean(test::makeIoTestRig(), dir, "io");
+  core::Rig plain = test::makeIoTestRig();
+  plain.jaw = core::JawRig();
+  plain.identity = core::IdentityBasis();
+  plain.uv.resize(0, 2);
+  plain.clips.clear();
+  requireClean(plain, dir, "plain");
+}
+
+TEST_CASE("glTF-Validator: skin, skeletal clip, rest pose, material and node transform are written cleanly", "[cli]") {
+  requireValidator();
+  const std::string dir = test::tmpDir("validator_features");
+  requireClean(test::makeSkinnedTestRig(), dir, "skinned");
+  core::Rig r = test::makeIoTestRig();
+  r.restPose = Eigen::VectorXf::Constant(r.nControls(), 0.25f);
+  r.material.present = true;
+  r.material.name = "skin";
+  r.material.baseColor = Eigen::Vector4f(0.8f, 0.6f, 0.5f, 1.0f);
+  r.meshTransform = test::rotationX(0.5f);
+  requireClean(r, dir, "features");
+}
+
+TEST_CASE("glTF-Validator: facepack import output has no errors and no warnings", "[cli]") {
+  requireValidator();
+  const std::string dir = test::tmpDir("validator_import");
+  core::saveRig(test::makeIoTestRig(), dir + "/in.gltf");
+  const test::FacepackResult fr = test::facepack("import " + test::arg(dir + "/in.gltf") + " -o " +
+                                                     test::arg(dir + "/out.glb") + " -q",
+                                                 dir);
+  INFO(fr.err);
+  REQUIRE(fr.code == 0);
+  const test::ValidatorReport r = test::validateGltf(dir + "/out.glb", dir);
+  INFO(r.text);
+  REQUIRE(r.ran);
+  CHECK(r.errors == 0);
+  CHECK(r.warnings == 0);
+}
