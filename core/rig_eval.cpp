@@ -23,9 +23,11 @@ void requireShapes(const char* where, const Rig& rig, const BlendshapeOperator& 
                        " control values, got " + std::to_string(x.size()));
 }
 
-/// o = LBS_jaw(n + M w): the matvec and LBS stages shared by evaluateFrame and evaluatePositions.
+/// o = LBS_skin(LBS_jaw(n + M w)): the matvec and LBS stages shared by evaluateFrame and evaluatePositions.
+/// K: scratch for the skin's joint matrices.
 void positionsFromWeights(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x,
-                          const Eigen::VectorXf& w, Positions& positions, EvalTimings& t) {
+                          const Eigen::VectorXf& w, Positions& positions, EvalTimings& t, const SkinPose* skinPose,
+                          JointMatrices& K) {
   Stopwatch sw;
   positions.resize(rig.nVertices(), 3);
   // Positions is row-major V x 3: its storage is the xyz-interleaved 3V vector d, B's row layout.
@@ -33,37 +35,45 @@ void positionsFromWeights(const Rig& rig, const BlendshapeOperator& M, const Eig
   positions += rig.n;
   t.matvec = sw.lap();
   applyJawLbs(rig.jaw, x, positions);
+  if (rig.skin.present()) {
+    jointMatrices(rig.skin, skinPose ? *skinPose : restPose(rig.skin), K);
+    applySkinLbs(rig.skin, K, positions);
+  } else {
+    K.resize(0, 12);
+  }
   t.lbs = sw.lap();
 }
 }  // namespace
 
-void evaluateFrame(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x, Frame& frame) {
+void evaluateFrame(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x, Frame& frame,
+                   const SkinPose* skinPose) {
   requireShapes("evaluateFrame", rig, M, x);
   EvalTimings t;
   Stopwatch sw;
   activate(rig.rules, x, frame.w);
   t.weights = sw.ms();
-  positionsFromWeights(rig, M, x, frame.w, frame.positions, t);
+  positionsFromWeights(rig, M, x, frame.w, frame.positions, t, skinPose, frame.K);
   sw.restart();
   vertexNormals(frame.positions, rig.triangles, frame.normals);
   t.normals = sw.ms();
   frame.timings = t;
 }
 
-Frame evaluateFrame(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x) {
+Frame evaluateFrame(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x, const SkinPose* skinPose) {
   Frame frame;
-  evaluateFrame(rig, M, x, frame);
+  evaluateFrame(rig, M, x, frame, skinPose);
   return frame;
 }
 
 void evaluatePositions(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorXf& x, const Eigen::VectorXf& w,
-                       Positions& positions, EvalTimings* timings) {
+                       Positions& positions, EvalTimings* timings, const SkinPose* skinPose) {
   requireShapes("evaluatePositions", rig, M, x);
   if (w.size() != rig.nTargets())
     throw InvalidInput("evaluatePositions: w: expected " + std::to_string(rig.nTargets()) + " target weights, got " +
                        std::to_string(w.size()));
   EvalTimings t;
-  positionsFromWeights(rig, M, x, w, positions, t);
+  JointMatrices K;
+  positionsFromWeights(rig, M, x, w, positions, t, skinPose, K);
   if (timings) *timings = t;
 }
 
