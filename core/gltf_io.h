@@ -2,20 +2,29 @@
 // morph targets, §3.7.3 skins, §3.11 animations). The FacePlay rig schema (rules, jaw, identity, clip channels)
 // lives in the root `extras.fplay` object; docs/rig-format.md documents it field by field.
 //
-// Import:
-//   - every TRIANGLES primitive of every mesh whose morph-target signature (count + mesh.extras.targetNames)
-//     equals that of the primitive with the most targets is merged into one rig (vertices and triangles are
-//     concatenated in mesh/primitive order); primitives without targets are merged too, with zero deltas;
-//     other signatures are ignored. Positions and deltas are taken in mesh space (node transforms ignored).
+// Import (docs/rig-format.md §3):
+//   - extensions: KHR_mesh_quantization, EXT_meshopt_compression, KHR_draco_mesh_compression are decoded
+//     (gltf_decode.h); a required extension FacePlay does not read is an InvalidInput naming it.
+//   - every TRIANGLES primitive of every mesh instance is merged into one rig (vertices and triangles concatenated
+//     in node order); the rig's targets are the targets of the mesh with the most, then the new names of the other
+//     meshes (matched by name); a mesh whose primitives differ in target count is an InvalidInput naming them.
+//   - node transforms (the whole hierarchy, TRS or matrix) are applied: n' = G n, d' = L d (no translation), the
+//     winding reversed where det G < 0; the mesh node's G is kept in Rig::meshTransform.
 //   - morph target POSITION accessors become the columns of B (3V x T, xyz interleaved); dense and sparse
 //     accessors are both read. Missing targetNames give "target<j>".
 //   - skin: the joint named in extras.fplay.jaw.joint, else the joint whose name contains "jaw"; s_v = the sum of
-//     WEIGHTS_0 over the slots whose JOINTS_0 is that joint. Jaw hinge parameters come from extras.fplay.jaw.
+//     WEIGHTS_0 over the slots whose JOINTS_0 is that joint. Jaw hinge parameters come from extras.fplay.jaw. A
+//     skin that does more than the jaw is kept as Rig::skin, its TRS animations as Rig::skeletalClips.
+//   - the default weights are Rig::restPose; the first material's base colour is Rig::material; what is not used
+//     is listed in Rig::unused.
 //   - animations targeting the mesh node's `weights` become Clips (STEP / LINEAR / CUBICSPLINE). The glTF
 //     output holds T weights per key; the clip keeps the primary targets' values as control values x (a rig
 //     without extras gets allPrimaryRules, so every target is a control). extras.fplay.clips[i].channels, when
 //     present, declares the clip's channels; a channel naming no control is an InvalidInput.
-// Export (.glb: one buffer in the BIN chunk; .gltf: one base64 data-URI buffer):
+// Export (.glb: one buffer in the BIN chunk; .gltf: one base64 data-URI buffer; 0 errors and 0 warnings under the
+// Khronos glTF-Validator):
+//   - the mesh node's TRS from Rig::meshTransform (geometry in the node's space), the skin and skeletal clips, the
+//     rest pose as mesh weights, the base colour as material 0.
 //   - POSITION (with min/max), TEXCOORD_0, JOINTS_0/WEIGHTS_0 (jaw), indices (UNSIGNED_INT), morph targets
 //     (dense POSITION deltas with min/max), identity modes (plain accessors listed in extras.fplay.identity),
 //     one animation per clip whose sampler output is w = f(x) for all T targets at each key (core::activate;
