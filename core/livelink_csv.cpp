@@ -18,6 +18,7 @@
 
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/text.h"
 
 namespace fplay::core {
 
@@ -43,6 +44,35 @@ void splitLine(std::string_view line, std::vector<std::string_view>& out) {
     start = comma + 1;
   }
 }
+
+/// s with its invisible characters shown: "\r", "\t", "<BOM>" for U+FEFF, "\xNN" for other control bytes (an
+/// error message must show why "Timecode" did not match).
+std::string visible(std::string_view s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c == 0xEF && i + 2 < s.size() && static_cast<unsigned char>(s[i + 1]) == 0xBB &&
+        static_cast<unsigned char>(s[i + 2]) == 0xBF) {
+      out += "<BOM>";
+      i += 2;
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c < 0x20 || c == 0x7F) {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out;
+}
+
+/// Header names compared as the apps write them: any letter case (BlendShapeCount / BlendshapeCount).
+bool sameName(std::string_view a, const char* b) { return toLower(std::string(a)) == toLower(b); }
 
 bool parseUnsigned(std::string_view s, int& v) {
   if (s.empty()) return false;
@@ -92,7 +122,8 @@ bool parseTimecode(std::string_view s, Timecode& tc) {
 
 Clip loadLiveLinkCsv(const std::string& path) {
   const std::string text = readFileText(path);
-  const std::string_view all(text);
+  std::string_view all(text);
+  if (all.size() >= 3 && all.substr(0, 3) == "\xEF\xBB\xBF") all.remove_prefix(3);  // a UTF-8 byte-order mark
 
   std::vector<std::string_view> cols;
   std::size_t pos = 0;
@@ -113,10 +144,10 @@ Clip loadLiveLinkCsv(const std::string& path) {
   if (!nextLine(line)) throw FileError(path + ": expected a Live Link Face CSV header line, got an empty file");
   splitLine(line, cols);
   const int headerLine = lineNo;
-  if (cols.size() < 3 || cols[0] != "Timecode" || cols[1] != "BlendshapeCount")
+  if (cols.size() < 3 || !sameName(cols[0], "Timecode") || !sameName(cols[1], "BlendshapeCount"))
     throw FileError(path + ": line " + std::to_string(headerLine) +
-                    ": expected header columns 'Timecode,BlendshapeCount,<coefficients...>', got '" +
-                    std::string(line.substr(0, std::min<std::size_t>(line.size(), 60))) + "'");
+                    ": expected header columns 'Timecode,BlendshapeCount,<coefficients...>' (any letter case), got '" +
+                    visible(line.substr(0, std::min<std::size_t>(line.size(), 60))) + "'");
   const std::size_t nCols = cols.size();
   Clip clip;
   clip.name = std::filesystem::path(path).stem().string();
@@ -156,10 +187,10 @@ Clip loadLiveLinkCsv(const std::string& path) {
                       " columns (as in the header), got " + std::to_string(cols.size()));
     Timecode tc;
     if (!parseTimecode(cols[0], tc))
-      throw FileError(where(0) + ": expected a timecode HH:MM:SS:FF.mmm, got '" + std::string(cols[0]) + "'");
+      throw FileError(where(0) + ": expected a timecode HH:MM:SS:FF.mmm, got '" + visible(cols[0]) + "'");
     int count = 0;
     if (!parseUnsigned(cols[1], count))
-      throw FileError(where(1) + ": expected a non-negative integer, got '" + std::string(cols[1]) + "'");
+      throw FileError(where(1) + ": expected a non-negative integer, got '" + visible(cols[1]) + "'");
     if (count != C)
       throw FileError(where(1) + ": expected " + std::to_string(C) + " (the number of coefficient columns), got " +
                       std::to_string(count));
@@ -170,8 +201,8 @@ Clip loadLiveLinkCsv(const std::string& path) {
       float v = 0.0f;
       const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
       if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size())
-        throw FileError(where(c) + ": expected a number, got '" + std::string(s) + "'");
-      if (!std::isfinite(v)) throw FileError(where(c) + ": expected a finite value, got '" + std::string(s) + "'");
+        throw FileError(where(c) + ": expected a number, got '" + visible(s) + "'");
+      if (!std::isfinite(v)) throw FileError(where(c) + ": expected a finite value, got '" + visible(s) + "'");
       values.push_back(v);
     }
   }

@@ -16,7 +16,9 @@ namespace fplay::core {
 /// Parses a Live Link Face CSV into a Linear clip whose channels are the CSV's coefficient names (PascalCase,
 /// head/eye rotation channels included). Throws FileError naming the path, the line number, the column and the
 /// value for: missing header columns, a row with the wrong number of columns, unparsable numbers or timecodes,
-/// non-finite values, non-increasing times.
+/// non-finite values, non-increasing times; invisible characters in the quoted value are shown (\r, \t, <BOM>,
+/// \xNN). Accepted as the apps write them: a UTF-8 byte-order mark, CRLF line ends, the header names Timecode and
+/// BlendshapeCount in any letter case (BlendShapeCount).
 Clip loadLiveLinkCsv(const std::string& path);
 
 }  // namespace fplay::core

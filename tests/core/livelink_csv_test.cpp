@@ -111,3 +111,24 @@ TEST_CASE("livelink_csv: malformed files name the file, line, column and value",
   REQUIRE_THROWS_WITH(load("empty.csv", ""), Catch::Contains("empty.csv") && Catch::Contains("empty file"));
   REQUIRE_THROWS_WITH(core::loadLiveLinkCsv(dir + "/missing.csv"), Catch::Contains("missing.csv") && Catch::Contains("cannot open"));
 }
+
+TEST_CASE("livelink_csv: files as the apps write them: a UTF-8 BOM, CRLF, BlendShapeCount in another case",
+          "[core]") {
+  const std::string dir = test::tmpDir("livelink_apps");
+  const std::string rows = "10:00:00:00.000,2,0.25,0.5\r\n10:00:00:01.000,2,0.75,1\r\n";
+  for (const char* header : {"\xEF\xBB\xBFTimecode,BlendShapeCount,EyeBlinkLeft,JawOpen\r\n",
+                             "timecode,BLENDSHAPECOUNT,EyeBlinkLeft,JawOpen\r\n"}) {
+    CAPTURE(header);
+    const core::Clip clip = core::loadLiveLinkCsv(writeCsv(dir, "app.csv", std::string(header) + rows));
+    REQUIRE(clip.channels == std::vector<std::string>{"EyeBlinkLeft", "JawOpen"});
+    REQUIRE(clip.nKeys() == 2);
+    CHECK(clip.values(0, 0) == 0.25f);
+    CHECK(clip.values(1, 1) == 1.0f);
+  }
+  SECTION("an error shows the invisible characters of the header") {
+    const std::string path = writeCsv(dir, "bad.csv", "\xEF\xBB\xBF\xEF\xBB\xBFTime\tcode,BlendShapeCount,A\r\n" + rows);
+    REQUIRE_THROWS_WITH(core::loadLiveLinkCsv(path),
+                        path + ": line 1: expected header columns 'Timecode,BlendshapeCount,<coefficients...>' (any "
+                               "letter case), got '<BOM>Time\\tcode,BlendShapeCount,A\\r'");
+  }
+}
