@@ -60,8 +60,20 @@ FrameGpu::FrameGpu(const core::Positions& n, const core::Triangles& triangles, c
   m.faceNormals = DeviceBuffer<float>(3 * static_cast<std::size_t>(m.F));
 }
 
+namespace {
+/// The rig's jaw, after refusing a rig with a skin other than the jaw (core::Skin): this path does not evaluate it.
+const core::JawRig& jawOfUnskinnedRig(const core::Rig& rig) {
+  if (rig.skin.present())
+    throw InvalidInput("FrameGpu: rig \"" + rig.name + "\" has a skin (\"" + rig.skin.name + "\", " +
+                       std::to_string(rig.skin.nJoints()) +
+                       " joints) that the GPU frame path does not evaluate; it is evaluated on the CPU "
+                       "(core::evaluateFrame)");
+  return rig.jaw;
+}
+}  // namespace
+
 FrameGpu::FrameGpu(const core::Rig& rig, const FrameGpuOptions& options)
-    : FrameGpu(rig.n, rig.triangles, rig.jaw, options) {}
+    : FrameGpu(rig.n, rig.triangles, jawOfUnskinnedRig(rig), options) {}
 
 FrameGpu::~FrameGpu() = default;
 

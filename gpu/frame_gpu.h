@@ -53,6 +53,10 @@ class FrameGpu {
   /// triangle index out of range, skin weights not V long, bad options) or std::runtime_error (CUDA failure).
   FrameGpu(const core::Positions& n, const core::Triangles& triangles, const core::JawRig& jaw,
            const FrameGpuOptions& options = FrameGpuOptions());
+  /// The rig's n, triangles and jaw. A rig with a skin (core::Skin, LBS after the jaw) is refused with an
+  /// InvalidInput naming it: this path does not evaluate skins yet (the player falls back to the CPU under --device
+  /// auto). A kernel mirroring core::applySkinLbs would take Skin::vertexJoints / vertexWeights (V x 4 each) once
+  /// and core::jointMatrices' J x 12 per frame.
   explicit FrameGpu(const core::Rig& rig, const FrameGpuOptions& options = FrameGpuOptions());
   ~FrameGpu();
   FrameGpu(const FrameGpu&) = delete;
