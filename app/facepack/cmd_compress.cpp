@@ -9,7 +9,9 @@
 #include <string>
 
 #include "app/facepack/command_registry.h"
+#include "app/facepack/finite_number.h"
 #include "app/facepack/progress_bar.h"
+#include "core/error.h"
 #include "core/hss_blob.h"
 #include "core/hss_build.h"
 #include "core/rig_io.h"
@@ -47,6 +49,10 @@ nlohmann::json timingJson(const BuildResult& r) {
 void runCompress(const CompressOptions& o) {
   ProgressBar bar(o.quiet || o.json);
   const core::Rig rig = core::loadRig(o.input, bar.callback());
+  if (rig.nTargets() == 0)
+    throw InvalidInput(o.input + ": the rig has no morph targets (blendshapes), so there is nothing to compress: " +
+                       "facepack compress stores a rig's blendshape matrix B, and this rig has only its neutral mesh" +
+                       (rig.skin.present() ? " and a skeleton" : std::string()));
   core::HssOptions opt;
   opt.tau = o.tau;
   opt.levels = o.levels;
@@ -121,7 +127,7 @@ const RegisterCommand kCompress{
       auto o = std::make_shared<CompressOptions>();
       sub.add_option("rig", o->input, "rig (.glb/.gltf or OBJ folder)")->required();
       sub.add_option("-o,--output", o->output, "output .hss blob")->required();
-      sub.add_option("-t,--tau", o->tau, "relative truncation tolerance per block (paper: 1e-3)")->check(CLI::Range(0.0, 1.0));
+      sub.add_option("-t,--tau", o->tau, "relative truncation tolerance per block (paper: 1e-3)")->check(finiteNumber() & CLI::Range(0.0, 1.0));
       sub.add_option("--banded", o->banded, "banded Householder form: none | all | transfer")
           ->check(CLI::IsMember({"none", "all", "transfer"}));
       sub.add_option("--reorder", o->reorder, "reordering: kl | metis | none")->check(CLI::IsMember({"kl", "metis", "none"}));

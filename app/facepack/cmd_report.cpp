@@ -26,6 +26,7 @@
 #include "app/facepack/progress_bar.h"
 #include "app/facepack/subprocess.h"
 #include "app/facepack/table_format.h"
+#include "app/facepack/finite_number.h"
 #include "core/dense_operator.h"
 #include "core/error.h"
 #include "core/file_io.h"
@@ -382,7 +383,7 @@ const RegisterCommand kReport{
       sub.add_option("-o,--output", o->out, "output folder (index.html and its images)")->required();
       sub.add_flag("--tau-sweep", o->tauSweep, "rebuild the blob's options at several tau and plot the error");
       sub.add_option("--taus", o->taus, "tau values of the sweep (default 1e-1 3e-2 ... 1e-4)")
-          ->check(CLI::Range(0.0, 1.0));
+          ->check(finiteNumber() & CLI::Range(0.0, 1.0));
       sub.add_option("--poses", o->poses, "heatmap renders of the worst poses (default 5)")->check(CLI::Range(0, 100));
       sub.add_option("--size", o->size, "render size in pixels (default 512)")->check(CLI::Range(64, 4096));
       sub.add_option("--mesh-unit", o->meshUnit,

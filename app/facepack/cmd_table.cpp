@@ -9,6 +9,7 @@
 #include "app/facepack/command_registry.h"
 #include "app/facepack/progress_bar.h"
 #include "app/facepack/table_format.h"
+#include "app/facepack/finite_number.h"
 #include "core/hss_blob.h"
 #include "core/hss_build.h"
 #include "core/report.h"
@@ -60,7 +61,7 @@ const RegisterCommand kTable{
       sub.add_option("rig", o->rig, "rig (.glb/.gltf or OBJ folder)")->required();
       sub.add_option("--hss", o->hss, ".hss blob(s) for the hss / hss-banded rows (repeatable)");
       sub.add_flag("--build-hss", o->buildHss, "build hss and hss-banded in-process (KL, -t) instead of --hss blobs");
-      sub.add_option("-t,--tau", o->tau, "tolerance for --build-hss")->check(CLI::Range(0.0, 1.0));
+      sub.add_option("-t,--tau", o->tau, "tolerance for --build-hss")->check(finiteNumber() & CLI::Range(0.0, 1.0));
       sub.add_option("--only", o->only, "only these representations (dense, csr, vblock, ...)");
       sub.add_option("--runs", o->runs, "matvec timing runs (median)")->check(CLI::Range(1, 100000));
       sub.add_flag("--json", o->json, "machine-readable output");

@@ -2,10 +2,12 @@
 #include "app/faceplay/app_options.h"
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <regex>
 
 #include "app/faceplay/evaluator_device.h"
+#include "core/text.h"
 
 namespace fplay::app {
 
@@ -43,7 +45,14 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
     return r;
   }
   o.demoResolution = demoSmall ? 0 : 1;
-  if (*timeOpt) o.time = time;
+  if (*timeOpt) {
+    if (!std::isfinite(time)) {  // CLI11 parses "nan" and "inf" as doubles
+      r.exitCode = 2;
+      r.message = "faceplay: --time: expected a finite number of seconds, got " + core::describe(time) + "\n";
+      return r;
+    }
+    o.time = time;
+  }
   if (*sizeOpt) {
     std::smatch m;
     if (!std::regex_match(size, m, std::regex("([0-9]{1,5})x([0-9]{1,5})")) || std::stoi(m[1]) < 1 ||

@@ -62,3 +62,12 @@ TEST_CASE("app_options: usage errors exit 2 naming the option", "[app]") {
   REQUIRE(r.exitCode.value() == 0);
   REQUIRE_THAT(r.message, Catch::Contains("--headless"));
 }
+
+TEST_CASE("app_options: --time nan, inf and -inf are refused (exit 2)", "[app]") {
+  for (const char* bad : {"nan", "inf", "-inf", "NaN"}) {
+    CAPTURE(bad);
+    const auto r = parse({"--headless", "--time", bad, "-o", "o.png"});
+    REQUIRE(r.exitCode == 2);
+    REQUIRE(r.message.find("--time: expected a finite number of seconds") != std::string::npos);
+  }
+}

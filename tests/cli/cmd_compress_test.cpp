@@ -7,6 +7,7 @@
 #include "core/file_io.h"
 #include "core/rig_io.h"
 #include "facepack_run.h"
+#include "gltf_corpus.h"
 #include "io_test_rig.h"
 #include "test_paths.h"
 
@@ -47,6 +48,23 @@ TEST_CASE("facepack compress / verify: bad input exits nonzero naming the file o
   r = facepack("compress " + arg(dir + "/rig.glb") + " --tau 2 -q -o " + arg(dir + "/x.hss"), dir);
   REQUIRE(r.code != 0);
   REQUIRE_THAT(r.err, Contains("--tau") && Contains("2"));
+  for (const char* bad : {"nan", "inf", "-inf"}) {  // CLI::Range alone lets NaN through
+    r = facepack("compress " + arg(dir + "/rig.glb") + " --tau " + bad + " -q -o " + arg(dir + "/x.hss"), dir);
+    REQUIRE(r.code != 0);
+    REQUIRE_THAT(r.err, Contains("--tau") && Contains(std::string("expected a finite number, got \"") + bad + "\""));
+  }
+  {  // a mesh without morph targets: said in words, no blob
+    test::GltfFile f;
+    const int pos = f.positions(test::gridPositions());
+    f.mesh("statue", nlohmann::json::array({{{"attributes", {{"POSITION", pos}}}, {"indices", f.indices(test::gridIndices())}}}));
+    f.node({{"mesh", 0}});
+    f.scene({0});
+    core::writeFileAtomic(dir + "/static.glb", f.glb());
+    r = facepack("compress " + arg(dir + "/static.glb") + " -q -o " + arg(dir + "/x.hss"), dir);
+    REQUIRE(r.code == 1);
+    REQUIRE_THAT(r.err, Contains(dir + "/static.glb: the rig has no morph targets (blendshapes), so there is nothing "
+                                       "to compress"));
+  }
   REQUIRE_FALSE(std::filesystem::exists(dir + "/x.hss"));
   // A blob checked against another rig: both fingerprints are named.
   core::Rig other = test::makeIoTestRig();
