@@ -64,6 +64,23 @@ nlohmann::json rigInfo(const core::Rig& rig) {
                      {"duration", c.duration()},
                      {"interpolation", core::enumName(core::kInterpolationNames, c.interpolation)}});
   j["clips"] = clips;
+  nlohmann::json skin = {{"present", rig.skin.present()}};
+  if (rig.skin.present()) {
+    skin["name"] = rig.skin.name;
+    skin["joints"] = rig.skin.nJoints();
+    skin["nodes"] = rig.skin.nodes.size();
+  }
+  j["skin"] = skin;
+  nlohmann::json skeletal = nlohmann::json::array();
+  for (const auto& c : rig.skeletalClips)
+    skeletal.push_back({{"name", c.name}, {"tracks", c.tracks.size()}, {"duration", c.endTime() - c.startTime()}});
+  j["skeletalClips"] = skeletal;
+  j["restPose"] = rig.restPose.size() > 0;
+  if (rig.material.present)
+    j["material"] = {{"name", rig.material.name},
+                     {"baseColor", {rig.material.baseColor(0), rig.material.baseColor(1), rig.material.baseColor(2),
+                                    rig.material.baseColor(3)}}};
+  j["unused"] = rig.unused;
   return j;
 }
 
@@ -154,6 +171,23 @@ void runInfo(const InfoOptions& o) {
   for (const auto& c : rig.clips)
     std::printf("  %-24s %6d keys %4d channels %8.2f s  %s\n", c.name.c_str(), c.nKeys(), c.nChannels(),
                 c.duration(), core::enumName(core::kInterpolationNames, c.interpolation));
+  if (rig.skin.present())
+    std::printf("skin           %s: %d joints, %zu nodes (LBS after the blendshapes; CPU only)\n",
+                rig.skin.name.c_str(), rig.skin.nJoints(), rig.skin.nodes.size());
+  if (!rig.skeletalClips.empty()) {
+    std::printf("skeletal clips %zu\n", rig.skeletalClips.size());
+    for (const auto& c : rig.skeletalClips)
+      std::printf("  %-24s %6zu tracks %8.2f s\n", c.name.c_str(), c.tracks.size(), c.endTime() - c.startTime());
+  }
+  if (rig.restPose.size() > 0) std::printf("rest pose      the file's default weights\n");
+  if (rig.material.present)
+    std::printf("material       %s, base colour (%.3f, %.3f, %.3f, %.3f)\n", rig.material.name.c_str(),
+                rig.material.baseColor(0), rig.material.baseColor(1), rig.material.baseColor(2),
+                rig.material.baseColor(3));
+  if (!rig.unused.empty()) {
+    std::printf("not used       %zu (in the file, not played or drawn)\n", rig.unused.size());
+    for (const auto& u : rig.unused) std::printf("  %s\n", u.c_str());
+  }
 }
 
 const RegisterCommand kInfo{"info", "Describe a rig (sizes, target kinds, density of B, jaw, identity, clips) or a .hss blob (options, storage per level)",

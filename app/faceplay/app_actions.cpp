@@ -43,6 +43,11 @@ bool actionOpenRig(AppContext& c, const std::string& path, const std::string& hs
     c.rigChanged = c.evaluatorChanged = true;
     c.ui.frameRequested = true;
     c.ui.status = "opened " + (path.empty() ? std::string("demo rig") : path);
+    const std::vector<std::string> unused = unusedLines(c.session.rig());
+    if (!unused.empty()) {
+      c.ui.listTitle = "Not used from " + path + " (" + std::to_string(unused.size()) + ")";
+      c.ui.listLines = unused;
+    }
   });
 }
 

@@ -215,6 +215,11 @@ int runWindow(const AppOptions& o, std::ostream& err) {
   try {
     if (!o.scriptPath.empty()) events = loadScript(o.scriptPath);
     startSession(c.session, o, err);
+    const std::vector<std::string> unused = unusedLines(c.session.rig());
+    if (!unused.empty()) {
+      c.ui.listTitle = "Not used from " + o.rigPath + " (" + std::to_string(unused.size()) + ")";
+      c.ui.listLines = unused;
+    }
   } catch (const std::exception& e) {
     err << "faceplay: error: " << e.what() << "\n";
     return 1;

@@ -191,6 +191,16 @@ void startSession(PlayerSession& session, const AppOptions& o, std::ostream& err
   session.setRepresentation(core::parseRepresentation(o.representation));
   for (const auto& w : session.applyStartupPose(o.posePath, o.clipPath, o.time))
     err << "faceplay: warning: " << w << "\n";
+  for (const auto& u : unusedLines(session.rig())) err << "faceplay: note: " << session.rig().name << ": " << u << "\n";
+}
+
+std::vector<std::string> unusedLines(const core::Rig& rig) {
+  std::vector<std::string> lines = rig.unused;
+  if (rig.skin.present())
+    lines.push_back("skin \"" + rig.skin.name + "\" (" + std::to_string(rig.skin.nJoints()) +
+                    " joints): evaluated on the CPU (the CUDA frame path does not run skins); its skeletal clips are "
+                    "not played on the timeline yet (rest pose)");
+  return lines;
 }
 
 void PlayerSession::savePose(const std::string& path) const { app::savePose(path, *rig_, x_); }

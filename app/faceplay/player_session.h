@@ -143,4 +143,8 @@ std::string blobPathBeside(const std::string& rigPath);
 /// ...". Throws what those throw (the caller prints "faceplay: error: ..." and exits 1).
 void startSession(PlayerSession& session, const AppOptions& options, std::ostream& err);
 
+/// What of the rig's file the player does not use or runs only on the CPU, one line each (core::Rig::unused, and
+/// the skin when there is one): startSession prints them as notes, opening a rig lists them in the popup.
+std::vector<std::string> unusedLines(const core::Rig& rig);
+
 }  // namespace fplay::app
