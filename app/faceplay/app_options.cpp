@@ -9,6 +9,7 @@
 
 #include "app/faceplay/evaluator_device.h"
 #include "core/review_results.h"
+#include "core/text.h"
 
 namespace fplay::app {
 
@@ -86,7 +87,14 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
     return r;
   }
   o.demoResolution = demoSmall ? 0 : 1;
-  if (*timeOpt) o.time = time;
+  if (*timeOpt) {
+    if (!std::isfinite(time)) {  // CLI11 parses "nan" and "inf" as doubles
+      r.exitCode = 2;
+      r.message = "faceplay: --time: expected a finite number of seconds, got " + core::describe(time) + "\n";
+      return r;
+    }
+    o.time = time;
+  }
   if (*sizeOpt) {
     std::smatch m;
     if (!std::regex_match(size, m, std::regex("([0-9]{1,5})x([0-9]{1,5})")) || std::stoi(m[1]) < 1 ||

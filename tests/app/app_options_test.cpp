@@ -110,3 +110,12 @@ TEST_CASE("app_options: --review RIG A B and --resume; review-only and player-on
   refused({"face.glb", "--seed", "3"}, "--seed is a review option");
   refused({"--trials", "3"}, "--trials is a review option");
 }
+
+TEST_CASE("app_options: --time nan, inf and -inf are refused (exit 2)", "[app]") {
+  for (const char* bad : {"nan", "inf", "-inf", "NaN"}) {
+    CAPTURE(bad);
+    const auto r = parse({"--headless", "--time", bad, "-o", "o.png"});
+    REQUIRE(r.exitCode == 2);
+    REQUIRE(r.message.find("--time: expected a finite number of seconds") != std::string::npos);
+  }
+}
