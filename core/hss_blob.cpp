@@ -16,12 +16,16 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <new>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "core/confined_path.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/finite.h"
+#include "core/text.h"
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the .hss format is little-endian; add byte swapping");
 static_assert(sizeof(float) == 4, "float32 expected");
@@ -158,8 +162,10 @@ RigFingerprint fingerprint(const Rig& rig) { return fingerprint(rig.n, rig.B); }
 // =================================================================================================================
 
 void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& options, const RigFingerprint& rig) {
+  bool anyBanded = false;
+  for (const HssNode& n : H.nodes) anyBanded = anyBanded || n.uBanded || n.vBanded;
   try {
-    H.validate();
+    validateHssBlob(HssBlob{H, options, rig, kVersion}, anyBanded);
   } catch (const InvalidInput& e) {
     throw InvalidInput(path + ": cannot save an inconsistent HssMatrix: " + e.what());
   }
@@ -168,8 +174,6 @@ void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& 
     throw InvalidInput(path + ": fingerprint: expected V=" + std::to_string(H.nRows / 3) + ", T=" +
                        std::to_string(H.nCols) + " (the HssMatrix's), got V=" + std::to_string(rig.nVertices) +
                        ", T=" + std::to_string(rig.nTargets));
-  bool anyBanded = false;
-  for (const HssNode& n : H.nodes) anyBanded = anyBanded || n.uBanded || n.vBanded;
 
   // Section sizes and offsets.
   std::size_t size[kSections] = {H.p.size() * 4, H.q.size() * 4, H.nodes.size() * kNodeRecord, H.arenaFloats() * 4};
@@ -264,13 +268,15 @@ void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& 
 
 namespace {
 
-struct Mapping {
+/// The bytes a blob is read from: a read-only mapping of the file, or a 64-byte aligned copy of bytes in memory.
+struct BlobBytes {
   const std::uint8_t* data = nullptr;
   std::size_t size = 0;
 };
 
-std::shared_ptr<const Mapping> mapFile(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+std::shared_ptr<const BlobBytes> mapFile(const std::string& path) {
+  // O_NONBLOCK: a FIFO named as a blob cannot hang the open; fstat then refuses anything but a regular file
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
   if (fd < 0) throw FileError(path + ": cannot open: " + std::strerror(errno));
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
@@ -282,6 +288,10 @@ std::shared_ptr<const Mapping> mapFile(const std::string& path) {
     ::close(fd);
     throw FileError(path + ": is a directory, expected a .hss file");
   }
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw FileError(path + ": is a " + fileTypeName(st.st_mode) + ", expected a .hss file");
+  }
   const std::size_t size = static_cast<std::size_t>(st.st_size);
   if (size < kHeaderBytes) {
     ::close(fd);
@@ -292,19 +302,30 @@ std::shared_ptr<const Mapping> mapFile(const std::string& path) {
   const int e = errno;
   ::close(fd);
   if (p == MAP_FAILED) throw FileError(path + ": cannot mmap: " + std::strerror(e));
-  auto* m = new Mapping{static_cast<const std::uint8_t*>(p), size};
-  return std::shared_ptr<const Mapping>(m, [](const Mapping* mm) {
+  auto* m = new BlobBytes{static_cast<const std::uint8_t*>(p), size};
+  return std::shared_ptr<const BlobBytes>(m, [](const BlobBytes* mm) {
     ::munmap(const_cast<std::uint8_t*>(mm->data), mm->size);
     delete mm;
   });
 }
 
-}  // namespace
+std::shared_ptr<const BlobBytes> copyBytes(const std::uint8_t* data, std::size_t size, const std::string& where) {
+  if (size < kHeaderBytes)
+    throw FileError(where + ": truncated: expected at least " + std::to_string(kHeaderBytes) +
+                    " bytes (the header), got " + std::to_string(size));
+  // aligned like a mapping (the arena starts on a 64-byte boundary of the file)
+  auto storage = std::shared_ptr<std::uint8_t>(static_cast<std::uint8_t*>(::operator new(size, std::align_val_t(kAlign))),
+                                               [](std::uint8_t* q) { ::operator delete(q, std::align_val_t(kAlign)); });
+  std::memcpy(storage.get(), data, size);
+  auto* m = new BlobBytes{storage.get(), size};
+  return std::shared_ptr<const BlobBytes>(m, [storage](const BlobBytes* mm) { delete mm; });
+}
 
-HssBlob loadHssBlob(const std::string& path) {
-  const std::shared_ptr<const Mapping> map = mapFile(path);
-  const std::uint8_t* base = map->data;
-  const std::size_t fileSize = map->size;
+/// Decodes and validates a blob whose bytes `bytes` keeps alive (the arena points into them). Everything a count
+/// in the file sizes is checked against the file's size before it is allocated.
+HssBlob parseBlob(const std::shared_ptr<const BlobBytes>& bytes, const std::string& path) {
+  const std::uint8_t* base = bytes->data;
+  const std::size_t fileSize = bytes->size;
   auto fail = [&](const std::string& what) { return FileError(path + ": " + what); };
 
   if (std::memcmp(base, kMagic, 8) != 0) throw fail("bad magic: expected \"FPLAYHSS\" (not a .hss file)");
@@ -346,8 +367,9 @@ HssBlob loadHssBlob(const std::string& path) {
   blob.options.reorder.weightExponent = r.f32();
   const float e = blob.options.reorder.weightExponent;
   if (!std::isfinite(e) || e <= 0.0f || e > 4.0f)  // isfinite first: no NaN compare (FP traps in Debug tests)
-    throw fail("header: reorder weightExponent: expected (0, 4], got " +
-               std::to_string(blob.options.reorder.weightExponent));
+    throw fail("header: reorder weightExponent: expected (0, 4], got " + describe(e));
+  for (const auto& [name, t] : {std::pair<const char*, float>{"HssMatrix::tau", blob.H.tau}, {"options tau", blob.options.tau}})
+    if (!std::isfinite(t) || t < 0.0f) throw fail(std::string("header: ") + name + ": expected a finite tau >= 0, got " + describe(t));
   if (blob.H.nRows < 0 || blob.H.nCols < 0 || blob.H.nRows % 3 != 0)
     throw fail("header: matrix size: expected 3V x T, got " + std::to_string(blob.H.nRows) + " x " +
                std::to_string(blob.H.nCols));
@@ -356,6 +378,10 @@ HssBlob loadHssBlob(const std::string& path) {
     throw fail("header: fingerprint V=" + std::to_string(blob.rig.nVertices) + ", T=" +
                std::to_string(blob.rig.nTargets) + " does not match the matrix size " + std::to_string(blob.H.nRows) +
                " x " + std::to_string(blob.H.nCols));
+  // the level count sizes H.levels: bound it before anything is allocated (a tree of N nodes has at most N levels)
+  if (nNodes < 1 || nLevels < 1 || nLevels > nNodes || nLevels > static_cast<std::uint32_t>(kMaxHssLevels))
+    throw fail("header: " + std::to_string(nNodes) + " nodes in " + std::to_string(nLevels) + " levels: expected >= 1 node in 1.." +
+               std::to_string(kMaxHssLevels) + " levels, no more levels than nodes");
 
   // Section table.
   const std::uint64_t expectSize[kSections] = {static_cast<std::uint64_t>(blob.H.nRows / 3) * 4,
@@ -391,16 +417,14 @@ HssBlob loadHssBlob(const std::string& path) {
       throw fail(std::string("checksum mismatch in section ") + kSectionNames[s]);
   if (flags & ~kFlagBanded) throw fail("header: unknown flags " + std::to_string(flags));
 
-  // p, q
+  // Everything below is sized by sections that lie inside the file.
   for (int s = 0; s < 2; ++s) {
     std::vector<int>& v = s == 0 ? blob.H.p : blob.H.q;
     v.resize(static_cast<std::size_t>(sz[s] / 4));
-    std::memcpy(v.data(), base + off[s], static_cast<std::size_t>(sz[s]));
+    if (!v.empty()) std::memcpy(v.data(), base + off[s], static_cast<std::size_t>(sz[s]));
   }
-  // node table
   blob.H.nodes.resize(nNodes);
   Reader nr(base + off[2], static_cast<std::size_t>(sz[2]));
-  bool anyBanded = false;
   for (std::uint32_t k = 0; k < nNodes; ++k) {
     HssNode& n = blob.H.nodes[k];
     n.child[0] = nr.i32();
@@ -412,12 +436,14 @@ HssBlob loadHssBlob(const std::string& path) {
     n.col0 = nr.i32();
     n.nCols = nr.i32();
     const std::uint32_t nf = nr.u32();
-    nr.u32();
+    const std::uint32_t reserved = nr.u32();
     if (nf & ~(kNodeUBanded | kNodeVBanded))
       throw fail("inconsistent node table: node " + std::to_string(k) + ": unknown flags " + std::to_string(nf));
+    if (reserved != 0)
+      throw fail("inconsistent node table: node " + std::to_string(k) + ": reserved field " + std::to_string(reserved) +
+                 ", expected 0");
     n.uBanded = nf & kNodeUBanded;
     n.vBanded = nf & kNodeVBanded;
-    anyBanded = anyBanded || n.uBanded || n.vBanded;
     n.D = nr.block();
     n.U = nr.block();
     n.V = nr.block();
@@ -425,31 +451,50 @@ HssBlob loadHssBlob(const std::string& path) {
     n.B10 = nr.block();
     n.Ub = nr.banded();
     n.Vb = nr.banded();
-    if (n.level < 0 || static_cast<std::uint32_t>(n.level) >= nLevels)
+    if (n.level < 0 || static_cast<std::uint32_t>(n.level) >= nLevels)  // indexes H.levels just below
       throw fail("inconsistent node table: node " + std::to_string(k) + ": level " + std::to_string(n.level) +
                  " outside 0.." + std::to_string(static_cast<int>(nLevels) - 1));
-    if (k == 0 && (n.parent != -1 || n.level != 0))
-      throw fail("inconsistent node table: node 0 (root): expected parent -1 and level 0, got parent " +
-                 std::to_string(n.parent) + " and level " + std::to_string(n.level));
-    if (k > 0 && (n.parent < 0 || static_cast<std::uint32_t>(n.parent) >= k ||
-                  blob.H.nodes[static_cast<std::size_t>(n.parent)].level + 1 != n.level))
-      throw fail("inconsistent node table: node " + std::to_string(k) + ": parent " + std::to_string(n.parent) +
-                 " must precede it and sit one level up");
   }
-  if (anyBanded != static_cast<bool>(flags & kFlagBanded))
-    throw fail("inconsistent node table: header banded flag does not match the nodes");
   blob.H.levels.assign(nLevels, {});
   for (std::uint32_t k = 0; k < nNodes; ++k)
     blob.H.levels[static_cast<std::size_t>(blob.H.nodes[k].level)].push_back(static_cast<int>(k));
-  // arena: used in place (the mapping stays alive as long as the HssMatrix or a copy of it)
+  // arena: used in place (the bytes stay alive as long as the HssMatrix or a copy of it)
   const float* arena = reinterpret_cast<const float*>(base + off[3]);
-  blob.H.adoptArena(std::shared_ptr<const void>(map, map.get()), arena, static_cast<std::size_t>(sz[3] / 4));
+  blob.H.adoptArena(std::shared_ptr<const void>(bytes, bytes.get()), arena, static_cast<std::size_t>(sz[3] / 4));
   try {
-    blob.H.validate();
-  } catch (const InvalidInput& e) {
-    throw fail(std::string("inconsistent node table: ") + e.what());
+    validateHssBlob(blob, (flags & kFlagBanded) != 0);
+  } catch (const InvalidInput& ex) {
+    throw fail(ex.what());
   }
   return blob;
+}
+
+}  // namespace
+
+void validateHssBlob(const HssBlob& blob, bool headerBanded) {
+  const HssMatrix& H = blob.H;
+  try {
+    H.validate();
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(std::string("inconsistent node table: ") + e.what());
+  }
+  bool anyBanded = false;
+  for (const HssNode& n : H.nodes) anyBanded = anyBanded || n.uBanded || n.vBanded;
+  if (anyBanded != headerBanded)
+    throw InvalidInput(std::string("inconsistent node table: header banded flag (") + (headerBanded ? "1" : "0") +
+                       ") does not match the nodes (" + (anyBanded ? "some" : "no") + " banded basis)");
+  // every float the sweeps can read is finite (NaN / inf would come out of every matvec)
+  if (!allFinite(H.arena(), H.arenaFloats()))
+    for (std::size_t i = 0; i < H.arenaFloats(); ++i)
+      if (!allFinite(H.arena() + i, 1))
+        throw InvalidInput("arena: expected finite values, got " + describe(H.arena()[i]) + " at float " +
+                           std::to_string(i));
+}
+
+HssBlob loadHssBlob(const std::string& path) { return parseBlob(mapFile(path), path); }
+
+HssBlob loadHssBlobFromMemory(const std::uint8_t* data, std::size_t size, const std::string& where) {
+  return parseBlob(copyBytes(data, size, where), where);
 }
 
 HssBlob loadHssBlobFor(const std::string& path, const Rig& rig) {

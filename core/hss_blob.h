@@ -33,12 +33,26 @@ struct HssBlob {
   std::uint32_t version = 0;
 };
 
-/// Writes atomically (file_io.h). Throws FileError naming the path.
+/// Writes atomically (file_io.h). Throws FileError naming the path; InvalidInput (nothing written) when H fails
+/// validateHssBlob or its size disagrees with the fingerprint.
 void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& options, const RigFingerprint& rig);
 
 /// Maps and validates. Throws FileError naming the path and what is wrong: bad magic, unsupported version,
 /// truncated (expected N bytes, got M), checksum mismatch in section S, inconsistent node table, ...
+/// A FIFO, device or other non-regular file is refused without blocking. Every count in the file is checked against
+/// the file's size before anything is allocated, and validateHssBlob passes before the blob is returned.
 HssBlob loadHssBlob(const std::string& path);
+
+/// Same from bytes in memory (copied once into 64-byte aligned storage the blob keeps; `where` names it in messages).
+HssBlob loadHssBlobFromMemory(const std::uint8_t* data, std::size_t size, const std::string& where);
+
+/// The structural checks of a decoded blob, in one place for every loader and version (docs/hss-blob.md
+/// "Validated"): HssMatrix::validate() (the whole node table against the header: levels, parents and children,
+/// row and column ranges, every block inside the arena without overflow, ranks against block sizes, p and q
+/// permutations), the header's banded flag against the nodes, and a finite arena. Throws InvalidInput
+/// ("inconsistent node table: HssMatrix node 3 D: ...", "arena: expected finite values, got NaN at float 17").
+/// A blob that passes is safe for every sweep (hss_matvec.h, hss_flat.h, the GPU evaluators).
+void validateHssBlob(const HssBlob& blob, bool headerBanded);
 
 /// Loads and also checks the fingerprint against `rig`; throws FileError("<path>: made for another rig: ...").
 HssBlob loadHssBlobFor(const std::string& path, const Rig& rig);

@@ -42,6 +42,9 @@
 
 namespace fplay::core {
 
+/// Most tree levels HssMatrix::validate() accepts (the builder makes at most 31; the sweeps recurse once per level).
+constexpr int kMaxHssLevels = 64;
+
 /// A dense column-major block in the arena: rows x cols floats starting at arena()[offset].
 struct Block {
   std::size_t offset = 0;
@@ -116,7 +119,13 @@ class HssMatrix {
   /// Payload bytes as the paper's Table 1 counts them: every generator float (D, U/V or banded tails + taus,
   /// B01, B10) plus the permutations p, q as 32-bit ints.
   std::size_t storageBytes() const;
-  /// Throws InvalidInput naming the node and field when shapes, ranges or arena offsets are inconsistent.
+  /// The structure every sweep relies on; throws InvalidInput naming the node and field when it does not hold:
+  /// p and q permutations of V and T entries; the root covers the matrix; every node's row and column ranges lie
+  /// inside it (rows in whole vertices) and its children split them; parents precede children, list them and sit
+  /// one level up (no orphans); levels[l] lists exactly the nodes of level l in increasing order, 1..kMaxHssLevels
+  /// levels, every leaf on the last one; each block has its node's shape, ranks lie in [0, rows of the basis], and
+  /// lies inside the arena (offset + size without overflow); unused blocks are all zero. O(nodes + V + T); the
+  /// arena's values are not read (hss_blob.h checks that they are finite).
   void validate() const;
 
  private:

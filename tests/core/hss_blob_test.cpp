@@ -4,7 +4,9 @@
 #include <xxhash.h>
 
 #include <Eigen/QR>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -355,4 +357,82 @@ TEST_CASE("hss_blob: fingerprint and save validation", "[core]") {
   REQUIRE_THROWS_WITH(core::saveHssBlob(dir + "/y.hss", H, makeOptions(), core::fingerprint(a)),
                       Catch::Contains("y.hss: cannot save an inconsistent HssMatrix") && Catch::Contains("node 5 D"));
   CHECK(!std::filesystem::exists(dir + "/y.hss"));
+}
+
+// Issue 15: blobs whose checksums are valid (anyone can recompute an xxhash) but whose contents are not are refused
+// by the structural checks, from a file (mmap) and from memory alike, before any sweep could run.
+TEST_CASE("hss_blob: valid checksums over an invalid structure or arena are refused, mapped or in memory", "[core]") {
+  const std::string dir = test::tmpDir("hss_blob_structure");
+  const core::Rig rig = makeRig(8);
+  const std::string good = dir + "/good.hss";
+  core::saveHssBlob(good, makeH(9), makeOptions(), core::fingerprint(rig));
+  const std::vector<std::uint8_t> bytes = readBytes(good);
+  const std::string bad = dir + "/bad.hss";
+  auto setI32 = [](std::vector<std::uint8_t>& b, std::size_t at, std::int32_t v) { std::memcpy(b.data() + at, &v, 4); };
+  auto node = [&](const std::vector<std::uint8_t>& b, int k, std::size_t field) {
+    return sectionOffset(b, 2) + 200 * static_cast<std::size_t>(k) + field;
+  };
+  // each mutation, checksums recomputed, must fail with `expected` from the file and from memory
+  auto refuse = [&](std::vector<std::uint8_t> b, const std::string& expected) {
+    fixChecksums(b);
+    writeBytes(bad, b);
+    CAPTURE(expected);
+    REQUIRE_THROWS_AS(core::loadHssBlob(bad), FileError);
+    REQUIRE_THROWS_WITH(core::loadHssBlob(bad), bad + ": " + expected);
+    REQUIRE_THROWS_WITH(core::loadHssBlobFromMemory(b.data(), b.size(), "mem.hss"), "mem.hss: " + expected);
+  };
+  REQUIRE_NOTHROW(core::loadHssBlobFromMemory(bytes.data(), bytes.size(), "mem.hss"));
+
+  SECTION("a level count larger than the tree's") {
+    std::vector<std::uint8_t> b = bytes;
+    setI32(b, 64, 5);  // 3 levels
+    refuse(b, "inconsistent node table: HssMatrix: level 3: expected nodes, got none");
+  }
+  SECTION("a level count of 2^32 - 1 is refused before anything is allocated") {
+    std::vector<std::uint8_t> b = bytes;
+    setI32(b, 64, -1);
+    refuse(b, "header: 7 nodes in 4294967295 levels: expected >= 1 node in 1..64 levels, no more levels than nodes");
+  }
+  SECTION("an inner node turned leaf, its subtree orphaned") {
+    std::vector<std::uint8_t> b = bytes;
+    setI32(b, node(b, 1, 0), -1);
+    setI32(b, node(b, 1, 4), -1);
+    refuse(b, "inconsistent node table: HssMatrix node 1: a leaf above the last level 2 (expected every leaf there, "
+              "and only leaves)");
+  }
+  SECTION("a block offset that wraps around") {
+    std::vector<std::uint8_t> b = bytes;
+    const std::uint64_t wrap = ~std::uint64_t(0) - 3;  // + 24 floats wraps to 20
+    std::memcpy(b.data() + node(b, 3, 40), &wrap, 8);
+    refuse(b, "inconsistent node table: HssMatrix node 3 D: block [18446744073709551612, +24) lies outside the arena of " +
+                  std::to_string(makeH(9).arenaFloats()) + " floats");
+  }
+  SECTION("a leaf's rows outside the matrix") {
+    std::vector<std::uint8_t> b = bytes;
+    setI32(b, node(b, 6, 16), 480);  // row0 of the last leaf
+    refuse(b, "inconsistent node table: HssMatrix node 2: children do not split its ranges");
+    b = bytes;
+    setI32(b, node(b, 0, 20), 4800);  // the root's rows
+    refuse(b, "inconsistent node table: HssMatrix: root (node 0): expected rows [0, 48), columns [0, 8), parent -1, "
+              "level 0; got rows [0, +4800), columns [0, +8), parent -1, level 0");
+  }
+  SECTION("a rank larger than its basis") {
+    std::vector<std::uint8_t> b = bytes;
+    // node 5's dense U (record byte 56: block U = offset u64, rows i32, cols i32): cols 2 -> 13 > 12 rows
+    setI32(b, node(b, 5, 56 + 12), 13);
+    // the parent's transfer blocks are sized by the children's ranks, so it is caught there first
+    refuse(b, "inconsistent node table: HssMatrix node 2 B01: expected 13x1, got 2x1");
+  }
+  SECTION("NaN or Inf in the arena") {
+    for (float v : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+      std::vector<std::uint8_t> b = bytes;
+      std::memcpy(b.data() + sectionOffset(b, 3) + 4 * 17, &v, 4);
+      refuse(b, std::string("arena: expected finite values, got ") + (std::isnan(v) ? "NaN" : "inf") + " at float 17");
+    }
+  }
+  SECTION("q not a permutation") {
+    std::vector<std::uint8_t> b = bytes;
+    setI32(b, sectionOffset(b, 1) + 4 * 3, 8);
+    refuse(b, "inconsistent node table: HssMatrix: q: not a permutation (entry 3 = 8)");
+  }
 }
