@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "core/bounded_read.h"
 #include "core/progress.h"
 #include "core/rig.h"
 
@@ -41,11 +42,18 @@ constexpr int kRigSchemaVersion = 1;
 /// Loads a .glb or .gltf (chosen by extension; `where` in messages is the path). Validates the result
 /// (Rig::validate). Throws FileError (unreadable, truncated, not glTF) or InvalidInput (bad content: NaN/Inf in
 /// an accessor, out-of-range indices, targetNames count mismatch, unknown clip channel, bad extras).
-Rig loadGltf(const std::string& path, const Progress& progress = Progress());
+/// Untrusted files (docs/rig-format.md "Limits"): the JSON is checked before tinygltf parses it (nesting deeper than
+/// 64, integers wider than their field, numbers beyond float: json_guard.h); buffer and image uris must resolve
+/// inside the file's folder (confined_path.h; data: uris are fine); every accessor's count x element size is checked
+/// against its bufferView without overflow before anything is allocated, and accessors without bufferView, V and T
+/// are capped by `limits` (each refusal names the file, the accessor and the size).
+Rig loadGltf(const std::string& path, const Progress& progress = Progress(), const ReadLimits& limits = ReadLimits());
 
-/// Same, from bytes already in memory. binary: GLB container, else JSON text; baseDir resolves external URIs.
+/// Same, from bytes already in memory. binary: GLB container, else JSON text; baseDir resolves external URIs
+/// (empty: only data: uris are accepted).
 Rig loadGltfFromMemory(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& where,
-                       const std::string& baseDir = "", const Progress& progress = Progress());
+                       const std::string& baseDir = "", const Progress& progress = Progress(),
+                       const ReadLimits& limits = ReadLimits());
 
 /// The clips of a .glb or .gltf without loading the rig's geometry or B: each a control clip of the file's own rig
 /// (channels name its controls; bind them to another rig with clip_binding.h). Validates what it reads: the

@@ -11,14 +11,20 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <map>
+#include <optional>
+#include <type_traits>
 #include <nlohmann/json.hpp>
 
+#include "core/bounded_read.h"
 #include "core/clip_binding.h"
+#include "core/confined_path.h"
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/gltf_extras.h"
 #include "core/gltf_io.h"
+#include "core/json_guard.h"
 #include "core/text.h"
 
 namespace fplay::core {
@@ -52,6 +58,24 @@ template <typename T>
 T jsonGet(const json& o, const char* key, const std::string& where, const T& fallback) {
   auto it = o.find(key);
   if (it == o.end() || it->is_null()) return fallback;
+  if constexpr (std::is_same_v<T, int> || std::is_same_v<T, std::vector<int>>) {
+    // no undefined float -> int conversion, no truncation of wider integers (bounded_read.h)
+    auto asInt = [&](const json& v) {
+      std::optional<long long> i;
+      if (v.is_number_integer() || v.is_number_unsigned() || v.is_number_float())
+        i = integralValue(v.get<double>(), std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
+      if (!i) throw InvalidInput(where + "." + key + ": expected an integer in the 32-bit range, got " + v.dump());
+      return static_cast<int>(*i);
+    };
+    if constexpr (std::is_same_v<T, int>) {
+      return asInt(*it);
+    } else {
+      if (!it->is_array()) throw InvalidInput(where + "." + key + ": expected an array of integers, got " + it->dump());
+      std::vector<int> out;
+      for (const json& v : *it) out.push_back(asInt(v));
+      return out;
+    }
+  }
   try {
     return it->get<T>();
   } catch (const std::exception&) {
@@ -116,6 +140,7 @@ std::vector<std::string> meshTargetNames(const tinygltf::Mesh& mesh, const std::
 struct Reader {
   const tinygltf::Model& m;
   std::string where;
+  ReadLimits limits;  ///< caps on what an accessor without bufferView (zeros) and the rig's V, T may ask for
 
   std::string accessorLabel(int index, const std::string& label) const {
     std::string s = where + ": accessor " + std::to_string(index);
@@ -193,6 +218,26 @@ struct Reader {
     }
   }
 
+  /// count elements of elemBytes every stride bytes from byteOffset lie inside a bufferView of viewLength bytes
+  /// (computed without overflow).
+  static void checkAccessorSpan(const std::string& ctx, const tinygltf::Accessor& a, size_t stride, size_t elemBytes,
+                                size_t viewLength) {
+    const auto need = checkedSpan(a.byteOffset, a.count, stride, elemBytes);
+    if (!need || *need > viewLength)
+      throw InvalidInput(ctx + ": " + std::to_string(a.count) + " elements of " + std::to_string(elemBytes) +
+                         " bytes (stride " + std::to_string(stride) + ", byteOffset " + std::to_string(a.byteOffset) +
+                         ") need " + (need ? std::to_string(*need) : std::string("more than 2^64")) +
+                         " bytes of bufferView " + std::to_string(a.bufferView) + ", which has " +
+                         std::to_string(viewLength));
+  }
+
+  /// An accessor without bufferView is count zeros: capped, since the file does not pay for them.
+  void checkZeroAccessor(const std::string& ctx, size_t count) const {
+    if (count > limits.maxVertices)
+      throw InvalidInput(ctx + ": " + std::to_string(count) + " elements without a bufferView (all zeros) exceed the " +
+                         "limit of " + std::to_string(limits.maxVertices) + " elements (--max-vertices)");
+  }
+
   const tinygltf::Accessor& accessor(int index, const std::string& label) const {
     if (index < 0 || index >= static_cast<int>(m.accessors.size()))
       throw InvalidInput(where + ": " + (label.empty() ? std::string("accessor") : label) + ": accessor index " +
@@ -213,18 +258,22 @@ struct Reader {
     const int nc = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
     if (cs <= 0 || nc <= 0) throw InvalidInput(ctx + ": unsupported componentType " + std::to_string(a.componentType));
     const size_t elemBytes = static_cast<size_t>(cs) * static_cast<size_t>(nc);
-    std::vector<float> out(a.count * static_cast<size_t>(nc), 0.0f);
+    // every size is checked against the file (or ReadLimits) before anything is allocated
+    const unsigned char* base = nullptr;
+    size_t stride = elemBytes;
     if (a.bufferView >= 0 && a.count > 0) {
-      size_t len = 0, stride = 0;
-      const unsigned char* base = viewBytes(a.bufferView, ctx, len, stride);
+      size_t len = 0;
+      base = viewBytes(a.bufferView, ctx, len, stride);
       if (stride == 0) stride = elemBytes;
       if (stride < elemBytes)
         throw InvalidInput(ctx + ": byteStride " + std::to_string(stride) + " smaller than the element size " +
                            std::to_string(elemBytes));
-      const size_t need = a.byteOffset + (a.count - 1) * stride + elemBytes;
-      if (a.byteOffset > len || need > len)
-        throw InvalidInput(ctx + ": needs " + std::to_string(need) + " bytes of bufferView " +
-                           std::to_string(a.bufferView) + ", which has " + std::to_string(len));
+      checkAccessorSpan(ctx, a, stride, elemBytes, len);
+    } else {
+      checkZeroAccessor(ctx, a.count);
+    }
+    std::vector<float> out(a.count * static_cast<size_t>(nc), 0.0f);  // count <= bytes of the file, or the cap
+    if (base) {
       const unsigned char* p0 = base + a.byteOffset;
       if (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT && stride == elemBytes) {
         std::memcpy(out.data(), p0, a.count * elemBytes);
@@ -237,6 +286,9 @@ struct Reader {
     }
     if (a.sparse.isSparse) {
       const size_t sc = static_cast<size_t>(std::max(0, a.sparse.count));
+      if (sc > a.count)
+        throw InvalidInput(ctx + ": sparse.count " + std::to_string(sc) + " exceeds the accessor's count " +
+                           std::to_string(a.count));
       const int ict = a.sparse.indices.componentType;
       const int ics = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(ict));
       if (ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
@@ -247,7 +299,9 @@ struct Reader {
       const unsigned char* vb = viewBytes(a.sparse.values.bufferView, ctx + ": sparse.values", vlen, vstride);
       const size_t ioff = static_cast<size_t>(std::max(0, a.sparse.indices.byteOffset));
       const size_t voff = static_cast<size_t>(std::max(0, a.sparse.values.byteOffset));
-      if (ioff + sc * static_cast<size_t>(ics) > ilen || voff + sc * elemBytes > vlen)
+      const auto iend = checkedSpan(ioff, sc, static_cast<size_t>(ics), static_cast<size_t>(ics));
+      const auto vend = checkedSpan(voff, sc, elemBytes, elemBytes);
+      if (!iend || *iend > ilen || !vend || *vend > vlen)
         throw InvalidInput(ctx + ": sparse: " + std::to_string(sc) + " entries exceed their bufferViews");
       for (size_t s = 0; s < sc; ++s) {
         const std::uint32_t idx = indexComponent(ib + ioff + s * static_cast<size_t>(ics), ict);
@@ -277,15 +331,12 @@ struct Reader {
       throw InvalidInput(ctx + ": expected an unsigned integer componentType, got " + std::to_string(ct));
     if (a.sparse.isSparse) throw InvalidInput(ctx + ": sparse index accessors are not supported");
     const size_t cs = static_cast<size_t>(tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(ct)));
-    std::vector<std::uint32_t> out(a.count);
-    if (a.count == 0) return out;
+    if (a.count == 0) return {};
     size_t len = 0, stride = 0;
     const unsigned char* base = viewBytes(a.bufferView, ctx, len, stride);
     if (stride == 0) stride = cs;
-    const size_t need = a.byteOffset + (a.count - 1) * stride + cs;
-    if (need > len)
-      throw InvalidInput(ctx + ": needs " + std::to_string(need) + " bytes of bufferView " +
-                         std::to_string(a.bufferView) + ", which has " + std::to_string(len));
+    checkAccessorSpan(ctx, a, stride, cs, len);
+    std::vector<std::uint32_t> out(a.count);
     for (size_t e = 0; e < a.count; ++e) {
       out[e] = indexComponent(base + a.byteOffset + e * stride, ct);
       if (out[e] >= nVertices)
@@ -473,7 +524,13 @@ PrimitiveGeometry readPrimitiveGeometry(const Reader& rd, const PrimitiveSet& ps
     if (prim.attributes.find("TEXCOORD_0") == prim.attributes.end()) g.allUv = false;
     g.V += nv;
     g.F += g.I[k].size() / 3;
+    if (g.V > rd.limits.maxVertices)
+      throw InvalidInput(rd.where + ": " + pctx + ": " + std::to_string(g.V) + " vertices in the primitives so far " +
+                         "exceed the limit of " + std::to_string(rd.limits.maxVertices) + " (--max-vertices)");
   }
+  if (static_cast<size_t>(ps.T) > rd.limits.maxTargets)
+    throw InvalidInput(rd.where + ": mesh " + std::to_string(ps.bestMesh) + ": " + std::to_string(ps.T) +
+                       " morph targets exceed the limit of " + std::to_string(rd.limits.maxTargets) + " (--max-targets)");
   return g;
 }
 
@@ -521,7 +578,7 @@ SkinWeights fillGeometry(const Reader& rd, const PrimitiveSet& ps, const Primiti
       for (size_t i = 0; i < nv; ++i) {
         float s = 0.0f;
         for (int c = 0; c < 4; ++c)
-          if (static_cast<int>(J[4 * i + static_cast<size_t>(c)]) == jawSlot) s += W[4 * i + static_cast<size_t>(c)];
+          if (J[4 * i + static_cast<size_t>(c)] == static_cast<float>(jawSlot)) s += W[4 * i + static_cast<size_t>(c)];
         sw.s(static_cast<Eigen::Index>(v0 + i)) = s;
       }
       sw.any = true;
@@ -622,6 +679,11 @@ IdentityBasis readIdentity(const Reader& rd, const json& id, const std::string& 
   if (names.size() != accs.size())
     throw InvalidInput(iw + ": expected as many accessors as names (" + std::to_string(names.size()) + "), got " +
                        std::to_string(accs.size()));
+  const auto floats = checkedMul(3 * V, names.size());
+  if (names.size() > rd.limits.maxTargets || !floats || *floats > rd.limits.matrixBytes() / 4)
+    throw InvalidInput(iw + ": " + std::to_string(names.size()) + " identity modes of " + std::to_string(V) +
+                       " vertices exceed the limit of " + std::to_string(rd.limits.maxTargets) +
+                       " modes (--max-targets) or " + std::to_string(rd.limits.matrixBytes()) + " bytes");
   IdentityBasis basis;
   basis.names = names;
   basis.I.resize(static_cast<Eigen::Index>(3 * V), static_cast<Eigen::Index>(names.size()));
@@ -739,8 +801,10 @@ std::vector<Clip> readClips(const Reader& rd, const json& fx, const std::string&
   return clips;
 }
 
-Rig importModel(const tinygltf::Model& m, const std::string& where, const Progress& progress) {
-  const Reader rd{m, where};
+Rig importModel(const tinygltf::Model& m, const std::string& where, const Progress& progress,
+                const ReadLimits& limits) {
+  limits.validate(where);
+  const Reader rd{m, where, limits};
   report(progress, "import glTF", 0.0);
   const json fx = readExtras(m, where);
   const std::string fxw = where + ": extras.fplay";
@@ -771,7 +835,7 @@ Rig importModel(const tinygltf::Model& m, const std::string& where, const Progre
 /// The clips phase alone, with what it depends on (extras, primitive signature, mesh nodes, rules) read and
 /// validated; no vertex data is decoded.
 std::vector<Clip> importClips(const tinygltf::Model& m, const std::string& where) {
-  const Reader rd{m, where};
+  const Reader rd{m, where, ReadLimits()};
   const json fx = readExtras(m, where);
   const std::string fxw = where + ": extras.fplay";
   const PrimitiveSet ps = choosePrimitives(m, where);
@@ -815,10 +879,80 @@ void checkGlbContainer(const std::vector<std::uint8_t>& bytes, const std::string
   }
 }
 
+/// The integer fields tinygltf reads as size_t (every other integer of a glTF must fit its int).
+JsonGuard gltfJsonGuard() {
+  JsonGuard g;
+  g.wideFields = {{"buffers", "byteLength"}, {"bufferViews", "byteOffset"}, {"bufferViews", "byteLength"},
+                  {"bufferViews", "byteStride"}, {"accessors", "byteOffset"}, {"accessors", "count"}};
+  return g;
+}
+
+/// JSON depth and numeric ranges (json_guard.h) before tinygltf builds anything: the JSON chunk of a GLB (chunk 0),
+/// the whole text of a .gltf.
+void checkGltfJson(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& where) {
+  std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  if (binary) {  // checkGlbContainer passed: chunk 0's header is inside the file
+    std::uint32_t len = 0;
+    if (bytes.size() < 20) return;
+    std::memcpy(&len, bytes.data() + 12, 4);
+    text = text.substr(20, len);
+  }
+  checkJsonText(text, where + ": JSON", gltfJsonGuard());
+}
+
+/// tinygltf's file access for buffer and image uris (already percent-decoded by tinygltf), confined to the folder
+/// of the glTF (confined_path.h); a refusal is kept and reported instead of tinygltf's "File not found".
+struct ConfinedFs {
+  std::string baseDir, where, refusal;
+
+  /// The uri part of a path tinygltf joined as "<dir>/<uri>"; nullopt for joins with another folder (tinygltf
+  /// also tries the working directory ".", never accepted unless it is the glTF's own folder).
+  std::optional<std::string> uriOf(const std::string& joined) const {
+    const std::string prefix = baseDir.back() == '/' ? baseDir : baseDir + "/";
+    if (joined.compare(0, prefix.size(), prefix) != 0) return std::nullopt;
+    return joined.substr(prefix.size());
+  }
+  static std::string expand(const std::string& path, void*) { return path; }  // no ~ or $VAR expansion
+  static bool exists(const std::string& joined, void* self) {
+    auto& fs = *static_cast<ConfinedFs*>(self);
+    if (fs.baseDir.empty()) {
+      if (fs.refusal.empty())
+        fs.refusal = fs.where + ": uri " + quoted(joined) + ": refused: an in-memory glTF may only use data: uris";
+      return false;
+    }
+    const auto uri = fs.uriOf(joined);
+    if (!uri) return false;
+    try {
+      const std::string path = confinedPath(fs.baseDir, *uri, fs.where + ": uri");
+      std::error_code ec;
+      return std::filesystem::is_regular_file(path, ec);
+    } catch (const FileError& e) {
+      if (fs.refusal.empty()) fs.refusal = e.what();
+      return false;
+    }
+  }
+  static bool read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* self) {
+    try {
+      *out = readFileBytes(path);  // regular files only, never blocks (file_io.h)
+      return true;
+    } catch (const FileError& e) {
+      if (err) *err = e.what();
+      return false;
+    }
+  }
+  static bool write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (err) *err = "writing is not supported";
+    return false;
+  }
+};
+
 tinygltf::Model parseModel(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& where,
                            const std::string& baseDir) {
   if (binary) checkGlbContainer(bytes, where);
+  checkGltfJson(bytes, binary, where);
   tinygltf::TinyGLTF loader;
+  ConfinedFs confined{baseDir, where, {}};
+  loader.SetFsCallbacks({&ConfinedFs::exists, &ConfinedFs::expand, &ConfinedFs::read, &ConfinedFs::write, &confined});
   loader.SetImageLoader(
       [](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
         return true;  // textures are not part of a rig; skip decoding
@@ -837,6 +971,8 @@ tinygltf::Model parseModel(const std::vector<std::uint8_t>& bytes, bool binary, 
   } catch (const std::exception& e) {
     throw FileError(where + ": invalid glTF: " + e.what());
   }
+  // a refused uri fails the file even where tinygltf would go on (an image it cannot load is only a warning to it)
+  if (!confined.refusal.empty()) throw FileError(confined.refusal);
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
     throw FileError(where + ": invalid glTF: " + (err.empty() ? std::string("parse failed") : err));
@@ -862,12 +998,12 @@ tinygltf::Model parseModelFile(const std::string& path) {
 // =============================================================================================================
 
 Rig loadGltfFromMemory(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& where,
-                       const std::string& baseDir, const Progress& progress) {
-  return importModel(parseModel(bytes, binary, where, baseDir), where, progress);
+                       const std::string& baseDir, const Progress& progress, const ReadLimits& limits) {
+  return importModel(parseModel(bytes, binary, where, baseDir), where, progress, limits);
 }
 
-Rig loadGltf(const std::string& path, const Progress& progress) {
-  return importModel(parseModelFile(path), path, progress);
+Rig loadGltf(const std::string& path, const Progress& progress, const ReadLimits& limits) {
+  return importModel(parseModelFile(path), path, progress, limits);
 }
 
 std::vector<Clip> loadGltfClips(const std::string& path) { return importClips(parseModelFile(path), path); }

@@ -16,8 +16,10 @@
 #include <string_view>
 #include <unordered_set>
 
+#include "core/bounded_read.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/text.h"
 
 namespace fplay::core {
 
@@ -91,7 +93,10 @@ bool parseTimecode(std::string_view s, Timecode& tc) {
 }  // namespace
 
 Clip loadLiveLinkCsv(const std::string& path) {
-  const std::string text = readFileText(path);
+  return parseLiveLinkCsv(readFileText(path), path, std::filesystem::path(path).stem().string());
+}
+
+Clip parseLiveLinkCsv(const std::string& text, const std::string& path, const std::string& clipName) {
   const std::string_view all(text);
 
   std::vector<std::string_view> cols;
@@ -119,7 +124,7 @@ Clip loadLiveLinkCsv(const std::string& path) {
                     std::string(line.substr(0, std::min<std::size_t>(line.size(), 60))) + "'");
   const std::size_t nCols = cols.size();
   Clip clip;
-  clip.name = std::filesystem::path(path).stem().string();
+  clip.name = clipName;
   clip.interpolation = Interpolation::Linear;
   {
     std::unordered_set<std::string> seen;
@@ -139,9 +144,12 @@ Clip loadLiveLinkCsv(const std::string& path) {
   std::vector<float> values;
   std::vector<Timecode> tcs;
   std::vector<int> rowLine;
-  rowLine.reserve(2048);
-  values.reserve(static_cast<std::size_t>(C) * 2048);
-  tcs.reserve(2048);
+  // reserve for the rows the rest of the file can hold (a value takes >= 2 bytes), never more than 2048 rows
+  const std::size_t rest = all.size() - std::min(pos, all.size());
+  const std::size_t rows = std::min<std::size_t>(2048, rest / (2 * nCols) + 1);
+  rowLine.reserve(rows);
+  values.reserve(static_cast<std::size_t>(C) * rows);
+  tcs.reserve(rows);
   auto where = [&](std::size_t c) {
     std::string w = path + ": line " + std::to_string(lineNo) + ", column " + std::to_string(c + 1);
     if (c == 0) w += " (Timecode)";
@@ -172,6 +180,9 @@ Clip loadLiveLinkCsv(const std::string& path) {
       if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size())
         throw FileError(where(c) + ": expected a number, got '" + std::string(s) + "'");
       if (!std::isfinite(v)) throw FileError(where(c) + ": expected a finite value, got '" + std::string(s) + "'");
+      if (std::abs(v) > kMaxControlMagnitude)
+        throw FileError(where(c) + ": expected a value in [-" + describe(kMaxControlMagnitude) + ", " +
+                        describe(kMaxControlMagnitude) + "] (coefficients are in [0, 1]), got '" + std::string(s) + "'");
       values.push_back(v);
     }
   }

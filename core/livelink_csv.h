@@ -16,7 +16,11 @@ namespace fplay::core {
 /// Parses a Live Link Face CSV into a Linear clip whose channels are the CSV's coefficient names (PascalCase,
 /// head/eye rotation channels included). Throws FileError naming the path, the line number, the column and the
 /// value for: missing header columns, a row with the wrong number of columns, unparsable numbers or timecodes,
-/// non-finite values, non-increasing times.
+/// non-finite values, values beyond ±kMaxControlMagnitude (bounded_read.h), non-increasing times. Memory is reserved
+/// for the rows the file can hold, never per header column alone.
 Clip loadLiveLinkCsv(const std::string& path);
+
+/// Same from text in memory; `where` names it in messages, `clipName` is the clip's name.
+Clip parseLiveLinkCsv(const std::string& text, const std::string& where, const std::string& clipName);
 
 }  // namespace fplay::core

@@ -9,8 +9,12 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <istream>
+#include <streambuf>
 
+#include "core/confined_path.h"
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/text.h"
 
 namespace fplay::core {
@@ -28,21 +32,89 @@ struct ObjData {
   std::string invalid;         ///< non-empty on bad content (InvalidInput message)
 };
 
+/// An istream over bytes in memory (no copy; tinyobjloader reads it with sbumpc).
+struct MemoryBuf : std::streambuf {
+  explicit MemoryBuf(std::vector<std::uint8_t>& b) {
+    char* p = reinterpret_cast<char*>(b.data());
+    setg(p, p, p + b.size());
+  }
+};
+
+/// `mtllib` references: materials are irrelevant to a rig, so none is read, but a reference that leaves the OBJ's
+/// folder (absolute, "..", a symlink out, a FIFO or device) is refused like a glTF uri (confined_path.h).
+struct ConfinedMaterials : tinyobj::MaterialReader {
+  std::string folder, objPath, refusal;
+  bool operator()(const std::string& matId, std::vector<tinyobj::material_t>*, std::map<std::string, int>*,
+                  std::string*, std::string*) override {
+    try {
+      confinedPath(folder, matId, objPath + ": mtllib");
+    } catch (const FileError& e) {
+      if (refusal.empty()) refusal = e.what();
+    }
+    return true;
+  }
+};
+
+/// The first `v` line whose coordinates are not plain numbers (tinyobjloader reads "nan", "inf" or "1x" as 0 without
+/// a word): its line number and text, or 0.
+std::pair<std::size_t, std::string> badVertexLine(const std::vector<std::uint8_t>& b) {
+  std::size_t line = 1;
+  for (std::size_t i = 0; i < b.size();) {
+    std::size_t e = i;
+    while (e < b.size() && b[e] != '\n') ++e;
+    std::size_t k = i;
+    while (k < e && (b[k] == ' ' || b[k] == '\t')) ++k;
+    if (k + 1 < e && b[k] == 'v' && (b[k + 1] == ' ' || b[k + 1] == '\t')) {
+      for (std::size_t c = k + 2; c < e; ++c) {
+        const char ch = static_cast<char>(b[c]);
+        const bool ok = (ch >= '0' && ch <= '9') || ch == '.' || ch == '-' || ch == '+' || ch == 'e' || ch == 'E' ||
+                        ch == ' ' || ch == '\t' || ch == '\r';
+        if (!ok) {
+          std::string text(reinterpret_cast<const char*>(b.data()) + k, std::min<std::size_t>(e - k, 80));
+          while (!text.empty() && text.back() == '\r') text.pop_back();
+          return {line, text};
+        }
+      }
+    }
+    i = e + 1;
+    ++line;
+  }
+  return {0, {}};
+}
+
 void parseObj(const std::string& path, bool topology, ObjData& out) {
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = false;
-  config.vertex_color = false;
-  // Materials are irrelevant to a rig; the .mtl is looked up beside the OBJ (a missing one is only a warning).
-  config.mtl_search_path = std::filesystem::path(path).parent_path().string();
-  tinyobj::ObjReader reader;
-  // ParseFromFile, not ParseFromString: about 2x less CPU on ICT's OBJs (measured, tinyobjloader 2rc10).
-  if (!reader.ParseFromFile(path, config)) {
-    std::string e = reader.Error();
+  std::vector<std::uint8_t> bytes;
+  try {
+    bytes = readFileBytes(path);  // regular files only, never blocks
+  } catch (const FileError& e) {
+    out.error = e.what();
+    return;
+  }
+  if (const auto [line, text] = badVertexLine(bytes); line > 0) {
+    out.invalid = path + ": line " + std::to_string(line) + ": expected finite numeric coordinates, got " + quoted(text);
+    return;
+  }
+  ConfinedMaterials materials;
+  materials.folder = std::filesystem::path(path).parent_path().string();
+  if (materials.folder.empty()) materials.folder = ".";
+  materials.objPath = path;
+  MemoryBuf buf(bytes);
+  std::istream in(&buf);
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> mats;
+  std::string warn, err;
+  const bool parsed = tinyobj::LoadObj(&attrib, &shapes, &mats, &warn, &err, &in, &materials, false, false);
+  if (!materials.refusal.empty()) {
+    out.error = materials.refusal;
+    return;
+  }
+  if (!parsed) {
+    std::string e = err;
     while (!e.empty() && (e.back() == '\n' || e.back() == '\r')) e.pop_back();
     out.error = path + ": cannot parse OBJ: " + (e.empty() ? std::string("unknown error") : e);
     return;
   }
-  const auto& attrib = reader.GetAttrib();
   out.v.assign(attrib.vertices.begin(), attrib.vertices.end());
   for (size_t i = 0; i < out.v.size(); ++i)
     if (!std::isfinite(out.v[i])) {
@@ -52,14 +124,22 @@ void parseObj(const std::string& path, bool topology, ObjData& out) {
     }
   if (!topology) return;
   out.vt.assign(attrib.texcoords.begin(), attrib.texcoords.end());
-  for (const auto& shape : reader.GetShapes()) {
+  std::size_t corners = 0;
+  for (const auto& shape : shapes) {
     const auto& mesh = shape.mesh;
-    for (unsigned char fv : mesh.num_face_vertices) out.faceSizes.push_back(fv);
+    for (unsigned char fv : mesh.num_face_vertices) {
+      out.faceSizes.push_back(fv);
+      corners += fv;
+    }
     for (const auto& idx : mesh.indices) {
       out.vidx.push_back(idx.vertex_index);
       out.tidx.push_back(idx.texcoord_index);
     }
   }
+  // tinyobjloader counts a face's corners in 8 bits: a face of 256 or more wraps, and the counts no longer add up
+  if (corners != out.vidx.size())
+    out.invalid = path + ": faces list " + std::to_string(out.vidx.size()) + " corners, but their corner counts add " +
+                  "up to " + std::to_string(corners) + ": expected faces of at most 255 corners";
 }
 
 }  // namespace
@@ -100,7 +180,15 @@ Rig loadObjFolder(const std::string& dir, const Progress& progress) {
     return la != lb ? la < lb : a < b;
   });
   std::sort(identities.begin(), identities.end(), [](const std::string& a, const std::string& b) {
-    return std::stol(a.substr(8)) < std::stol(b.substr(8));
+    // by number, compared as digit strings (any length; "identity007" = 7): no stol, no overflow
+    auto digits = [](const std::string& s) {
+      std::string d = s.substr(8, s.size() - 12);
+      const std::size_t nz = d.find_first_not_of('0');
+      return nz == std::string::npos ? std::string() : d.substr(nz);
+    };
+    const std::string da = digits(a), db = digits(b);
+    if (da.size() != db.size()) return da.size() < db.size();
+    return da != db ? da < db : a < b;
   });
 
   // ---- parse all in parallel ----

@@ -10,12 +10,12 @@
 
 namespace fplay::core {
 
-Rig loadRig(const std::string& path, const Progress& progress) {
+Rig loadRig(const std::string& path, const Progress& progress, const ReadLimits& limits) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::is_directory(path, ec)) return loadObjFolder(path, progress);  // validates
   const std::string ext = fileExtension(path);
-  if (ext == ".glb" || ext == ".gltf") return loadGltf(path, progress);  // validates
+  if (ext == ".glb" || ext == ".gltf") return loadGltf(path, progress, limits);  // validates
   if (!fs::exists(path, ec)) throw FileError(path + ": cannot open: no such file or directory");
   throw FileError(path + ": unknown rig format " + (ext.empty() ? std::string("(no extension)") : "\"" + ext + "\"") +
                   ": expected a .glb or .gltf file or a folder of OBJs");

@@ -111,3 +111,20 @@ TEST_CASE("livelink_csv: malformed files name the file, line, column and value",
   REQUIRE_THROWS_WITH(load("empty.csv", ""), Catch::Contains("empty.csv") && Catch::Contains("empty file"));
   REQUIRE_THROWS_WITH(core::loadLiveLinkCsv(dir + "/missing.csv"), Catch::Contains("missing.csv") && Catch::Contains("cannot open"));
 }
+
+TEST_CASE("livelink_csv: values far outside [0, 1] and huge headers are refused where they are read", "[core]") {
+  const std::string dir = test::tmpDir("livelink_untrusted");
+  const std::string path = writeCsv(dir, "big.csv", std::string(kHeader) + "10:00:00:02.000,4,0.1,1e30,0.3,0\n");
+  REQUIRE_THROWS_WITH(core::loadLiveLinkCsv(path),
+                      path + ": line 2, column 4 (JawOpen): expected a value in [-1000, 1000] (coefficients are in "
+                             "[0, 1]), got '1e30'");
+  // 10^6 header columns reserve for the rows the file can hold, not 8 KB each (8 GB before)
+  std::string header = "Timecode,BlendshapeCount";
+  for (int c = 0; c < 1000000; ++c) header += ",c" + std::to_string(c);
+  REQUIRE_THROWS_WITH(core::parseLiveLinkCsv(header + "\n", "wide.csv", "wide"),
+                      "wide.csv: expected at least one data row after the header, got none");
+  const core::Clip clip = core::parseLiveLinkCsv(std::string(kHeader) + "10:00:00:02.000,4,0.1,0.2,0.3,-0.5\n",
+                                                 "mem.csv", "mem");
+  REQUIRE(clip.name == "mem");
+  REQUIRE(clip.values(0, 3) == -0.5f);
+}

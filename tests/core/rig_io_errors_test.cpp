@@ -1,8 +1,10 @@
 // rig_io_errors_test.cpp — tests core/rig_io.h, core/obj_folder_io.h and core/gltf_io.h on good and bad input:
 // every rejection names the file, the element and the value. Bad files are made here from a small generated rig.
 #include <catch2/catch.hpp>
+#include <sys/stat.h>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -127,6 +129,47 @@ TEST_CASE("rig_io: OBJ folder errors: no neutral, non-finite coordinates, not a 
   REQUIRE_THROWS_WITH(core::loadObjFolder(dir + "/missing"), Contains("missing: expected a folder of OBJ files"));
   const std::string empty = test::tmpDir("rig_io_obj_empty");
   REQUIRE_THROWS_WITH(core::loadRig(empty), Contains(empty + ": expected OBJ files in the folder, found none"));
+}
+
+TEST_CASE("rig_io: untrusted OBJ folders: huge faces, unparsable numbers, escaping mtllib, huge identity numbers",
+          "[core]") {
+  const std::string dir = test::tmpDir("rig_io_obj_untrusted");
+  writeText(dir + "/a.obj", gridObj(4, 3, 0.5f));
+  {  // a face of 300 corners: tinyobjloader's 8-bit corner count wraps (a wild write before)
+    std::string obj;
+    for (int i = 0; i < 300; ++i) obj += "v " + std::to_string(i) + " 0 0\n";
+    obj += "f";
+    for (int i = 1; i <= 300; ++i) obj += " " + std::to_string(i);
+    writeText(dir + "/neutral.obj", obj + "\n");
+    REQUIRE_THROWS_WITH(core::loadRig(dir), dir + "/neutral.obj: faces list 300 corners, but their corner counts add "
+                                                  "up to 44: expected faces of at most 255 corners");
+  }
+  writeText(dir + "/neutral.obj", gridObj(4, 3, 0.0f));
+  {  // nan / inf were read as 0 without a word
+    writeText(dir + "/a.obj", "v 0 0 0\nv 1 nan 0\n");
+    REQUIRE_THROWS_AS(core::loadRig(dir), InvalidInput);
+    REQUIRE_THROWS_WITH(core::loadRig(dir),
+                        dir + "/a.obj: line 2: expected finite numeric coordinates, got \"v 1 nan 0\"");
+    writeText(dir + "/a.obj", gridObj(4, 3, 0.5f));
+  }
+  {  // mtllib is confined like a glTF uri (materials are never read)
+    writeText(dir + "/neutral.obj", "mtllib ../../../etc/passwd\n" + gridObj(4, 3, 0.0f));
+    REQUIRE_THROWS_WITH(core::loadRig(dir), dir + "/neutral.obj: mtllib \"../../../etc/passwd\": refused: it climbs "
+                                                  "out of the folder \"" + dir + "\" with \"..\"");
+    REQUIRE(::mkfifo((dir + "/m.mtl").c_str(), 0600) == 0);
+    writeText(dir + "/neutral.obj", "mtllib m.mtl\n" + gridObj(4, 3, 0.0f));
+    REQUIRE_THROWS_WITH(core::loadRig(dir), dir + "/neutral.obj: mtllib \"m.mtl\": refused: it names a FIFO, "
+                                                  "expected a regular file");
+    std::filesystem::remove(dir + "/m.mtl");
+    writeText(dir + "/m.mtl", "newmtl skin\n");
+    REQUIRE(core::loadRig(dir).nVertices() == 12);
+  }
+  {  // identity numbers wider than long: compared as digit strings (std::stol threw "stol" before)
+    writeText(dir + "/identity99999999999999999999999.obj", gridObj(4, 3, 0.25f));
+    writeText(dir + "/identity2.obj", gridObj(4, 3, 0.75f));
+    const core::Rig rig = core::loadRig(dir);
+    REQUIRE(rig.identity.names == std::vector<std::string>{"identity2", "identity99999999999999999999999"});
+  }
 }
 
 // ---- glTF -------------------------------------------------------------------------------------------------------
@@ -305,4 +348,147 @@ TEST_CASE("rig_io: loadRig / saveRig reject unknown paths and formats", "[core]"
   core::Rig broken = test::makeIoTestRig();
   broken.targetNames.pop_back();
   REQUIRE_THROWS_AS(core::saveRig(broken, dir + "/broken.glb"), InvalidInput);
+}
+
+// ---- untrusted glTF (issue 15): every bad input of the issue, with its exact error ---------------------------------
+
+namespace {
+/// The test rig as .gltf JSON with its buffer moved out to `bin` beside it (uri "rig.bin"), so uris can be edited.
+json externalBufferGltf(const std::string& dir) {
+  json j = json::parse(gltfText(test::makeIoTestRig()));
+  const std::string uri = j["buffers"][0]["uri"].get<std::string>();
+  const std::string b64 = uri.substr(uri.find(',') + 1);
+  // the data: uri decoded by a round trip through tinygltf would need its base64; write the decoded bytes instead
+  static const std::string chars = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string bin;
+  int val = 0, bits = -8;
+  for (char c : b64) {
+    const auto p = chars.find(c);
+    if (p == std::string::npos) break;
+    val = (val << 6) + static_cast<int>(p);
+    bits += 6;
+    if (bits >= 0) {
+      bin.push_back(static_cast<char>((val >> bits) & 0xFF));
+      bits -= 8;
+    }
+  }
+  core::writeFileAtomic(dir + "/rig.bin", bin);
+  j["buffers"][0]["uri"] = "rig.bin";
+  return j;
+}
+}  // namespace
+
+TEST_CASE("rig_io: accessor sizes are checked against their bufferView, without overflow, before allocating", "[core]") {
+  const json good = json::parse(gltfText(test::makeIoTestRig()));
+  const int aPos = good["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<int>();
+  const int view = good["accessors"][aPos]["bufferView"].get<int>();
+  const std::string viewBytes = std::to_string(good["bufferViews"][view]["byteLength"].get<std::size_t>());
+  const std::string acc = "r.gltf: accessor " + std::to_string(aPos) + " (POSITION): ";
+  {  // UNSIGNED_SHORT VEC3 whose count * 6 wraps (the issue's heap overflow)
+    json j = good;
+    j["accessors"][aPos]["componentType"] = 5123;
+    j["accessors"][aPos]["count"] = 3074457345618258603ull;  // 6 * this wraps to 2
+    j["accessors"][aPos].erase("min");
+    j["accessors"][aPos].erase("max");
+    REQUIRE_THROWS_WITH(loadText(j.dump(), "r.gltf"),
+                        acc + "3074457345618258603 elements of 6 bytes (stride 6, byteOffset 0) need more than 2^64 "
+                              "bytes of bufferView " + std::to_string(view) + ", which has " + viewBytes);
+  }
+  {  // count 2^31 with a bufferView: refused by the view's size, not by std::bad_alloc
+    json j = good;
+    j["accessors"][aPos]["count"] = 2147483648ull;
+    REQUIRE_THROWS_WITH(loadText(j.dump(), "r.gltf"),
+                        acc + "2147483648 elements of 12 bytes (stride 12, byteOffset 0) need 25769803776 bytes of "
+                              "bufferView " + std::to_string(view) + ", which has " + viewBytes);
+  }
+  {  // no bufferView (all zeros, as the spec allows): capped by --max-vertices
+    json j = good;
+    j["accessors"][aPos].erase("bufferView");
+    j["accessors"][aPos]["count"] = 20000000;
+    REQUIRE_THROWS_WITH(loadText(j.dump(), "r.gltf"),
+                        acc + "20000000 elements without a bufferView (all zeros) exceed the limit of 1000000 "
+                              "elements (--max-vertices)");
+  }
+  {  // V and T against ReadLimits
+    core::ReadLimits small;
+    small.maxVertices = 20;
+    const std::string text = good.dump();
+    const std::vector<std::uint8_t> bytes(text.begin(), text.end());
+    REQUIRE_THROWS_WITH(core::loadGltfFromMemory(bytes, false, "r.gltf", "", {}, small),
+                        Contains("r.gltf: accessor " + std::to_string(aPos) + " (POSITION): 30 elements without") ||
+                            Contains("r.gltf: mesh 0 primitive 0: 30 vertices in the primitives so far exceed the "
+                                     "limit of 20 (--max-vertices)"));
+    core::ReadLimits fewTargets;
+    fewTargets.maxTargets = 2;
+    REQUIRE_THROWS_WITH(core::loadGltfFromMemory(bytes, false, "r.gltf", "", {}, fewTargets),
+                        "r.gltf: mesh 0: 4 morph targets exceed the limit of 2 (--max-targets)");
+    REQUIRE_NOTHROW(core::loadGltfFromMemory(bytes, false, "r.gltf"));  // a data: uri buffer is fine
+  }
+}
+
+TEST_CASE("rig_io: JSON too deep or integers too wide are refused before tinygltf parses them", "[core]") {
+  const json good = json::parse(gltfText(test::makeIoTestRig()));
+  {
+    std::string text = good.dump();
+    std::string deep = "\"deep\":";
+    for (int i = 0; i < 50000; ++i) deep += "[";
+    for (int i = 0; i < 50000; ++i) deep += "]";
+    text.insert(1, deep + ",");
+    REQUIRE_THROWS_WITH(loadText(text, "r.gltf"),
+                        "r.gltf: JSON: line 1, column 72: JSON nested deeper than 64 levels (refused before parsing)");
+  }
+  {
+    json j = good;
+    j["extras"]["fplay"]["version"] = 4294967297ull;  // read as 1 by a 32-bit truncation
+    REQUIRE_THROWS_WITH(loadText(j.dump(), "r.gltf"),
+                        Contains("r.gltf: JSON: line 1, column ") &&
+                            Contains(": integer 4294967297 is outside the 32-bit range [-2147483648, 2147483647]"));
+  }
+  {
+    json j = good;
+    j["extras"]["fplay"]["targets"][0]["control"] = 1e30;  // an undefined float -> int conversion before
+    REQUIRE_THROWS_WITH(loadText(j.dump(), "r.gltf"),
+                        "r.gltf: extras.fplay.targets[0].control: expected an integer in the 32-bit range, got 1e+30");
+    j["extras"]["fplay"]["targets"][0]["control"] = 0.5;
+    REQUIRE_THROWS_WITH(loadText(j.dump(), "r.gltf"),
+                        "r.gltf: extras.fplay.targets[0].control: expected an integer in the 32-bit range, got 0.5");
+  }
+}
+
+TEST_CASE("rig_io: buffer and image uris stay inside the rig's folder", "[core]") {
+  const std::string dir = test::tmpDir("rig_io_uris");
+  const json ext = externalBufferGltf(dir);
+  const std::string path = dir + "/rig.gltf";
+  writeText(path, ext.dump());
+  REQUIRE(core::loadRig(path).nVertices() == 30);  // a confined external buffer loads
+  auto withUri = [&](const std::string& uri) {
+    json j = ext;
+    j["buffers"][0]["uri"] = uri;
+    writeText(path, j.dump());
+    return path;
+  };
+  REQUIRE_THROWS_WITH(core::loadRig(withUri("../../../../etc/passwd")),
+                      path + ": uri \"../../../../etc/passwd\": refused: it climbs out of the folder \"" + dir +
+                          "\" with \"..\"");
+  REQUIRE_THROWS_WITH(core::loadRig(withUri("%2E%2E/%2e%2e/etc/passwd")),  // percent-decoded first
+                      path + ": uri \"../../etc/passwd\": refused: it climbs out of the folder \"" + dir +
+                          "\" with \"..\"");
+  REQUIRE_THROWS_WITH(core::loadRig(withUri("/etc/passwd")),
+                      Contains(path + ": uri \"") && Contains("etc/passwd\": refused: absolute paths are not allowed"));
+  REQUIRE(::mkfifo((dir + "/fifo.bin").c_str(), 0600) == 0);
+  REQUIRE_THROWS_WITH(core::loadRig(withUri("fifo.bin")),  // hung forever before
+                      path + ": uri \"fifo.bin\": refused: it names a FIFO, expected a regular file");
+  std::filesystem::create_directory_symlink("/etc", dir + "/etc");
+  REQUIRE_THROWS_WITH(core::loadRig(withUri("etc/passwd")), Contains("leads outside the folder"));
+  {  // an image uri is confined the same way
+    json j = ext;
+    j["images"] = json::array({json{{"uri", "../secret.png"}}});
+    writeText(path, j.dump());
+    REQUIRE_THROWS_WITH(core::loadRig(path), Contains(path + ": uri \"../secret.png\": refused: it climbs out"));
+  }
+  {  // from memory there is no folder: only data: uris
+    const std::string text = withUri("rig.bin"), t = core::readFileText(text);
+    REQUIRE_THROWS_WITH(core::loadGltfFromMemory(std::vector<std::uint8_t>(t.begin(), t.end()), false, "m.gltf"),
+                        Contains("m.gltf: uri") && Contains("refused: an in-memory glTF may only use data: uris"));
+  }
 }
