@@ -10,6 +10,8 @@
 
 #include "app/facepack/command_registry.h"
 #include "app/facepack/progress_bar.h"
+#include "app/facepack/read_limits_option.h"
+#include "core/file_io.h"
 #include "core/hss_blob.h"
 #include "core/hss_build.h"
 #include "core/rig_io.h"
@@ -23,6 +25,7 @@ struct CompressOptions {
   int levels = -1;
   float weightExponent = 1.0f;
   bool compareReorder = false, json = false, quiet = false;
+  core::ReadLimits limits;
 };
 
 struct BuildResult {
@@ -45,8 +48,9 @@ nlohmann::json timingJson(const BuildResult& r) {
 }
 
 void runCompress(const CompressOptions& o) {
+  core::checkOutputIsNotInput(o.output, {o.input});
   ProgressBar bar(o.quiet || o.json);
-  const core::Rig rig = core::loadRig(o.input, bar.callback());
+  const core::Rig rig = core::loadRig(o.input, bar.callback(), o.limits);
   core::HssOptions opt;
   opt.tau = o.tau;
   opt.levels = o.levels;
@@ -132,6 +136,7 @@ const RegisterCommand kCompress{
       sub.add_flag("--compare-reorder", o->compareReorder, "also build with KL and METIS and report both blob sizes");
       sub.add_flag("--json", o->json, "machine-readable output");
       sub.add_flag("-q,--quiet", o->quiet, "no progress bar");
+      addReadLimitOptions(sub, o->limits);
       sub.callback([o] { runCompress(*o); });
     }};
 

@@ -8,6 +8,7 @@
 
 #include "app/facepack/command_registry.h"
 #include "app/facepack/progress_bar.h"
+#include "app/facepack/read_limits_option.h"
 #include "core/clip_binding.h"
 #include "core/error.h"
 #include "core/file_io.h"
@@ -25,6 +26,7 @@ struct ImportOptions {
   std::string rig;                 ///< base rig for a clip.csv input
   std::vector<std::string> clips;  ///< extra Live Link CSVs
   bool fitJaw = false, noJawFit = false, quiet = false;
+  core::ReadLimits limits;
 };
 
 void addCsvClip(core::Rig& rig, const std::string& csv) {
@@ -53,6 +55,10 @@ void addCsvClip(core::Rig& rig, const std::string& csv) {
 void runImport(const ImportOptions& o) {
   namespace fs = std::filesystem;
   if (o.fitJaw && o.noJawFit) throw InvalidInput("import: --fit-jaw and --no-jaw-fit are mutually exclusive");
+  std::vector<std::string> inputs = o.clips;
+  inputs.push_back(o.input);
+  inputs.push_back(o.rig);
+  core::checkOutputIsNotInput(o.output, inputs);
   ProgressBar bar(o.quiet);
   core::Rig rig;
   std::vector<std::string> clips = o.clips;
@@ -60,12 +66,12 @@ void runImport(const ImportOptions& o) {
   bool fromFolder = false;
   if (ext == ".csv") {
     if (o.rig.empty()) throw InvalidInput("import " + o.input + ": a clip.csv input needs --rig <rig.glb|folder>");
-    rig = core::loadRig(o.rig, bar.callback());
+    rig = core::loadRig(o.rig, bar.callback(), o.limits);
     fromFolder = fs::is_directory(o.rig);
     clips.insert(clips.begin(), o.input);
   } else {
     if (!o.rig.empty()) throw InvalidInput("import: --rig applies only to a clip.csv input, got " + o.input);
-    rig = core::loadRig(o.input, bar.callback());
+    rig = core::loadRig(o.input, bar.callback(), o.limits);
     fromFolder = fs::is_directory(o.input);
   }
   bar.finish();
@@ -98,6 +104,7 @@ const RegisterCommand kImport{
       sub.add_flag("--fit-jaw", o->fitJaw, "fit an LBS jaw to jawOpen/jawLeft/jawRight/jawForward (default for ICT)");
       sub.add_flag("--no-jaw-fit", o->noJawFit, "keep the jaw targets as plain blendshapes");
       sub.add_flag("-q,--quiet", o->quiet, "no progress bar");
+      addReadLimitOptions(sub, o->limits);
       sub.callback([o] { runImport(*o); });
     }};
 
