@@ -4,8 +4,11 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/bounded_read.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/json_guard.h"
+#include "core/text.h"
 
 namespace fplay::app {
 
@@ -27,6 +30,7 @@ void savePose(const std::string& path, const core::Rig& rig, const Eigen::Vector
 }
 
 LoadedPose parsePose(const std::string& text, const std::string& where, const core::Rig& rig) {
+  core::checkJsonText(text, where);  // depth, 32-bit integers, float range (json_guard.h) before parsing
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -46,8 +50,17 @@ LoadedPose parsePose(const std::string& text, const std::string& where, const co
   p.x = Eigen::VectorXf::Zero(rig.nControls());
   if (j.contains("rig") && j["rig"].is_string()) p.rigName = j["rig"].get<std::string>();
   for (const auto& [name, value] : j["controls"].items()) {
-    if (!value.is_number() || !std::isfinite(value.get<double>()))
-      throw FileError(where + ": control \"" + name + "\": expected a finite number, got " + value.dump());
+    const double v = value.is_number() ? value.get<double>() : 0.0;
+    const bool finite = value.is_number() && std::isfinite(v);
+    if (!finite || std::abs(v) > core::kMaxControlMagnitude) {
+      const auto at = core::jsonValuePosition(text, {"controls", name});
+      throw FileError(where + ": " + (at ? core::lineColumn(*at) + ": " : std::string()) + "control \"" + name +
+                      "\": expected a finite number" +
+                      (finite ? " in [-" + core::describe(core::kMaxControlMagnitude) + ", " +
+                                    core::describe(core::kMaxControlMagnitude) + "]"
+                              : std::string()) +
+                      ", got " + value.dump());
+    }
     const int c = rig.controlIndex(name);
     if (c < 0)
       p.unknown.push_back(name);

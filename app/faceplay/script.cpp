@@ -1,19 +1,26 @@
 // script.cpp — script parsing and validation.
 #include "app/faceplay/script.h"
 
+#include <cmath>
+#include <filesystem>
+#include <limits>
 #include <map>
 
+#include "core/bounded_read.h"
+#include "core/confined_path.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/json_guard.h"
+#include "core/text.h"
 
 namespace fplay::app {
 
 namespace {
-enum class Arg { String, Number, Bool, Point };
+enum class Arg { String, Number, Integer, Bool, Point };
 const std::map<std::string, std::vector<std::pair<const char*, Arg>>>& actionTable() {
   static const std::map<std::string, std::vector<std::pair<const char*, Arg>>> t = {
       {"set_slider", {{"control", Arg::String}, {"value", Arg::Number}}},
-      {"play", {}}, {"pause", {}}, {"seek", {{"time", Arg::Number}}}, {"step", {{"frames", Arg::Number}}},
+      {"play", {}}, {"pause", {}}, {"seek", {{"time", Arg::Number}}}, {"step", {{"frames", Arg::Integer}}},
       {"key", {}}, {"delete_key", {}}, {"undo", {}}, {"redo", {}},
       {"save_pose", {{"path", Arg::String}}}, {"load_pose", {{"path", Arg::String}}},
       {"import_clip", {{"path", Arg::String}}}, {"export_clip", {{"path", Arg::String}}},
@@ -28,6 +35,8 @@ bool ofType(const nlohmann::json& v, Arg a) {
   switch (a) {
     case Arg::String: return v.is_string();
     case Arg::Number: return v.is_number();
+    case Arg::Integer:  // read as int by the player: integral and in range, never an undefined conversion
+      return v.is_number() && core::integralValue(v.get<double>(), -1'000'000, 1'000'000).has_value();
     case Arg::Bool: return v.is_boolean();
     case Arg::Point: return v.is_array() && v.size() == 2 && v[0].is_number() && v[1].is_number();
   }
@@ -37,6 +46,7 @@ const char* typeName(Arg a) {
   switch (a) {
     case Arg::String: return "a string";
     case Arg::Number: return "a number";
+    case Arg::Integer: return "an integer in [-1000000, 1000000]";
     case Arg::Bool: return "true or false";
     case Arg::Point: return "[x, y]";
   }
@@ -44,7 +54,8 @@ const char* typeName(Arg a) {
 }
 }  // namespace
 
-std::vector<ScriptEvent> parseScript(const std::string& text, const std::string& where) {
+std::vector<ScriptEvent> parseScript(const std::string& text, const std::string& where, const std::string& baseDir) {
+  core::checkJsonText(text, where);  // depth, 32-bit integers, float range (json_guard.h) before parsing
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -81,11 +92,22 @@ std::vector<ScriptEvent> parseScript(const std::string& text, const std::string&
       if (!e.contains(name) || !ofType(e[name], type))
         throw FileError(atA + ": \"" + name + "\": expected " + typeName(type) + ", got " +
                         (e.contains(name) ? e[name].dump() : "nothing"));
-    out.push_back({t, action, e});
+    if (e.contains("steps") && !ofType(e["steps"], Arg::Integer))  // mouse_drag's optional int
+      throw FileError(atA + ": \"steps\": expected " + typeName(Arg::Integer) + ", got " + e["steps"].dump());
+    nlohmann::json args = e;
+    if (!baseDir.empty())
+      for (const char* key : {"path", "hss"})
+        if (args.contains(key) && args[key].is_string())
+          args[key] = core::confinedPath(baseDir, args[key].get<std::string>(), atA + ": \"" + key + "\"");
+    out.push_back({t, action, std::move(args)});
   }
   return out;
 }
 
-std::vector<ScriptEvent> loadScript(const std::string& path) { return parseScript(core::readFileText(path), path); }
+std::vector<ScriptEvent> loadScript(const std::string& path) {
+  std::string dir = std::filesystem::path(path).parent_path().string();
+  if (dir.empty()) dir = ".";
+  return parseScript(core::readFileText(path), path, dir);
+}
 
 }  // namespace fplay::app

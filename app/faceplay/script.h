@@ -23,9 +23,14 @@ struct ScriptEvent {
   nlohmann::json args;  ///< the whole event object
 };
 
-/// Parses and validates (times >= 0 and non-decreasing, known action, required args present with the right
-/// type). Throws FileError("<path>: event 3 (\"set_slider\"): \"value\": expected a number, got \"x\"").
+/// Parses and validates (JSON depth and numeric ranges before parsing (json_guard.h), times >= 0 and non-decreasing,
+/// known action, required args present with the right type, integer args integral). Throws
+/// FileError("<path>: event 3 (\"set_slider\"): \"value\": expected a number, got \"x\"").
+/// loadScript resolves every "path" / "hss" argument inside the script's folder (confined_path.h: relative, no "..",
+/// no symlink out, no FIFO or device), so a script names files beside it: {"do": "screenshot", "path": "ui.png"}.
 std::vector<ScriptEvent> loadScript(const std::string& path);
-std::vector<ScriptEvent> parseScript(const std::string& text, const std::string& where);
+/// Same from text; with a baseDir the paths are confined to it as loadScript does, without one (scripts built in
+/// memory by the caller) they are kept as written.
+std::vector<ScriptEvent> parseScript(const std::string& text, const std::string& where, const std::string& baseDir = "");
 
 }  // namespace fplay::app

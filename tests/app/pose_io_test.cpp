@@ -47,3 +47,21 @@ TEST_CASE("pose_io: invalid files name the file and the problem", "[app]") {
   REQUIRE_THROWS_WITH(app::loadPose("/nonexistent/p.json", rig), Catch::Contains("/nonexistent/p.json"));
   REQUIRE_THROWS_WITH(app::poseJson(rig, Eigen::VectorXf::Zero(2)), Catch::Contains("expected 4 controls, got 2"));
 }
+
+TEST_CASE("pose_io: untrusted pose files: huge values, deep nesting and wide integers name file, line and column",
+          "[app]") {
+  const core::Rig rig = test::tinyRig();
+  // 1e300 became inf as a float, and the later error named no file
+  REQUIRE_THROWS_WITH(app::parsePose("{\"version\": 1,\n \"controls\": {\"jawOpen\": 1e300}}", "p.json", rig),
+                      "p.json: line 2, column 26: number 1e300 is outside the float range (|x| <= 3.4028235e+38)");
+  REQUIRE_THROWS_WITH(app::parsePose("{\"version\": 1,\n \"controls\": {\"jawOpen\": 5e4}}", "p.json", rig),
+                      "p.json: line 2, column 26: control \"jawOpen\": expected a finite number in [-1000, 1000], "
+                      "got 50000.0");
+  REQUIRE_THROWS_WITH(app::parsePose(R"({"version": 4294967297, "controls": {}})", "p.json", rig),
+                      "p.json: line 1, column 13: integer 4294967297 is outside the 32-bit range [-2147483648, "
+                      "2147483647]");
+  std::string deep = R"({"version": 1, "controls": {}, "x": )";
+  for (int i = 0; i < 100000; ++i) deep += "[";
+  REQUIRE_THROWS_WITH(app::parsePose(deep, "p.json", rig),
+                      "p.json: line 1, column 100: JSON nested deeper than 64 levels (refused before parsing)");
+}

@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 
 #include "app/faceplay/script.h"
+#include "core/file_io.h"
+#include "test_paths.h"
 
 using namespace fplay;
 
@@ -35,4 +37,31 @@ TEST_CASE("script: invalid scripts name the file, the event and the value", "[ap
                                        "s.json"),
                       Catch::Contains("\"from\": expected [x, y], got [1]"));
   REQUIRE_THROWS_WITH(app::loadScript("/nonexistent/s.json"), Catch::Contains("/nonexistent/s.json"));
+}
+
+TEST_CASE("script: untrusted scripts: paths stay in the script's folder, integer args are integers", "[app]") {
+  const std::string dir = test::tmpDir("script_untrusted");
+  auto write = [&](const std::string& events) {
+    core::writeFileAtomic(dir + "/s.json", "{\"events\": [" + events + "]}");
+    return dir + "/s.json";
+  };
+  const auto ev = app::loadScript(write(R"({"t": 0, "do": "screenshot", "path": "shots/ui.png"},
+                                          {"t": 0, "do": "open_rig", "path": "rig.glb", "hss": "rig.hss"})"));
+  REQUIRE(ev[0].args["path"] == dir + "/shots/ui.png");
+  REQUIRE(ev[1].args["hss"] == dir + "/rig.hss");
+  const std::string s = dir + "/s.json";
+  REQUIRE_THROWS_WITH(app::loadScript(write(R"({"t": 0, "do": "save_pose", "path": "../../x.json"})")),
+                      s + ": event 0 (\"save_pose\"): \"path\" \"../../x.json\": refused: it climbs out of the "
+                          "folder \"" + dir + "\" with \"..\"");
+  REQUIRE_THROWS_WITH(app::loadScript(write(R"({"t": 0, "do": "dump_state", "path": "/etc/passwd"})")),
+                      Catch::Contains("\"path\" \"/etc/passwd\": refused: absolute paths are not allowed"));
+  REQUIRE_THROWS_WITH(app::loadScript(write(R"({"t": 0, "do": "step", "frames": 1e30})")),
+                      s + ": event 0 (\"step\"): \"frames\": expected an integer in [-1000000, 1000000], got 1e+30");
+  REQUIRE_THROWS_WITH(app::loadScript(write(R"({"t": 0, "do": "mouse_drag", "button": "left", "from": [1, 2],
+                                               "to": [3, 4], "steps": 2.5})")),
+                      Catch::Contains("\"steps\": expected an integer in [-1000000, 1000000], got 2.5"));
+  std::string deep = "{\"events\": [], \"x\": ";
+  for (int i = 0; i < 100000; ++i) deep += "{\"a\":";
+  REQUIRE_THROWS_WITH(app::parseScript(deep, "s.json"),
+                      Catch::Contains("s.json: line 1, column ") && Catch::Contains("JSON nested deeper than 64 levels"));
 }

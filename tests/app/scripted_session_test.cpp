@@ -22,15 +22,15 @@ TEST_CASE("scripted_session: slider, play, save pose, orbit and screenshot in th
   core::writeFileAtomic(script, R"({"events": [
     {"t": 0.2, "do": "seek", "time": 1.0},
     {"t": 0.3, "do": "set_slider", "control": "jawOpen", "value": 0.6},
-    {"t": 0.4, "do": "dump_state", "path": ")" + dir + R"(/after_slider.json"},
+    {"t": 0.4, "do": "dump_state", "path": "after_slider.json"},
     {"t": 0.5, "do": "play"},
     {"t": 1.5, "do": "pause"},
     {"t": 1.6, "do": "set_slider", "control": "mouthSmile_L", "value": 0.9},
-    {"t": 1.7, "do": "save_pose", "path": ")" + dir + R"(/pose.json"},
-    {"t": 1.8, "do": "dump_state", "path": ")" + dir + R"(/after_play.json"},
+    {"t": 1.7, "do": "save_pose", "path": "pose.json"},
+    {"t": 1.8, "do": "dump_state", "path": "after_play.json"},
     {"t": 1.9, "do": "mouse_drag", "button": "left", "alt": true, "from": [640, 300], "to": [700, 320]},
-    {"t": 2.0, "do": "dump_state", "path": ")" + dir + R"(/after_drag.json"},
-    {"t": 2.1, "do": "screenshot", "path": ")" + dir + R"(/ui.png"},
+    {"t": 2.0, "do": "dump_state", "path": "after_drag.json"},
+    {"t": 2.1, "do": "screenshot", "path": "ui.png"},
     {"t": 2.2, "do": "quit"}]})");
   const int rc = test::runFaceplay("--script \"" + script + "\" --size 1280x800", dir + "/run.log", x.env());
   INFO(test::slurp(dir + "/run.log"));
@@ -101,11 +101,11 @@ TEST_CASE("scripted_session: a bad file in the app shows an error and keeps the 
   const std::string script = dir + "/events.json";
   core::writeFileAtomic(dir + "/broken.glb", std::string("not a gltf"));
   core::writeFileAtomic(script, R"({"events": [
-    {"t": 0.1, "do": "open_rig", "path": ")" + dir + R"(/broken.glb"},
-    {"t": 0.2, "do": "import_clip", "path": "/nonexistent/clip.csv"},
+    {"t": 0.1, "do": "open_rig", "path": "broken.glb"},
+    {"t": 0.2, "do": "import_clip", "path": "nonexistent/clip.csv"},
     {"t": 0.3, "do": "set_slider", "control": "jawOpen", "value": 0.5},
-    {"t": 0.4, "do": "dump_state", "path": ")" + dir + R"(/state.json"},
-    {"t": 0.5, "do": "screenshot", "path": ")" + dir + R"(/error.png"}]})");
+    {"t": 0.4, "do": "dump_state", "path": "state.json"},
+    {"t": 0.5, "do": "screenshot", "path": "error.png"}]})");
   const int rc = test::runFaceplay("--demo-small --script \"" + script + "\" --size 1024x700", dir + "/run.log", x.env());
   const std::string log = test::slurp(dir + "/run.log");
   INFO(log);
