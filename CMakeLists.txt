@@ -9,6 +9,7 @@ option(FPLAY_WERROR "Treat warnings as errors" OFF)
 option(FPLAY_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(FPLAY_BUILD_TESTS "Build the test executables" ON)
 option(FPLAY_BUILD_BENCH "Build the benchmark programs" ON)
+option(FPLAY_FUZZ "Build the libFuzzer harnesses (clang; scripts/fuzz.sh, docs/fuzzing.md)" OFF)
 set(FPLAY_WITH_CUDA "AUTO" CACHE STRING "Build the CUDA evaluator: AUTO (when nvcc is found), ON, OFF")
 set(FPLAY_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Read-only shared data (paper, ICT-FaceKit, Live Link CSVs)")
 
@@ -53,6 +54,15 @@ if(FPLAY_SANITIZE)
   target_compile_options(fplay_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-Wno-maybe-uninitialized>)
   add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fsanitize=address,undefined> $<$<COMPILE_LANGUAGE:CXX>:-fno-omit-frame-pointer>
                       $<$<COMPILE_LANGUAGE:CXX>:-fno-sanitize-recover=undefined>)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(FPLAY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FPLAY_FUZZ=ON needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fsanitize=fuzzer-no-link,address,undefined>
+                      $<$<COMPILE_LANGUAGE:CXX>:-fno-sanitize-recover=undefined> $<$<COMPILE_LANGUAGE:CXX>:-fno-omit-frame-pointer>)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -114,3 +124,4 @@ if(FPLAY_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(fuzz)

@@ -1,0 +1,61 @@
+# fuzz/: libFuzzer harnesses for every loader of untrusted files (docs/fuzzing.md).
+#   Normal build (FPLAY_BUILD_TESTS): fplay_replay_<harness> (the harness + replay_main.cpp) and fplay_fuzz_seeds;
+#     CTest replays the generated seed corpus and the regression corpus tests/fuzz/<harness>/ through each harness
+#     (label "fuzz"; seconds in all), so CI catches a regression without fuzzing.
+#   FPLAY_FUZZ=ON (clang only; scripts/fuzz.sh configures build/fuzz): fplay_fuzz_<harness>, linked with libFuzzer
+#     and ASan + UBSan (the whole build gets -fsanitize=fuzzer-no-link,address,undefined).
+set(FPLAY_FUZZ_HARNESSES gltf hss hss_structure obj livelink_csv pose script)
+
+# fplay_fuzz_harness(<target> <harness> <main-or-empty>): the harness's sources, defines and libraries on <target>.
+function(fplay_fuzz_harness target harness)
+  set(_src ${harness})
+  if(harness STREQUAL "hss_structure")
+    set(_src hss)
+    target_compile_definitions(${target} PRIVATE FPLAY_FUZZ_FIX_CHECKSUMS=1)
+  endif()
+  target_sources(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${_src}.cpp)
+  if(harness STREQUAL "pose")
+    target_sources(${target} PRIVATE ${CMAKE_SOURCE_DIR}/app/faceplay/pose_io.cpp)
+  elseif(harness STREQUAL "script")
+    target_sources(${target} PRIVATE ${CMAKE_SOURCE_DIR}/app/faceplay/script.cpp)
+  endif()
+  target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests)
+  target_link_libraries(${target} PRIVATE fplay_core fplay_warnings nlohmann_json::nlohmann_json PkgConfig::XXHASH)
+endfunction()
+
+if(FPLAY_BUILD_TESTS OR FPLAY_FUZZ)
+  add_executable(fplay_fuzz_seeds make_seeds.cpp ${CMAKE_SOURCE_DIR}/app/faceplay/pose_io.cpp)
+  target_include_directories(fplay_fuzz_seeds PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests)
+  target_link_libraries(fplay_fuzz_seeds PRIVATE fplay_core fplay_warnings nlohmann_json::nlohmann_json)
+endif()
+
+if(FPLAY_BUILD_TESTS)
+  add_custom_target(fplay_fuzz_replays)
+  add_dependencies(fplay_fuzz_replays fplay_fuzz_seeds)
+  set(_seeds ${CMAKE_BINARY_DIR}/_fuzz_seeds)
+  add_test(NAME fuzz.seeds COMMAND fplay_fuzz_seeds ${_seeds})
+  set_tests_properties(fuzz.seeds PROPERTIES LABELS fuzz FIXTURES_SETUP fplay_fuzz_seeds)
+  foreach(_h ${FPLAY_FUZZ_HARNESSES})
+    add_executable(fplay_replay_${_h} replay_main.cpp)
+    fplay_fuzz_harness(fplay_replay_${_h} ${_h})
+    add_dependencies(fplay_fuzz_replays fplay_replay_${_h})
+    set(_seed ${_h})
+    if(_h STREQUAL "hss_structure")
+      set(_seed hss)
+    endif()
+    set(_dirs ${_seeds}/${_seed})
+    if(EXISTS ${CMAKE_SOURCE_DIR}/tests/fuzz/${_h})
+      list(APPEND _dirs ${CMAKE_SOURCE_DIR}/tests/fuzz/${_h})
+    endif()
+    add_test(NAME fuzz.replay_${_h} COMMAND fplay_replay_${_h} ${_dirs})
+    set_tests_properties(fuzz.replay_${_h} PROPERTIES LABELS fuzz FIXTURES_REQUIRED fplay_fuzz_seeds)
+  endforeach()
+endif()
+
+if(FPLAY_FUZZ)
+  foreach(_h ${FPLAY_FUZZ_HARNESSES})
+    add_executable(fplay_fuzz_${_h})
+    fplay_fuzz_harness(fplay_fuzz_${_h} ${_h})
+    target_link_options(fplay_fuzz_${_h} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
