@@ -361,11 +361,12 @@ json externalBufferGltf(const std::string& dir) {
   // the data: uri decoded by a round trip through tinygltf would need its base64; write the decoded bytes instead
   static const std::string chars = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string bin;
-  int val = 0, bits = -8;
+  std::uint32_t val = 0;
+  int bits = -8;
   for (char c : b64) {
     const auto p = chars.find(c);
     if (p == std::string::npos) break;
-    val = (val << 6) + static_cast<int>(p);
+    val = ((val << 6) | static_cast<std::uint32_t>(p)) & 0xFFFFFFu;  // the last 4 sextets are all we need
     bits += 6;
     if (bits >= 0) {
       bin.push_back(static_cast<char>((val >> bits) & 0xFF));
