@@ -17,6 +17,7 @@
 #include <string_view>
 #include <unordered_set>
 
+#include "core/bounded_read.h"
 #include "core/clip_binding.h"
 #include "core/error.h"
 #include "core/file_io.h"
@@ -123,7 +124,10 @@ bool parseTimecode(std::string_view s, Timecode& tc) {
 }  // namespace
 
 Clip loadLiveLinkCsv(const std::string& path) {
-  const std::string text = readFileText(path);
+  return parseLiveLinkCsv(readFileText(path), path, std::filesystem::path(path).stem().string());
+}
+
+Clip parseLiveLinkCsv(const std::string& text, const std::string& path, const std::string& clipName) {
   std::string_view all(text);
   if (all.size() >= 3 && all.substr(0, 3) == "\xEF\xBB\xBF") all.remove_prefix(3);  // a UTF-8 byte-order mark
 
@@ -152,7 +156,7 @@ Clip loadLiveLinkCsv(const std::string& path) {
                     visible(line.substr(0, std::min<std::size_t>(line.size(), 60))) + "'");
   const std::size_t nCols = cols.size();
   Clip clip;
-  clip.name = std::filesystem::path(path).stem().string();
+  clip.name = clipName;
   clip.interpolation = Interpolation::Linear;
   {
     std::unordered_set<std::string> seen;
@@ -172,9 +176,12 @@ Clip loadLiveLinkCsv(const std::string& path) {
   std::vector<float> values;
   std::vector<Timecode> tcs;
   std::vector<int> rowLine;
-  rowLine.reserve(2048);
-  values.reserve(static_cast<std::size_t>(C) * 2048);
-  tcs.reserve(2048);
+  // reserve for the rows the rest of the file can hold (a value takes >= 2 bytes), never more than 2048 rows
+  const std::size_t rest = all.size() - std::min(pos, all.size());
+  const std::size_t rows = std::min<std::size_t>(2048, rest / (2 * nCols) + 1);
+  rowLine.reserve(rows);
+  values.reserve(static_cast<std::size_t>(C) * rows);
+  tcs.reserve(rows);
   auto where = [&](std::size_t c) {
     std::string w = path + ": line " + std::to_string(lineNo) + ", column " + std::to_string(c + 1);
     if (c == 0) w += " (Timecode)";
@@ -205,6 +212,9 @@ Clip loadLiveLinkCsv(const std::string& path) {
       if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size())
         throw FileError(where(c) + ": expected a number, got '" + visible(s) + "'");
       if (!std::isfinite(v)) throw FileError(where(c) + ": expected a finite value, got '" + visible(s) + "'");
+      if (std::abs(v) > kMaxControlMagnitude)
+        throw FileError(where(c) + ": expected a value in [-" + describe(kMaxControlMagnitude) + ", " +
+                        describe(kMaxControlMagnitude) + "] (coefficients are in [0, 1]), got '" + visible(s) + "'");
       values.push_back(v);
     }
   }

@@ -11,7 +11,9 @@
 #include "app/facepack/command_registry.h"
 #include "app/facepack/finite_number.h"
 #include "app/facepack/progress_bar.h"
+#include "app/facepack/read_limits_option.h"
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/hss_blob.h"
 #include "core/hss_build.h"
 #include "core/rig_io.h"
@@ -25,6 +27,7 @@ struct CompressOptions {
   int levels = -1;
   float weightExponent = 1.0f;
   bool compareReorder = false, json = false, quiet = false;
+  core::ReadLimits limits;
 };
 
 struct BuildResult {
@@ -47,8 +50,9 @@ nlohmann::json timingJson(const BuildResult& r) {
 }
 
 void runCompress(const CompressOptions& o) {
+  core::checkOutputIsNotInput(o.output, {o.input});
   ProgressBar bar(o.quiet || o.json);
-  const core::Rig rig = core::loadRig(o.input, bar.callback());
+  const core::Rig rig = core::loadRig(o.input, bar.callback(), o.limits);
   if (rig.nTargets() == 0)
     throw InvalidInput(o.input + ": the rig has no morph targets (blendshapes), so there is nothing to compress: " +
                        "facepack compress stores a rig's blendshape matrix B, and this rig has only its neutral mesh" +
@@ -139,6 +143,7 @@ const RegisterCommand kCompress{
       sub.add_flag("--compare-reorder", o->compareReorder, "also build with KL and METIS and report both blob sizes");
       sub.add_flag("--json", o->json, "machine-readable output");
       sub.add_flag("-q,--quiet", o->quiet, "no progress bar");
+      addReadLimitOptions(sub, o->limits);
       sub.callback([o] { runCompress(*o); });
     }};
 
