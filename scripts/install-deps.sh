@@ -34,7 +34,8 @@ if command -v npm >/dev/null 2>&1; then
     echo "install-deps: gltf-validator present"
   else
     echo "install-deps: installing gltf-validator (npm, global)"
-    npm install -g --no-audit --no-fund gltf-validator@2.0.0-dev.3.10
+    $SUDO npm install -g --no-audit --no-fund gltf-validator@2.0.0-dev.3.10 ||
+      echo "install-deps: could not install gltf-validator (no network?): the glTF-Validator tests will be skipped"
   fi
 else
   echo "install-deps: npm not found: the glTF-Validator tests will be skipped"
