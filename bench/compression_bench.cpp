@@ -17,13 +17,13 @@
 #include <thread>
 
 #include "core/error.h"
-#include "app/facepack/mesh_unit.h"
 #include "bench/bench_inputs.h"
 #include "core/file_io.h"
 #include "core/hss_build.h"
 #include "core/report.h"
 #include "core/rig_io.h"
 #include "core/synth_rig.h"
+#include "core/mesh_unit.h"
 
 using namespace fplay;
 
@@ -57,7 +57,7 @@ nlohmann::json benchRig(const std::string& label, const core::Rig& rig, float ta
               static_cast<long long>(rig.B.cols()), 4.0 * static_cast<double>(rig.B.size()) / 1e6,
               100.0 * core::blockDensity(rig.B));
   std::fflush(stdout);
-  const app::ReportUnit unit = app::reportUnit(unitOf, "");  // the rig it was made from (identities: ICT)
+  const core::ReportUnit unit = core::reportUnit(unitOf, "");  // the rig it was made from (identities: ICT)
   const double mm = unit.perMeshUnit;
   const Built plain = buildHss(rig, tau, core::BandedMode::None);
   const Built banded = buildHss(rig, tau, core::BandedMode::All);

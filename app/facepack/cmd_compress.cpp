@@ -11,9 +11,12 @@
 #include <string>
 
 #include "app/facepack/command_registry.h"
-#include "app/facepack/mesh_unit.h"
+#include "app/facepack/finite_number.h"
 #include "app/facepack/progress_bar.h"
+#include "app/facepack/read_limits_option.h"
 #include "core/error.h"
+#include "core/file_io.h"
+#include "core/mesh_unit.h"
 #include "core/hss_blob.h"
 #include "core/hss_budget.h"
 #include "core/hss_build.h"
@@ -31,6 +34,7 @@ struct CompressOptions {
   int levels = -1;
   float weightExponent = 1.0f;
   bool compareReorder = false, json = false, quiet = false;
+  core::ReadLimits limits;
 };
 
 struct BuildResult {
@@ -53,8 +57,13 @@ nlohmann::json timingJson(const BuildResult& r) {
 }
 
 void runCompress(const CompressOptions& o) {
+  core::checkOutputIsNotInput(o.output, {o.input});
   ProgressBar bar(o.quiet || o.json);
-  const core::Rig rig = core::loadRig(o.input, bar.callback());
+  const core::Rig rig = core::loadRig(o.input, bar.callback(), o.limits);
+  if (rig.nTargets() == 0)
+    throw InvalidInput(o.input + ": the rig has no morph targets (blendshapes), so there is nothing to compress: " +
+                       "facepack compress stores a rig's blendshape matrix B, and this rig has only its neutral mesh" +
+                       (rig.skin.present() ? " and a skeleton" : std::string()));
   core::HssOptions opt;
   opt.tau = o.tau;
   opt.levels = o.levels;
@@ -67,7 +76,7 @@ void runCompress(const CompressOptions& o) {
   nlohmann::json budgetJson;
   BuildResult main;
   if (budgeted) {
-    const ReportUnit unit = reportUnit(rig.name, o.meshUnit);
+    const core::ReportUnit unit = core::reportUnit(rig.name, o.meshUnit);
     if (o.maxErrorMm > 0 && unit.name != "mm")
       throw InvalidInput("--max-error-mm: the unit of rig " + core::quoted(rig.name) + " is unknown (" + unit.source +
                          "): pass --mesh-unit mm|cm|m");
@@ -176,7 +185,7 @@ const RegisterCommand kCompress{
       auto o = std::make_shared<CompressOptions>();
       sub.add_option("rig", o->input, "rig (.glb/.gltf or OBJ folder)")->required();
       sub.add_option("-o,--output", o->output, "output .hss blob")->required();
-      sub.add_option("-t,--tau", o->tau, "relative truncation tolerance per block (paper: 1e-3)")->check(CLI::Range(0.0, 1.0));
+      sub.add_option("-t,--tau", o->tau, "relative truncation tolerance per block (paper: 1e-3)")->check(finiteNumber() & CLI::Range(0.0, 1.0));
       sub.add_option("--banded", o->banded, "banded Householder form: none | all | transfer")
           ->check(CLI::IsMember(core::enumNames(core::kBandedModeNames)));
       sub.add_option("--reorder", o->reorder, "reordering: kl | metis | none")
@@ -196,6 +205,7 @@ const RegisterCommand kCompress{
       sub.add_flag("--compare-reorder", o->compareReorder, "also build with KL and METIS and report both blob sizes");
       sub.add_flag("--json", o->json, "machine-readable output");
       sub.add_flag("-q,--quiet", o->quiet, "no progress bar");
+      addReadLimitOptions(sub, o->limits);
       sub.callback([o] { runCompress(*o); });
     }};
 

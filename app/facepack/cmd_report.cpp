@@ -22,10 +22,11 @@
 
 #include "app/facepack/chart.h"
 #include "app/facepack/command_registry.h"
-#include "app/facepack/mesh_unit.h"
+#include "core/mesh_unit.h"
 #include "app/facepack/progress_bar.h"
 #include "app/facepack/subprocess.h"
 #include "app/facepack/table_format.h"
+#include "app/facepack/finite_number.h"
 #include "core/dense_operator.h"
 #include "core/error.h"
 #include "core/file_io.h"
@@ -159,8 +160,10 @@ std::string findFaceplay(const std::string& option) {
 double renderHeatmap(const std::string& faceplay, const ReportOptions& o, const std::string& repr,
                      const std::string& pose, const std::string& png) {
   const std::string size = std::to_string(o.size) + "x" + std::to_string(o.size);
-  const ProcessResult r = runProcess({faceplay, o.rig, o.blob, "--headless", "--heatmap", "--repr", repr, "--device",
-                                      "cpu", "--pose", pose, "--size", size, "-o", png});
+  // auto range: the colour scale's top is the pose's max error (the report draws its own legend beside the image)
+  const ProcessResult r = runProcess({faceplay, o.rig, o.blob, "--headless", "--heatmap", "--heatmap-range", "auto",
+                                      "--no-legend", "--repr", repr, "--device", "cpu", "--pose", pose, "--size", size,
+                                      "-o", png});
   if (r.exitCode != 0)
     throw FileError(png + ": faceplay --headless failed (exit " + std::to_string(r.exitCode) + "): " + r.output);
   const std::string key = "heatmap: max |o - o_dense| = ";
@@ -178,7 +181,7 @@ void runReport(const ReportOptions& o) {
   const std::unique_ptr<core::BlendshapeOperator> hss = core::makeHssOperator(blob.H);
   const std::unique_ptr<core::BlendshapeOperator> dense = core::makeDenseOperator(rig.B);
   const std::string repr = hss->name();
-  const ReportUnit unit = reportUnit(rig.name, o.meshUnit);
+  const core::ReportUnit unit = core::reportUnit(rig.name, o.meshUnit);
   const std::string faceplay = o.noRenders ? "" : findFaceplay(o.faceplay);  // fail before the long work
   fs::create_directories(o.out);
   const std::string dir = fs::path(o.out).string();
@@ -384,7 +387,7 @@ const RegisterCommand kReport{
       sub.add_option("-o,--output", o->out, "output folder (index.html and its images)")->required();
       sub.add_flag("--tau-sweep", o->tauSweep, "rebuild the blob's options at several tau and plot the error");
       sub.add_option("--taus", o->taus, "tau values of the sweep (default 1e-1 3e-2 ... 1e-4)")
-          ->check(CLI::Range(0.0, 1.0));
+          ->check(finiteNumber() & CLI::Range(0.0, 1.0));
       sub.add_option("--poses", o->poses, "heatmap renders of the worst poses (default 5)")->check(CLI::Range(0, 100));
       sub.add_option("--size", o->size, "render size in pixels (default 512)")->check(CLI::Range(64, 4096));
       sub.add_option("--mesh-unit", o->meshUnit,

@@ -9,14 +9,15 @@
 #include <vector>
 
 #include "app/facepack/command_registry.h"
-#include "app/facepack/mesh_unit.h"
 #include "app/facepack/progress_bar.h"
 #include "app/facepack/table_format.h"
+#include "app/facepack/finite_number.h"
 #include "core/hss_blob.h"
 #include "core/hss_build.h"
 #include "core/report.h"
 #include "core/representation.h"
 #include "core/rig_io.h"
+#include "core/mesh_unit.h"
 
 namespace fplay::app {
 namespace {
@@ -34,7 +35,7 @@ struct TableCliOptions {
 void runTable(const TableCliOptions& o) {
   ProgressBar bar(o.quiet || o.json);
   const core::Rig rig = core::loadRig(o.rig, bar.callback());
-  const ReportUnit unit = reportUnit(rig.name, o.meshUnit);
+  const core::ReportUnit unit = core::reportUnit(rig.name, o.meshUnit);
   std::vector<core::HssBlob> blobs;
   for (const auto& p : o.hss) blobs.push_back(core::loadHssBlobFor(p, rig));
   std::vector<core::HssMatrix> built;
@@ -68,7 +69,7 @@ const RegisterCommand kTable{
       sub.add_option("rig", o->rig, "rig (.glb/.gltf or OBJ folder)")->required();
       sub.add_option("--hss", o->hss, ".hss blob(s) for the hss / hss-banded rows (repeatable)");
       sub.add_flag("--build-hss", o->buildHss, "build hss and hss-banded in-process (KL, -t) instead of --hss blobs");
-      sub.add_option("-t,--tau", o->tau, "tolerance for --build-hss")->check(CLI::Range(0.0, 1.0));
+      sub.add_option("-t,--tau", o->tau, "tolerance for --build-hss")->check(finiteNumber() & CLI::Range(0.0, 1.0));
       sub.add_option("--only", o->only, "only these representations (dense, csr, vblock, ...)");
       sub.add_option("--at-error", o->atError, "also tune every lossy baseline to this relative error")
           ->check(CLI::Range(1e-9, 0.999));

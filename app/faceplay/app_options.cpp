@@ -2,10 +2,14 @@
 #include "app/faceplay/app_options.h"
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <regex>
 
 #include "app/faceplay/evaluator_device.h"
+#include "core/review_results.h"
+#include "core/text.h"
 
 namespace fplay::app {
 
@@ -32,9 +36,49 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
   cli.add_option("--bench-frames", o.benchFrames, "headless: evaluate+draw N frames and print per-stage times")
       ->check(CLI::NonNegativeNumber);
   cli.add_flag("--heatmap", o.heatmap, "error heatmap (distance to the dense result)");
+  cli.add_option("--heatmap-range", o.heatmapRange,
+                 "heatmap colour-scale top in the readout unit (mm when the rig's unit is known), or auto (the "
+                 "frame's max error); default: a fixed range (error_heatmap.h)");
+  cli.add_option("--mesh-unit", o.meshUnit, "the rig's unit for readouts: mm, cm, m, none (default: known rigs)")
+      ->check(CLI::IsMember({"mm", "cm", "m", "none"}));
+  cli.add_flag("--no-legend", o.noLegend, "headless: no heatmap legend drawn into the image");
   cli.add_flag("--wireframe", o.wireframe, "wireframe overlay");
+  cli.add_option("--recovery-file", o.recoveryPath,
+                 "windowed: the crash journal of unsaved work (default ~/.local/state/faceplay/recovery.json; "
+                 "scripted runs keep none unless given)");
   cli.add_option("--script", o.scriptPath, "windowed: replay timed input events from a JSON file, then quit");
   cli.add_flag("--demo-small", demoSmall, "use the small (~2k vertices) demo rig");
+  // the blind A/B review window (docs/review.md)
+  std::vector<std::string> review;
+  ReviewArgs ra;
+  int trials = 0;
+  std::string source, mode;
+  std::uint64_t seed = 0;
+  double segment = 0.0;
+  auto* reviewOpt = cli.add_option("--review", review,
+                                   "blind A/B review: RIG A B (A the original; A, B: a representation name or a .hss "
+                                   "blob); needs --out or --resume")
+                        ->expected(3);
+  auto* outOpt = cli.add_option("--out", ra.out, "review: the results CSV to create (one row per answer)");
+  auto* resumeOpt = cli.add_option("--resume", ra.resume,
+                                   "review: continue this results file (alone: rig, A and B from the file)");
+  const std::vector<CLI::Option*> reviewOnly = {
+      cli.add_option("--trials", trials, "review: number of trials (default 20)")->check(CLI::PositiveNumber),
+      cli.add_option("--source", source, "review: random, random:<pose seed>, a poses .json file or a clip name"),
+      cli.add_option("--seed", seed, "review: the session seed (order and sides; default: drawn and recorded)"),
+      cli.add_option("--reviewer", ra.reviewer, "review: the reviewer's name, on every row"),
+      cli.add_option("--mode", mode, "review: side-by-side (default) or flip")
+          ->check(CLI::IsMember(core::enumNames(core::kReviewModeNames))),
+      cli.add_option("--segment", segment, "review: clip segment length in seconds (default 2)")
+          ->check(CLI::PositiveNumber),
+      outOpt};
+  cli.add_option("--alpha", o.alpha, "direct manipulation: weight of |x - x0|^2, x0 = the pose at the click (0.3)")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_option("--beta", o.beta, "direct manipulation: weight of |x - xd|^2, xd = the previous drag event's pose (0.6)")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_option("--mu", o.mu, "direct manipulation: weight of |x|^2 (0.001)")->check(CLI::NonNegativeNumber);
+  cli.add_option("--influence", o.influence, "direct manipulation: region of influence t in [0, 1] (1: every shape)")
+      ->check(CLI::Range(0.0, 1.0));
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -43,7 +87,14 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
     return r;
   }
   o.demoResolution = demoSmall ? 0 : 1;
-  if (*timeOpt) o.time = time;
+  if (*timeOpt) {
+    if (!std::isfinite(time)) {  // CLI11 parses "nan" and "inf" as doubles
+      r.exitCode = 2;
+      r.message = "faceplay: --time: expected a finite number of seconds, got " + core::describe(time) + "\n";
+      return r;
+    }
+    o.time = time;
+  }
   if (*sizeOpt) {
     std::smatch m;
     if (!std::regex_match(size, m, std::regex("([0-9]{1,5})x([0-9]{1,5})")) || std::stoi(m[1]) < 1 ||
@@ -57,6 +108,43 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
     o.sizeGiven = true;
   } else if (o.headless) {
     o.width = o.height = 512;
+  }
+  const bool reviewing = *reviewOpt || *resumeOpt;
+  if (reviewing) {
+    auto usage = [&](const std::string& what) {
+      r.exitCode = 2;
+      r.message = "faceplay: " + what + "\n";
+      return r;
+    };
+    if (o.headless) return usage("--review / --resume open the review window: expected no --headless");
+    if (!o.rigPath.empty())
+      return usage("--review / --resume: expected the rig as --review RIG A B (or none with --resume), got \"" +
+                   o.rigPath + "\" as well");
+    // the player's view options would show one side differently or name it: a review has none of them
+    for (const char* player : {"--repr", "--heatmap", "--wireframe", "--clip", "--demo-small"})
+      if (cli.count(player) > 0)
+        return usage(std::string(player) + " is the player's: a review shows both sides alike (expected none of "
+                     "--repr, --heatmap, --wireframe, --clip, --demo-small with --review / --resume)");
+    if (*reviewOpt && !*outOpt && !*resumeOpt) return usage("--review: expected --out results.csv or --resume results.csv");
+    if (*outOpt && *resumeOpt) return usage("--out and --resume: expected one (a resumed review appends to its file)");
+    if (*reviewOpt) {
+      ra.rigPath = review[0];
+      ra.a = review[1];
+      ra.b = review[2];
+    }
+    if (*reviewOnly[0]) ra.trials = trials;
+    if (*reviewOnly[1]) ra.source = source;
+    if (*reviewOnly[2]) ra.seed = seed;
+    if (*reviewOnly[4]) ra.mode = mode;
+    if (*reviewOnly[5]) ra.segmentSeconds = segment;
+    o.review = ra;
+  } else {
+    for (const CLI::Option* opt : reviewOnly)
+      if (*opt) {
+        r.exitCode = 2;
+        r.message = "faceplay: " + opt->get_name() + " is a review option: expected --review RIG A B or --resume\n";
+        return r;
+      }
   }
   if (o.headless && o.outPath.empty() && o.benchFrames == 0) {
     r.exitCode = 2;
@@ -72,6 +160,15 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
     r.exitCode = 2;
     r.message = "faceplay: --script drives the windowed app: expected no --headless\n";
     return r;
+  }
+  if (!o.heatmapRange.empty() && o.heatmapRange != "auto") {
+    char* end = nullptr;
+    const double v = std::strtod(o.heatmapRange.c_str(), &end);
+    if (end == o.heatmapRange.c_str() || *end != '\0' || !(v > 0.0) || !std::isfinite(v)) {
+      r.exitCode = 2;
+      r.message = "faceplay: --heatmap-range: expected auto or a number > 0, got \"" + o.heatmapRange + "\"\n";
+      return r;
+    }
   }
   return r;
 }

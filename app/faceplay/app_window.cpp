@@ -1,13 +1,11 @@
-// app_window.cpp — the windowed player: GLFW window + ImGui backends (after imgui's
-// examples/example_glfw_opengl3/main.cpp) around the GLFW-free parts: the session start (player_session.h), the
-// 3D view (scene_view.h: evaluator lifecycle, fallback policy, layout, draw), the script player (script_player.h),
-// the panels (app_context.h) and the mesh's quantities (mesh_quantity.h).
+// app_window.cpp — the windowed player: the GLFW window + ImGui backends (glfw_window.h) around the GLFW-free
+// parts: the session start (player_session.h), the 3D view (scene_view.h: evaluator lifecycle, fallback policy,
+// layout, draw), the script player (script_player.h), the panels (app_context.h) and the mesh's quantities
+// (mesh_quantity.h).
 //
-// Index: [SECTION] GLFW window and callbacks · [SECTION] one frame · [SECTION] runWindow
+// Index: [SECTION] GLFW callbacks · [SECTION] one frame · [SECTION] runWindow
 #include "app/faceplay/app_window.h"
 
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
@@ -16,6 +14,9 @@
 #include <memory>
 
 #include "app/faceplay/app_context.h"
+#include "app/faceplay/glfw_window.h"
+#include "app/faceplay/error_heatmap.h"
+#include "app/faceplay/headless.h"
 #include "app/faceplay/scene_view.h"
 #include "app/faceplay/script_player.h"
 #include "app/faceplay/viewport_input.h"
@@ -26,7 +27,7 @@ namespace fplay::app {
 
 namespace {
 
-// [SECTION] GLFW window and callbacks
+// [SECTION] GLFW callbacks
 
 /// What the GLFW callbacks reach through the window's user pointer.
 struct WindowState {
@@ -47,9 +48,9 @@ void onMouseButton(GLFWwindow* w, int button, int action, int mods) {
   if (action == GLFW_PRESS) {
     double x, y;
     glfwGetCursorPos(w, &x, &y);
-    s->input.press(b, modsOf(mods), x, y, ImGui::GetIO().WantCaptureMouse);
+    s->input.press(*s->ctx, b, modsOf(mods), x, y, ImGui::GetIO().WantCaptureMouse);
   } else {
-    s->input.release(b);
+    s->input.release(*s->ctx, b);
   }
 }
 void onCursor(GLFWwindow* w, double x, double y) {
@@ -71,73 +72,17 @@ void onKey(GLFWwindow* w, int key, int, int action, int mods) {
   if (key == GLFW_KEY_SPACE) k = ' ';
   s->input.key(*s->ctx, k, modsOf(mods));
 }
-
-/// GLFW + a GL 3.3 core context + the ImGui backends, torn down in reverse by the destructor.
-class GlfwWindow {
- public:
-  /// On failure error() says why (no display, no GL 3.3 core context).
-  GlfwWindow(int width, int height, bool vsync, WindowState& state) {
-    glfwSetErrorCallback([](int, const char*) {});
-    if (!glfwInit()) {
-      error_ = "cannot initialise GLFW (no display? set DISPLAY or use --headless): " + lastGlfwError();
-      return;
-    }
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-    window_ = glfwCreateWindow(width, height, "FacePlay", nullptr, nullptr);
-    if (!window_) {
-      error_ = "cannot create an OpenGL 3.3 core window: " + lastGlfwError();
-      glfwTerminate();
-      return;
-    }
-    glfwMakeContextCurrent(window_);
-    glfwSwapInterval(vsync ? 1 : 0);
-    glfwSetWindowUserPointer(window_, &state);
-    glfwSetMouseButtonCallback(window_, onMouseButton);
-    glfwSetCursorPosCallback(window_, onCursor);
-    glfwSetScrollCallback(window_, onScroll);
-    glfwSetKeyCallback(window_, onKey);
-    IMGUI_CHECKVERSION();
-    ImGui::CreateContext();
-    ImGui::GetIO().IniFilename = nullptr;  // deterministic layout (scripts, screenshots)
-    ImGui::StyleColorsDark();
-    ImGui::GetStyle().WindowRounding = 3.0f;
-    ImGui_ImplGlfw_InitForOpenGL(window_, true);
-    ImGui_ImplOpenGL3_Init("#version 330 core");
-  }
-  ~GlfwWindow() {
-    if (!window_) return;
-    ImGui_ImplOpenGL3_Shutdown();
-    ImGui_ImplGlfw_Shutdown();
-    ImGui::DestroyContext();
-    glfwDestroyWindow(window_);
-    glfwTerminate();
-  }
-  GlfwWindow(const GlfwWindow&) = delete;
-  GlfwWindow& operator=(const GlfwWindow&) = delete;
-
-  bool ok() const { return window_ != nullptr; }
-  const std::string& error() const { return error_; }
-  bool shouldClose() const { return glfwWindowShouldClose(window_); }
-  FrameSize size() const {
-    FrameSize s;
-    glfwGetFramebufferSize(window_, &s.fbWidth, &s.fbHeight);
-    glfwGetWindowSize(window_, &s.winWidth, &s.winHeight);
-    return s;
-  }
-  void swap() { glfwSwapBuffers(window_); }
-
- private:
-  static std::string lastGlfwError() {
-    const char* msg = nullptr;
-    glfwGetError(&msg);
-    return msg ? msg : "unknown";
-  }
-  GLFWwindow* window_ = nullptr;
-  std::string error_;
-};
+// files dropped on the window: opened by type on the next frame (actionOpenFile)
+void onDrop(GLFWwindow* w, int count, const char** paths) {
+  auto* s = static_cast<WindowState*>(glfwGetWindowUserPointer(w));
+  for (int i = 0; i < count; ++i) s->ctx->ui.dropped.emplace_back(paths[i]);
+}
+// the window's close button: the same question as File > Quit (unsaved work)
+void onClose(GLFWwindow* w) {
+  auto* s = static_cast<WindowState*>(glfwGetWindowUserPointer(w));
+  glfwSetWindowShouldClose(w, GLFW_FALSE);
+  actionRequestQuit(*s->ctx);
+}
 
 // [SECTION] one frame
 
@@ -152,7 +97,9 @@ void drawUi(AppContext& c) {
   drawSecondariesPanel(c);
   drawPosePanel(c);
   drawTimelinePanel(c);
+  drawManipulationPanel(c);
   c.quantities.drawUi(c);
+  drawHelpWindows(c);
   drawPopups(c);
   ImGui::Render();
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
@@ -177,23 +124,42 @@ int runFrames(GlfwWindow& window, WindowState& ws, render::Renderer& renderer, S
   AppContext& c = *ws.ctx;
   SceneView view;
   core::Stopwatch sinceStart, sincePrevious;
+  FrameTimings t;  // one frame's stages; they tile the time from one loop top to the next
+  bool firstFrame = true;
   while (!c.ui.quit && !window.shouldClose()) {
-    glfwPollEvents();
     const double dt = sincePrevious.lap() * 1e-3, elapsed = sinceStart.seconds();
+    if (!firstFrame) c.ui.stats.add(t, dt * 1000.0);  // the previous frame, now that its wall time is known
+    firstFrame = false;
+    const core::Stopwatch events;
+    glfwPollEvents();
+    t = FrameTimings();
     const FrameSize size = window.size();
     ws.viewHeight = std::max(size.fbHeight, 1);
+    c.manipulation.setView(pickView(size));
     script.runDue(c, ws.input, ws.viewHeight, elapsed);
+    while (!c.ui.dropped.empty()) {  // dropped files, in the order they came
+      const std::string path = c.ui.dropped.front();
+      c.ui.dropped.erase(c.ui.dropped.begin());
+      if (actionOpenFile(c, path)) c.ui.recent.add(path);
+    }
     c.session.tick(dt);
     pollBackgroundBuild(c);
+    c.manipulation.update(c);  // the latest drag goal, solved within the frame (direct_manipulation.h)
+    t.events = events.ms();
 
-    FrameTimings t;
     view.update(c, renderer, t);
     view.draw(c, renderer, size, t);
     ws.viewHeight = view.viewHeight();
-    c.ui.stats.add(t, dt * 1000.0);
+    const core::Stopwatch ui;
     drawUi(c);
+    t.imgui = ui.ms();
+    const core::Stopwatch after;  // screenshot and journal: counted with the events
     saveRequestedScreenshot(c, renderer, size);
+    updateJournal(c);
+    t.events += after.ms();
+    const core::Stopwatch swap;
     window.swap();
+    t.swap = swap.ms();
   }
   int exitCode = 0;
   if (!script.empty() && !c.ui.errors.empty()) {
@@ -215,18 +181,35 @@ int runWindow(const AppOptions& o, std::ostream& err) {
   try {
     if (!o.scriptPath.empty()) events = loadScript(o.scriptPath);
     startSession(c.session, o, err);
+    const std::vector<std::string> unused = unusedLines(c.session.rig());
+    if (!unused.empty()) {
+      c.ui.listTitle = "Not used from " + o.rigPath + " (" + std::to_string(unused.size()) + ")";
+      c.ui.listLines = unused;
+    }
   } catch (const std::exception& e) {
     err << "faceplay: error: " << e.what() << "\n";
     return 1;
   }
   c.ui.draw.wireframe = o.wireframe;
+  configureHeatmap(dynamic_cast<ErrorHeatmap&>(*c.quantities.find("heatmap")), o);
   c.quantities.show(*c.quantities.find("heatmap"), o.heatmap);
   c.device = o.device;
+  // the crash journal: on for a user's run; a scripted run journals only to a --recovery-file it names
+  const std::string journal = !o.recoveryPath.empty() ? o.recoveryPath
+                              : o.scriptPath.empty()  ? RecoveryJournal::defaultPath()
+                                                      : "";
+  c.journal = RecoveryJournal(journal);
+  offerRecovery(c);
+  if (o.scriptPath.empty()) c.ui.recent = RecentFiles(RecentFiles::defaultPath());
+  c.manipulation.options.alpha = o.alpha;
+  c.manipulation.options.beta = o.beta;
+  c.manipulation.options.mu = o.mu;
+  c.manipulation.options.influence = o.influence;
   ScriptPlayer script(std::move(events));
 
   WindowState ws;
   ws.ctx = &c;
-  GlfwWindow window(o.width, o.height, script.empty(), ws);
+  GlfwWindow window(o.width, o.height, script.empty(), &ws, {onMouseButton, onCursor, onScroll, onKey, onDrop, onClose});
   if (!window.ok()) {
     err << "faceplay: error: " << window.error() << "\n";
     return 1;

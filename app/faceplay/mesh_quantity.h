@@ -6,6 +6,7 @@
 // MeshQuantities constructor.
 //
 //   error_heatmap.h   "heatmap" (H): per-vertex ‖o − o_dense‖₂, written into the mesh by the evaluator
+//   influence_region.h "influence" (I): the selected handle's region of influence S(t), a red tint (issue 9)
 //
 // At most one quantity is shown at a time (it colours the surface): showing one hides the others.
 // Per frame:  quantities.configure(evaluator) → evaluator.evaluate(x, mesh) → quantities.update(evaluator, mesh)
@@ -15,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/rig.h"
 #include "render/renderer.h"
 
 namespace fplay::app {
@@ -31,6 +33,9 @@ class MeshQuantity {
   virtual const char* title() const = 0;  ///< "Error heatmap": the View menu item
   virtual char shortcut() const = 0;      ///< 'H' in the viewport (0: none)
   bool shown() const { return shown_; }
+
+  /// A rig was opened (units, default ranges); also before the first frame.
+  virtual void setRig(const core::Rig& rig) { (void)rig; }
 
   // [SECTION] per frame
   /// Before the frame is evaluated, shown or not: what this quantity needs from the evaluator.
@@ -70,6 +75,8 @@ class MeshQuantities {
   void toggle(MeshQuantity& q) { show(q, !q.shown()); }
   /// The shown quantity, or null.
   const MeshQuantity* shown() const;
+
+  void setRig(const core::Rig& rig);
 
   // [SECTION] per frame (the order in the header comment)
   void configure(FrameEvaluator& evaluator) const;

@@ -1,19 +1,26 @@
 // script.cpp — script parsing and validation.
 #include "app/faceplay/script.h"
 
+#include <cmath>
+#include <filesystem>
+#include <limits>
 #include <map>
 
+#include "core/bounded_read.h"
+#include "core/confined_path.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/json_guard.h"
+#include "core/text.h"
 
 namespace fplay::app {
 
 namespace {
-enum class Arg { String, Number, Bool, Point };
+enum class Arg { String, Number, Integer, Bool, Point, Point3 };
 const std::map<std::string, std::vector<std::pair<const char*, Arg>>>& actionTable() {
   static const std::map<std::string, std::vector<std::pair<const char*, Arg>>> t = {
       {"set_slider", {{"control", Arg::String}, {"value", Arg::Number}}},
-      {"play", {}}, {"pause", {}}, {"seek", {{"time", Arg::Number}}}, {"step", {{"frames", Arg::Number}}},
+      {"play", {}}, {"pause", {}}, {"seek", {{"time", Arg::Number}}}, {"step", {{"frames", Arg::Integer}}},
       {"key", {}}, {"delete_key", {}}, {"undo", {}}, {"redo", {}},
       {"save_pose", {{"path", Arg::String}}}, {"load_pose", {{"path", Arg::String}}},
       {"import_clip", {{"path", Arg::String}}}, {"export_clip", {{"path", Arg::String}}},
@@ -21,15 +28,45 @@ const std::map<std::string, std::vector<std::pair<const char*, Arg>>>& actionTab
       {"toggle", {{"what", Arg::String}}}, {"frame", {}},
       {"screenshot", {{"path", Arg::String}}}, {"dump_state", {{"path", Arg::String}}},
       {"mouse_drag", {{"button", Arg::String}, {"from", Arg::Point}, {"to", Arg::Point}}},
-      {"scroll", {{"notches", Arg::Number}}}, {"press_key", {{"key", Arg::String}}}, {"quit", {}}};
+      {"scroll", {{"notches", Arg::Number}}}, {"press_key", {{"key", Arg::String}}}, {"quit", {}},
+      // the review window's (review_script.h)
+      {"review_answer", {{"answer", Arg::String}, {"confidence", Arg::Number}}},
+      {"review_comment", {{"text", Arg::String}}},
+      // timeline (clip_edit.h), files, quitting and help
+      {"new_clip", {{"length", Arg::Number}, {"fps", Arg::Number}}}, {"set_clip_length", {{"length", Arg::Number}}},
+      {"move_key", {{"key", Arg::Number}, {"time", Arg::Number}}}, {"copy_key", {{"key", Arg::Number}}},
+      {"paste_key", {}}, {"set_interpolation", {{"name", Arg::String}}}, {"set_ease", {{"frames", Arg::Number}}},
+      {"export_clip_only", {{"path", Arg::String}}}, {"drop", {{"path", Arg::String}}}, {"request_quit", {}},
+      {"answer", {{"button", Arg::String}}}, {"open_menu", {{"name", Arg::String}}},
+      {"show_help", {{"page", Arg::String}}}, {"next_frame", {}},
+      {"pick", {}}, {"drag", {}}, {"release", {}}, {"pin", {}}, {"set_manipulation", {}}};
+  return t;
+}
+/// Actions that take exactly one of several arguments, and optional typed ones.
+const std::map<std::string, std::vector<std::pair<const char*, Arg>>>& oneOfTable() {
+  static const std::map<std::string, std::vector<std::pair<const char*, Arg>>> t = {
+      {"pick", {{"at", Arg::Point}, {"vertex", Arg::Number}}},
+      {"pin", {{"at", Arg::Point}, {"vertex", Arg::Number}}},
+      {"drag", {{"to", Arg::Point}, {"goal", Arg::Point3}, {"by", Arg::Point3}}}};
+  return t;
+}
+const std::map<std::string, std::vector<std::pair<const char*, Arg>>>& optionalTable() {
+  static const std::map<std::string, std::vector<std::pair<const char*, Arg>>> t = {
+      {"drag", {{"steps", Arg::Integer}}},
+      {"set_manipulation", {{"alpha", Arg::Number}, {"beta", Arg::Number}, {"mu", Arg::Number},
+                            {"influence", Arg::Number}}}};
   return t;
 }
 bool ofType(const nlohmann::json& v, Arg a) {
   switch (a) {
     case Arg::String: return v.is_string();
     case Arg::Number: return v.is_number();
+    case Arg::Integer:  // read as int by the player: integral and in range, never an undefined conversion
+      return v.is_number() && core::integralValue(v.get<double>(), -1'000'000, 1'000'000).has_value();
     case Arg::Bool: return v.is_boolean();
     case Arg::Point: return v.is_array() && v.size() == 2 && v[0].is_number() && v[1].is_number();
+    case Arg::Point3:
+      return v.is_array() && v.size() == 3 && v[0].is_number() && v[1].is_number() && v[2].is_number();
   }
   return false;
 }
@@ -37,14 +74,17 @@ const char* typeName(Arg a) {
   switch (a) {
     case Arg::String: return "a string";
     case Arg::Number: return "a number";
+    case Arg::Integer: return "an integer in [-1000000, 1000000]";
     case Arg::Bool: return "true or false";
     case Arg::Point: return "[x, y]";
+    case Arg::Point3: return "[x, y, z]";
   }
   return "";
 }
 }  // namespace
 
-std::vector<ScriptEvent> parseScript(const std::string& text, const std::string& where) {
+std::vector<ScriptEvent> parseScript(const std::string& text, const std::string& where, const std::string& baseDir) {
+  core::checkJsonText(text, where);  // depth, 32-bit integers, float range (json_guard.h) before parsing
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -81,11 +121,38 @@ std::vector<ScriptEvent> parseScript(const std::string& text, const std::string&
       if (!e.contains(name) || !ofType(e[name], type))
         throw FileError(atA + ": \"" + name + "\": expected " + typeName(type) + ", got " +
                         (e.contains(name) ? e[name].dump() : "nothing"));
-    out.push_back({t, action, e});
+    if (const auto one = oneOfTable().find(action); one != oneOfTable().end()) {
+      std::string names;
+      int given = 0;
+      for (const auto& [name, type] : one->second) {
+        names += std::string(names.empty() ? "" : " or ") + "\"" + name + "\"";
+        if (!e.contains(name)) continue;
+        ++given;
+        if (!ofType(e[name], type))
+          throw FileError(atA + ": \"" + name + "\": expected " + typeName(type) + ", got " + e[name].dump());
+      }
+      if (given != 1) throw FileError(atA + ": expected exactly one of " + names + ", got " + std::to_string(given));
+    }
+    if (const auto opt = optionalTable().find(action); opt != optionalTable().end())
+      for (const auto& [name, type] : opt->second)
+        if (e.contains(name) && !ofType(e[name], type))
+          throw FileError(atA + ": \"" + name + "\": expected " + typeName(type) + ", got " + e[name].dump());
+    if (e.contains("steps") && !ofType(e["steps"], Arg::Integer))  // mouse_drag's optional int
+      throw FileError(atA + ": \"steps\": expected " + typeName(Arg::Integer) + ", got " + e["steps"].dump());
+    nlohmann::json args = e;
+    if (!baseDir.empty())
+      for (const char* key : {"path", "hss"})
+        if (args.contains(key) && args[key].is_string())
+          args[key] = core::confinedPath(baseDir, args[key].get<std::string>(), atA + ": \"" + key + "\"");
+    out.push_back({t, action, std::move(args)});
   }
   return out;
 }
 
-std::vector<ScriptEvent> loadScript(const std::string& path) { return parseScript(core::readFileText(path), path); }
+std::vector<ScriptEvent> loadScript(const std::string& path) {
+  std::string dir = std::filesystem::path(path).parent_path().string();
+  if (dir.empty()) dir = ".";
+  return parseScript(core::readFileText(path), path, dir);
+}
 
 }  // namespace fplay::app

@@ -1,9 +1,13 @@
 // viewport_input.h — Maya-like camera navigation, independent of GLFW so scripts and tests drive it directly:
 //   Alt+LMB drag  orbit (tumble)      Alt+MMB drag  pan (track)      Alt+RMB drag  dolly      wheel  zoom
+//   LMB press on the face (no Alt; Shift, Ctrl allowed)  direct manipulation (direct_manipulation.h): drag a vertex,
+//                Shift+click pins, Ctrl+drag the region of influence
 //   LMB drag on empty space (not over a panel)  orbit;   MMB drag  pan
 //   F frame the model, W wireframe, a quantity's shortcut (H heatmap), Space play/pause, Left/Right frame step,
 //   K key pose,
-//   Ctrl+Z undo, Ctrl+Shift+Z (or Ctrl+Y) redo, Esc quit
+//   Ctrl+Z undo, Ctrl+Shift+Z (or Ctrl+Y) redo, Ctrl+S save (pose and clip), Ctrl+O open, Ctrl+Q quit (asks when
+//   something is unsaved), Esc closes the open menu or dialog and never quits. The Help > Keyboard shortcuts window
+//   (panel_help.cpp) lists these.
 #pragma once
 #include "app/faceplay/app_context.h"
 
@@ -17,8 +21,8 @@ struct Modifiers {
 class ViewportInput {
  public:
   /// overUi: the press happened over an ImGui window (ImGuiIO::WantCaptureMouse) — plain drags are then ignored.
-  void press(MouseButton b, Modifiers m, double x, double y, bool overUi);
-  void release(MouseButton b);
+  void press(AppContext& c, MouseButton b, Modifiers m, double x, double y, bool overUi);
+  void release(AppContext& c, MouseButton b);
   void move(AppContext& c, double x, double y, int viewportHeight);
   void scroll(AppContext& c, double notches, bool overUi);
   /// Keys by character ('F', 'W', ' ', ...) or the named constants below; returns true when handled.
@@ -26,7 +30,7 @@ class ViewportInput {
   enum : int { KeyLeft = 1000, KeyRight, KeyEscape };
 
  private:
-  enum class Drag { None, Orbit, Pan, Dolly };
+  enum class Drag { None, Orbit, Pan, Dolly, Manipulate };
   Drag drag_ = Drag::None;
   MouseButton dragButton_ = MouseButton::Left;
   double lastX_ = 0, lastY_ = 0;

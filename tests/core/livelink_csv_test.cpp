@@ -1,6 +1,7 @@
 // livelink_csv_test.cpp — Live Link Face CSV parsing on small files written by the test (every malformed case)
 // (livelink_csv.h; binding the channels to a rig is clip_binding_test.cpp).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -110,4 +111,83 @@ TEST_CASE("livelink_csv: malformed files name the file, line, column and value",
   REQUIRE_THROWS_WITH(load("norows.csv", std::string(kHeader)), Catch::Contains("norows.csv") && Catch::Contains("data row"));
   REQUIRE_THROWS_WITH(load("empty.csv", ""), Catch::Contains("empty.csv") && Catch::Contains("empty file"));
   REQUIRE_THROWS_WITH(core::loadLiveLinkCsv(dir + "/missing.csv"), Catch::Contains("missing.csv") && Catch::Contains("cannot open"));
+}
+
+TEST_CASE("livelink_csv: a control clip written as Live Link CSV reads back at its rate and values", "[core]") {
+  core::RigRules rules;
+  rules.controls = {"jawOpen", "eyeBlink_L", "browInnerUp_L", "browInnerUp_R", "tongueTwist"};
+  core::Clip c;
+  c.name = "take";
+  c.channels = rules.controls;
+  c.times = {0.0, 1.0, 2.0};
+  c.values.resize(3, 5);
+  c.values << 0.0f, 0.1f, 0.2f, 0.2f, 0.9f,  //
+      0.5f, 0.3f, 0.4f, 0.4f, 0.9f,           //
+      1.0f, 0.5f, 0.6f, 0.6f, 0.9f;
+  std::vector<std::string> unexported;
+  const core::Clip ll = core::toLiveLinkClip(c, rules, &unexported);
+  REQUIRE(ll.channels == core::liveLinkChannels());
+  REQUIRE(ll.channels.size() == 61);
+  REQUIRE(unexported == std::vector<std::string>{"browInnerUp_R", "tongueTwist"});  // BrowInnerUp reads _L
+  const std::string dir = test::tmpDir("livelink_write");
+  for (double fps : {30.0, 60.0}) {
+    CAPTURE(fps);
+    const std::string path = dir + "/take" + std::to_string(static_cast<int>(fps)) + ".csv";
+    core::saveLiveLinkCsv(ll, fps, 2.5, path);
+    const core::Clip back = core::loadLiveLinkCsv(path);
+    REQUIRE(back.nKeys() == static_cast<int>(2.5 * fps) + 1);
+    REQUIRE(back.times.back() == Approx(2.5).margin(1e-9));
+    REQUIRE(back.times[1] == Approx(1.0 / fps).margin(1e-9));
+    const auto col = [&](const char* name) {
+      return static_cast<int>(std::find(back.channels.begin(), back.channels.end(), name) - back.channels.begin());
+    };
+    REQUIRE(back.sample(0.5)[col("JawOpen")] == Approx(0.25f).margin(1e-6));
+    REQUIRE(back.sample(2.0)[col("EyeBlinkLeft")] == Approx(0.5f).margin(1e-6));
+    REQUIRE(back.sample(1.0)[col("BrowInnerUp")] == Approx(0.4f).margin(1e-6));
+    REQUIRE(back.sample(2.4)[col("JawOpen")] == Approx(1.0f).margin(1e-6));  // held after the last key
+    REQUIRE(back.sample(1.0)[col("CheekPuff")] == 0.0f);                   // no control behind it
+  }
+  REQUIRE_THROWS_WITH(core::liveLinkCsvText(ll, 29.97, 1.0), Catch::Contains("fps: expected one of 24, 25, 30"));
+  REQUIRE_THROWS_WITH(core::liveLinkCsvText(ll, 30.0, -1.0), Catch::Contains("length: expected a finite number"));
+  core::Clip bad = c;
+  bad.channels[4] = "nothere";
+  REQUIRE_THROWS_WITH(core::toLiveLinkClip(bad, rules, nullptr), Catch::Contains("nothere"));
+}
+
+TEST_CASE("livelink_csv: files as the apps write them: a UTF-8 BOM, CRLF, BlendShapeCount in another case",
+          "[core]") {
+  const std::string dir = test::tmpDir("livelink_apps");
+  const std::string rows = "10:00:00:00.000,2,0.25,0.5\r\n10:00:00:01.000,2,0.75,1\r\n";
+  for (const char* header : {"\xEF\xBB\xBFTimecode,BlendShapeCount,EyeBlinkLeft,JawOpen\r\n",
+                             "timecode,BLENDSHAPECOUNT,EyeBlinkLeft,JawOpen\r\n"}) {
+    CAPTURE(header);
+    const core::Clip clip = core::loadLiveLinkCsv(writeCsv(dir, "app.csv", std::string(header) + rows));
+    REQUIRE(clip.channels == std::vector<std::string>{"EyeBlinkLeft", "JawOpen"});
+    REQUIRE(clip.nKeys() == 2);
+    CHECK(clip.values(0, 0) == 0.25f);
+    CHECK(clip.values(1, 1) == 1.0f);
+  }
+  SECTION("an error shows the invisible characters of the header") {
+    const std::string path = writeCsv(dir, "bad.csv", "\xEF\xBB\xBF\xEF\xBB\xBFTime\tcode,BlendShapeCount,A\r\n" + rows);
+    REQUIRE_THROWS_WITH(core::loadLiveLinkCsv(path),
+                        path + ": line 1: expected header columns 'Timecode,BlendshapeCount,<coefficients...>' (any "
+                               "letter case), got '<BOM>Time\\tcode,BlendShapeCount,A\\r'");
+  }
+}
+
+TEST_CASE("livelink_csv: values far outside [0, 1] and huge headers are refused where they are read", "[core]") {
+  const std::string dir = test::tmpDir("livelink_untrusted");
+  const std::string path = writeCsv(dir, "big.csv", std::string(kHeader) + "10:00:00:02.000,4,0.1,1e30,0.3,0\n");
+  REQUIRE_THROWS_WITH(core::loadLiveLinkCsv(path),
+                      path + ": line 2, column 4 (JawOpen): expected a value in [-1000, 1000] (coefficients are in "
+                             "[0, 1]), got '1e30'");
+  // 10^6 header columns reserve for the rows the file can hold, not 8 KB each (8 GB before)
+  std::string header = "Timecode,BlendshapeCount";
+  for (int c = 0; c < 1000000; ++c) header += ",c" + std::to_string(c);
+  REQUIRE_THROWS_WITH(core::parseLiveLinkCsv(header + "\n", "wide.csv", "wide"),
+                      "wide.csv: expected at least one data row after the header, got none");
+  const core::Clip clip = core::parseLiveLinkCsv(std::string(kHeader) + "10:00:00:02.000,4,0.1,0.2,0.3,-0.5\n",
+                                                 "mem.csv", "mem");
+  REQUIRE(clip.name == "mem");
+  REQUIRE(clip.values(0, 3) == -0.5f);
 }
