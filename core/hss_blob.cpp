@@ -194,7 +194,7 @@ void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& 
         throw InvalidInput(path + ": error budget: " + name + ": expected a finite value >= 0, got " + describe(v));
   const bool anyBanded = H.anyBanded();
   try {
-    validateHssBlob(HssBlob{H, options, rig, kVersion}, anyBanded);
+    validateHssBlob(HssBlob{H, options, rig, kVersion, std::nullopt}, anyBanded);
   } catch (const InvalidInput& e) {
     throw InvalidInput(path + ": cannot save an inconsistent HssMatrix: " + e.what());
   }
