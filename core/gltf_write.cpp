@@ -184,6 +184,22 @@ json jawJson(const Rig& rig) {
 
 /// The jaw as a two-joint skin (jaw_root, jaw at the pivot; s_v on joint 1, 1 - s_v on joint 0): JOINTS_0,
 /// WEIGHTS_0, the inverse bind matrices, nodes 1 and 2 and skin 0 on the mesh node.
+/// JOINTS_0 (4 joint indices per vertex: unsigned byte, or unsigned short when `wide`) and WEIGHTS_0 (4 floats per
+/// vertex) of `prim`, from V x 4 arrays.
+void addJointsWeights(Builder& b, tinygltf::Primitive& prim, std::size_t V, const void* joints, bool wide,
+                      const std::vector<float>& weights) {
+  tinygltf::Accessor ja;
+  ja.bufferView = b.addView(joints, V * 4 * (wide ? 2 : 1), TINYGLTF_TARGET_ARRAY_BUFFER);
+  ja.componentType = wide ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+  ja.count = V;
+  ja.type = TINYGLTF_TYPE_VEC4;
+  ja.name = "JOINTS_0";
+  b.m.accessors.push_back(ja);
+  prim.attributes["JOINTS_0"] = static_cast<int>(b.m.accessors.size()) - 1;
+  prim.attributes["WEIGHTS_0"] =
+      b.addFloats(weights.data(), V, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, false, "WEIGHTS_0");
+}
+
 void addJawSkin(Builder& b, const Rig& rig, tinygltf::Primitive& prim, tinygltf::Scene& scene) {
   const JawRig& jaw = rig.jaw;
   const size_t V = static_cast<size_t>(rig.nVertices());
@@ -195,16 +211,7 @@ void addJawSkin(Builder& b, const Rig& rig, tinygltf::Primitive& prim, tinygltf:
     weights[4 * v + 0] = 1.0f - s;
     weights[4 * v + 1] = s;
   }
-  tinygltf::Accessor ja;
-  ja.bufferView = b.addView(joints.data(), joints.size(), TINYGLTF_TARGET_ARRAY_BUFFER);
-  ja.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-  ja.count = V;
-  ja.type = TINYGLTF_TYPE_VEC4;
-  ja.name = "JOINTS_0";
-  b.m.accessors.push_back(ja);
-  prim.attributes["JOINTS_0"] = static_cast<int>(b.m.accessors.size()) - 1;
-  prim.attributes["WEIGHTS_0"] =
-      b.addFloats(weights.data(), V, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, false, "WEIGHTS_0");
+  addJointsWeights(b, prim, V, joints.data(), false, weights);
   // Inverse bind matrices (column-major): identity for jaw_root, Translate(-pivot) for the jaw.
   // clang-format off
   const float ibm[32] = {1, 0, 0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1,
@@ -294,17 +301,7 @@ std::vector<int> addSkin(Builder& b, const Rig& rig, tinygltf::Primitive& prim, 
         j8[4 * v + static_cast<size_t>(c)] = static_cast<unsigned char>(j);
     }
   }
-  tinygltf::Accessor ja;
-  ja.bufferView = wide ? b.addView(j16.data(), j16.size() * 2, TINYGLTF_TARGET_ARRAY_BUFFER)
-                       : b.addView(j8.data(), j8.size(), TINYGLTF_TARGET_ARRAY_BUFFER);
-  ja.componentType = wide ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-  ja.count = V;
-  ja.type = TINYGLTF_TYPE_VEC4;
-  ja.name = "JOINTS_0";
-  b.m.accessors.push_back(ja);
-  prim.attributes["JOINTS_0"] = static_cast<int>(b.m.accessors.size()) - 1;
-  prim.attributes["WEIGHTS_0"] =
-      b.addFloats(weights.data(), V, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, false, "WEIGHTS_0");
+  addJointsWeights(b, prim, V, wide ? static_cast<const void*>(j16.data()) : j8.data(), wide, weights);
   std::vector<float> ibmData(ibm.size() * 16);
   for (size_t j = 0; j < ibm.size(); ++j)
     std::memcpy(ibmData.data() + 16 * j, ibm[j].data(), 16 * sizeof(float));  // column-major, as glTF
