@@ -5,6 +5,7 @@ target_include_directories(fplay_core PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${METIS
 target_link_libraries(fplay_core
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE fplay_warnings nlohmann_json::nlohmann_json PkgConfig::XXHASH PkgConfig::TINYGLTF PkgConfig::TINYOBJ
+          # draco after tinygltf: libdraco bundles an older tinygltf whose symbols must not win (tests/CMakeLists.txt)
           meshoptimizer::meshoptimizer draco::draco ${METIS_LIBRARY} ${FPLAY_NLOPT})
 set_target_properties(fplay_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/version.cpp PROPERTIES

@@ -757,7 +757,8 @@ SkinWeights fillGeometry(const Reader& rd, const PrimitiveSet& ps, const Primiti
         float s = 0.0f;
         for (size_t set = 0; set < J.size(); ++set)
           for (size_t c = 0; c < 4; ++c)
-            if (J[set][4 * i + c] == static_cast<float>(jj.slot))  // as float: no float-to-int conversion of file data s += W[set][4 * i + c];
+            // compared as float: no float-to-int conversion of file data
+            if (J[set][4 * i + c] == static_cast<float>(jj.slot)) s += W[set][4 * i + c];
         sw.s(row) = s;
         strongestInfluences(J, W, i, sw.joints.row(row).data(), sw.weights.row(row).data());
       }

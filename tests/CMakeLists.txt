@@ -38,7 +38,10 @@ endfunction()
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/_test_tmp)
 fplay_test_group(core fplay_tests_core main_core.cpp)
 target_link_libraries(fplay_tests_core PRIVATE fplay_gpu_plan)  # hss_gpu_plan_test: the GPU launch plan, no GPU
-target_link_libraries(fplay_tests_core PRIVATE meshoptimizer::meshoptimizer draco::draco)  # gltf_decode_test encodes
+# gltf_decode_test encodes with meshoptimizer and draco. libtinygltf first: Debian's libdraco exports its own,
+# older tinygltf (another TinyGLTF layout), and whichever library comes first in the load order supplies the
+# tinygltf symbols (gltf_io_test checks that they come from libtinygltf).
+target_link_libraries(fplay_tests_core PRIVATE PkgConfig::TINYGLTF meshoptimizer::meshoptimizer draco::draco)
 fplay_test_group(shared fplay_tests_shared main_shared.cpp)
 if(TARGET fplay_tests_shared)
   target_compile_definitions(fplay_tests_shared PRIVATE FPLAY_FACEPACK_EXE="$<TARGET_FILE:facepack>")

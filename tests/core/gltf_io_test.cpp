@@ -2,6 +2,8 @@
 // files (parsed back as JSON), sparse morph targets written by hand with tinygltf, multi-primitive merging.
 #include <tiny_gltf.h>
 
+#include <dlfcn.h>
+
 #include <catch2/catch.hpp>
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -448,4 +450,16 @@ TEST_CASE("gltf_io: a clip file holds the clips alone, names the rig, and loadGl
   REQUIRE_THROWS_WITH(core::saveGltfClips(rig, {empty}, dir + "/empty.glb"), Catch::Contains("expected keys, got none"));
   REQUIRE_THROWS_WITH(core::saveGltfClips(rig, {rig.clips[0]}, dir + "/take.obj"), Catch::Contains("expected a .glb or .gltf"));
   REQUIRE_THROWS_AS(core::isGltfClipFile(dir + "/none.glb"), FileError);
+}
+
+TEST_CASE("gltf_io: tinygltf's code comes from libtinygltf, not from the copy libdraco bundles", "[core]") {
+  // libdraco (Debian 12) exports an older tinygltf whose TinyGLTF has another layout; if it came first in the load
+  // order, TinyGLTF::SetFsCallbacks would write over the loader's strings (seen as a bad free under ASan).
+  void* sym = dlsym(RTLD_DEFAULT, "_ZN8tinygltf8TinyGLTF14SetFsCallbacksENS_11FsCallbacksE");
+  REQUIRE(sym != nullptr);
+  Dl_info info{};
+  REQUIRE(dladdr(sym, &info) != 0);
+  REQUIRE(info.dli_fname != nullptr);
+  INFO("tinygltf::TinyGLTF::SetFsCallbacks resolves into " << info.dli_fname);
+  REQUIRE(std::string(info.dli_fname).find("tinygltf") != std::string::npos);
 }
