@@ -142,8 +142,18 @@ std::vector<ScriptEvent> parseScript(const std::string& text, const std::string&
     nlohmann::json args = e;
     if (!baseDir.empty())
       for (const char* key : {"path", "hss"})
-        if (args.contains(key) && args[key].is_string())
-          args[key] = core::confinedPath(baseDir, args[key].get<std::string>(), atA + ": \"" + key + "\"");
+        if (args.contains(key) && args[key].is_string()) {
+          const std::string ref = args[key].get<std::string>(), what = atA + ": \"" + key + "\"";
+          std::error_code ec;
+          if (action == "drop" && std::filesystem::is_directory(std::filesystem::path(baseDir) / ref, ec)) {
+            // a dropped OBJ folder: confined like a file inside it (the folder itself is not a regular file)
+            static const std::string probe = "/.fplay-folder";
+            const std::string inside = core::confinedPath(baseDir, ref + probe, what);
+            args[key] = inside.substr(0, inside.size() - probe.size());
+          } else {
+            args[key] = core::confinedPath(baseDir, ref, what);
+          }
+        }
     out.push_back({t, action, std::move(args)});
   }
   return out;

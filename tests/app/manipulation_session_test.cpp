@@ -19,18 +19,18 @@ TEST_CASE("manipulation_session: pick, drag, release, undo and the tint in the r
   const std::string script = dir + "/events.json";
   // (585, 372): the right mouth corner of the demo face in the 1280x800 window's 3D view
   core::writeFileAtomic(script, R"({"events": [
-    {"t": 0.2, "do": "dump_state", "path": ")" + dir + R"(/start.json"},
+    {"t": 0.2, "do": "dump_state", "path": "start.json"},
     {"t": 0.3, "do": "pick", "at": [585, 372]},
     {"t": 0.4, "do": "drag", "to": [590, 380], "steps": 6},
-    {"t": 0.6, "do": "screenshot", "path": ")" + dir + R"(/drag.png"},
+    {"t": 0.6, "do": "screenshot", "path": "drag.png"},
     {"t": 0.7, "do": "release"},
-    {"t": 0.8, "do": "dump_state", "path": ")" + dir + R"(/dragged.json"},
+    {"t": 0.8, "do": "dump_state", "path": "dragged.json"},
     {"t": 0.9, "do": "mouse_drag", "button": "left", "alt": true, "from": [585, 372], "to": [640, 380]},
-    {"t": 1.0, "do": "dump_state", "path": ")" + dir + R"(/orbited.json"},
+    {"t": 1.0, "do": "dump_state", "path": "orbited.json"},
     {"t": 1.1, "do": "toggle", "what": "influence"},
-    {"t": 1.3, "do": "screenshot", "path": ")" + dir + R"(/influence.png"},
+    {"t": 1.3, "do": "screenshot", "path": "influence.png"},
     {"t": 1.4, "do": "undo"},
-    {"t": 1.5, "do": "dump_state", "path": ")" + dir + R"(/undone.json"},
+    {"t": 1.5, "do": "dump_state", "path": "undone.json"},
     {"t": 1.6, "do": "quit"}]})");
   const int rc = test::runFaceplay("--script \"" + script + "\" --size 1280x800 --alpha 0.25 --influence 0.9",
                                    dir + "/run.log", x.env());

@@ -4,6 +4,8 @@
 // finishes it; and the window's pixels outside the two views are the same whether A is on the left or on the right
 // (the views themselves swap). The test starts Xvfb itself on a display derived from its pid.
 #include <catch2/catch.hpp>
+
+#include <filesystem>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -53,7 +55,9 @@ std::string script(const std::vector<std::string>& events) {
 
 std::string event(double t, const std::string& what, const std::string& path = "") {
   nlohmann::json e = {{"t", t}, {"do", what}};
-  if (!path.empty()) e["path"] = path;
+  // script paths are relative to the script's folder (confined: docs/player.md), and every script here sits beside
+  // the files it names
+  if (!path.empty()) e["path"] = std::filesystem::path(path).filename().string();
   return e.dump();
 }
 

@@ -37,7 +37,7 @@ TEST_CASE("scripted_work: three keys at 0, 1, 2 s on an empty timeline export as
   const std::string script = dir + "/events.json";
   core::writeFileAtomic(script, R"({"events": [
     {"t": 0.1, "do": "new_clip", "length": 1.0, "fps": 30},
-    {"t": 0.2, "do": "dump_state", "path": ")" + dir + R"(/empty.json"},
+    {"t": 0.2, "do": "dump_state", "path": "empty.json"},
     {"t": 0.3, "do": "seek", "time": 0.0},
     {"t": 0.35, "do": "set_slider", "control": "jawOpen", "value": 0.25},
     {"t": 0.4, "do": "key"},
@@ -47,10 +47,10 @@ TEST_CASE("scripted_work: three keys at 0, 1, 2 s on an empty timeline export as
     {"t": 0.7, "do": "seek", "time": 2.0},
     {"t": 0.75, "do": "set_slider", "control": "jawOpen", "value": 0.5},
     {"t": 0.8, "do": "key"},
-    {"t": 0.9, "do": "export_clip_only", "path": ")" + dir + R"(/take.glb"},
-    {"t": 1.0, "do": "export_clip_only", "path": ")" + dir + R"(/take.csv"},
-    {"t": 1.1, "do": "dump_state", "path": ")" + dir + R"(/keyed.json"},
-    {"t": 1.2, "do": "screenshot", "path": ")" + dir + R"(/timeline.png"},
+    {"t": 0.9, "do": "export_clip_only", "path": "take.glb"},
+    {"t": 1.0, "do": "export_clip_only", "path": "take.csv"},
+    {"t": 1.1, "do": "dump_state", "path": "keyed.json"},
+    {"t": 1.2, "do": "screenshot", "path": "timeline.png"},
     {"t": 1.3, "do": "quit"}]})");
   const int rc = test::runFaceplay("--demo-small --script " + q(script) + " --size 1280x800", dir + "/run.log", x.env());
   INFO(test::slurp(dir + "/run.log"));
@@ -91,30 +91,30 @@ TEST_CASE("scripted_work: Esc with a menu open closes it and the window stays; q
   core::writeFileAtomic(script, R"({"events": [
     {"t": 0.1, "do": "open_menu", "name": "File"},
     {"t": 0.2, "do": "next_frame"}, {"t": 0.2, "do": "next_frame"},
-    {"t": 0.3, "do": "dump_state", "path": ")" + dir + R"(/menu.json"},
-    {"t": 0.35, "do": "screenshot", "path": ")" + dir + R"(/menu.png"},
+    {"t": 0.3, "do": "dump_state", "path": "menu.json"},
+    {"t": 0.35, "do": "screenshot", "path": "menu.png"},
     {"t": 0.4, "do": "press_key", "key": "Escape"},
     {"t": 0.5, "do": "next_frame"}, {"t": 0.5, "do": "next_frame"},
-    {"t": 0.6, "do": "dump_state", "path": ")" + dir + R"(/after_esc.json"},
+    {"t": 0.6, "do": "dump_state", "path": "after_esc.json"},
     {"t": 0.7, "do": "set_slider", "control": "jawOpen", "value": 0.5},
     {"t": 0.8, "do": "press_key", "key": "Escape"},
     {"t": 0.85, "do": "next_frame"},
     {"t": 0.9, "do": "request_quit"},
     {"t": 0.95, "do": "next_frame"}, {"t": 0.95, "do": "next_frame"},
-    {"t": 1.0, "do": "dump_state", "path": ")" + dir + R"(/question.json"},
-    {"t": 1.05, "do": "screenshot", "path": ")" + dir + R"(/question.png"},
+    {"t": 1.0, "do": "dump_state", "path": "question.json"},
+    {"t": 1.05, "do": "screenshot", "path": "question.png"},
     {"t": 1.1, "do": "answer", "button": "cancel"},
     {"t": 1.15, "do": "next_frame"}, {"t": 1.15, "do": "next_frame"},
-    {"t": 1.2, "do": "dump_state", "path": ")" + dir + R"(/cancelled.json"},
+    {"t": 1.2, "do": "dump_state", "path": "cancelled.json"},
     {"t": 1.21, "do": "press_key", "key": "O", "ctrl": true},
     {"t": 1.22, "do": "next_frame"}, {"t": 1.22, "do": "next_frame"},
-    {"t": 1.23, "do": "dump_state", "path": ")" + dir + R"(/browser.json"},
+    {"t": 1.23, "do": "dump_state", "path": "browser.json"},
     {"t": 1.24, "do": "press_key", "key": "Escape"},
     {"t": 1.25, "do": "next_frame"}, {"t": 1.25, "do": "next_frame"},
-    {"t": 1.26, "do": "dump_state", "path": ")" + dir + R"(/browser_closed.json"},
+    {"t": 1.26, "do": "dump_state", "path": "browser_closed.json"},
     {"t": 1.3, "do": "request_quit"},
     {"t": 1.4, "do": "answer", "button": "discard"},
-    {"t": 5.0, "do": "dump_state", "path": ")" + dir + R"(/never.json"}]})");
+    {"t": 5.0, "do": "dump_state", "path": "never.json"}]})");
   const int rc = test::runFaceplay("--demo-small --script " + q(script) + " --size 1280x800", dir + "/run.log", x.env());
   INFO(test::slurp(dir + "/run.log"));
   REQUIRE(rc == 0);
@@ -144,7 +144,7 @@ TEST_CASE("scripted_work: SIGKILL after an edit, restart, restore: the edit is t
     {"t": 0.3, "do": "set_slider", "control": "mouthSmile_L", "value": 0.375},
     {"t": 0.4, "do": "key"},
     {"t": 0.5, "do": "next_frame"},
-    {"t": 0.6, "do": "dump_state", "path": ")" + marker + R"("},
+    {"t": 0.6, "do": "dump_state", "path": "edited.json"},
     {"t": 60.0, "do": "quit"}]})");
   // start it in the background, wait for the edit, then SIGKILL it (no chance to save or clean up); the journal is
   // written at the end of each frame, and the marker is dumped a frame after the last edit
@@ -163,9 +163,9 @@ TEST_CASE("scripted_work: SIGKILL after an edit, restart, restore: the edit is t
   const auto before = state(marker);
 
   core::writeFileAtomic(dir + "/restore.json", R"({"events": [
-    {"t": 0.2, "do": "dump_state", "path": ")" + dir + R"(/offered.json"},
+    {"t": 0.2, "do": "dump_state", "path": "offered.json"},
     {"t": 0.3, "do": "answer", "button": "restore"},
-    {"t": 0.5, "do": "dump_state", "path": ")" + dir + R"(/restored.json"},
+    {"t": 0.5, "do": "dump_state", "path": "restored.json"},
     {"t": 0.6, "do": "quit"}]})");
   const int rc = test::runFaceplay("--demo-small --recovery-file " + q(journal) + " --script " + q(dir + "/restore.json"),
                                    dir + "/run2.log", x.env());
@@ -204,9 +204,9 @@ TEST_CASE("scripted_work: dropping each file type opens it (rig, OBJ folder, blo
   core::writeFileAtomic(dir + "/objs/jawOpen.obj", "v 0 0 0\nv 1 0 0\nv 0 1.5 0\nv 1 1 0\nf 1 2 4 3\n");
   auto drop = [&](double t, const std::string& path, const std::string& dump) {
     // the window opens dropped files after the frame's events: the dump waits a frame
-    return R"({"t": )" + std::to_string(t) + R"(, "do": "drop", "path": ")" + path + R"("}, {"t": )" +
+    return R"({"t": )" + std::to_string(t) + R"(, "do": "drop", "path": ")" + std::filesystem::path(path).filename().string() + R"("}, {"t": )" +
            std::to_string(t) + R"(, "do": "next_frame"}, {"t": )" + std::to_string(t) + R"(, "do": "next_frame"},
-    {"t": )" + std::to_string(t + 0.1) + R"(, "do": "dump_state", "path": ")" + dir + "/" + dump + R"("},)";
+    {"t": )" + std::to_string(t + 0.1) + R"(, "do": "dump_state", "path": ")" + dump + R"("},)";
   };
   core::writeFileAtomic(dir + "/events.json", R"({"events": [
     )" + drop(0.1, dir + "/tiny.glb", "rig.json") + drop(0.3, dir + "/tiny.hss", "blob.json") +

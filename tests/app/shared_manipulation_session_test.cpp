@@ -50,9 +50,9 @@ TEST_CASE("shared_manipulation_session: an ICT cheek dragged in the window lands
     {"t": 0.3, "do": "pick", "vertex": )" + std::to_string(v) + R"(},
     {"t": 0.5, "do": "drag", "goal": [)" + num(goal.x()) + ", " + num(goal.y()) + ", " + num(goal.z()) + R"(]},
     {"t": 0.8, "do": "release"},
-    {"t": 0.9, "do": "save_pose", "path": ")" + dir + R"(/pose.json"},
-    {"t": 1.0, "do": "dump_state", "path": ")" + dir + R"(/state.json"},
-    {"t": 1.1, "do": "screenshot", "path": ")" + dir + R"(/ict.png"},
+    {"t": 0.9, "do": "save_pose", "path": "pose.json"},
+    {"t": 1.0, "do": "dump_state", "path": "state.json"},
+    {"t": 1.1, "do": "screenshot", "path": "ict.png"},
     {"t": 1.2, "do": "quit"}]})");
   const int rc = test::runFaceplay("\"" + test::ictModelDir() + "\" --script \"" + script +
                                        "\" --size 1280x800 --alpha 0 --beta 0 --mu 0",
