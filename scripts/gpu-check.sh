@@ -61,7 +61,9 @@ cmake -S . -B build/device -G Ninja -DCMAKE_BUILD_TYPE=Release -DFPLAY_WITH_CUDA
   -DIMGUI_BACKEND_DIR=/tmp/sysroot/usr/share/doc/libimgui-dev/examples/backends >"$LOG/configure.log" 2>&1 ||
   { tail -30 "$LOG/configure.log"; finish 1; }
 targets=(fplay_tests_gpu facepack)
-for t in fplay_bench_gpu_matvec fplay_bench_gpu_frame fplay_tests_app_gpu faceplay; do
+extra=(fplay_bench_gpu_matvec fplay_bench_gpu_frame fplay_tests_app_gpu faceplay)
+((quick)) && targets=(fplay_tests_gpu) extra=(fplay_tests_app_gpu)  # --quick: the tests' targets only
+for t in "${extra[@]}"; do
   ninja -C build/device -t targets all 2>/dev/null | grep -q "^$t:" && targets+=("$t")
 done
 step "build ${targets[*]}"
