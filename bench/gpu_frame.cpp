@@ -26,6 +26,7 @@
 #include <cuda_runtime.h>
 
 #include "bench/bench_inputs.h"
+#include "bench/gpu_bench.h"
 #include "bench/cublas_operator.h"
 #include "core/blendshape_operator.h"
 #include "core/dense_operator.h"
@@ -288,13 +289,9 @@ int main(int argc, char** argv) {
   cli.add_option("--json", jsonOut, "also write the figures as JSON");
   CLI11_PARSE(cli, argc, argv);
   try {
-    const gpu::DeviceInfo d = gpu::deviceInfo();
-    if (!d.available) {
-      std::fprintf(stderr, "gpu_frame: no CUDA device: %s\n", d.reason.c_str());
-      return 2;
-    }
-    std::printf("gpu_frame: %s (compute %d.%d, %.1f GiB), tau %.0e, median of %d frames\n", d.name.c_str(),
-                d.computeMajor, d.computeMinor, d.memoryGiB, tau, frames);
+    const auto device = bench::announceDevice("gpu_frame", tau, frames, "frames");
+    if (!device) return 2;
+    const gpu::DeviceInfo& d = *device;
     nlohmann::json all;
     all["device"] = d.name;
     core::Rig ictRig = core::loadRig(ict);

@@ -20,6 +20,7 @@
 #include <cuda_runtime.h>
 
 #include "bench/bench_inputs.h"
+#include "bench/gpu_bench.h"
 #include "bench/cublas_operator.h"
 #include "core/file_io.h"
 #include "core/hss_build.h"
@@ -183,13 +184,9 @@ int main(int argc, char** argv) {
   cli.add_option("--json", jsonOut, "also write the figures as JSON");
   CLI11_PARSE(cli, argc, argv);
   try {
-    const gpu::DeviceInfo d = gpu::deviceInfo();
-    if (!d.available) {
-      std::fprintf(stderr, "gpu_matvec: no CUDA device: %s\n", d.reason.c_str());
-      return 2;
-    }
-    std::printf("gpu_matvec: %s (compute %d.%d, %.1f GiB), tau %.0e, median of %d products\n", d.name.c_str(),
-                d.computeMajor, d.computeMinor, d.memoryGiB, tau, iters);
+    const auto device = bench::announceDevice("gpu_matvec", tau, iters, "products");
+    if (!device) return 2;
+    const gpu::DeviceInfo& d = *device;
     const std::size_t flushBytes = 256u << 20;
     void* flush = nullptr;
     FPLAY_CUDA_CHECK(cudaMalloc(&flush, flushBytes));
