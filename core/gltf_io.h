@@ -16,8 +16,9 @@
 //     without extras gets allPrimaryRules, so every target is a control). extras.fplay.clips[i].channels, when
 //     present, declares the clip's channels; a channel naming no control is an InvalidInput.
 // Export (.glb: one buffer in the BIN chunk; .gltf: one base64 data-URI buffer):
-//   - POSITION (with min/max), TEXCOORD_0, JOINTS_0/WEIGHTS_0 (jaw), indices (UNSIGNED_INT), morph targets
-//     (dense POSITION deltas with min/max), identity modes (plain accessors listed in extras.fplay.identity),
+//   - POSITION (with min/max), TEXCOORD_0, COLOR_0 (Rig::colors, VEC3 float), JOINTS_0/WEIGHTS_0 (jaw), indices
+//     (UNSIGNED_INT), morph targets (POSITION deltas with min/max: dense, or with GltfWriteOptions::sparseTargets
+//     sparse accessors holding the vertices whose delta is not exactly 0, lossless), identity modes (plain accessors listed in extras.fplay.identity),
 //     one animation per clip whose sampler output is w = f(x) for all T targets at each key (core::activate;
 //     CUBICSPLINE tangents: exact for primaries, J_f · tangent by central differences for the others).
 //   - every bufferView starts at a multiple of 4 bytes; accessor byteOffset is 0; the buffer is padded to 4.
@@ -53,11 +54,17 @@ Rig loadGltfFromMemory(const std::vector<std::uint8_t>& bytes, bool binary, cons
 /// (Clip::validate). Throws FileError / InvalidInput like loadGltf; an empty vector when the file has no animation.
 std::vector<Clip> loadGltfClips(const std::string& path);
 
+struct GltfWriteOptions {
+  /// Morph targets as sparse accessors (no base bufferView; UNSIGNED_SHORT indices when V <= 65536), lossless. ICT
+  /// (57 targets) goes from 18.3 MB of dense targets to the ~40% of (vertex, target) pairs that move.
+  bool sparseTargets = false;
+};
+
 /// The file saveGltf would write: GLB bytes (binary) or glTF JSON text with an embedded buffer.
-std::vector<std::uint8_t> gltfBytes(const Rig& rig, bool binary);
+std::vector<std::uint8_t> gltfBytes(const Rig& rig, bool binary, const GltfWriteOptions& options = {});
 
 /// Writes `rig` to path (.glb or .gltf by extension) through writeFileAtomic. Throws InvalidInput when the rig
 /// fails validate(), FileError when the extension is neither or the write fails.
-void saveGltf(const Rig& rig, const std::string& path);
+void saveGltf(const Rig& rig, const std::string& path, const GltfWriteOptions& options = {});
 
 }  // namespace fplay::core

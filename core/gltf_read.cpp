@@ -445,6 +445,7 @@ struct PrimitiveGeometry {
   std::vector<std::vector<std::uint32_t>> I;  ///< per primitive: 3 F_k local vertex indices
   size_t V = 0, F = 0;                        ///< totals
   bool allUv = true;                          ///< every primitive has TEXCOORD_0
+  bool allColor = true;                       ///< every primitive has COLOR_0
 };
 
 /// Phase 4a: POSITION and indices of every chosen primitive (non-indexed primitives get 0..nv-1).
@@ -471,6 +472,7 @@ PrimitiveGeometry readPrimitiveGeometry(const Reader& rd, const PrimitiveSet& ps
       throw InvalidInput(rd.where + ": " + pctx + ": expected a multiple of 3 indices for TRIANGLES, got " +
                          std::to_string(g.I[k].size()));
     if (prim.attributes.find("TEXCOORD_0") == prim.attributes.end()) g.allUv = false;
+    if (prim.attributes.find("COLOR_0") == prim.attributes.end()) g.allColor = false;
     g.V += nv;
     g.F += g.I[k].size() / 3;
   }
@@ -491,6 +493,7 @@ SkinWeights fillGeometry(const Reader& rd, const PrimitiveSet& ps, const Primiti
   rig.triangles.resize(static_cast<Eigen::Index>(g.F), 3);
   rig.B = Eigen::MatrixXf::Zero(static_cast<Eigen::Index>(3 * g.V), ps.T);
   if (g.allUv) rig.uv.resize(static_cast<Eigen::Index>(g.V), 2);
+  if (g.allColor) rig.colors.resize(static_cast<Eigen::Index>(g.V), 3);
   SkinWeights sw;
   sw.s = Eigen::VectorXf::Zero(static_cast<Eigen::Index>(g.V));
   size_t v0 = 0, f0 = 0;
@@ -508,6 +511,15 @@ SkinWeights fillGeometry(const Reader& rd, const PrimitiveSet& ps, const Primiti
       const auto uv = rd.floats(prim.attributes.at("TEXCOORD_0"), "TEXCOORD_0", TINYGLTF_TYPE_VEC2, nv);
       for (size_t i = 0; i < nv; ++i)
         for (int c = 0; c < 2; ++c) rig.uv(static_cast<Eigen::Index>(v0 + i), c) = uv[2 * i + static_cast<size_t>(c)];
+    }
+    if (g.allColor) {  // COLOR_0: VEC3 or VEC4 (alpha not kept), float or normalized integers
+      const int a = prim.attributes.at("COLOR_0");
+      const int type = rd.accessor(a, "COLOR_0").type == TINYGLTF_TYPE_VEC4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3;
+      const size_t nc = type == TINYGLTF_TYPE_VEC4 ? 4 : 3;
+      const auto col = rd.floats(a, "COLOR_0", type, nv);
+      for (size_t i = 0; i < nv; ++i)
+        for (int c = 0; c < 3; ++c) rig.colors(static_cast<Eigen::Index>(v0 + i), c) =
+              std::clamp(col[nc * i + static_cast<size_t>(c)], 0.0f, 1.0f);  // finite (floats checks it)
     }
     for (size_t j = 0; j < prim.targets.size(); ++j) {
       auto it = prim.targets[j].find("POSITION");

@@ -66,6 +66,50 @@ struct Builder {
     m.accessors.push_back(a);
     return static_cast<int>(m.accessors.size()) - 1;
   }
+
+  /// VEC3 float morph-target deltas (V elements, xyz interleaved) as a sparse accessor with no base bufferView:
+  /// the vertices whose delta is not exactly (0, 0, 0), indices UNSIGNED_SHORT when V <= 65536 else UNSIGNED_INT,
+  /// values VEC3 float (lossless). No such vertex: no bufferView and no sparse part (all zeros). min/max cover all
+  /// V elements (the zeros included), as the glTF spec requires.
+  int addSparseVec3(const float* data, size_t V, const std::string& name) {
+    std::vector<std::uint32_t> idx;
+    std::vector<float> val;
+    for (size_t v = 0; v < V; ++v) {
+      const float* d = data + 3 * v;
+      if (d[0] == 0.0f && d[1] == 0.0f && d[2] == 0.0f) continue;
+      idx.push_back(static_cast<std::uint32_t>(v));
+      val.insert(val.end(), d, d + 3);
+    }
+    tinygltf::Accessor a;
+    a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    a.count = V;
+    a.type = TINYGLTF_TYPE_VEC3;
+    a.name = name;
+    a.minValues.assign(3, idx.size() < V ? 0.0 : std::numeric_limits<double>::infinity());
+    a.maxValues.assign(3, idx.size() < V ? 0.0 : -std::numeric_limits<double>::infinity());
+    for (size_t e = 0; e < idx.size(); ++e)
+      for (size_t c = 0; c < 3; ++c) {
+        a.minValues[c] = std::min(a.minValues[c], static_cast<double>(val[3 * e + c]));
+        a.maxValues[c] = std::max(a.maxValues[c], static_cast<double>(val[3 * e + c]));
+      }
+    if (!idx.empty()) {
+      a.sparse.isSparse = true;
+      a.sparse.count = static_cast<int>(idx.size());
+      a.sparse.indices.byteOffset = 0;  // tinygltf leaves these uninitialized
+      a.sparse.values.byteOffset = 0;
+      if (V <= 65536) {
+        const std::vector<std::uint16_t> i16(idx.begin(), idx.end());
+        a.sparse.indices.bufferView = addView(i16.data(), i16.size() * 2, 0);
+        a.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+      } else {
+        a.sparse.indices.bufferView = addView(idx.data(), idx.size() * 4, 0);
+        a.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+      }
+      a.sparse.values.bufferView = addView(val.data(), val.size() * 4, 0);
+    }
+    m.accessors.push_back(a);
+    return static_cast<int>(m.accessors.size()) - 1;
+  }
 };
 
 // =============================================================================================================
@@ -84,8 +128,9 @@ json rulesJson(const RigRules& rules) {
   return targets;
 }
 
-/// POSITION (min/max), TEXCOORD_0, indices and one dense POSITION morph target per column of B.
-void addGeometry(Builder& b, const Rig& rig, tinygltf::Primitive& prim) {
+/// POSITION (min/max), TEXCOORD_0, COLOR_0, indices and one POSITION morph target per column of B (dense, or
+/// sparse with options.sparseTargets).
+void addGeometry(Builder& b, const Rig& rig, const GltfWriteOptions& options, tinygltf::Primitive& prim) {
   const size_t V = static_cast<size_t>(rig.nVertices());
   {
     std::vector<float> pos(V * 3);
@@ -101,6 +146,9 @@ void addGeometry(Builder& b, const Rig& rig, tinygltf::Primitive& prim) {
     prim.attributes["TEXCOORD_0"] =
         b.addFloats(uv.data(), V, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER, false, "TEXCOORD_0");
   }
+  if (rig.colors.rows() == static_cast<Eigen::Index>(V) && V > 0)
+    prim.attributes["COLOR_0"] =
+        b.addFloats(rig.colors.data(), V, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false, "COLOR_0");
   {
     std::vector<std::uint32_t> idx(static_cast<size_t>(rig.nTriangles()) * 3);
     for (Eigen::Index t = 0; t < rig.triangles.rows(); ++t)
@@ -114,10 +162,14 @@ void addGeometry(Builder& b, const Rig& rig, tinygltf::Primitive& prim) {
     b.m.accessors.push_back(a);
     prim.indices = static_cast<int>(b.m.accessors.size()) - 1;
   }
-  for (int j = 0; j < rig.nTargets(); ++j)
+  for (int j = 0; j < rig.nTargets(); ++j) {
+    const std::string& name = rig.targetNames[static_cast<size_t>(j)];
     prim.targets.push_back(
-        {{"POSITION", b.addFloats(rig.B.col(j).data(), V, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true,
-                                  rig.targetNames[static_cast<size_t>(j)])}});
+        {{"POSITION", options.sparseTargets
+                          ? b.addSparseVec3(rig.B.col(j).data(), V, name)
+                          : b.addFloats(rig.B.col(j).data(), V, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER,
+                                        true, name)}});
+  }
 }
 
 /// extras.fplay.jaw: the hinge parameters, the controls by name, the fit residuals, and the joint node (2).
@@ -258,7 +310,7 @@ json addClips(Builder& b, const Rig& rig) {
   return clipsJson;
 }
 
-tinygltf::Model buildModel(const Rig& rig) {
+tinygltf::Model buildModel(const Rig& rig, const GltfWriteOptions& options) {
   rig.validate("saveGltf: rig " + quoted(rig.name));
   Builder b;
   b.m.asset.version = "2.0";
@@ -269,7 +321,7 @@ tinygltf::Model buildModel(const Rig& rig) {
 
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
-  addGeometry(b, rig, prim);
+  addGeometry(b, rig, options, prim);
   tinygltf::Node meshNode;
   meshNode.name = rig.name.empty() ? "face" : rig.name;
   meshNode.mesh = 0;
@@ -308,8 +360,8 @@ tinygltf::Model buildModel(const Rig& rig) {
 // public API
 // =============================================================================================================
 
-std::vector<std::uint8_t> gltfBytes(const Rig& rig, bool binary) {
-  const tinygltf::Model model = buildModel(rig);
+std::vector<std::uint8_t> gltfBytes(const Rig& rig, bool binary, const GltfWriteOptions& options) {
+  const tinygltf::Model model = buildModel(rig, options);
   tinygltf::TinyGLTF writer;
   std::ostringstream os(std::ios::binary);
   if (!writer.WriteGltfSceneToStream(&model, os, false, binary))
@@ -318,11 +370,11 @@ std::vector<std::uint8_t> gltfBytes(const Rig& rig, bool binary) {
   return std::vector<std::uint8_t>(s.begin(), s.end());
 }
 
-void saveGltf(const Rig& rig, const std::string& path) {
+void saveGltf(const Rig& rig, const std::string& path, const GltfWriteOptions& options) {
   const std::string ext = fileExtension(path);
   if (ext != ".glb" && ext != ".gltf")
     throw FileError(path + ": expected a .glb or .gltf extension, got " + quoted(ext));
-  writeFileAtomic(path, gltfBytes(rig, ext == ".glb"));
+  writeFileAtomic(path, gltfBytes(rig, ext == ".glb", options));
 }
 
 }  // namespace fplay::core

@@ -8,5 +8,6 @@ namespace fplay::core {
 using Positions = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;   ///< V x 3
 using Triangles = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;     ///< F x 3 vertex indices
 using TexCoords = Eigen::Matrix<float, Eigen::Dynamic, 2, Eigen::RowMajor>;   ///< V x 2 (optional)
+using Colors = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;      ///< V x 3 linear RGB in [0, 1] (optional)
 
 }  // namespace fplay::core

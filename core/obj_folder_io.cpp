@@ -24,6 +24,9 @@ struct ObjData {
   std::vector<float> vt;       ///< 2 per texcoord
   std::vector<int> faceSizes;  ///< corners per face
   std::vector<int> vidx, tidx; ///< per corner
+  std::vector<int> faceMaterial;           ///< per face: index into materials, -1 = none
+  std::vector<std::string> materialNames;  ///< the .mtl's materials
+  std::vector<Eigen::Vector3f> materialKd; ///< their diffuse colours (Kd)
   std::string error;           ///< non-empty on failure (FileError message)
   std::string invalid;         ///< non-empty on bad content (InvalidInput message)
 };
@@ -32,7 +35,8 @@ void parseObj(const std::string& path, bool topology, ObjData& out) {
   tinyobj::ObjReaderConfig config;
   config.triangulate = false;
   config.vertex_color = false;
-  // Materials are irrelevant to a rig; the .mtl is looked up beside the OBJ (a missing one is only a warning).
+  // The neutral's materials give the rig's vertex colours; the .mtl is looked up beside the OBJ (a missing one is
+  // only a warning: no colours).
   config.mtl_search_path = std::filesystem::path(path).parent_path().string();
   tinyobj::ObjReader reader;
   // ParseFromFile, not ParseFromString: about 2x less CPU on ICT's OBJs (measured, tinyobjloader 2rc10).
@@ -52,9 +56,18 @@ void parseObj(const std::string& path, bool topology, ObjData& out) {
     }
   if (!topology) return;
   out.vt.assign(attrib.texcoords.begin(), attrib.texcoords.end());
+  for (const auto& mat : reader.GetMaterials()) {
+    out.materialNames.push_back(mat.name);
+    out.materialKd.emplace_back(mat.diffuse[0], mat.diffuse[1], mat.diffuse[2]);
+  }
+  const int nMat = static_cast<int>(out.materialNames.size());
   for (const auto& shape : reader.GetShapes()) {
     const auto& mesh = shape.mesh;
     for (unsigned char fv : mesh.num_face_vertices) out.faceSizes.push_back(fv);
+    for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f) {
+      const int id = f < mesh.material_ids.size() ? mesh.material_ids[f] : -1;
+      out.faceMaterial.push_back(id >= 0 && id < nMat ? id : -1);
+    }
     for (const auto& idx : mesh.indices) {
       out.vidx.push_back(idx.vertex_index);
       out.tidx.push_back(idx.texcoord_index);
@@ -62,11 +75,112 @@ void parseObj(const std::string& path, bool topology, ObjData& out) {
   }
 }
 
+/// Vertex colours from the neutral's materials (each vertex takes the Kd of the first kept face that uses it), and
+/// options.dropMaterials: their triangles go, and so do the vertices no kept triangle uses (rows of n, uv, B, I).
+void applyMaterials(Rig& rig, const ObjData& n0, const std::vector<int>& triMaterial, const ObjFolderOptions& options,
+                    const std::string& neutralPath) {
+  const Eigen::Index V = rig.nVertices(), F = rig.nTriangles();
+  auto materialIndex = [&](const std::string& name, const char* what) {
+    const auto it = std::find(n0.materialNames.begin(), n0.materialNames.end(), name);
+    if (it == n0.materialNames.end())
+      throw InvalidInput(neutralPath + ": " + what + " " + quoted(name) + ": no such material (materials: " +
+                         listNames(n0.materialNames, 40) + ")");
+    return static_cast<size_t>(it - n0.materialNames.begin());
+  };
+  std::vector<bool> dropMat(n0.materialNames.size(), false);
+  for (const auto& name : options.dropMaterials) dropMat[materialIndex(name, "drop material")] = true;
+  std::vector<Eigen::Vector3f> kd = n0.materialKd;
+  for (const auto& [name, rgb] : options.materialColors) kd[materialIndex(name, "material colour")] = rgb;
+  auto dropped = [&](Eigen::Index t) {
+    const int m = triMaterial[static_cast<size_t>(t)];
+    return m >= 0 && dropMat[static_cast<size_t>(m)];
+  };
+  // Colours: only when every face has a material.
+  const bool allMaterial = !n0.materialNames.empty() &&
+                           std::all_of(triMaterial.begin(), triMaterial.end(), [](int m) { return m >= 0; });
+  std::vector<int> vertexMaterial(static_cast<size_t>(V), -1);
+  std::vector<bool> used(static_cast<size_t>(V), false), usedAtAll(static_cast<size_t>(V), false);
+  for (Eigen::Index t = 0; t < F; ++t)
+    for (int c = 0; c < 3; ++c) {
+      const size_t v = static_cast<size_t>(rig.triangles(t, c));
+      usedAtAll[v] = true;
+      if (dropped(t)) continue;
+      used[v] = true;
+      if (vertexMaterial[v] < 0) vertexMaterial[v] = triMaterial[static_cast<size_t>(t)];
+    }
+  if (allMaterial) {
+    rig.colors.resize(V, 3);
+    for (Eigen::Index v = 0; v < V; ++v) {
+      const int m = vertexMaterial[static_cast<size_t>(v)];
+      const Eigen::Vector3f col = m >= 0 ? kd[static_cast<size_t>(m)] : Eigen::Vector3f::Ones();
+      for (int c = 0; c < 3; ++c) rig.colors(v, c) = std::clamp(col[c], 0.0f, 1.0f);
+    }
+  }
+  for (const auto& [name, iris] : options.irises) {
+    const int m = static_cast<int>(materialIndex(name, "iris"));
+    if (!allMaterial) break;
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (Eigen::Index v = 0; v < V; ++v)
+      if (vertexMaterial[static_cast<size_t>(v)] == m) {
+        c += rig.n.row(v).transpose().cast<double>();
+        ++count;
+      }
+    if (count == 0) continue;
+    c /= count;
+    const double cosIris = std::cos(30.0 * M_PI / 180.0), cosPupil = std::cos(11.0 * M_PI / 180.0);
+    for (Eigen::Index v = 0; v < V; ++v) {
+      if (vertexMaterial[static_cast<size_t>(v)] != m) continue;
+      const Eigen::Vector3d d = rig.n.row(v).transpose().cast<double>() - c;
+      const double len = d.norm();
+      if (!(len > 0.0)) continue;
+      const double cosAngle = d.z() / len;
+      if (cosAngle > cosPupil)
+        rig.colors.row(v).setZero();
+      else if (cosAngle > cosIris)
+        for (int k = 0; k < 3; ++k) rig.colors(v, k) = std::clamp(iris[k], 0.0f, 1.0f);
+    }
+  }
+  if (options.dropMaterials.empty()) return;
+  // Keep a vertex that a kept triangle uses, or that no triangle used in the first place.
+  std::vector<int> newIndex(static_cast<size_t>(V), -1);
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index v = 0; v < V; ++v)
+    if (used[static_cast<size_t>(v)] || !usedAtAll[static_cast<size_t>(v)]) {
+      newIndex[static_cast<size_t>(v)] = static_cast<int>(keep.size());
+      keep.push_back(v);
+    }
+  const Eigen::Index K = static_cast<Eigen::Index>(keep.size());
+  auto gatherRows = [&](auto& m) {
+    std::decay_t<decltype(m)> out(K, m.cols());
+    for (Eigen::Index i = 0; i < K; ++i) out.row(i) = m.row(keep[static_cast<size_t>(i)]);
+    m = std::move(out);
+  };
+  auto gatherXyz = [&](Eigen::MatrixXf& m) {  // 3V rows, xyz interleaved
+    Eigen::MatrixXf out(3 * K, m.cols());
+    for (Eigen::Index i = 0; i < K; ++i) out.middleRows(3 * i, 3) = m.middleRows(3 * keep[static_cast<size_t>(i)], 3);
+    m = std::move(out);
+  };
+  gatherRows(rig.n);
+  if (rig.uv.rows() != 0) gatherRows(rig.uv);
+  if (rig.colors.rows() != 0) gatherRows(rig.colors);
+  gatherXyz(rig.B);
+  gatherXyz(rig.identity.I);
+  Triangles tris(F, 3);
+  Eigen::Index nt = 0;
+  for (Eigen::Index t = 0; t < F; ++t) {
+    if (dropped(t)) continue;
+    for (int c = 0; c < 3; ++c) tris(nt, c) = newIndex[static_cast<size_t>(rig.triangles(t, c))];
+    ++nt;
+  }
+  rig.triangles = tris.topRows(nt);
+}
+
 }  // namespace
 
 bool isIctFolder(const std::string& dir) { return fs::exists(fs::path(dir) / "generic_neutral_mesh.obj"); }
 
-Rig loadObjFolder(const std::string& dir, const Progress& progress) {
+Rig loadObjFolder(const std::string& dir, const Progress& progress, const ObjFolderOptions& options) {
   const fs::path root(dir);
   if (!fs::is_directory(root)) throw FileError(dir + ": expected a folder of OBJ files, not found or not a folder");
   std::vector<std::string> objs;
@@ -136,6 +250,7 @@ Rig loadObjFolder(const std::string& dir, const Progress& progress) {
   rig.n.resize(V, 3);
   std::memcpy(rig.n.data(), n0.v.data(), n0.v.size() * sizeof(float));
   std::vector<int> tris;
+  std::vector<int> triMaterial;  // per triangle: the face's material, -1 = none
   size_t corner = 0;
   for (size_t f = 0; f < n0.faceSizes.size(); ++f) {
     const int k = n0.faceSizes[f];
@@ -149,6 +264,7 @@ Rig loadObjFolder(const std::string& dir, const Progress& progress) {
       tris.push_back(n0.vidx[corner]);
       tris.push_back(n0.vidx[corner + static_cast<size_t>(c)]);
       tris.push_back(n0.vidx[corner + static_cast<size_t>(c) + 1]);
+      triMaterial.push_back(n0.faceMaterial[f]);
     }
     corner += static_cast<size_t>(k);
   }
@@ -207,6 +323,7 @@ Rig loadObjFolder(const std::string& dir, const Progress& progress) {
     rig.identity.names.push_back(f.substr(0, f.size() - 4));
   }
   rig.rules = allPrimaryRules(rig.targetNames);
+  applyMaterials(rig, n0, triMaterial, options, neutralPath);
   rig.validate(dir);
   report(progress, stage, 1.0);
   return rig;

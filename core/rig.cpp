@@ -51,6 +51,17 @@ void Rig::validate(const std::string& where) const {
                          std::to_string(uv.rows()));
     requireFiniteRows(uv, where, "uv");
   }
+  if (colors.rows() != 0) {
+    if (colors.rows() != V)
+      throw InvalidInput(where + ": colors: expected 0 or " + std::to_string(V) + " rows (one per vertex), got " +
+                         std::to_string(colors.rows()));
+    requireFiniteRows(colors, where, "colors");
+    for (Eigen::Index v = 0; v < V; ++v)
+      for (int c = 0; c < 3; ++c)
+        if (colors(v, c) < 0.0f || colors(v, c) > 1.0f)
+          throw InvalidInput(where + ": colors: expected values in [0, 1], got " + describe(colors(v, c)) +
+                             " at vertex " + std::to_string(v));
+  }
 
   // B and target names.
   if (B.rows() != 3 * V)

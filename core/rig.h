@@ -36,6 +36,10 @@ struct Rig {
   Positions n;                 ///< neutral, V x 3
   Triangles triangles;         ///< F x 3
   TexCoords uv;                ///< V x 2, or 0 rows when absent
+  /// V x 3 base colour per vertex (linear RGB in [0, 1]; glTF COLOR_0), or 0 rows when absent: the colours of the
+  /// source's materials (an OBJ folder's usemtl groups: ICT's face, eyeballs, irises, teeth, gums). The player
+  /// shades with them; without them it uses one skin colour.
+  Colors colors;
   Eigen::MatrixXf B;           ///< 3V x T, column-major (one contiguous column per target)
   std::vector<std::string> targetNames;  ///< T names
   RigRules rules;

@@ -21,11 +21,11 @@ Rig loadRig(const std::string& path, const Progress& progress) {
                   ": expected a .glb or .gltf file or a folder of OBJs");
 }
 
-void saveRig(const Rig& rig, const std::string& path) {
+void saveRig(const Rig& rig, const std::string& path, const GltfWriteOptions& options) {
   const std::string ext = fileExtension(path);
   if (ext != ".glb" && ext != ".gltf")
     throw FileError(path + ": cannot save a rig as \"" + ext + "\": expected a .glb or .gltf path");
-  saveGltf(rig, path);
+  saveGltf(rig, path, options);
 }
 
 }  // namespace fplay::core

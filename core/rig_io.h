@@ -2,6 +2,7 @@
 #pragma once
 #include <string>
 
+#include "core/gltf_io.h"
 #include "core/progress.h"
 #include "core/rig.h"
 
@@ -11,7 +12,7 @@ namespace fplay::core {
 /// Throws FileError / InvalidInput naming the file, the element and the value.
 Rig loadRig(const std::string& path, const Progress& progress = Progress());
 
-/// .glb or .gltf by extension; written atomically.
-void saveRig(const Rig& rig, const std::string& path);
+/// .glb or .gltf by extension (options: gltf_io.h, e.g. sparse targets); written atomically.
+void saveRig(const Rig& rig, const std::string& path, const GltfWriteOptions& options = {});
 
 }  // namespace fplay::core

@@ -1,5 +1,7 @@
 // cmd_import.cpp — `facepack import <obj-folder | rig.glb | clip.csv> -o out.glb`: build a rig file from an OBJ
-// folder (ICT-FaceKit: jaw fitted by default) or a glTF, optionally adding Live Link Face CSV clips.
+// folder (ICT-FaceKit: jaw fitted by default) or a glTF, optionally adding clips (Live Link Face CSV, or authored
+// control tracks as JSON: core/clip_json.h). scripts/make-assets.sh builds assets/ with it.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -9,12 +11,14 @@
 #include "app/facepack/command_registry.h"
 #include "app/facepack/progress_bar.h"
 #include "core/clip_binding.h"
+#include "core/clip_json.h"
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/jaw_fit.h"
 #include "core/livelink_csv.h"
 #include "core/obj_folder_io.h"
 #include "core/rig_io.h"
+#include "core/text.h"
 
 namespace fplay::app {
 namespace {
@@ -23,12 +27,29 @@ struct ImportOptions {
   std::string input;
   std::string output;
   std::string rig;                 ///< base rig for a clip.csv input
-  std::vector<std::string> clips;  ///< extra Live Link CSVs
-  bool fitJaw = false, noJawFit = false, quiet = false;
+  std::vector<std::string> clips;  ///< extra clips: Live Link CSVs or clip JSONs
+  std::vector<std::string> dropMaterials;  ///< OBJ folder: materials left out
+  std::vector<std::string> materialColors; ///< OBJ folder: NAME=R,G,B
+  std::vector<std::string> irises;         ///< OBJ folder: eyeball NAME=R,G,B
+  bool fitJaw = false, noJawFit = false, quiet = false, noIdentity = false, sparseTargets = false;
 };
 
-void addCsvClip(core::Rig& rig, const std::string& csv) {
-  core::Clip clip = core::loadLiveLinkCsv(csv);
+/// "NAME=R,G,B" (linear, each in [0, 1]) → (NAME, RGB); `option` names the option in the error.
+std::pair<std::string, Eigen::Vector3f> parseNamedColor(const std::string& s, const std::string& option) {
+  const auto eq = s.find('=');
+  float c[3] = {0, 0, 0};
+  char tail = 0;
+  if (eq == std::string::npos || eq == 0 ||
+      std::sscanf(s.c_str() + eq + 1, "%f,%f,%f%c", &c[0], &c[1], &c[2], &tail) != 3 ||
+      !std::all_of(c, c + 3, [](float v) { return v >= 0.0f && v <= 1.0f; }))  // false for NaN
+    throw InvalidInput("import: " + option + ": expected NAME=R,G,B with R, G, B in [0, 1], got " +
+                       core::quoted(s));
+  return {s.substr(0, eq), Eigen::Vector3f(c[0], c[1], c[2])};
+}
+
+void addClip(core::Rig& rig, const std::string& csv) {
+  const bool authored = core::fileExtension(csv) == ".json";
+  core::Clip clip = authored ? core::loadClipJson(csv) : core::loadLiveLinkCsv(csv);
   if (clip.name.empty()) clip.name = std::filesystem::path(csv).stem().string();
   const core::ClipBinding binding = core::bindClip(clip, rig.rules);
   int mapped = 0;
@@ -37,6 +58,9 @@ void addCsvClip(core::Rig& rig, const std::string& csv) {
     throw InvalidInput(csv + ": no clip channel drives a control of rig \"" + rig.name + "\" (" +
                        std::to_string(clip.nChannels()) + " channels, " + std::to_string(rig.nControls()) +
                        " controls)");
+  if (authored && !binding.unmapped.empty())  // authored tracks name controls: a typo is an error
+    throw InvalidInput(csv + ": track(s) " + core::listNames(binding.unmapped) + " name no control of rig \"" +
+                       rig.name + "\" (controls: " + core::listNames(rig.rules.controls) + ")");
   if (!binding.unmapped.empty()) {
     std::string names;
     for (size_t i = 0; i < binding.unmapped.size(); ++i) names += (i ? ", " : "") + binding.unmapped[i];
@@ -65,8 +89,15 @@ void runImport(const ImportOptions& o) {
     clips.insert(clips.begin(), o.input);
   } else {
     if (!o.rig.empty()) throw InvalidInput("import: --rig applies only to a clip.csv input, got " + o.input);
-    rig = core::loadRig(o.input, bar.callback());
     fromFolder = fs::is_directory(o.input);
+    if ((!o.dropMaterials.empty() || !o.materialColors.empty() || !o.irises.empty()) && !fromFolder)
+      throw InvalidInput("import: --drop-material, --material-color and --iris apply only to an OBJ folder input, "
+                         "got " + o.input);
+    core::ObjFolderOptions objOptions{o.dropMaterials, {}, {}};
+    for (const auto& mc : o.materialColors)
+      objOptions.materialColors.push_back(parseNamedColor(mc, "--material-color"));
+    for (const auto& ic : o.irises) objOptions.irises.push_back(parseNamedColor(ic, "--iris"));
+    rig = fromFolder ? core::loadObjFolder(o.input, bar.callback(), objOptions) : core::loadRig(o.input, bar.callback());
   }
   bar.finish();
   const bool ict = fromFolder && core::isIctFolder(ext == ".csv" ? o.rig : o.input);
@@ -79,9 +110,10 @@ void runImport(const ImportOptions& o) {
                 r.openAngle * 57.29577951308232, r.rmsBefore, r.rmsAfter, r.maxBefore, r.maxAfter, r.rmsRebuilt,
                 r.maxRebuilt);
   }
-  for (const auto& csv : clips) addCsvClip(rig, csv);
+  if (o.noIdentity) rig.identity = core::IdentityBasis();
+  for (const auto& csv : clips) addClip(rig, csv);
   rig.validate(o.output);
-  core::saveRig(rig, o.output);
+  core::saveRig(rig, o.output, {o.sparseTargets});
   std::printf("wrote %s: %d vertices, %d triangles, %d targets, %d controls, %d identity modes, jaw %s, %zu clips\n",
               o.output.c_str(), rig.nVertices(), rig.nTriangles(), rig.nTargets(), rig.nControls(),
               rig.identity.nModes(), rig.jaw.present ? "yes" : "no", rig.clips.size());
@@ -94,7 +126,14 @@ const RegisterCommand kImport{
       sub.add_option("input", o->input, "OBJ folder, rig.glb/.gltf, or clip.csv (with --rig)")->required();
       sub.add_option("-o,--output", o->output, "output rig (.glb or .gltf)")->required();
       sub.add_option("--rig", o->rig, "base rig when the input is a clip.csv");
-      sub.add_option("--clip", o->clips, "Live Link Face CSV to add as a clip (repeatable)");
+      sub.add_option("--clip", o->clips, "clip to add: Live Link Face .csv or authored control tracks .json (repeatable)");
+      sub.add_option("--drop-material", o->dropMaterials, "OBJ folder: leave out this material's faces (repeatable)");
+      sub.add_option("--material-color", o->materialColors,
+                     "OBJ folder: NAME=R,G,B replaces that material's colour (linear, 0..1; repeatable)");
+      sub.add_option("--iris", o->irises,
+                     "OBJ folder: NAME=R,G,B paints an iris (and a black pupil) on the front of eyeball material NAME");
+      sub.add_flag("--no-identity", o->noIdentity, "leave out the identity modes");
+      sub.add_flag("--sparse-targets", o->sparseTargets, "write morph targets as sparse accessors (lossless)");
       sub.add_flag("--fit-jaw", o->fitJaw, "fit an LBS jaw to jawOpen/jawLeft/jawRight/jawForward (default for ICT)");
       sub.add_flag("--no-jaw-fit", o->noJawFit, "keep the jaw targets as plain blendshapes");
       sub.add_flag("-q,--quiet", o->quiet, "no progress bar");

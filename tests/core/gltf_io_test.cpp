@@ -42,6 +42,7 @@ void requireSameRig(const core::Rig& a, const core::Rig& b) {
   REQUIRE(b.n == a.n);
   REQUIRE(b.triangles == a.triangles);
   REQUIRE(b.uv == a.uv);
+  REQUIRE(b.colors == a.colors);
   REQUIRE(b.B == a.B);
   REQUIRE(b.targetNames == a.targetNames);
   REQUIRE(b.rules.controls == a.rules.controls);
@@ -186,6 +187,40 @@ TEST_CASE("gltf_io: export -> import round trip is exact (.glb and .gltf)", "[co
     // A second round trip is byte-identical (the export is deterministic).
     REQUIRE(core::gltfBytes(back, std::string(ext) == ".glb") == core::readFileBytes(path));
   }
+}
+
+TEST_CASE("gltf_io: sparse morph targets and vertex colours round trip exactly, and sparse is smaller", "[core]") {
+  core::Rig rig = test::makeIoTestRig();
+  rig.colors.resize(rig.nVertices(), 3);
+  for (int v = 0; v < rig.nVertices(); ++v) rig.colors.row(v) << 0.1f * (v % 10), 0.5f, v % 2 ? 1.0f : 0.0f;
+  rig.B.col(0).setZero();  // a target that moves nothing: an accessor with no bufferView and no sparse part
+  const std::string dir = test::tmpDir("gltf_io_sparse");
+  for (const char* ext : {".glb", ".gltf"}) {
+    CAPTURE(ext);
+    const std::string path = dir + "/rig" + ext;
+    core::saveGltf(rig, path, {true});
+    const core::Rig back = core::loadRig(path);
+    requireSameRig(rig, back);
+    REQUIRE(core::gltfBytes(back, std::string(ext) == ".glb", {true}) == core::readFileBytes(path));
+  }
+  json j;
+  std::vector<std::uint8_t> bin;
+  splitGlb(core::gltfBytes(rig, true, {true}), j, bin);
+  const auto& prim = j["meshes"][0]["primitives"][0];
+  REQUIRE(prim["attributes"].contains("COLOR_0"));
+  const auto& t0 = j["accessors"][prim["targets"][0]["POSITION"].get<size_t>()];
+  REQUIRE_FALSE(t0.contains("bufferView"));
+  REQUIRE_FALSE(t0.contains("sparse"));
+  REQUIRE(t0["count"] == rig.nVertices());
+  for (size_t t = 1; t < prim["targets"].size(); ++t) {
+    const auto& a = j["accessors"][prim["targets"][t]["POSITION"].get<size_t>()];
+    CAPTURE(t);
+    REQUIRE_FALSE(a.contains("bufferView"));
+    REQUIRE(a["sparse"]["count"].get<int>() >= 1);
+    REQUIRE(a["sparse"]["indices"]["componentType"] == 5123);  // UNSIGNED_SHORT: V <= 65536
+    REQUIRE(a.contains("min"));
+  }
+  REQUIRE(core::gltfBytes(rig, true, {true}).size() < core::gltfBytes(rig, true).size());
 }
 
 TEST_CASE("gltf_io: loadGltfClips reads the clips loadGltf reads (.glb and .gltf)", "[core]") {
