@@ -34,6 +34,7 @@ void MeshRenderer::draw(const VertexBuffers& mesh, const OrbitCamera& camera, co
   program_->set("uNormalMatrix", nm);
   program_->set("uMode", o.scalars ? 2 : 0);
   program_->set("uBaseColor", o.baseColor);
+  program_->set("uVertexColors", mesh.hasColors() ? 1 : 0);
   program_->set("uScalarMax", o.scalars ? o.scalars->max : 1.0f);
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(1.0f, 1.0f);

@@ -14,6 +14,13 @@ NullMesh::NullMesh(int nVertices, const core::Triangles& triangles)
       nEdges_(static_cast<int>(uniqueEdges(nVertices, triangles, "NullMesh").size() / 2)),
       data_(nVertices) {}
 
+void NullMesh::setColors(const core::Colors& colors) {
+  if (colors.rows() != nVertices())
+    throw InvalidInput("NullMesh::setColors: expected " + std::to_string(nVertices()) + " rows, got " +
+                       std::to_string(colors.rows()));
+  colors_ = colors;
+}
+
 HostVertexView NullMesh::mapHost(bool withScalars) {
   ++maps_;
   if (failMaps) throw GlError("NullMesh::mapHost: failing on purpose (test hook failMaps)");

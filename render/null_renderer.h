@@ -22,6 +22,9 @@ class NullMesh final : public MeshBuffers {
   void unmapHost() override { data_.unmapHost(); }
   void writeScalars(const float* values) override { data_.writeScalars(values); }
   GlBufferNames glBuffers() const override { return {}; }
+  void setColors(const core::Colors& colors) override;
+  bool hasColors() const override { return colors_.rows() > 0; }
+  const core::Colors& colors() const { return colors_; }
 
   const std::vector<float>& positions() const { return data_.positions(); }  ///< V x 3
   const std::vector<float>& normals() const { return data_.normals(); }      ///< V x 3
@@ -33,6 +36,7 @@ class NullMesh final : public MeshBuffers {
  private:
   int nTriangles_ = 0, nEdges_ = 0, maps_ = 0;  // before data_: the indices are validated before allocating
   HostVertexSink data_;
+  core::Colors colors_;
 };
 
 class NullRenderer final : public Renderer {

@@ -6,6 +6,10 @@
 
 namespace fplay::render {
 
+void applyRigColors(MeshBuffers& mesh, const core::Colors& colors) {
+  if (colors.rows() > 0) mesh.setColors(colors);
+}
+
 std::vector<std::uint32_t> uniqueEdges(int nVertices, const core::Triangles& triangles, const char* where) {
   if (nVertices <= 0)
     throw InvalidInput(std::string(where) + ": nVertices: expected > 0, got " + std::to_string(nVertices));

@@ -45,7 +45,14 @@ class MeshBuffers : public VertexSink {
  public:
   virtual int nTriangles() const = 0;
   virtual int nEdges() const = 0;
+  /// Per-vertex base colours (V x 3 linear RGB, Rig::colors: the rig's materials), uploaded once; lit shading then
+  /// uses them instead of DrawOptions::baseColor. Throws InvalidInput for a row count other than V.
+  virtual void setColors(const core::Colors& colors) = 0;
+  virtual bool hasColors() const = 0;
 };
+
+/// The rig's colours on its mesh when it has them (Rig::colors); else nothing (one base colour).
+void applyRigColors(MeshBuffers& mesh, const core::Colors& colors);
 
 class Renderer {
  public:

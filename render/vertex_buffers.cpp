@@ -48,9 +48,24 @@ VertexBuffers::VertexBuffers(int nVertices, const core::Triangles& triangles)
 }
 
 VertexBuffers::~VertexBuffers() {
-  const GLuint bufs[] = {vboPositions_, vboNormals_, vboScalars_, eboTriangles_, eboEdges_};
-  glDeleteBuffers(5, bufs);
+  const GLuint bufs[] = {vboPositions_, vboNormals_, vboScalars_, eboTriangles_, eboEdges_, vboColors_};
+  glDeleteBuffers(vboColors_ ? 6 : 5, bufs);
   glDeleteVertexArrays(1, &vao_);
+}
+
+void VertexBuffers::setColors(const core::Colors& colors) {
+  if (colors.rows() != nVertices_)
+    throw InvalidInput("VertexBuffers::setColors: expected " + std::to_string(nVertices_) + " rows, got " +
+                       std::to_string(colors.rows()));
+  glBindVertexArray(vao_);
+  if (!vboColors_) glGenBuffers(1, &vboColors_);
+  glBindBuffer(GL_ARRAY_BUFFER, vboColors_);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(sizeof(float)) * 3 * nVertices_, colors.data(), GL_STATIC_DRAW);
+  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glEnableVertexAttribArray(3);
+  glBindVertexArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  glCheck("VertexBuffers::setColors");
 }
 
 HostVertexView VertexBuffers::mapHost(bool withScalars) {

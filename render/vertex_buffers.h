@@ -28,6 +28,8 @@ class VertexBuffers final : public MeshBuffers {
   void unmapHost() override;
   void writeScalars(const float* values) override;  ///< glBufferSubData of the scalar VBO
   GlBufferNames glBuffers() const override { return {vboPositions_, vboNormals_, vboScalars_}; }
+  void setColors(const core::Colors& colors) override;  ///< a static VBO, attribute 3
+  bool hasColors() const override { return vboColors_ != 0; }
 
   /// Whole-buffer uploads (glBufferSubData) — the alternative to mapHost for callers that already hold the data.
   void upload(const float* positions, const float* normals, const float* scalars = nullptr);
@@ -38,7 +40,7 @@ class VertexBuffers final : public MeshBuffers {
 
  private:
   int nVertices_ = 0, nTriangles_ = 0, nEdges_ = 0;
-  unsigned vao_ = 0, vboPositions_ = 0, vboNormals_ = 0, vboScalars_ = 0, eboTriangles_ = 0, eboEdges_ = 0;
+  unsigned vao_ = 0, vboPositions_ = 0, vboNormals_ = 0, vboScalars_ = 0, eboTriangles_ = 0, eboEdges_ = 0, vboColors_ = 0;
   bool mappedScalars_ = false;
 };
 

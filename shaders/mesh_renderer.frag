@@ -1,11 +1,14 @@
 // mesh_renderer.frag — MeshRenderer shading modes: 0 = lit (two lights, Blinn-Phong, two-sided), 1 = flat colour
 // (wireframe overlay), 2 = scalars (a quantity's value / uScalarMax through the colour map of render/colormap.h,
-// lightly lit; the error heatmap is one such quantity).
+// lightly lit; the error heatmap is one such quantity). Lit mode takes the albedo from the vertex colours when
+// uVertexColors is 1 (the rig's materials), else uBaseColor.
 #version 330 core
 in vec3 vViewPos;
 in vec3 vViewNormal;
 in float vScalar;
+in vec3 vColor;
 uniform int uMode;
+uniform int uVertexColors;
 uniform vec3 uBaseColor;
 uniform float uScalarMax;
 out vec4 fragColor;
@@ -46,6 +49,6 @@ void main() {
     float d = max(dot(n, normalize(vec3(0.4, 0.6, 1.0))), 0.0);
     fragColor = vec4(colormap(t) * (0.55 + 0.45 * d), 1.0);
   } else {
-    fragColor = vec4(shade(uBaseColor), 1.0);
+    fragColor = vec4(shade(uVertexColors == 1 ? vColor : uBaseColor), 1.0);
   }
 }

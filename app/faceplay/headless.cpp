@@ -35,6 +35,7 @@ int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
     render::OffscreenTarget target(o.width, o.height);
     render::GlRenderer renderer;
     const std::unique_ptr<render::MeshBuffers> mesh = renderer.createMesh(rig.nVertices(), rig.triangles);
+    render::applyRigColors(*mesh, rig.colors);
     render::OrbitCamera camera;
     camera.frame(rig.n);
     MeshQuantities quantities;

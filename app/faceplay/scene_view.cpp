@@ -68,6 +68,7 @@ void SceneView::update(AppContext& c, render::Renderer& renderer, FrameTimings& 
       evaluationStopped_ = false;
       c.evaluator.reset();
       mesh_ = renderer.createMesh(c.session.rig().nVertices(), c.session.rig().triangles);
+      render::applyRigColors(*mesh_, c.session.rig().colors);
       c.rigChanged = false;
       c.evaluatorChanged = true;
     }

@@ -89,6 +89,8 @@ TEST_CASE("null_renderer: bad meshes, viewports and foreign meshes are rejected;
     void unmapHost() override {}
     void writeScalars(const float*) override {}
     render::GlBufferNames glBuffers() const override { return {}; }
+    void setColors(const core::Colors&) override {}
+    bool hasColors() const override { return false; }
   } foreign;
   REQUIRE_THROWS_WITH(r.drawMesh(foreign, render::OrbitCamera(), {0, 0, 1, 1}, {}),
                       Catch::Contains("expected one made by this renderer"));
@@ -104,4 +106,19 @@ TEST_CASE("null_renderer: uniqueEdges lists each edge once, sorted", "[app]") {
   core::Triangles t(2, 3);
   t << 0, 1, 2, 2, 1, 3;
   REQUIRE(render::uniqueEdges(4, t, "x") == std::vector<std::uint32_t>{0, 1, 0, 2, 1, 2, 1, 3, 2, 3});
+}
+
+TEST_CASE("null_renderer: a rig's colours reach its mesh; none leave it on the base colour", "[app]") {
+  render::NullRenderer r;
+  core::Triangles t(1, 3);
+  t << 0, 1, 2;
+  const auto mesh = r.createMesh(3, t);
+  render::applyRigColors(*mesh, core::Colors(0, 3));
+  REQUIRE_FALSE(mesh->hasColors());
+  core::Colors c(3, 3);
+  c << 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  render::applyRigColors(*mesh, c);
+  REQUIRE(mesh->hasColors());
+  REQUIRE(dynamic_cast<render::NullMesh&>(*mesh).colors() == c);
+  REQUIRE_THROWS_WITH(mesh->setColors(core::Colors(2, 3)), Catch::Contains("expected 3 rows, got 2"));
 }
