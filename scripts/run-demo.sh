@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # run-demo.sh — the README's player command: installs dependencies, builds Release, opens faceplay on the
-# embedded procedural demo rig (any arguments are passed to faceplay).
+# default face in assets/ (any arguments are passed to faceplay; --demo-procedural for the procedural demo rig).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh

@@ -24,6 +24,8 @@ if(NOT FPLAY_HAVE_CUDA)  # the CUDA evaluator and its CUDA–GL interop need fpl
        ${CMAKE_CURRENT_SOURCE_DIR}/cuda_gl_interop.cpp)
 endif()
 add_library(fplay_app STATIC ${FPLAY_APP_SOURCES})
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/app_options.cpp PROPERTIES
+  COMPILE_DEFINITIONS "FPLAY_ASSETS_DIR=\"${CMAKE_SOURCE_DIR}/assets\"")  # the default face (app_options.h)
 target_include_directories(fplay_app PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(fplay_app PUBLIC fplay_render fplay_core fplay_imgui_backends nlohmann_json::nlohmann_json
                       PRIVATE fplay_warnings)

@@ -9,14 +9,17 @@
 
 namespace fplay::app {
 
+std::string defaultRigPath() { return std::string(FPLAY_ASSETS_DIR) + "/ict-face.glb"; }
+
 ParsedArgs parseAppOptions(int argc, char** argv) {
   ParsedArgs r;
   AppOptions& o = r.options;
-  CLI::App cli{"faceplay — real-time player for compressed (HSS) blendshape rigs. No rig: the procedural demo rig."};
+  CLI::App cli{"faceplay — real-time player for compressed (HSS) blendshape rigs. No rig: the default face "
+               "(ICT-FaceKit, assets/)."};
   std::string size;
   double time = 0.0;
-  bool demoSmall = false;
-  cli.add_option("rig", o.rigPath, "rig: .glb / .gltf file or a folder of OBJ targets (default: demo rig)");
+  bool demoSmall = false, demoProcedural = false;
+  cli.add_option("rig", o.rigPath, "rig: .glb / .gltf file or a folder of OBJ targets (default: the ICT face in assets/)");
   cli.add_option("hss", o.hssPath, ".hss blob made by `facepack compress` (default: <rig stem>.hss beside the rig)");
   cli.add_flag("--headless", o.headless, "render without a window through EGL and write a PNG");
   auto* pose = cli.add_option("--pose", o.posePath, "pose JSON to render (headless)");
@@ -25,7 +28,7 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
   auto* timeOpt = cli.add_option("--time", time, "clip time in seconds (default: the clip's midpoint)");
   cli.add_option("-o,--output", o.outPath, "output PNG (headless)");
   auto* sizeOpt = cli.add_option("--size", size, "image / window size WxH (default 512x512 headless, 1280x800 window)");
-  cli.add_option("--repr", o.representation, "representation: dense, csr, vblock, vblock-fp16, active-dense, hss, hss-banded");
+  auto* reprOpt = cli.add_option("--repr", o.representation, "representation: dense, csr, vblock, vblock-fp16, active-dense, hss, hss-banded");
   cli.add_option("--device", o.device,
                  "evaluate on: cpu, cuda (dense / hss / hss-banded on the GPU), auto (cuda when a device is present)")
       ->check(CLI::IsMember(deviceChoices()));
@@ -34,7 +37,8 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
   cli.add_flag("--heatmap", o.heatmap, "error heatmap (distance to the dense result)");
   cli.add_flag("--wireframe", o.wireframe, "wireframe overlay");
   cli.add_option("--script", o.scriptPath, "windowed: replay timed input events from a JSON file, then quit");
-  cli.add_flag("--demo-small", demoSmall, "use the small (~2k vertices) demo rig");
+  cli.add_flag("--demo-small", demoSmall, "use the small (~2k vertices) procedural demo rig");
+  cli.add_flag("--demo-procedural", demoProcedural, "use the procedural demo rig (~23k vertices) instead of the default face");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -43,6 +47,17 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
     return r;
   }
   o.demoResolution = demoSmall ? 0 : 1;
+  if ((demoSmall || demoProcedural) && !o.rigPath.empty()) {
+    r.exitCode = 2;
+    r.message = "faceplay: --demo-procedural / --demo-small replace the rig: expected no rig argument, got \"" +
+                o.rigPath + "\"\n";
+    return r;
+  }
+  if (!demoSmall && !demoProcedural && o.rigPath.empty()) {
+    o.rigPath = defaultRigPath();
+    o.defaultRig = true;
+    if (!*reprOpt) o.representation = "hss-banded";  // the blob beside it: no build
+  }
   if (*timeOpt) o.time = time;
   if (*sizeOpt) {
     std::smatch m;

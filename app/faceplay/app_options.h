@@ -1,5 +1,7 @@
 // app_options.h — faceplay's command line (CLI11) parsed into AppOptions; main.cpp turns it into a run.
-//   faceplay [rig.glb|folder] [rig.hss]
+//   faceplay [rig.glb|folder] [rig.hss]          (no rig: the default face, assets/ict-face.glb + .hss, on
+//                                                hss-banded, playing its clip from 0 s; --demo-procedural: the
+//                                                procedural demo rig)
 //   faceplay --headless (--pose p.json | --clip c.csv [--time 1.5]) -o out.png [--size WxH] [--repr NAME]
 //            [--bench-frames N] [--heatmap] [--wireframe] [--device cpu|cuda|auto]
 //   faceplay --script events.json [rig] ...       (windowed, replays timed input events; tests run it under Xvfb)
@@ -10,7 +12,7 @@
 namespace fplay::app {
 
 struct AppOptions {
-  std::string rigPath;         ///< empty → the demo rig
+  std::string rigPath;         ///< empty → the procedural demo rig (only with --demo-procedural / --demo-small)
   std::string hssPath;         ///< empty → "<rig stem>.hss" beside the rig when present
   bool headless = false;
   std::string posePath, clipPath, outPath;
@@ -23,7 +25,11 @@ struct AppOptions {
   bool heatmap = false, wireframe = false;
   std::string scriptPath;
   int demoResolution = 1;      ///< --demo-small: 0 (the ~2k-vertex demo rig, for tests)
+  bool defaultRig = false;     ///< no rig and no --demo-*: rigPath = defaultRigPath() (the window plays from 0 s)
 };
+
+/// The default face: <source>/assets/ict-face.glb (scripts/make-assets.sh; its blob ict-face.hss beside it).
+std::string defaultRigPath();
 
 /// Result of parsing: options, or an exit code (0 for --help, 2 for a usage error) with the text to print.
 struct ParsedArgs {
@@ -32,7 +38,8 @@ struct ParsedArgs {
   std::string message;
 };
 
-/// Never exits or prints; validation errors (bad --size, --headless without -o, both --pose and --clip) become
+/// No rig and no --demo-procedural / --demo-small: the default face (defaultRig), on hss-banded unless --repr says
+/// otherwise. Never exits or prints; validation errors (bad --size, --headless without -o, both --pose and --clip) become
 /// exitCode 2 with a message naming the option and the value.
 ParsedArgs parseAppOptions(int argc, char** argv);
 

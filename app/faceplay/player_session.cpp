@@ -191,6 +191,11 @@ void startSession(PlayerSession& session, const AppOptions& o, std::ostream& err
   session.setRepresentation(core::parseRepresentation(o.representation));
   for (const auto& w : session.applyStartupPose(o.posePath, o.clipPath, o.time))
     err << "faceplay: warning: " << w << "\n";
+  // The default face in the window: its clip plays from the start (headless keeps the midpoint / --time).
+  if (o.defaultRig && !o.headless && o.posePath.empty() && o.clipPath.empty() && !o.time && session.clip()) {
+    session.seek(session.clip()->startTime());
+    session.playback().play();
+  }
 }
 
 void PlayerSession::savePose(const std::string& path) const { app::savePose(path, *rig_, x_); }

@@ -39,6 +39,32 @@ TEST_CASE("app_options: positional rig and blob, headless defaults", "[app]") {
   REQUIRE(r.options.device == "cuda");
 }
 
+TEST_CASE("app_options: no rig opens the default face on hss-banded; --demo-procedural the demo rig", "[app]") {
+  auto r = parse({});
+  REQUIRE_FALSE(r.exitCode);
+  REQUIRE(r.options.defaultRig);
+  REQUIRE(r.options.rigPath == app::defaultRigPath());
+  REQUIRE(r.options.rigPath.size() > std::string("/assets/ict-face.glb").size());
+  REQUIRE(r.options.representation == "hss-banded");
+  r = parse({"--repr", "dense"});
+  REQUIRE(r.options.defaultRig);
+  REQUIRE(r.options.representation == "dense");
+  for (const char* flag : {"--demo-procedural", "--demo-small"}) {
+    CAPTURE(flag);
+    r = parse({flag});
+    REQUIRE_FALSE(r.exitCode);
+    REQUIRE_FALSE(r.options.defaultRig);
+    REQUIRE(r.options.rigPath.empty());
+    REQUIRE(r.options.representation == "dense");
+    r = parse({flag, "face.glb"});
+    REQUIRE(r.exitCode.value() == 2);
+    REQUIRE_THAT(r.message, Catch::Contains("expected no rig argument, got \"face.glb\""));
+  }
+  r = parse({"face.glb"});
+  REQUIRE_FALSE(r.options.defaultRig);
+  REQUIRE(r.options.representation == "dense");
+}
+
 TEST_CASE("app_options: usage errors exit 2 naming the option", "[app]") {
   auto r = parse({"--headless", "-o", "o.png", "--size", "big"});
   REQUIRE(r.exitCode.value() == 2);

@@ -1,8 +1,11 @@
 // headless_render_test.cpp — `faceplay --headless` end to end (EGL, no window): the demo rig at two poses matches
 // the golden PNGs (tests/app/golden, made by this program: see docs/player.md to regenerate) within a tolerance,
+// the default face (no arguments) at rest and at its clip's jaw-open time matches its goldens and shows its eyes,
+// gums and tongue,
 // the two poses differ, the demo clip is the default, --bench-frames prints every stage, and bad input exits
 // nonzero with a message on stderr.
 #include <catch2/catch.hpp>
+#include <cstdlib>
 
 
 #include "app_test_rig.h"
@@ -20,30 +23,68 @@ namespace {
 // Tolerance for "same image": llvmpipe vs another rasterizer may differ along silhouettes.
 constexpr double kMaxMeanAbs = 2.5;
 constexpr double kMaxFractionDiffering = 0.02;
+
+/// Runs `faceplay <args> -o <dir>/<name>.png --size 256x256` and requires the image to match golden (a file in
+/// tests/app/golden) within the tolerance above; returns the render.
+render::Image renderMatchingGolden(const std::string& args, const std::string& dir, const std::string& name,
+                                   const std::string& golden) {
+  const std::string out = dir + "/" + name + ".png";
+  const int rc = test::runFaceplay(args + " -o \"" + out + "\" --size 256x256", dir + "/" + name + ".log");
+  INFO(test::slurp(dir + "/" + name + ".log"));
+  REQUIRE(rc == 0);
+  const render::Image img = render::loadPng(out);
+  const render::ImageDiff d = render::compareImages(render::loadPng(test::goldenDir() + "/" + golden), img, 24);
+  CAPTURE(name, d.meanAbs, d.fractionDiffering);
+  REQUIRE(d.meanAbs <= kMaxMeanAbs);
+  REQUIRE(d.fractionDiffering <= kMaxFractionDiffering);
+  return img;
+}
 }  // namespace
 
 TEST_CASE("headless_render: demo rig poses match the goldens and differ from each other", "[app]") {
   const std::string dir = test::tmpDir("headless_golden");
   std::vector<render::Image> renders;
-  for (const std::string pose : {"neutral", "expression"}) {
-    const std::string out = dir + "/" + pose + ".png";
-    const std::string args = "--headless --pose \"" + test::goldenDir() + "/pose_" + pose + ".json\" -o \"" + out +
-                             "\" --size 256x256";
-    const int rc = test::runFaceplay(args, dir + "/" + pose + ".log");
-    INFO(test::slurp(dir + "/" + pose + ".log"));
-    REQUIRE(rc == 0);
-    const render::Image img = render::loadPng(out);
-    const render::Image golden = render::loadPng(test::goldenDir() + "/demo_" + pose + "_256.png");
-    const render::ImageDiff d = render::compareImages(golden, img, 24);
-    CAPTURE(pose, d.meanAbs, d.fractionDiffering);
-    REQUIRE(d.meanAbs <= kMaxMeanAbs);
-    REQUIRE(d.fractionDiffering <= kMaxFractionDiffering);
-    renders.push_back(img);
-  }
+  for (const std::string pose : {"neutral", "expression"})
+    renders.push_back(renderMatchingGolden(
+        "--demo-procedural --headless --pose \"" + test::goldenDir() + "/pose_" + pose + ".json\"", dir, pose,
+        "demo_" + pose + "_256.png"));
   // the expression visibly changes the face: far more pixels change than the golden tolerance allows
   const render::ImageDiff between = render::compareImages(renders[0], renders[1], 8);
   CAPTURE(between.meanAbs, between.fractionDiffering);
   REQUIRE(between.fractionDiffering > 2 * kMaxFractionDiffering);
+}
+
+namespace {
+/// Pixels of the default face's materials (assets/, scripts/make-assets.sh): the sclera is bright and neutral
+/// (|r - b| small), the skin warm (r well above b), the gums and tongue deep red (r > 2 g).
+struct MaterialPixels {
+  int neutralBright = 0, gumRed = 0;
+};
+MaterialPixels materialPixels(const render::Image& img) {
+  MaterialPixels m;
+  for (size_t p = 0; p + 3 < img.pixels.size(); p += 4) {
+    const int r = img.pixels[p], g = img.pixels[p + 1], b = img.pixels[p + 2];
+    if (r > 110 && std::abs(r - b) < 14 && std::abs(r - g) < 14) ++m.neutralBright;
+    if (r > 40 && r > 2 * g && r > 2 * b) ++m.gumRed;
+  }
+  return m;
+}
+}  // namespace
+
+TEST_CASE("headless_render: no arguments render the default face; eyes, and an open mouth at the jaw-open time",
+          "[app]") {
+  // assets/src/default_clip.json: at 0 s the face rests with the eyes open; jawOpen holds 0.85 over 3.7 .. 4.1 s.
+  const std::string dir = test::tmpDir("headless_default_face");
+  std::vector<render::Image> renders;
+  for (const auto& [name, time] : {std::pair<std::string, const char*>{"rest", "0"}, {"jawopen", "3.9"}})
+    renders.push_back(renderMatchingGolden("--headless --time " + std::string(time), dir, name,
+                                           "default_face_" + name + "_256.png"));
+  const MaterialPixels rest = materialPixels(renders[0]), open = materialPixels(renders[1]);
+  CAPTURE(rest.neutralBright, rest.gumRed, open.neutralBright, open.gumRed);
+  REQUIRE(rest.neutralBright >= 25);              // the whites of both eyes
+  REQUIRE(open.gumRed >= 40);                     // the mouth's inside: gums and tongue
+  REQUIRE(open.gumRed >= 4 * (rest.gumRed + 5));  // ... which the closed mouth hides
+  REQUIRE(open.neutralBright >= 25);              // the eyes stay open
 }
 
 TEST_CASE("headless_render: no pose plays the rig's own clip, at its midpoint by default", "[app]") {

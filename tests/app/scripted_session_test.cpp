@@ -32,7 +32,7 @@ TEST_CASE("scripted_session: slider, play, save pose, orbit and screenshot in th
     {"t": 2.0, "do": "dump_state", "path": ")" + dir + R"(/after_drag.json"},
     {"t": 2.1, "do": "screenshot", "path": ")" + dir + R"(/ui.png"},
     {"t": 2.2, "do": "quit"}]})");
-  const int rc = test::runFaceplay("--script \"" + script + "\" --size 1280x800", dir + "/run.log", x.env());
+  const int rc = test::runFaceplay("--demo-procedural --script \"" + script + "\" --size 1280x800", dir + "/run.log", x.env());
   INFO(test::slurp(dir + "/run.log"));
   REQUIRE(rc == 0);
 
