@@ -90,7 +90,13 @@ void applyMaterials(Rig& rig, const ObjData& n0, const std::vector<int>& triMate
   std::vector<bool> dropMat(n0.materialNames.size(), false);
   for (const auto& name : options.dropMaterials) dropMat[materialIndex(name, "drop material")] = true;
   std::vector<Eigen::Vector3f> kd = n0.materialKd;
-  for (const auto& [name, rgb] : options.materialColors) kd[materialIndex(name, "material colour")] = rgb;
+  for (size_t m = 0; m < kd.size(); ++m)
+    if (!kd[m].allFinite())  // before any ordered comparison (clamp): NaN would raise FE_INVALID
+      throw InvalidInput(neutralPath + ": material " + quoted(n0.materialNames[m]) + ": Kd: expected finite values");
+  for (const auto& [name, rgb] : options.materialColors) {
+    if (!rgb.allFinite()) throw InvalidInput("material colour " + quoted(name) + ": expected finite values");
+    kd[materialIndex(name, "material colour")] = rgb;
+  }
   auto dropped = [&](Eigen::Index t) {
     const int m = triMaterial[static_cast<size_t>(t)];
     return m >= 0 && dropMat[static_cast<size_t>(m)];
@@ -117,6 +123,7 @@ void applyMaterials(Rig& rig, const ObjData& n0, const std::vector<int>& triMate
     }
   }
   for (const auto& [name, iris] : options.irises) {
+    if (!iris.allFinite()) throw InvalidInput("iris " + quoted(name) + ": expected finite values");
     const int m = static_cast<int>(materialIndex(name, "iris"));
     if (!allMaterial) break;
     Eigen::Vector3d c = Eigen::Vector3d::Zero();

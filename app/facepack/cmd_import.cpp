@@ -2,6 +2,7 @@
 // folder (ICT-FaceKit: jaw fitted by default) or a glTF, optionally adding clips (Live Link Face CSV, or authored
 // control tracks as JSON: core/clip_json.h). scripts/make-assets.sh builds assets/ with it.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -41,7 +42,7 @@ std::pair<std::string, Eigen::Vector3f> parseNamedColor(const std::string& s, co
   char tail = 0;
   if (eq == std::string::npos || eq == 0 ||
       std::sscanf(s.c_str() + eq + 1, "%f,%f,%f%c", &c[0], &c[1], &c[2], &tail) != 3 ||
-      !std::all_of(c, c + 3, [](float v) { return v >= 0.0f && v <= 1.0f; }))  // false for NaN
+      !std::all_of(c, c + 3, [](float v) { return std::isfinite(v) && v >= 0.0f && v <= 1.0f; }))
     throw InvalidInput("import: " + option + ": expected NAME=R,G,B with R, G, B in [0, 1], got " +
                        core::quoted(s));
   return {s.substr(0, eq), Eigen::Vector3f(c[0], c[1], c[2])};
