@@ -67,6 +67,50 @@ struct Builder {
     m.accessors.push_back(a);
     return static_cast<int>(m.accessors.size()) - 1;
   }
+
+  /// VEC3 float morph-target deltas (V elements, xyz interleaved) as a sparse accessor with no base bufferView:
+  /// the vertices whose delta is not exactly (0, 0, 0), indices UNSIGNED_SHORT when V <= 65536 else UNSIGNED_INT,
+  /// values VEC3 float (lossless). No such vertex: no bufferView and no sparse part (all zeros). min/max cover all
+  /// V elements (the zeros included), as the glTF spec requires.
+  int addSparseVec3(const float* data, size_t V, const std::string& name) {
+    std::vector<std::uint32_t> idx;
+    std::vector<float> val;
+    for (size_t v = 0; v < V; ++v) {
+      const float* d = data + 3 * v;
+      if (d[0] == 0.0f && d[1] == 0.0f && d[2] == 0.0f) continue;
+      idx.push_back(static_cast<std::uint32_t>(v));
+      val.insert(val.end(), d, d + 3);
+    }
+    tinygltf::Accessor a;
+    a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    a.count = V;
+    a.type = TINYGLTF_TYPE_VEC3;
+    a.name = name;
+    a.minValues.assign(3, idx.size() < V ? 0.0 : std::numeric_limits<double>::infinity());
+    a.maxValues.assign(3, idx.size() < V ? 0.0 : -std::numeric_limits<double>::infinity());
+    for (size_t e = 0; e < idx.size(); ++e)
+      for (size_t c = 0; c < 3; ++c) {
+        a.minValues[c] = std::min(a.minValues[c], static_cast<double>(val[3 * e + c]));
+        a.maxValues[c] = std::max(a.maxValues[c], static_cast<double>(val[3 * e + c]));
+      }
+    if (!idx.empty()) {
+      a.sparse.isSparse = true;
+      a.sparse.count = static_cast<int>(idx.size());
+      a.sparse.indices.byteOffset = 0;  // tinygltf leaves these uninitialized
+      a.sparse.values.byteOffset = 0;
+      if (V <= 65536) {
+        const std::vector<std::uint16_t> i16(idx.begin(), idx.end());
+        a.sparse.indices.bufferView = addView(i16.data(), i16.size() * 2, 0);
+        a.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+      } else {
+        a.sparse.indices.bufferView = addView(idx.data(), idx.size() * 4, 0);
+        a.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+      }
+      a.sparse.values.bufferView = addView(val.data(), val.size() * 4, 0);
+    }
+    m.accessors.push_back(a);
+    return static_cast<int>(m.accessors.size()) - 1;
+  }
 };
 
 // =============================================================================================================
@@ -104,9 +148,11 @@ bool meshNodePose(const Rig& rig, NodePose& pose) {
   return true;
 }
 
-/// POSITION (min/max), TEXCOORD_0, indices and one dense POSITION morph target per column of B; with a mesh node
-/// pose G, positions G⁻¹ n and deltas L⁻¹ d (L = G's linear part), so the file's world geometry is the rig's.
-void addGeometry(Builder& b, const Rig& rig, tinygltf::Primitive& prim, const NodePose* nodePose) {
+/// POSITION (min/max), TEXCOORD_0, COLOR_0, indices and one POSITION morph target per column of B (dense, or
+/// sparse with options.sparseTargets); with a mesh node pose G, positions G⁻¹ n and deltas L⁻¹ d (L = G's linear
+/// part), so the file's world geometry is the rig's.
+void addGeometry(Builder& b, const Rig& rig, const GltfWriteOptions& options, tinygltf::Primitive& prim,
+                 const NodePose* nodePose) {
   const size_t V = static_cast<size_t>(rig.nVertices());
   Eigen::Matrix4d Ginv = Eigen::Matrix4d::Identity();
   if (nodePose) Ginv = nodePose->matrix().cast<double>().inverse();
@@ -130,6 +176,9 @@ void addGeometry(Builder& b, const Rig& rig, tinygltf::Primitive& prim, const No
     prim.attributes["TEXCOORD_0"] =
         b.addFloats(uv.data(), V, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER, false, "TEXCOORD_0");
   }
+  if (rig.colors.rows() == static_cast<Eigen::Index>(V) && V > 0)
+    prim.attributes["COLOR_0"] =
+        b.addFloats(rig.colors.data(), V, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false, "COLOR_0");
   {
     std::vector<std::uint32_t> idx(static_cast<size_t>(rig.nTriangles()) * 3);
     for (Eigen::Index t = 0; t < rig.triangles.rows(); ++t)
@@ -145,6 +194,7 @@ void addGeometry(Builder& b, const Rig& rig, tinygltf::Primitive& prim, const No
   }
   std::vector<float> d;
   for (int j = 0; j < rig.nTargets(); ++j) {
+    const std::string& name = rig.targetNames[static_cast<size_t>(j)];
     const float* col = rig.B.col(j).data();
     if (nodePose) {
       d.assign(col, col + 3 * V);
@@ -154,8 +204,10 @@ void addGeometry(Builder& b, const Rig& rig, tinygltf::Primitive& prim, const No
       }
       col = d.data();
     }
-    prim.targets.push_back({{"POSITION", b.addFloats(col, V, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true,
-                                                     rig.targetNames[static_cast<size_t>(j)])}});
+    prim.targets.push_back(
+        {{"POSITION", options.sparseTargets
+                          ? b.addSparseVec3(col, V, name)
+                          : b.addFloats(col, V, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true, name)}});
   }
 }
 
@@ -433,7 +485,7 @@ json addClips(Builder& b, const Rig& rig) {
   return clipsJson;
 }
 
-tinygltf::Model buildModel(const Rig& rig) {
+tinygltf::Model buildModel(const Rig& rig, const GltfWriteOptions& options) {
   rig.validate("saveGltf: rig " + quoted(rig.name));
   Builder b;
   b.m.asset.version = "2.0";
@@ -446,7 +498,7 @@ tinygltf::Model buildModel(const Rig& rig) {
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   NodePose nodePose;
   const bool placed = meshNodePose(rig, nodePose);
-  addGeometry(b, rig, prim, placed ? &nodePose : nullptr);
+  addGeometry(b, rig, options, prim, placed ? &nodePose : nullptr);
   tinygltf::Node meshNode;
   meshNode.name = rig.name.empty() ? "face" : rig.name;
   meshNode.mesh = 0;
@@ -526,15 +578,15 @@ std::vector<std::uint8_t> serialize(const tinygltf::Model& model, bool binary, c
 }
 }  // namespace
 
-std::vector<std::uint8_t> gltfBytes(const Rig& rig, bool binary) {
-  return serialize(buildModel(rig), binary, "saveGltf: rig " + quoted(rig.name));
+std::vector<std::uint8_t> gltfBytes(const Rig& rig, bool binary, const GltfWriteOptions& options) {
+  return serialize(buildModel(rig, options), binary, "saveGltf: rig " + quoted(rig.name));
 }
 
-void saveGltf(const Rig& rig, const std::string& path) {
+void saveGltf(const Rig& rig, const std::string& path, const GltfWriteOptions& options) {
   const std::string ext = fileExtension(path);
   if (ext != ".glb" && ext != ".gltf")
     throw FileError(path + ": expected a .glb or .gltf extension, got " + quoted(ext));
-  writeFileAtomic(path, gltfBytes(rig, ext == ".glb"));
+  writeFileAtomic(path, gltfBytes(rig, ext == ".glb", options));
 }
 
 std::vector<std::uint8_t> gltfClipBytes(const Rig& rig, const std::vector<Clip>& clips, bool binary) {
@@ -551,7 +603,7 @@ std::vector<std::uint8_t> gltfClipBytes(const Rig& rig, const std::vector<Clip>&
   stub.clips = clips;
   for (const Clip& c : clips)
     if (c.nKeys() == 0) throw InvalidInput("saveGltfClips: clip " + quoted(c.name) + ": expected keys, got none");
-  tinygltf::Model model = buildModel(stub);
+  tinygltf::Model model = buildModel(stub, GltfWriteOptions{});
   json root = toJson(model.extras);
   root["fplay"]["clipsOnly"] = true;
   model.extras = toValue(root);

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "core/bounded_read.h"
+#include "core/gltf_io.h"
 #include "core/progress.h"
 #include "core/rig.h"
 
@@ -13,7 +14,7 @@ namespace fplay::core {
 /// without storing it (gltf_io.h; an OBJ folder's sizes are paid for in bytes of its files).
 Rig loadRig(const std::string& path, const Progress& progress = Progress(), const ReadLimits& limits = ReadLimits());
 
-/// .glb or .gltf by extension; written atomically.
-void saveRig(const Rig& rig, const std::string& path);
+/// .glb or .gltf by extension (options: gltf_io.h, e.g. sparse targets); written atomically.
+void saveRig(const Rig& rig, const std::string& path, const GltfWriteOptions& options = {});
 
 }  // namespace fplay::core

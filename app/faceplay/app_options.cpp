@@ -13,14 +13,17 @@
 
 namespace fplay::app {
 
+std::string defaultRigPath() { return std::string(FPLAY_ASSETS_DIR) + "/ict-face.glb"; }
+
 ParsedArgs parseAppOptions(int argc, char** argv) {
   ParsedArgs r;
   AppOptions& o = r.options;
-  CLI::App cli{"faceplay — real-time player for compressed (HSS) blendshape rigs. No rig: the procedural demo rig."};
+  CLI::App cli{"faceplay — real-time player for compressed (HSS) blendshape rigs. No rig: the default face "
+               "(ICT-FaceKit, assets/)."};
   std::string size;
   double time = 0.0;
-  bool demoSmall = false;
-  cli.add_option("rig", o.rigPath, "rig: .glb / .gltf file or a folder of OBJ targets (default: demo rig)");
+  bool demoSmall = false, demoProcedural = false;
+  cli.add_option("rig", o.rigPath, "rig: .glb / .gltf file or a folder of OBJ targets (default: the ICT face in assets/)");
   cli.add_option("hss", o.hssPath, ".hss blob made by `facepack compress` (default: <rig stem>.hss beside the rig)");
   cli.add_flag("--headless", o.headless, "render without a window through EGL and write a PNG");
   auto* pose = cli.add_option("--pose", o.posePath, "pose JSON to render (headless)");
@@ -29,7 +32,7 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
   auto* timeOpt = cli.add_option("--time", time, "clip time in seconds (default: the clip's midpoint)");
   cli.add_option("-o,--output", o.outPath, "output PNG (headless)");
   auto* sizeOpt = cli.add_option("--size", size, "image / window size WxH (default 512x512 headless, 1280x800 window)");
-  cli.add_option("--repr", o.representation, "representation: dense, csr, vblock, vblock-fp16, active-dense, hss, hss-banded");
+  auto* reprOpt = cli.add_option("--repr", o.representation, "representation: dense, csr, vblock, vblock-fp16, active-dense, hss, hss-banded");
   cli.add_option("--device", o.device,
                  "evaluate on: cpu, cuda (dense / hss / hss-banded on the GPU), auto (cuda when a device is present)")
       ->check(CLI::IsMember(deviceChoices()));
@@ -47,7 +50,8 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
                  "windowed: the crash journal of unsaved work (default ~/.local/state/faceplay/recovery.json; "
                  "scripted runs keep none unless given)");
   cli.add_option("--script", o.scriptPath, "windowed: replay timed input events from a JSON file, then quit");
-  cli.add_flag("--demo-small", demoSmall, "use the small (~2k vertices) demo rig");
+  cli.add_flag("--demo-small", demoSmall, "use the small (~2k vertices) procedural demo rig");
+  cli.add_flag("--demo-procedural", demoProcedural, "use the procedural demo rig (~23k vertices) instead of the default face");
   // the blind A/B review window (docs/review.md)
   std::vector<std::string> review;
   ReviewArgs ra;
@@ -87,6 +91,17 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
     return r;
   }
   o.demoResolution = demoSmall ? 0 : 1;
+  if ((demoSmall || demoProcedural) && !o.rigPath.empty()) {
+    r.exitCode = 2;
+    r.message = "faceplay: --demo-procedural / --demo-small replace the rig: expected no rig argument, got \"" +
+                o.rigPath + "\"\n";
+    return r;
+  }
+  if (!demoSmall && !demoProcedural && o.rigPath.empty() && !*reviewOpt && !*resumeOpt) {  // a review names its rig
+    o.rigPath = defaultRigPath();
+    o.defaultRig = true;
+    if (!*reprOpt) o.representation = "hss-banded";  // the blob beside it: no build
+  }
   if (*timeOpt) {
     if (!std::isfinite(time)) {  // CLI11 parses "nan" and "inf" as doubles
       r.exitCode = 2;
@@ -121,10 +136,10 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
       return usage("--review / --resume: expected the rig as --review RIG A B (or none with --resume), got \"" +
                    o.rigPath + "\" as well");
     // the player's view options would show one side differently or name it: a review has none of them
-    for (const char* player : {"--repr", "--heatmap", "--wireframe", "--clip", "--demo-small"})
+    for (const char* player : {"--repr", "--heatmap", "--wireframe", "--clip", "--demo-small", "--demo-procedural"})
       if (cli.count(player) > 0)
         return usage(std::string(player) + " is the player's: a review shows both sides alike (expected none of "
-                     "--repr, --heatmap, --wireframe, --clip, --demo-small with --review / --resume)");
+                     "--repr, --heatmap, --wireframe, --clip, --demo-small, --demo-procedural with --review / --resume)");
     if (*reviewOpt && !*outOpt && !*resumeOpt) return usage("--review: expected --out results.csv or --resume results.csv");
     if (*outOpt && *resumeOpt) return usage("--out and --resume: expected one (a resumed review appends to its file)");
     if (*reviewOpt) {

@@ -210,6 +210,11 @@ void startSession(PlayerSession& session, const AppOptions& o, std::ostream& err
   for (const auto& w : session.applyStartupPose(o.posePath, o.clipPath, o.time))
     err << "faceplay: warning: " << w << "\n";
   for (const auto& u : unusedLines(session.rig())) err << "faceplay: note: " << session.rig().name << ": " << u << "\n";
+  // The default face in the window: its clip plays from the start (headless keeps the midpoint / --time).
+  if (o.defaultRig && !o.headless && o.posePath.empty() && o.clipPath.empty() && !o.time && session.clip()) {
+    session.seek(session.clip()->startTime());
+    session.playback().play();
+  }
 }
 
 std::vector<std::string> unusedLines(const core::Rig& rig) {

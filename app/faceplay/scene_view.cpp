@@ -78,6 +78,7 @@ void SceneView::update(AppContext& c, render::Renderer& renderer, FrameTimings& 
       c.evaluator.reset();
       mesh_ = renderer.createMesh(c.session.rig().nVertices(), c.session.rig().triangles);
       c.quantities.setRig(c.session.rig());  // the heatmap's unit and default range
+      render::applyRigColors(*mesh_, c.session.rig().colors);
       c.rigChanged = false;
       c.evaluatorChanged = true;
     }
