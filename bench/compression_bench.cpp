@@ -20,6 +20,7 @@
 #include "bench/bench_inputs.h"
 #include "core/file_io.h"
 #include "core/hss_build.h"
+#include "core/hss_precision.h"
 #include "core/report.h"
 #include "core/rig_io.h"
 #include "core/synth_rig.h"
@@ -63,7 +64,10 @@ nlohmann::json benchRig(const std::string& label, const core::Rig& rig, float ta
   const Built banded = buildHss(rig, tau, core::BandedMode::All);
   core::TableOptions to;
   to.runs = runs;
-  const auto rows = core::representationTable(rig, {&plain.H, &banded.H}, to);
+  // and both in fp16 (core/hss_precision.h: the same matrices with half-precision generators, rows "... fp16")
+  const core::HssMatrix plain16 = core::withPrecision(plain.H, core::Precision::F16);
+  const core::HssMatrix banded16 = core::withPrecision(banded.H, core::Precision::F16);
+  const auto rows = core::representationTable(rig, {&plain.H, &banded.H, &plain16, &banded16}, to);
   nlohmann::json j;
   j["rig"] = rig.name;
   j["synthetic"] = rig.synthetic;

@@ -181,10 +181,20 @@ Eigen::MatrixXf bandedDense(const HssMatrix& H, const BandedBlock& b) {
 }
 
 void bandedApply(const HssMatrix& H, const BandedBlock& b, const float* x, float* y) {
+  if (b.v.precision != Precision::F32) {  // a half tail (hss_precision.h): decoded, the taus are float32
+    const Eigen::MatrixXf v = H.decode(b.v);
+    bandedApply(b.m, b.n, v.data(), H.arena() + b.tau.offset, x, y);
+    return;
+  }
   bandedApply(b.m, b.n, H.arena() + b.v.offset, H.arena() + b.tau.offset, x, y);
 }
 
 void bandedApplyT(const HssMatrix& H, const BandedBlock& b, const float* y, float* x, float* work) {
+  if (b.v.precision != Precision::F32) {
+    const Eigen::MatrixXf v = H.decode(b.v);
+    bandedApplyT(b.m, b.n, v.data(), H.arena() + b.tau.offset, y, x, work);
+    return;
+  }
   bandedApplyT(b.m, b.n, H.arena() + b.v.offset, H.arena() + b.tau.offset, y, x, work);
 }
 

@@ -1,4 +1,5 @@
-// hss_blob.cpp — the `.hss` file (format v1, and v2 = v1 + the error budget record; every byte in docs/hss-blob.md): writer, mmap loader, validation.
+// hss_blob.cpp — the `.hss` file (format v1; v2 = v1 + the error budget record; v3 = v2 + each block's precision,
+// fp32 / fp16 / bf16; every byte in docs/hss-blob.md): writer, mmap loader, validation.
 //
 // [SECTION] byte layout constants and little-endian helpers
 // [SECTION] fingerprint
@@ -27,6 +28,7 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/finite.h"
+#include "core/hss_precision.h"
 #include "core/text.h"
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the .hss format is little-endian; add byte swapping");
@@ -43,6 +45,7 @@ namespace {
 constexpr char kMagic[8] = {'F', 'P', 'L', 'A', 'Y', 'H', 'S', 'S'};
 constexpr std::uint32_t kVersion = 1;         // no error budget: byte-identical to earlier builds' files
 constexpr std::uint32_t kVersionBudget = 2;   // version 1 + the error budget record at kBudgetAt
+constexpr std::uint32_t kVersionPrecision = 3;  // + per-block precision codes in the node records (half blocks)
 constexpr std::size_t kBudgetAt = 224;        // v2: 6 x 4-byte fields, then xxh64 of [224, 248) at 248
 constexpr std::size_t kBudgetHashAt = 248;
 constexpr std::size_t kHeaderBytes = 256;     // header incl. section table and header checksum, zero padded
@@ -54,7 +57,23 @@ constexpr std::size_t kAlign = 64;            // every section starts on a 64-by
 constexpr int kSections = 4;
 const char* const kSectionNames[kSections] = {"p", "q", "nodes", "arena"};
 constexpr std::uint32_t kFlagBanded = 1u;     // header flags bit 0: some basis is in banded form
+constexpr std::uint32_t kFlagBudget = 2u;     // v3 header flags bit 1: the budget record at kBudgetAt is present
 constexpr std::uint32_t kNodeUBanded = 1u, kNodeVBanded = 2u;
+// v3 node record word at +36: 4 bits per block, code = position in kPrecisionNames (0 fp32, 1 fp16, 2 bf16), in this
+// order; bits 28..31 zero. Banded taus are always fp32 (not coded).
+constexpr int kPrecisionFields = 7;
+const char* const kPrecisionFieldNames[kPrecisionFields] = {"D", "U", "V", "B01", "B10", "Ub v", "Vb v"};
+Block* precisionField(HssNode& n, int i) {
+  Block* const f[kPrecisionFields] = {&n.D, &n.U, &n.V, &n.B01, &n.B10, &n.Ub.v, &n.Vb.v};
+  return f[i];
+}
+std::uint32_t precisionWord(const HssNode& n) {
+  HssNode& m = const_cast<HssNode&>(n);  // read only
+  std::uint32_t w = 0;
+  for (int i = 0; i < kPrecisionFields; ++i)
+    w |= static_cast<std::uint32_t>(precisionField(m, i)->precision) << (4 * i);
+  return w;
+}
 
 std::size_t alignUp(std::size_t x) { return (x + kAlign - 1) / kAlign * kAlign; }
 
@@ -193,8 +212,10 @@ void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& 
       if (!std::isfinite(v) || v < 0.0f)
         throw InvalidInput(path + ": error budget: " + name + ": expected a finite value >= 0, got " + describe(v));
   const bool anyBanded = H.anyBanded();
+  const bool anyHalf = H.anyHalf();
+  const std::uint32_t version = anyHalf ? kVersionPrecision : budget ? kVersionBudget : kVersion;
   try {
-    validateHssBlob(HssBlob{H, options, rig, kVersion, std::nullopt}, anyBanded);
+    validateHssBlob(HssBlob{H, options, rig, version, std::nullopt}, anyBanded);
   } catch (const InvalidInput& e) {
     throw InvalidInput(path + ": cannot save an inconsistent HssMatrix: " + e.what());
   }
@@ -235,7 +256,7 @@ void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& 
     w.i32(n.col0);
     w.i32(n.nCols);
     w.u32((n.uBanded ? kNodeUBanded : 0u) | (n.vBanded ? kNodeVBanded : 0u));
-    w.u32(0);  // reserved
+    w.u32(anyHalf ? precisionWord(n) : 0u);  // v1 / v2: reserved 0
     w.block(n.D);
     w.block(n.U);
     w.block(n.V);
@@ -257,9 +278,9 @@ void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& 
   std::vector<std::uint8_t> hdr;
   Writer h(hdr);
   for (char c : kMagic) h.put(c);
-  h.u32(budget ? kVersionBudget : kVersion);
+  h.u32(version);
   h.u32(static_cast<std::uint32_t>(kHeaderBytes));
-  h.u32(anyBanded ? kFlagBanded : 0u);
+  h.u32((anyBanded ? kFlagBanded : 0u) | (version == kVersionPrecision && budget ? kFlagBudget : 0u));
   h.f32(H.tau);
   h.f32(options.tau);
   h.i32(options.levels);
@@ -400,9 +421,10 @@ HssBlob parseBlob(const std::shared_ptr<const BlobBytes>& bytes, const std::stri
   Reader r(base, kHeaderBytes);
   r.seek(8);
   const std::uint32_t version = r.u32();
-  if (version != kVersion && version != kVersionBudget)
+  if (version != kVersion && version != kVersionBudget && version != kVersionPrecision)
     throw fail("unsupported version " + std::to_string(version) + " (this build reads versions " +
-               std::to_string(kVersion) + " and " + std::to_string(kVersionBudget) + ")");
+               std::to_string(kVersion) + ", " + std::to_string(kVersionBudget) + " and " +
+               std::to_string(kVersionPrecision) + ")");
   {
     Reader hr(base, kHeaderBytes);
     hr.seek(kHeaderHashAt);
@@ -414,7 +436,8 @@ HssBlob parseBlob(const std::shared_ptr<const BlobBytes>& bytes, const std::stri
   const std::uint32_t flags = r.u32();
   HssBlob blob;
   blob.version = version;
-  if (version == kVersionBudget) blob.budget = readErrorBudget(base, fail);
+  if (version == kVersionBudget || (version == kVersionPrecision && (flags & kFlagBudget)))
+    blob.budget = readErrorBudget(base, fail);
   blob.H.tau = r.f32();
   blob.options.tau = r.f32();
   blob.options.levels = r.i32();
@@ -487,7 +510,8 @@ HssBlob parseBlob(const std::shared_ptr<const BlobBytes>& bytes, const std::stri
   for (int s = 0; s < kSections; ++s)
     if (XXH64(base + off[s], static_cast<std::size_t>(sz[s]), 0) != sum[s])
       throw fail(std::string("checksum mismatch in section ") + kSectionNames[s]);
-  if (flags & ~kFlagBanded) throw fail("header: unknown flags " + std::to_string(flags));
+  const std::uint32_t knownFlags = version == kVersionPrecision ? (kFlagBanded | kFlagBudget) : kFlagBanded;
+  if (flags & ~knownFlags) throw fail("header: unknown flags " + std::to_string(flags));
 
   // Everything below is sized by sections that lie inside the file.
   for (int s = 0; s < 2; ++s) {
@@ -508,10 +532,10 @@ HssBlob parseBlob(const std::shared_ptr<const BlobBytes>& bytes, const std::stri
     n.col0 = nr.i32();
     n.nCols = nr.i32();
     const std::uint32_t nf = nr.u32();
-    const std::uint32_t reserved = nr.u32();
+    const std::uint32_t reserved = nr.u32();  // v3: the precision word
     if (nf & ~(kNodeUBanded | kNodeVBanded))
       throw fail("inconsistent node table: node " + std::to_string(k) + ": unknown flags " + std::to_string(nf));
-    if (reserved != 0)
+    if (reserved != 0 && version != kVersionPrecision)
       throw fail("inconsistent node table: node " + std::to_string(k) + ": reserved field " + std::to_string(reserved) +
                  ", expected 0");
     n.uBanded = nf & kNodeUBanded;
@@ -523,6 +547,17 @@ HssBlob parseBlob(const std::shared_ptr<const BlobBytes>& bytes, const std::stri
     n.B10 = nr.block();
     n.Ub = nr.banded();
     n.Vb = nr.banded();
+    if (reserved >> (4 * kPrecisionFields))
+      throw fail("section nodes: node " + std::to_string(k) + ": precision word " + hex64(reserved) +
+                 ": expected bits 28..31 zero");
+    for (int i = 0; i < kPrecisionFields; ++i) {
+      const std::uint32_t code = (reserved >> (4 * i)) & 0xfu;
+      const std::optional<Precision> p = enumFromCode(kPrecisionNames, code);
+      if (!p)
+        throw fail("section nodes: node " + std::to_string(k) + ": " + kPrecisionFieldNames[i] + " precision: expected " +
+                   codeRange(kPrecisionNames) + ", got " + std::to_string(code));
+      precisionField(n, i)->precision = *p;
+    }
     if (n.level < 0 || static_cast<std::uint32_t>(n.level) >= nLevels)  // indexes H.levels just below
       throw fail("inconsistent node table: node " + std::to_string(k) + ": level " + std::to_string(n.level) +
                  " outside 0.." + std::to_string(static_cast<int>(nLevels) - 1));
@@ -533,6 +568,7 @@ HssBlob parseBlob(const std::shared_ptr<const BlobBytes>& bytes, const std::stri
   // arena: used in place (the bytes stay alive as long as the HssMatrix or a copy of it)
   const float* arena = reinterpret_cast<const float*>(base + off[3]);
   blob.H.adoptArena(std::shared_ptr<const void>(bytes, bytes.get()), arena, static_cast<std::size_t>(sz[3] / 4));
+  if (blob.H.anyHalf()) blob.options.precision = storedPrecision(blob.H);
   try {
     validateHssBlob(blob, (flags & kFlagBanded) != 0);
   } catch (const InvalidInput& ex) {
@@ -553,12 +589,44 @@ void validateHssBlob(const HssBlob& blob, bool headerBanded) {
   if (H.anyBanded() != headerBanded)
     throw InvalidInput(std::string("inconsistent node table: header banded flag (") + (headerBanded ? "1" : "0") +
                        ") does not match the nodes (" + (H.anyBanded() ? "some" : "no") + " banded basis)");
-  // every float the sweeps can read is finite (NaN / inf would come out of every matvec)
-  if (!allFinite(H.arena(), H.arenaFloats()))
-    for (std::size_t i = 0; i < H.arenaFloats(); ++i)
-      if (!allFinite(H.arena() + i, 1))
-        throw InvalidInput("arena: expected finite values, got " + describe(H.arena()[i]) + " at float " +
-                           std::to_string(i));
+  // every value the sweeps can read is finite (NaN / inf would come out of every matvec)
+  if (!H.anyHalf()) {
+    if (!allFinite(H.arena(), H.arenaFloats()))
+      for (std::size_t i = 0; i < H.arenaFloats(); ++i)
+        if (!allFinite(H.arena() + i, 1))
+          throw InvalidInput("arena: expected finite values, got " + describe(H.arena()[i]) + " at float " +
+                             std::to_string(i));
+    return;
+  }
+  // v3: block by block in its own precision (validate() has put every block inside the arena)
+  for (std::size_t k = 0; k < H.nodes.size(); ++k) {
+    const HssNode& n = H.nodes[k];
+    const std::pair<const char*, const Block*> blocks[] = {{"D", &n.D},         {"U", &n.U},          {"V", &n.V},
+                                                           {"B01", &n.B01},     {"B10", &n.B10},      {"Ub v", &n.Ub.v},
+                                                           {"Ub tau", &n.Ub.tau}, {"Vb v", &n.Vb.v}, {"Vb tau", &n.Vb.tau}};
+    for (const auto& [name, b] : blocks) {
+      const std::string where = "arena: node " + std::to_string(k) + " " + name + " (" +
+                                enumName(kPrecisionNames, b->precision) + ", floats [" + std::to_string(b->offset) +
+                                ", +" + std::to_string(b->words()) + "))";
+      const float* f = H.arena() + b->offset;
+      if (b->precision == Precision::F32) {
+        if (!allFinite(f, b->size()))
+          for (std::size_t i = 0; i < b->size(); ++i)
+            if (!allFinite(f + i, 1))
+              throw InvalidInput(where + ": expected finite values, got " + describe(f[i]) + " at value " + std::to_string(i));
+        continue;
+      }
+      const unsigned char* h = reinterpret_cast<const unsigned char*>(f);
+      for (std::size_t i = 0; i < 2 * b->words(); ++i) {
+        const std::uint16_t v = static_cast<std::uint16_t>(h[2 * i] | h[2 * i + 1] << 8);
+        if (i >= b->size() && v != 0)
+          throw InvalidInput(where + ": padding after value " + std::to_string(b->size()) + ": expected 0, got " +
+                             hex64(v));
+        if (i < b->size() && !halfIsFinite(b->precision, v))
+          throw InvalidInput(where + ": expected finite values, got " + hex64(v) + " at value " + std::to_string(i));
+      }
+    }
+  }
 }
 
 HssBlob loadHssBlob(const std::string& path) { return parseBlob(mapFile(path), path); }

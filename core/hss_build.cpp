@@ -20,7 +20,9 @@
 
 #include "core/banded_householder.h"
 #include "core/error.h"
+#include "core/hss_precision.h"
 #include "core/stopwatch.h"
+#include "core/text.h"
 
 namespace fplay::core {
 
@@ -38,6 +40,13 @@ std::string toString(BandedMode m) { return enumName(kBandedModeNames, m); }
 namespace {
 constexpr double kTauFloor = 1.0 / 8388608.0;  // 2^-23: below float resolution of σ_1
 
+/// When a compression drops σ_i: σ_i <= tau·σ_1 of its block (the paper's relative rule) or σ_i <= absolute
+/// (HssOptions::globalTau·‖A‖_F, the same bar for every block; 0 = off).
+struct Truncation {
+  double tau = 0;
+  double absolute = 0;
+};
+
 /// What one truncated compression discarded.
 struct Discard {
   double energy = 0;  ///< Σ dropped σ_i²
@@ -46,9 +55,9 @@ struct Discard {
 
 // ---- [truncated bases] ----------------------------------------------------------------------------------------
 
-/// Eigenvectors of the symmetric n x n Gram G whose eigenvalues λ satisfy sqrt(λ) > tau·sqrt(λ_max), largest
-/// first. Adds the dropped positive eigenvalues to d.
-Eigen::MatrixXd keptEigenvectors(const Eigen::MatrixXd& G, double tau, Discard& d) {
+/// Eigenvectors of the symmetric n x n Gram G whose eigenvalues λ satisfy sqrt(λ) > tau·sqrt(λ_max) and
+/// sqrt(λ) > absolute, largest first. Adds the dropped positive eigenvalues to d.
+Eigen::MatrixXd keptEigenvectors(const Eigen::MatrixXd& G, const Truncation& tr, Discard& d) {
   const Eigen::Index n = G.rows();
   if (n == 0) return Eigen::MatrixXd(0, 0);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(G);
@@ -56,7 +65,7 @@ Eigen::MatrixXd keptEigenvectors(const Eigen::MatrixXd& G, double tau, Discard& 
   const Eigen::VectorXd& lam = es.eigenvalues();  // ascending
   const double lmax = lam[n - 1];
   if (!(lmax > 0)) return Eigen::MatrixXd(n, 0);
-  const double cut = tau * tau * lmax;
+  const double cut = std::max(tr.tau * tr.tau * lmax, tr.absolute * tr.absolute);
   Eigen::Index keep = 0;
   while (keep < n && lam[n - 1 - keep] > cut) ++keep;
   for (Eigen::Index i = 0; i < n - keep; ++i)
@@ -74,7 +83,7 @@ Eigen::MatrixXd gram(const Eigen::MatrixXd& X) {  // Xᵀ X
 }
 
 /// Orthonormal basis (m x k) of the dominant left singular subspace of X (m x n), σ_i > tau σ_1 kept.
-Eigen::MatrixXd leftBasis(const Eigen::MatrixXd& X, double tau, Discard& d) {
+Eigen::MatrixXd leftBasis(const Eigen::MatrixXd& X, const Truncation& tau, Discard& d) {
   const Eigen::Index m = X.rows(), n = X.cols();
   if (m == 0 || n == 0) return Eigen::MatrixXd::Zero(m, 0);
   if (m <= n) return keptEigenvectors(gram(X.transpose()), tau, d);
@@ -86,7 +95,7 @@ Eigen::MatrixXd leftBasis(const Eigen::MatrixXd& X, double tau, Discard& d) {
 }
 
 /// Left basis of X computed on its nonzero rows only; the zero rows of X stay exact zeros in the basis.
-Eigen::MatrixXd leftBasisSparseRows(const Eigen::MatrixXd& X, double tau, Discard& d) {
+Eigen::MatrixXd leftBasisSparseRows(const Eigen::MatrixXd& X, const Truncation& tau, Discard& d) {
   std::vector<Eigen::Index> nz;
   nz.reserve(static_cast<std::size_t>(X.rows()));
   for (Eigen::Index i = 0; i < X.rows(); ++i)
@@ -150,6 +159,8 @@ void checkInput(const Eigen::MatrixXf& B, const HssOptions& o) {
   if (B.cols() == 0) throw InvalidInput("buildHss: B: expected T >= 1 columns, got 0");
   if (!std::isfinite(o.tau) || o.tau < 0)
     throw InvalidInput("buildHss: options.tau: expected a finite value >= 0, got " + std::to_string(o.tau));
+  if (!std::isfinite(o.globalTau) || o.globalTau < 0 || o.globalTau >= 1)
+    throw InvalidInput("buildHss: options.globalTau: expected a finite value in [0, 1), got " + describe(o.globalTau));
   for (Eigen::Index j = 0; j < B.cols(); ++j)
     for (Eigen::Index i = 0; i < B.rows(); ++i)
       if (!std::isfinite(B(i, j)))
@@ -170,10 +181,10 @@ void checkInput(const Eigen::MatrixXf& B, const HssOptions& o) {
 struct Builder {
   const Eigen::MatrixXf& A;
   HssMatrix& H;
-  double tau;
+  Truncation tau;
   std::vector<Work> W;
 
-  Builder(const Eigen::MatrixXf& a, HssMatrix& h, double t) : A(a), H(h), tau(t), W(h.nodes.size()) {}
+  Builder(const Eigen::MatrixXf& a, HssMatrix& h, Truncation t) : A(a), H(h), tau(t), W(h.nodes.size()) {}
   Work& work(int id) { return W[static_cast<std::size_t>(id)]; }
 
   /// Leaf D_k = A(r_k, c_k).
@@ -475,7 +486,8 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
   Eigen::MatrixXf A = permutedMatrix(B, H.p, H.q);
   tm.normFrobenius = static_cast<double>(A.cast<double>().norm());
   makeTree(H, L);
-  Builder b(A, H, std::max(static_cast<double>(options.tau), kTauFloor));
+  Builder b(A, H, Truncation{std::max(static_cast<double>(options.tau), kTauFloor),
+                              static_cast<double>(options.globalTau) * tm.normFrobenius});
   compressLevels(b, progress, cancel);
   A.resize(0, 0);
   b.discarded(tm);
@@ -487,6 +499,7 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
 
   b.writeArena();
   H.validate();
+  if (options.precision != Precision::F32) H = withPrecision(H, options.precision);
   if (timings) *timings = tm;
   return H;
 }

@@ -23,9 +23,16 @@ inline constexpr EnumName<BandedMode> kBandedModeNames[] = {
 
 struct HssOptions {
   float tau = 1e-3f;                ///< relative truncation tolerance per block (σ_i <= τ σ_1 dropped); >= 0
+  /// Global truncation: also drop σ_i <= globalTau·‖B‖_F in every compression (the same absolute bar for every
+  /// block: blocks that move little keep few directions; docs/hss.md "Global truncation"). 0 = off (the paper's
+  /// relative rule alone). In [0, 1). Not recorded in the blob header (HssMatrix::tau is τ).
+  float globalTau = 0.0f;
   int levels = -1;                  ///< tree depth; -1 = hssLevels(V, T, banded)
   BandedMode banded = BandedMode::None;
   ReorderOptions reorder;           ///< reordering applied first (method None keeps the input order)
+  /// Storage of the generators and D blocks (hss_precision.h): F32 (the paper's), or F16 / BF16 with float32
+  /// accumulation. Applied last, to the finished matrix; banded taus stay float32.
+  Precision precision = Precision::F32;
 };
 
 /// Default tree depth for a banded mode: defaultTreeLevels(V, T, hssLeafVertices(banded)) (cluster_tree.h), i.e.

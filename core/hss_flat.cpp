@@ -38,7 +38,7 @@ HssFlat flattenHss(const HssMatrix& H) {
     L.fOffset = Hf.fRows;
     Hf.fRows += L.ku;
     L.D = Hf.arena.size();
-    const Eigen::Map<const Eigen::MatrixXf> D = H.map(n.D);
+    const Eigen::MatrixXf D = H.decode(n.D);  // half blocks decoded: the flat form is float32
     Hf.arena.insert(Hf.arena.end(), D.data(), D.data() + D.size());
     L.U = Hf.arena.size();
     if (L.ku > 0) {

@@ -1,6 +1,7 @@
 // hss_matrix.cpp — arena management, storage accounting and structural validation of HssMatrix.
 #include "core/hss_matrix.h"
 
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -9,21 +10,61 @@
 
 namespace fplay::core {
 
-Block HssMatrix::append(const Eigen::Ref<const Eigen::MatrixXf>& m) {
+std::size_t HssMatrix::grow(std::size_t nWords) {
   if (!owned_) {
     if (arena_) throw InvalidInput("HssMatrix::append: the arena is external (mapped); appending is not allowed");
     owned_ = std::make_shared<std::vector<float>>();
     keepAlive_ = owned_;
   }
-  Block b;
-  b.offset = owned_->size();
-  b.rows = static_cast<int>(m.rows());
-  b.cols = static_cast<int>(m.cols());
-  owned_->resize(owned_->size() + b.size());
-  Eigen::Map<Eigen::MatrixXf>(owned_->data() + b.offset, b.rows, b.cols) = m;
+  const std::size_t at = owned_->size();
+  owned_->resize(at + nWords);
   arena_ = owned_->data();
   arenaFloats_ = owned_->size();
+  return at;
+}
+
+Block HssMatrix::append(const Eigen::Ref<const Eigen::MatrixXf>& m) {
+  Block b;
+  b.rows = static_cast<int>(m.rows());
+  b.cols = static_cast<int>(m.cols());
+  b.offset = grow(b.size());
+  Eigen::Map<Eigen::MatrixXf>(owned_->data() + b.offset, b.rows, b.cols) = m;
   return b;
+}
+
+Block HssMatrix::appendAs(const Eigen::Ref<const Eigen::MatrixXf>& m, Precision p) {
+  if (p == Precision::F32) return append(m);
+  const Eigen::MatrixXf v = m;  // column-major, contiguous
+  std::vector<std::uint16_t> h(static_cast<std::size_t>(v.size()) + 1, 0);  // + the zero upper half of an odd count
+  for (Eigen::Index i = 0; i < v.size(); ++i) h[static_cast<std::size_t>(i)] = encodeHalf(p, v.data()[i]);
+  Block b;
+  b.rows = static_cast<int>(m.rows());
+  b.cols = static_cast<int>(m.cols());
+  b.precision = p;
+  b.offset = grow(b.words());
+  if (b.words()) std::memcpy(owned_->data() + b.offset, h.data(), b.words() * 4);  // raw words, never read as floats
+  return b;
+}
+
+void HssMatrix::decodeInto(const Block& b, float* dst) const {
+  if (b.empty()) return;
+  if (b.precision == Precision::F32)
+    std::memcpy(dst, arena_ + b.offset, b.size() * sizeof(float));
+  else
+    decodeHalves(b.precision, arena_ + b.offset, b.size(), dst);
+}
+
+Eigen::MatrixXf HssMatrix::decode(const Block& b) const {
+  Eigen::MatrixXf out(b.rows, b.cols);
+  decodeInto(b, out.data());
+  return out;
+}
+
+bool HssMatrix::anyHalf() const {
+  for (const HssNode& n : nodes)
+    for (const Block* b : {&n.D, &n.U, &n.V, &n.B01, &n.B10, &n.Ub.v, &n.Vb.v, &n.Ub.tau, &n.Vb.tau})
+      if (b->precision != Precision::F32) return true;
+  return false;
 }
 
 void HssMatrix::reserveArena(std::size_t nFloats) {
@@ -52,9 +93,9 @@ bool HssMatrix::anyBanded() const {
 std::size_t HssMatrix::storageBytes() const {
   std::size_t floats = 0;
   for (const HssNode& n : nodes) {
-    floats += n.D.size() + n.B01.size() + n.B10.size();
-    floats += n.uBanded ? n.Ub.v.size() + n.Ub.tau.size() : n.U.size();
-    floats += n.vBanded ? n.Vb.v.size() + n.Vb.tau.size() : n.V.size();
+    floats += n.D.words() + n.B01.words() + n.B10.words();
+    floats += n.uBanded ? n.Ub.v.words() + n.Ub.tau.words() : n.U.words();
+    floats += n.vBanded ? n.Vb.v.words() + n.Vb.tau.words() : n.V.words();
   }
   return floats * sizeof(float) + (p.size() + q.size()) * sizeof(std::int32_t);
 }
@@ -69,16 +110,17 @@ void checkBlock(const HssMatrix& h, const Block& b, std::int64_t rows, std::int6
   if (b.rows != rows || b.cols != cols || rows < 0 || cols < 0)
     throw InvalidInput(where + ": expected " + std::to_string(rows) + "x" + std::to_string(cols) + ", got " +
                        std::to_string(b.rows) + "x" + std::to_string(b.cols));
-  if (!rangeInside(b.offset, b.size(), h.arenaFloats()))
-    throw InvalidInput(where + ": block [" + std::to_string(b.offset) + ", +" + std::to_string(b.size()) +
+  if (!rangeInside(b.offset, b.words(), h.arenaFloats()))
+    throw InvalidInput(where + ": block [" + std::to_string(b.offset) + ", +" + std::to_string(b.words()) +
                        ") lies outside the arena of " + std::to_string(h.arenaFloats()) + " floats");
 }
 
 /// An unused block or basis is all zero (docs/hss-blob.md: "Unused blocks are all zero").
 void checkUnused(const Block& b, int node, const char* field) {
-  if (b.offset != 0 || b.rows != 0 || b.cols != 0)
+  if (b.offset != 0 || b.rows != 0 || b.cols != 0 || b.precision != Precision::F32)
     throw InvalidInput(nodeName(node) + " " + field + ": expected an unused (all-zero) block, got [" +
-                       std::to_string(b.offset) + ", " + std::to_string(b.rows) + "x" + std::to_string(b.cols) + "]");
+                       std::to_string(b.offset) + ", " + std::to_string(b.rows) + "x" + std::to_string(b.cols) + ", " +
+                       enumName(kPrecisionNames, b.precision) + "]");
 }
 void checkUnused(const BandedBlock& b, int node, const char* field) {
   if (b.m != 0 || b.n != 0)
@@ -105,6 +147,9 @@ void checkBasis(const HssMatrix& h, bool banded, const Block& dense, const Bande
                        std::to_string(m) + ", got " + std::to_string(b.m) + "x" + std::to_string(b.n));
   checkBlock(h, b.v, std::int64_t(b.m) - b.n, b.n, node, bandedName);
   checkBlock(h, b.tau, b.n, 1, node, bandedName);
+  if (b.tau.precision != Precision::F32)  // tau = 2 / (v_iᵀ v_i) of the stored v: kept exact
+    throw InvalidInput(nodeName(node) + " " + bandedName + " tau: expected fp32, got " +
+                       enumName(kPrecisionNames, b.tau.precision));
 }
 
 }  // namespace
@@ -252,10 +297,10 @@ std::vector<HssLevelStats> levelStats(const HssMatrix& H) {
         ++st.leaves;
         st.emptyLeaves += n.nCols == 0;
       }
-      st.dFloats += n.D.size();
-      st.bFloats += n.B01.size() + n.B10.size();
-      st.uFloats += n.uBanded ? n.Ub.v.size() + n.Ub.tau.size() : n.U.size();
-      st.vFloats += n.vBanded ? n.Vb.v.size() + n.Vb.tau.size() : n.V.size();
+      st.dFloats += n.D.words();
+      st.bFloats += n.B01.words() + n.B10.words();
+      st.uFloats += n.uBanded ? n.Ub.v.words() + n.Ub.tau.words() : n.U.words();
+      st.vFloats += n.vBanded ? n.Vb.v.words() + n.Vb.tau.words() : n.V.words();
       st.bandedBases += static_cast<int>(n.uBanded) + static_cast<int>(n.vBanded);
       st.avgKu += n.ku();
       st.avgKv += n.kv();

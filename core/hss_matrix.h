@@ -31,8 +31,11 @@
 // v_i[i] = 1 implicit, so G needs n(m-n) floats (+ n taus). The n x n rotation C with U = G C is absorbed into the
 // neighbouring generators at build time, so the matvec uses G exactly where it used U.
 //
-// Storage: every generator is a column-major float block inside one arena (HssMatrix::arena()), so a blob can be
-// memory-mapped and used without copying (hss_blob.h) and uploaded to the GPU in one transfer.
+// Storage: every generator is a column-major block inside one arena of 32-bit words (HssMatrix::arena()), so a blob
+// can be memory-mapped and used without copying (hss_blob.h) and uploaded to the GPU in one transfer. A block is
+// float32 (one value per word) or, for a matrix built with a reduced precision (hss_precision.h), fp16 / bf16: two
+// values per word, little-endian 16-bit values in column-major order, the last word's upper half zero when the count
+// is odd. The sweeps decode half blocks on the fly and accumulate in float32 (hss_matvec.h).
 #pragma once
 #include <Eigen/Core>
 #include <cstddef>
@@ -41,18 +44,28 @@
 #include <vector>
 
 #include "core/cluster_tree.h"
+#include "core/enum_names.h"
+#include "core/half_float.h"
 
 namespace fplay::core {
 
 /// Most tree levels HssMatrix::validate() accepts (the builder makes at most 31; the sweeps recurse once per level).
 constexpr int kMaxHssLevels = 64;
 
-/// A dense column-major block in the arena: rows x cols floats starting at arena()[offset].
+/// The one name table of Precision: CLI values (--precision), reports, and (by position: 0, 1, 2) the .hss v3 code.
+inline constexpr EnumName<Precision> kPrecisionNames[] = {
+    {Precision::F32, "fp32"}, {Precision::F16, "fp16"}, {Precision::BF16, "bf16"}};
+
+/// A dense column-major block in the arena: rows x cols values starting at word arena()[offset], stored in
+/// `precision` (F32: one float per word; F16 / BF16: two 16-bit values per word).
 struct Block {
   std::size_t offset = 0;
   int rows = 0;
   int cols = 0;
+  Precision precision = Precision::F32;
   std::size_t size() const { return static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols); }
+  /// Arena words the block occupies.
+  std::size_t words() const { return precision == Precision::F32 ? size() : (size() + 1) / 2; }
   bool empty() const { return size() == 0; }
 };
 
@@ -116,10 +129,20 @@ class HssMatrix {
   // ---- arena ------------------------------------------------------------------------------------------------
   const float* arena() const { return arena_; }
   std::size_t arenaFloats() const { return arenaFloats_; }
-  /// A view of a block (valid while this HssMatrix, or a copy sharing its storage, lives).
+  /// A view of a float32 block (valid while this HssMatrix, or a copy sharing its storage, lives). A half block has
+  /// no float view: decode() it (AssertionError here).
   Eigen::Map<const Eigen::MatrixXf> map(const Block& b) const {
+    FPLAY_ASSERT(b.precision == Precision::F32, "HssMatrix::map: a float32 block (decode() a half one)");
     return Eigen::Map<const Eigen::MatrixXf>(arena_ + b.offset, b.rows, b.cols);
   }
+  /// The values of any block as float32 (a copy; half blocks decoded exactly).
+  Eigen::MatrixXf decode(const Block& b) const;
+  /// The same into dst (b.size() floats).
+  void decodeInto(const Block& b, float* dst) const;
+  /// Appends m in precision p (F16 / BF16: rounded to nearest even, hss_precision.h) and returns its block.
+  Block appendAs(const Eigen::Ref<const Eigen::MatrixXf>& m, Precision p);
+  /// Whether any block is stored in fp16 or bf16.
+  bool anyHalf() const;
   /// Appends a matrix to the owned arena (build time only) and returns its block. Invalidates earlier map()s.
   /// Copies of an HssMatrix share its storage (cheap to copy, immutable after build).
   Block append(const Eigen::Ref<const Eigen::MatrixXf>& m);
@@ -128,19 +151,23 @@ class HssMatrix {
   /// Uses external storage (e.g. a memory-mapped blob): `keepAlive` owns the memory `data` points into.
   void adoptArena(std::shared_ptr<const void> keepAlive, const float* data, std::size_t nFloats);
 
-  /// Payload bytes as the paper's Table 1 counts them: every generator float (D, U/V or banded tails + taus,
-  /// B01, B10) plus the permutations p, q as 32-bit ints.
+  /// Payload bytes as the paper's Table 1 counts them: every generator's arena words (D, U/V or banded tails +
+  /// taus, B01, B10; 4 bytes per float32 value, 2 per fp16 / bf16 value rounded up to a word) plus the
+  /// permutations p, q as 32-bit ints.
   std::size_t storageBytes() const;
   /// The structure every sweep relies on; throws InvalidInput naming the node and field when it does not hold:
   /// p and q permutations of V and T entries; the root covers the matrix; every node's row and column ranges lie
   /// inside it (rows in whole vertices) and its children split them; parents precede children, list them and sit
   /// one level up (no orphans); levels[l] lists exactly the nodes of level l in increasing order, 1..kMaxHssLevels
   /// levels, every leaf on the last one; each block has its node's shape, ranks lie in [0, rows of the basis], and
-  /// lies inside the arena (offset + size without overflow); unused blocks are all zero. O(nodes + V + T); the
+  /// lies inside the arena (offset + words without overflow); unused blocks are all zero (precision fp32); banded
+  /// taus are fp32. O(nodes + V + T); the
   /// arena's values are not read (hss_blob.h checks that they are finite).
   void validate() const;
 
  private:
+  /// Appends nWords zero words to the owned arena; returns their offset.
+  std::size_t grow(std::size_t nWords);
   std::shared_ptr<std::vector<float>> owned_;  ///< build-time storage (also held by keepAlive_)
   std::shared_ptr<const void> keepAlive_;
   const float* arena_ = nullptr;
@@ -154,7 +181,7 @@ struct HssLevelStats {
   int leaves = 0;
   int emptyLeaves = 0;           ///< leaves without columns (trees deeper than log2 T)
   double avgKu = 0, avgKv = 0;   ///< mean rank of the nodes' row / column bases (non-root)
-  std::size_t dFloats = 0, uFloats = 0, vFloats = 0, bFloats = 0;  ///< D; U or banded U; V or banded V; B01 + B10
+  std::size_t dFloats = 0, uFloats = 0, vFloats = 0, bFloats = 0;  ///< arena words: D; U or banded U; V or banded V; B01 + B10
   int bandedBases = 0;           ///< bases stored in banded Householder form
   std::size_t floats() const { return dFloats + uFloats + vFloats + bFloats; }
 };

@@ -17,6 +17,18 @@ namespace {
 using MapC = Eigen::Map<const Eigen::MatrixXf, 0, Eigen::OuterStride<>>;
 using MapM = Eigen::Map<Eigen::MatrixXf, 0, Eigen::OuterStride<>>;
 
+/// A float view of block b: the arena itself for a float32 block, else b decoded into this thread's scratch `slot`
+/// (0: dense blocks, 1: banded tails), valid until the next view of that slot on this thread. Half blocks are
+/// small (a node's generator), so the decoded copy stays in cache while the product reads it.
+Eigen::Map<const Eigen::MatrixXf> view(const HssMatrix& H, const Block& b, int slot = 0) {
+  if (b.precision == Precision::F32) return H.map(b);
+  thread_local std::vector<float> scratch[2];
+  std::vector<float>& s = scratch[slot];
+  if (s.size() < b.size()) s.resize(b.size());
+  H.decodeInto(b, s.data());
+  return Eigen::Map<const Eigen::MatrixXf>(s.data(), b.rows, b.cols);
+}
+
 /// Work below this many arena floats runs on one thread (the OpenMP fork costs more than it saves).
 constexpr std::size_t kParallelMinFloats = 1u << 15;
 /// The sweeps run the 2^kCutLevel subtrees below this level in parallel (enough for dynamic load balance on 2-16
@@ -62,14 +74,14 @@ void basisApply(const HssMatrix& H, int node, Basis which, Trans op, const float
   const HssNode& n = H.node(node);
   if (!n.banded(which)) {
     const Block& b = n.dense(which);
-    rowsTimes(H.map(b), op, 0, op == Trans::N ? b.rows : b.cols, X, ldx, k, Y, ldy, accumulate);
+    rowsTimes(view(H, b), op, 0, op == Trans::N ? b.rows : b.cols, X, ldx, k, Y, ldy, accumulate);
     return;
   }
   const BandedBlock& b = n.bandedForm(which);
   const int outRows = op == Trans::N ? b.m : b.n;
   if (outRows == 0 || k == 0) return;
-  const float* v = H.arena() + b.v.offset;
-  const float* tau = H.arena() + b.tau.offset;
+  const float* v = view(H, b.v, 1).data();
+  const float* tau = H.arena() + b.tau.offset;  // taus are float32 (hss_matrix.h)
   thread_local std::vector<float> tmp;
   if (accumulate) tmp.resize(static_cast<std::size_t>(outRows));
   for (int c = 0; c < k; ++c) {
@@ -87,7 +99,7 @@ void basisApply(const HssMatrix& H, int node, Basis which, Trans op, const float
 
 Eigen::MatrixXf basisDense(const HssMatrix& H, int node, Basis which) {
   const HssNode& n = H.node(node);
-  if (!n.banded(which)) return H.map(n.dense(which));
+  if (!n.banded(which)) return H.decode(n.dense(which));
   const BandedBlock& b = n.bandedForm(which);
   Eigen::MatrixXf I = Eigen::MatrixXf::Identity(b.n, b.n);
   Eigen::MatrixXf out(b.m, b.n);
@@ -157,7 +169,7 @@ void upRows(const SweepCtx& c, int id, int r0, int r1) {
     if (r0 == 0) basisApply(c.H, id, Basis::V, Trans::T, in, ldin, c.k, c.gOf(id), c.ldg);
     return;
   }
-  rowsTimes(c.H.map(n.V), Trans::T, r0, r1, in, ldin, c.k, c.gOf(id), c.ldg, false);
+  rowsTimes(view(c.H, n.V), Trans::T, r0, r1, in, ldin, c.k, c.gOf(id), c.ldg, false);
 }
 
 /// Rows [r0, r1) of inner node id's down-sweep output [f_a; f_b] = U_p f_p + [B01 g_b; B10 g_a] (mu = ku_a + ku_b
@@ -176,13 +188,13 @@ void downRows(const SweepCtx& c, int id, int r0, int r1, bool withTransfer) {
     else if (n.uBanded)
       basisApply(H, id, Basis::U, Trans::N, c.fOf(id), c.ldf, c.k, fab, c.ldf);
     else
-      rowsTimes(H.map(n.U), Trans::N, r0, r1, c.fOf(id), c.ldf, c.k, fab, c.ldf, false);
+      rowsTimes(view(H, n.U), Trans::N, r0, r1, c.fOf(id), c.ldf, c.k, fab, c.ldf, false);
   }
   // f_a += B01 g_b on rows [0, ku_a), f_b += B10 g_a on rows [ku_a, mu)
   if (!n.B01.empty() && r0 < kua)
-    rowsTimes(H.map(n.B01), Trans::N, r0, std::min(r1, kua), c.gOf(n.child[1]), c.ldg, c.k, fab, c.ldf, true);
+    rowsTimes(view(H, n.B01), Trans::N, r0, std::min(r1, kua), c.gOf(n.child[1]), c.ldg, c.k, fab, c.ldf, true);
   if (!n.B10.empty() && r1 > kua)
-    rowsTimes(H.map(n.B10), Trans::N, std::max(r0, kua) - kua, r1 - kua, c.gOf(n.child[0]), c.ldg, c.k, fab + kua,
+    rowsTimes(view(H, n.B10), Trans::N, std::max(r0, kua) - kua, r1 - kua, c.gOf(n.child[0]), c.ldg, c.k, fab + kua,
               c.ldf, true);
 }
 
@@ -197,7 +209,7 @@ void leafRows(const SweepCtx& c, int id, std::vector<float>& scratch) {
     basisApply(H, id, Basis::U, Trans::N, c.fOf(id), c.ldf, k, t, m);
   else
     MapM(t, m, k, Eigen::OuterStride<>(m)).setZero();
-  if (!n.D.empty()) rowsTimes(H.map(n.D), Trans::N, 0, m, c.x + n.col0, H.nCols, k, t, m, true);
+  if (!n.D.empty()) rowsTimes(view(H, n.D), Trans::N, 0, m, c.x + n.col0, H.nCols, k, t, m, true);
   const int v0 = n.row0 / 3, nv = m / 3;
   for (int col = 0; col < k; ++col) {
     float* yc = c.y + static_cast<std::size_t>(col) * static_cast<std::size_t>(H.nRows);
@@ -364,7 +376,7 @@ Eigen::MatrixXf hssRows(const HssMatrix& H, const std::vector<int>& vertices) {
         outRows[3 * j + c] = 3 * sel[j] + c;
         localRows[3 * j + c] = 3 * vertices[static_cast<std::size_t>(sel[j])] + c - n.row0;
       }
-    const Eigen::Map<const Eigen::MatrixXf> D = H.map(n.D);
+    const Eigen::MatrixXf D = H.decode(n.D);
     for (int i = 0; i < s; ++i) out.block(outRows[i], n.col0, 1, n.nCols) = D.row(localRows[i]);
     if (n.parent < 0 || n.ku() == 0) continue;
     // Zt = U_kᵀ E_S: ku x s
@@ -380,7 +392,7 @@ Eigen::MatrixXf hssRows(const HssMatrix& H, const std::vector<int>& vertices) {
       const int b = first ? pn.child[1] : pn.child[0];
       const Block& Bab = first ? pn.B01 : pn.B10;
       if (!Bab.empty()) {
-        const Eigen::MatrixXf Mt = H.map(Bab).transpose() * Zt;  // kv_b x s
+        const Eigen::MatrixXf Mt = H.decode(Bab).transpose() * Zt;  // kv_b x s
         expandV(H, b, Mt, outRows, out);
       }
       if (pn.parent < 0 || pn.ku() == 0) break;

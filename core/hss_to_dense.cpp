@@ -21,7 +21,7 @@ namespace {
 void assemble(const HssMatrix& H, int k, Eigen::MatrixXf& out) {
   const HssNode& n = H.node(k);
   if (n.isLeaf()) {
-    out.block(n.row0, n.col0, n.nRows, n.nCols) = H.map(n.D);
+    out.block(n.row0, n.col0, n.nRows, n.nCols) = H.decode(n.D);
     return;
   }
   const HssNode& a = H.node(n.child[0]);
@@ -30,8 +30,8 @@ void assemble(const HssMatrix& H, int k, Eigen::MatrixXf& out) {
   assemble(H, n.child[1], out);
   const Eigen::MatrixXf Ua = hssFullBasis(H, n.child[0], Basis::U), Ub = hssFullBasis(H, n.child[1], Basis::U);
   const Eigen::MatrixXf Va = hssFullBasis(H, n.child[0], Basis::V), Vb = hssFullBasis(H, n.child[1], Basis::V);
-  out.block(a.row0, b.col0, a.nRows, b.nCols) = Ua * H.map(n.B01) * Vb.transpose();
-  out.block(b.row0, a.col0, b.nRows, a.nCols) = Ub * H.map(n.B10) * Va.transpose();
+  out.block(a.row0, b.col0, a.nRows, b.nCols) = Ua * H.decode(n.B01) * Vb.transpose();
+  out.block(b.row0, a.col0, b.nRows, a.nCols) = Ub * H.decode(n.B10) * Va.transpose();
 }
 }  // namespace
 

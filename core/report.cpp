@@ -10,6 +10,7 @@
 #include "core/baseline_tuning.h"
 #include "core/error.h"
 #include "core/hss_operator.h"
+#include "core/hss_precision.h"
 #include "core/operator_registry.h"
 #include "core/representation.h"
 #include "core/rig_rules.h"
@@ -194,7 +195,8 @@ std::vector<TableRow> representationTable(const Rig& rig, const std::vector<cons
     if (!H) continue;
     auto op = makeHssOperator(*H);
     report(progress, "table: " + op->name(), 0.0);
-    const TableRow& row = measure(*op, 0.0);
+    TableRow& row = measure(*op, 0.0);
+    if (const Precision p = storedPrecision(*H); p != Precision::F32) row.name += " " + toString(p);  // "hss-banded fp16"
     const double e = row.error.relativeError;
     const std::string name = row.name;
     if (options.tuneToHss) tuned(e, name);

@@ -1,6 +1,6 @@
 // sparse_operators.cpp — CSR, vertex-block, fp16 vertex-block and active-column operators (sparse_operators.h).
 //
-// [SECTION] validation helpers   [SECTION] half floats   [SECTION] CSR   [SECTION] vertex blocks
+// [SECTION] validation helpers   [SECTION] CSR   [SECTION] vertex blocks
 // [SECTION] fp16 vertex blocks   [SECTION] active columns
 #include "core/sparse_operators.h"
 
@@ -41,52 +41,6 @@ void checkBatch(int k, const std::string& who) {
 }
 
 }  // namespace
-
-// ---- [SECTION] half floats ---------------------------------------------------------------------------------------
-
-std::uint16_t floatToHalf(float f) {
-  std::uint32_t x;
-  std::memcpy(&x, &f, 4);
-  const std::uint32_t sign = (x >> 16) & 0x8000u;
-  const std::uint32_t absx = x & 0x7fffffffu;
-  if (absx >= 0x7f800000u) return static_cast<std::uint16_t>(sign | (absx > 0x7f800000u ? 0x7e00u : 0x7c00u));
-  if (absx >= 0x477ff000u) return static_cast<std::uint16_t>(sign | 0x7c00u);  // rounds to >= 65520: inf
-  if (absx < 0x38800000u) {                                                     // below 2^-14: subnormal half
-    if (absx < 0x33000000u) return static_cast<std::uint16_t>(sign);            // below 2^-25: rounds to 0
-    const std::uint32_t e = absx >> 23;
-    const std::uint32_t m = (absx & 0x7fffffu) | 0x800000u;
-    const int shift = static_cast<int>(126 - e);  // 14..24+
-    std::uint32_t h = m >> shift;
-    const std::uint32_t rem = m & ((1u << shift) - 1u), half = 1u << (shift - 1);
-    if (rem > half || (rem == half && (h & 1u))) ++h;
-    return static_cast<std::uint16_t>(sign | h);
-  }
-  std::uint32_t h = absx - 0x38000000u;  // rebias exponent 127 → 15 (mantissa stays in the low 23 bits)
-  h = (h + 0xfffu + ((h >> 13) & 1u)) >> 13;
-  return static_cast<std::uint16_t>(sign | h);
-}
-
-float halfToFloat(std::uint16_t h) {
-  const std::uint32_t sign = static_cast<std::uint32_t>(h & 0x8000u) << 16;
-  const std::uint32_t e = (h >> 10) & 0x1fu, m = h & 0x3ffu;
-  std::uint32_t x;
-  if (e == 0) {
-    if (m == 0) {
-      x = sign;
-    } else {
-      const float f = static_cast<float>(m) * 5.9604644775390625e-08f;  // m · 2^-24
-      std::memcpy(&x, &f, 4);
-      x |= sign;
-    }
-  } else if (e == 31) {
-    x = sign | 0x7f800000u | (m << 13);
-  } else {
-    x = sign | ((e + 112u) << 23) | (m << 13);
-  }
-  float f;
-  std::memcpy(&f, &x, 4);
-  return f;
-}
 
 namespace {
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/hss_precision.h"
 #include "gpu/cuda_check.h"
 #include "gpu/device_buffer.h"
 #include "gpu/row_dot.cuh"
@@ -383,8 +384,11 @@ struct HssGpu::Impl {
 
 // ---- [HssGpu] -------------------------------------------------------------------------------------------------
 
-HssGpu::HssGpu(const core::HssMatrix& H, const HssGpuOptions& options) : impl_(std::make_unique<Impl>()) {
+HssGpu::HssGpu(const core::HssMatrix& Hin, const HssGpuOptions& options) : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
+  // fp16 / bf16 blocks (core/hss_precision.h) run as their exact float32 values: the device sweeps read float32
+  // arenas. A native half path for the nested sweeps is not written yet (the flat form has one: hss_flat_gpu.h).
+  const core::HssMatrix H = Hin.anyHalf() ? core::decodedToFp32(Hin) : Hin;
   const SharedMemoryLimits limits = sharedMemoryLimits();
   s.plan = makeHssGpuPlan(H, options, limits);  // validates H and the options
   s.nRows = H.nRows;

@@ -174,6 +174,8 @@ void checkShared(const core::HssMatrix& H, const HssGpuPlan& plan, const SharedM
 HssGpuPlan makeHssGpuPlan(const core::HssMatrix& H, const HssGpuOptions& options, const SharedMemoryLimits& limits) {
   options.validate();
   H.validate();
+  if (H.anyHalf())  // the device kernels read float32 arenas (HssGpu decodes a half matrix before planning)
+    throw InvalidInput("makeHssGpuPlan: H has fp16 / bf16 blocks: expected float32 (core::decodedToFp32)");
   HssGpuPlan plan;
   plan.options = options;
   const core::HssSweepPlan sweep = core::makeSweepPlan(H);

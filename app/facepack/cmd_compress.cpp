@@ -2,7 +2,10 @@
 // -o rig.hss [--compare-reorder] [--json]`: reorder → HSS → banded Householder → .hss blob, with the paper's
 // Table 2 timing breakdown (reorder / HSS / banded). With an error budget (--rel-error e, --max-error-mm d
 // [--mesh-unit U]) τ is searched (core/hss_budget.h) for the least storage meeting it, starting at -t, and the blob
-// records the budget and what it met (format version 2, docs/hss-blob.md).
+// records the budget and what it met (format version 2, docs/hss-blob.md). --precision fp32|fp16|bf16|auto stores
+// the generators and D blocks in half precision (core/hss_precision.h; format version 3); auto (the default) is
+// fp32 without a budget (the paper's blob, byte-identical to earlier builds) and, with a budget, the smaller of the
+// fp16 and fp32 searches that meet it (docs/hss.md, "Mixed precision").
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +23,7 @@
 #include "core/hss_blob.h"
 #include "core/hss_budget.h"
 #include "core/hss_build.h"
+#include "core/hss_precision.h"
 #include "core/stopwatch.h"
 #include "core/text.h"
 #include "core/rig_io.h"
@@ -28,8 +32,8 @@ namespace fplay::app {
 namespace {
 
 struct CompressOptions {
-  std::string input, output, banded = "all", reorder = "kl", meshUnit;
-  float tau = 1e-3f;
+  std::string input, output, banded = "all", reorder = "kl", meshUnit, precision = "auto";
+  float tau = 1e-3f, globalTau = 0.0f;
   double relError = 0, maxErrorMm = 0;
   int levels = -1;
   float weightExponent = 1.0f;
@@ -66,12 +70,15 @@ void runCompress(const CompressOptions& o) {
                        (rig.skin.present() ? " and a skeleton" : std::string()));
   core::HssOptions opt;
   opt.tau = o.tau;
+  opt.globalTau = o.globalTau;
   opt.levels = o.levels;
   opt.banded = core::parseBandedMode(o.banded);
   opt.reorder.method = core::parseReorderMethod(o.reorder);
   opt.reorder.levels = o.levels;
   opt.reorder.weightExponent = o.weightExponent;
   const bool budgeted = o.relError > 0 || o.maxErrorMm > 0;
+  const bool autoPrecision = o.precision == "auto";
+  if (!autoPrecision) opt.precision = core::parsePrecision(o.precision);
   core::ErrorBudget record;
   nlohmann::json budgetJson;
   BuildResult main;
@@ -84,7 +91,10 @@ void runCompress(const CompressOptions& o) {
     budget.relativeError = o.relError;
     budget.maxVertexError = o.maxErrorMm > 0 ? o.maxErrorMm / unit.perMeshUnit : 0.0;
     const core::Stopwatch sw;
-    core::BudgetedHss b = core::buildHssToBudget(rig, opt, budget, 5, bar.callback());
+    const std::vector<core::Precision> candidates =
+        autoPrecision ? std::vector<core::Precision>{core::Precision::F16, core::Precision::F32}
+                      : std::vector<core::Precision>{opt.precision};
+    core::BudgetedHss b = core::buildHssToBudget(rig, opt, budget, 5, bar.callback(), candidates);
     main.seconds = sw.seconds();
     main.H = std::move(b.H);
     opt = b.options;
@@ -100,7 +110,8 @@ void runCompress(const CompressOptions& o) {
     budgetJson["mm_per_mesh_unit"] = record.mmPerMeshUnit > 0 ? nlohmann::json(unit.perMeshUnit) : nlohmann::json(nullptr);
     budgetJson["search_seconds"] = main.seconds;
     for (const core::BudgetTrial& t : b.trials)
-      budgetJson["trials"].push_back({{"tau", t.tau}, {"storage_bytes", t.storageBytes},
+      budgetJson["trials"].push_back({{"tau", t.tau}, {"global_tau", t.globalTau}, {"precision", core::toString(t.precision)},
+                                      {"storage_bytes", t.storageBytes},
                                       {"relative_error", t.error.relativeError},
                                       {"max_vertex_error", t.error.maxVertexError}, {"met", t.met}});
   } else {
@@ -116,8 +127,10 @@ void runCompress(const CompressOptions& o) {
   j["rows"] = rig.B.rows();
   j["cols"] = rig.B.cols();
   j["tau"] = opt.tau;
+  j["global_tau"] = opt.globalTau;
   if (budgeted) j["budget"] = budgetJson;
   j["banded"] = core::toString(opt.banded);
+  j["precision"] = core::toString(core::storedPrecision(main.H));
   j["reorder"] = core::toString(opt.reorder.method);
   j["levels"] = main.H.nLevels() - 1;
   j["timing"] = timingJson(main);
@@ -151,12 +164,14 @@ void runCompress(const CompressOptions& o) {
   }
   std::printf("rig        %s%s, B %lld x %lld\n", rig.name.c_str(), rig.synthetic ? " (SYNTHETIC)" : "",
               static_cast<long long>(rig.B.rows()), static_cast<long long>(rig.B.cols()));
-  std::printf("options    tau %.3e, reorder %s, banded %s, %d levels\n", opt.tau, core::toString(opt.reorder.method).c_str(),
-              core::toString(opt.banded).c_str(), main.H.nLevels() - 1);
+  std::printf("options    tau %.3e, global tau %.3e, reorder %s, banded %s, precision %s, %d levels\n", opt.tau, opt.globalTau,
+              core::toString(opt.reorder.method).c_str(), core::toString(opt.banded).c_str(),
+              j["precision"].get<std::string>().c_str(), main.H.nLevels() - 1);
   if (budgeted) {
     for (const auto& t : budgetJson["trials"])
-      std::printf("budget     tau %.3e: %.2f MB, relative error %.3e, max vertex error %.3e mesh units%s\n",
-                  t["tau"].get<double>(), t["storage_bytes"].get<double>() / 1e6, t["relative_error"].get<double>(),
+      std::printf("budget     tau %.3e global %.3e %s: %.2f MB, relative error %.3e, max vertex error %.3e mesh units%s\n",
+                  t["tau"].get<double>(), t["global_tau"].get<double>(), t["precision"].get<std::string>().c_str(),
+                  t["storage_bytes"].get<double>() / 1e6, t["relative_error"].get<double>(),
                   t["max_vertex_error"].get<double>(), t["met"].get<bool>() ? " (meets the budget)" : "");
     std::printf("budget     met: relative error %.3e (limit %s), max vertex error %.3e mm (limit %s); search %.2f s\n",
                 record.metRelativeError, o.relError > 0 ? core::describe(o.relError).c_str() : "none",
@@ -190,6 +205,16 @@ const RegisterCommand kCompress{
           ->check(CLI::IsMember(core::enumNames(core::kBandedModeNames)));
       sub.add_option("--reorder", o->reorder, "reordering: kl | metis | none")
           ->check(CLI::IsMember(core::enumNames(core::kReorderMethodNames)));
+      sub.add_option("--global-tau", o->globalTau,
+                     "also drop singular values <= g * ||B||_F in every compression (one absolute bar for all blocks; "
+                     "0 = off). With a budget, the search moves g instead of tau")
+          ->check(finiteNumber() & CLI::Range(0.0, 0.5));
+      std::vector<std::string> precisions = core::enumNames(core::kPrecisionNames);
+      precisions.push_back("auto");
+      sub.add_option("--precision", o->precision,
+                     "storage of generators and D blocks: fp32 | fp16 | bf16 (float32 accumulation) | auto (default: fp32 "
+                     "without a budget; with one, the smaller of fp16 and fp32 that meets it)")
+          ->check(CLI::IsMember(precisions));
       sub.add_option("--levels", o->levels, "HSS tree depth (-1 = default: leaves of ~256 vertices, ~16 with --banded all)");
       sub.add_option("--weight-exponent", o->weightExponent,
                      "reorder on |a|^e instead of the paper's |a| (e = 1); stored in the blob header")

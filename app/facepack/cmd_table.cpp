@@ -14,6 +14,7 @@
 #include "app/facepack/finite_number.h"
 #include "core/hss_blob.h"
 #include "core/hss_build.h"
+#include "core/hss_precision.h"
 #include "core/report.h"
 #include "core/representation.h"
 #include "core/rig_io.h"
@@ -46,6 +47,8 @@ void runTable(const TableCliOptions& o) {
       opt.banded = m;
       built.push_back(core::buildHss(rig.B, opt, bar.callback()));
     }
+  if (o.buildHss)  // and both in fp16 (core/hss_precision.h): the same matrices, half the bytes
+    for (std::size_t i = 0, n = built.size(); i < n; ++i) built.push_back(core::withPrecision(built[i], core::Precision::F16));
   std::vector<const core::HssMatrix*> hss;
   for (const auto& b : blobs) hss.push_back(&b.H);
   for (const auto& h : built) hss.push_back(&h);
@@ -68,7 +71,7 @@ const RegisterCommand kTable{
       auto o = std::make_shared<TableCliOptions>();
       sub.add_option("rig", o->rig, "rig (.glb/.gltf or OBJ folder)")->required();
       sub.add_option("--hss", o->hss, ".hss blob(s) for the hss / hss-banded rows (repeatable)");
-      sub.add_flag("--build-hss", o->buildHss, "build hss and hss-banded in-process (KL, -t) instead of --hss blobs");
+      sub.add_flag("--build-hss", o->buildHss, "build hss and hss-banded in-process (KL, -t), each in fp32 and fp16, instead of --hss blobs");
       sub.add_option("-t,--tau", o->tau, "tolerance for --build-hss")->check(finiteNumber() & CLI::Range(0.0, 1.0));
       sub.add_option("--only", o->only, "only these representations (dense, csr, vblock, ...)");
       sub.add_option("--at-error", o->atError, "also tune every lossy baseline to this relative error")

@@ -1,6 +1,7 @@
 // cmd_verify.cpp — `facepack verify rig.glb rig.hss [--json]`: loads and validates the blob (checksums, node table,
 // rig fingerprint) and measures how far P·H·Q is from the rig's dense B (core/report.h). A blob compressed to an
 // error budget (version 2) also shows the budget, what compress measured, and whether this measurement meets it.
+// A blob with fp16 / bf16 blocks (version 3, core/hss_precision.h) is measured as stored: the sweeps decode it.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "app/facepack/progress_bar.h"
 #include "core/hss_blob.h"
 #include "core/hss_operator.h"
+#include "core/hss_precision.h"
 #include "core/report.h"
 #include "core/text.h"
 #include "core/rig_io.h"
@@ -48,6 +50,7 @@ void runVerify(const VerifyOptions& o) {
   j["operator"] = op->name();
   j["tau"] = blob.options.tau;
   j["banded"] = core::toString(blob.options.banded);
+  j["precision"] = core::toString(core::storedPrecision(blob.H));
   j["reorder"] = core::toString(blob.options.reorder.method);
   j["version"] = blob.version;
   j["dense_bytes"] = static_cast<double>(rig.B.size()) * 4.0;
@@ -76,9 +79,10 @@ void runVerify(const VerifyOptions& o) {
   }
   const double dense = j["dense_bytes"].get<double>();
   std::printf("rig                 %s%s\n", rig.name.c_str(), rig.synthetic ? " (SYNTHETIC)" : "");
-  std::printf("blob                %s: version %u, %s, tau %.1e, reorder %s, banded %s\n", o.blob.c_str(), blob.version,
-              op->name().c_str(), blob.options.tau, j["reorder"].get<std::string>().c_str(),
-              j["banded"].get<std::string>().c_str());
+  std::printf("blob                %s: version %u, %s, tau %.1e, reorder %s, banded %s, precision %s\n",
+              o.blob.c_str(), blob.version, op->name().c_str(), blob.options.tau,
+              j["reorder"].get<std::string>().c_str(), j["banded"].get<std::string>().c_str(),
+              j["precision"].get<std::string>().c_str());
   std::printf("storage             dense %.2f MB, HSS %.2f MB (%.2f%%), blob file %.2f MB (%.2f%%)\n", dense / 1e6,
               static_cast<double>(blob.H.storageBytes()) / 1e6, 100.0 * static_cast<double>(blob.H.storageBytes()) / dense,
               j["blob_bytes"].get<double>() / 1e6, 100.0 * j["blob_bytes"].get<double>() / dense);

@@ -84,7 +84,8 @@ TEST_CASE("facepack compress --rel-error / --max-error-mm: the blob meets the bu
   core::saveRig(test::makeIoTestRig(), dir + "/rig.glb");
   const std::string rig = arg(dir + "/rig.glb");
   // relative error budget
-  FacepackResult r = facepack("compress " + rig + " --rel-error 5e-3 --json -o " + arg(dir + "/rel.hss"), dir);
+  // --precision fp32: the version-2 blob (the default, auto, may choose fp16: version 3, tested below)
+  FacepackResult r = facepack("compress " + rig + " --rel-error 5e-3 --precision fp32 --json -o " + arg(dir + "/rel.hss"), dir);
   INFO(r.err);
   REQUIRE(r.code == 0);
   const nlohmann::json c = nlohmann::json::parse(r.out);
@@ -117,4 +118,38 @@ TEST_CASE("facepack compress --rel-error / --max-error-mm: the blob meets the bu
   v = nlohmann::json::parse(facepack("verify " + rig + " " + arg(dir + "/plain.hss") + " --json", dir).out);
   REQUIRE(v["version"] == 1);
   REQUIRE(v["budget"].is_null());
+  REQUIRE(v["precision"] == "fp32");
+}
+
+TEST_CASE("facepack compress --precision: fp16 / bf16 blobs (version 3) meet the budget they record", "[cli]") {
+  const std::string dir = test::tmpDir("cli_compress_precision");
+  core::saveRig(test::makeIoTestRig(), dir + "/rig.glb");
+  const std::string rig = arg(dir + "/rig.glb");
+  // the default with a budget: the smaller of the fp16 and fp32 searches
+  FacepackResult r = facepack("compress " + rig + " --rel-error 5e-3 --json -o " + arg(dir + "/auto.hss"), dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const nlohmann::json c = nlohmann::json::parse(r.out);
+  bool fp16Tried = false;
+  for (const auto& t : c["budget"]["trials"]) fp16Tried = fp16Tried || t["precision"] == "fp16";
+  REQUIRE(fp16Tried);
+  nlohmann::json v = nlohmann::json::parse(facepack("verify " + rig + " " + arg(dir + "/auto.hss") + " --json", dir).out);
+  REQUIRE(v["budget"]["met"].get<bool>());
+  REQUIRE(v["relative_error"].get<double>() <= 5e-3);
+  REQUIRE(v["precision"] == c["precision"]);
+  REQUIRE(v["version"] == (c["precision"] == "fp32" ? 2 : 3));
+  // explicit precisions without a budget
+  for (const char* p : {"fp16", "bf16"}) {
+    r = facepack("compress " + rig + " --precision " + p + " -q -o " + arg(dir + "/p.hss"), dir);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    v = nlohmann::json::parse(facepack("verify " + rig + " " + arg(dir + "/p.hss") + " --json", dir).out);
+    REQUIRE(v["version"] == 3);
+    REQUIRE(v["precision"] == p);
+    REQUIRE(v["budget"].is_null());
+    REQUIRE(v["relative_error"].get<double>() < 2e-2);
+  }
+  r = facepack("compress " + rig + " --precision fp8 -q -o " + arg(dir + "/x.hss"), dir);
+  REQUIRE(r.code != 0);
+  REQUIRE_THAT(r.err, Contains("--precision") && Contains("fp8"));
 }

@@ -17,6 +17,8 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/hss_blob.h"
+#include "core/hss_matvec.h"
+#include "core/hss_precision.h"
 #include "test_paths.h"
 
 using namespace fplay;
@@ -289,8 +291,8 @@ TEST_CASE("hss_blob: truncated, corrupted and foreign files are refused with the
     b[0] = 'X';
     REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("bad magic"));
     b = bytes;
-    b[8] = 3;  // 1 and 2 are read (2 = 1 + the error budget record)
-    REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("unsupported version 3") && Catch::Contains("versions 1 and 2"));
+    b[8] = 4;  // 1, 2 and 3 are read (2 = 1 + the error budget record, 3 = 2 + block precisions)
+    REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("unsupported version 4") && Catch::Contains("versions 1, 2 and 3"));
   }
   SECTION("bit flips: header and each section") {
     std::vector<std::uint8_t> b = bytes;
@@ -516,5 +518,150 @@ TEST_CASE("hss_blob: valid checksums over an invalid structure or arena are refu
     std::vector<std::uint8_t> b = bytes;
     setI32(b, sectionOffset(b, 1) + 4 * 3, 8);
     refuse(b, "inconsistent node table: HssMatrix: q: not a permutation (entry 3 = 8)");
+  }
+}
+
+TEST_CASE("hss_blob: fp16 / bf16 blocks round-trip (version 3) with their precision, budget or not", "[core]") {
+  const std::string dir = test::tmpDir("hss_blob_precision");
+  const core::Rig rig = makeRig(13);
+  for (core::Precision p : {core::Precision::F16, core::Precision::BF16}) {
+    const core::HssMatrix H = core::withPrecision(makeH(14), p);  // banded and dense bases, leaves and inner nodes
+    for (bool withBudget : {false, true}) {
+      CAPTURE(core::toString(p), withBudget);
+      core::ErrorBudget b;
+      b.relativeError = 3e-3f;
+      b.metRelativeError = 2e-3f;
+      const std::string path = dir + "/h.hss";
+      core::saveHssBlob(path, H, makeOptions(), core::fingerprint(rig), withBudget ? &b : nullptr);
+      const core::HssBlob L = core::loadHssBlobFor(path, rig);
+      REQUIRE(L.version == 3);
+      REQUIRE(L.budget.has_value() == withBudget);
+      if (withBudget) REQUIRE(L.budget->relativeError == b.relativeError);
+      REQUIRE(L.options.precision == p);
+      REQUIRE(L.H.arenaFloats() == H.arenaFloats());
+      REQUIRE(std::memcmp(L.H.arena(), H.arena(), 4 * H.arenaFloats()) == 0);
+      for (std::size_t k = 0; k < H.nodes.size(); ++k) {
+        const core::HssNode& x = H.nodes[k];
+        const core::HssNode& y = L.H.nodes[k];
+        for (auto [a, c] : {std::pair{&x.D, &y.D}, std::pair{&x.U, &y.U}, std::pair{&x.V, &y.V},
+                            std::pair{&x.B01, &y.B01}, std::pair{&x.B10, &y.B10}}) {
+          REQUIRE(sameBlock(*a, *c));
+          REQUIRE(a->precision == c->precision);
+        }
+        REQUIRE(sameBanded(x.Ub, y.Ub));
+        REQUIRE(sameBanded(x.Vb, y.Vb));
+        REQUIRE(x.Ub.v.precision == y.Ub.v.precision);
+        REQUIRE(x.Vb.v.precision == y.Vb.v.precision);
+      }
+      Eigen::VectorXf w = Eigen::VectorXf::LinSpaced(8, -1.0f, 1.0f), d0(48), d1(48);
+      core::hssMatvec(H, w.data(), 1, d0.data());
+      core::hssMatvec(L.H, w.data(), 1, d1.data());
+      REQUIRE(d0 == d1);
+      // deterministic: saved again, the same bytes
+      core::saveHssBlob(dir + "/again.hss", L.H, L.options, L.rig, L.budget ? &*L.budget : nullptr);
+      REQUIRE(readBytes(dir + "/again.hss") == readBytes(path));
+    }
+  }
+}
+
+TEST_CASE("hss_blob: a version-2 file made before version 3 still loads, byte for byte", "[core]") {
+  // tests/core/data/hss-blob-v2.hss: saveHssBlob(makeH(12), makeOptions(), fingerprint(makeRig(11)), budget {2e-3,
+  // 0.01, 1.5e-3, 0.008, 10}) written by the code before version 3 existed (branch forms, 2026-12-17).
+  const std::string fixture = test::sourceDir() + "/tests/core/data/hss-blob-v2.hss";
+  const core::HssBlob blob = core::loadHssBlobFor(fixture, makeRig(11));
+  CHECK(blob.version == 2);
+  REQUIRE(blob.budget.has_value());
+  CHECK(blob.budget->relativeError == 2e-3f);
+  CHECK(blob.budget->mmPerMeshUnit == 10.0f);
+  CHECK_FALSE(blob.H.anyHalf());
+  CHECK(blob.options.precision == core::Precision::F32);
+  const std::string dir = test::tmpDir("hss_blob_v2_fixture");
+  core::saveHssBlob(dir + "/again.hss", blob.H, blob.options, blob.rig, &*blob.budget);
+  CHECK(readBytes(dir + "/again.hss") == readBytes(fixture));
+  core::saveHssBlob(dir + "/again.hss", makeH(12), makeOptions(), blob.rig, &*blob.budget);
+  CHECK(readBytes(dir + "/again.hss") == readBytes(fixture));
+}
+
+TEST_CASE("hss_blob: corrupt version-3 fields are refused naming the section, field and value", "[core]") {
+  const std::string dir = test::tmpDir("hss_blob_precision_bad");
+  const core::Rig rig = makeRig(15);
+  const core::HssMatrix H = core::withPrecision(makeH(16), core::Precision::F16);
+  const std::string good = dir + "/good.hss";
+  core::saveHssBlob(good, H, makeOptions(), core::fingerprint(rig));
+  const std::vector<std::uint8_t> bytes = readBytes(good);
+  const std::string bad = dir + "/bad.hss";
+  auto setU32 = [](std::vector<std::uint8_t>& b, std::size_t at, std::uint32_t v) { std::memcpy(b.data() + at, &v, 4); };
+  auto u32At = [](const std::vector<std::uint8_t>& b, std::size_t at) {
+    std::uint32_t v;
+    std::memcpy(&v, b.data() + at, 4);
+    return v;
+  };
+  auto precisionWord = [&](const std::vector<std::uint8_t>& b, int k) { return sectionOffset(b, 2) + 200 * static_cast<std::size_t>(k) + 36; };
+  auto arenaByte = [&](const std::vector<std::uint8_t>& b, const core::Block& blk, std::size_t value) {
+    return sectionOffset(b, 3) + 4 * blk.offset + 2 * value;
+  };
+  auto refuse = [&](std::vector<std::uint8_t> b, const std::string& expected) {
+    fixChecksums(b);
+    writeBytes(bad, b);
+    CAPTURE(expected);
+    REQUIRE_THROWS_AS(core::loadHssBlob(bad), FileError);
+    REQUIRE_THROWS_WITH(core::loadHssBlob(bad), bad + ": " + expected);
+    REQUIRE_THROWS_WITH(core::loadHssBlobFromMemory(b.data(), b.size(), "mem.hss"), "mem.hss: " + expected);
+  };
+  REQUIRE(u32At(bytes, 8) == 3);
+  REQUIRE(u32At(bytes, precisionWord(bytes, 3)) != 0);
+  SECTION("a precision code outside the table") {
+    std::vector<std::uint8_t> b = bytes;
+    setU32(b, precisionWord(b, 3), (u32At(b, precisionWord(b, 3)) & ~0xf0u) | 0x70u);  // U of node 3
+    refuse(b, "section nodes: node 3: U precision: expected 0..2 (fp32, fp16, bf16), got 7");
+  }
+  SECTION("reserved bits of the precision word") {
+    std::vector<std::uint8_t> b = bytes;
+    const std::uint32_t w = u32At(b, precisionWord(b, 5)) | 0x80000000u;
+    setU32(b, precisionWord(b, 5), w);
+    std::ostringstream hex;
+    hex << "0x" << std::hex << w;
+    refuse(b, "section nodes: node 5: precision word " + hex.str() + ": expected bits 28..31 zero");
+  }
+  SECTION("an infinite fp16 value") {
+    std::vector<std::uint8_t> b = bytes;
+    const core::Block& U = H.nodes[5].U;
+    REQUIRE(U.precision == core::Precision::F16);
+    const std::size_t at = arenaByte(b, U, 3);
+    b[at] = 0x00;
+    b[at + 1] = 0x7c;
+    refuse(b, "arena: node 5 U (fp16, floats [" + std::to_string(U.offset) + ", +" + std::to_string(U.words()) +
+                  ")): expected finite values, got 0x7c00 at value 3");
+  }
+  SECTION("nonzero padding after an odd count of halves") {
+    const core::Block* odd = nullptr;
+    int node = -1;
+    for (std::size_t k = 0; k < H.nodes.size() && !odd; ++k)
+      for (const core::Block* blk : {&H.nodes[k].B01, &H.nodes[k].V, &H.nodes[k].D, &H.nodes[k].Vb.v})
+        if (blk->precision == core::Precision::F16 && blk->size() % 2 == 1) {
+          odd = blk;
+          node = static_cast<int>(k);
+          break;
+        }
+    REQUIRE(odd);
+    std::vector<std::uint8_t> b = bytes;
+    const std::size_t at = arenaByte(b, *odd, odd->size());
+    b[at] = 0x01;
+    const core::HssNode& on = H.nodes[static_cast<std::size_t>(node)];
+    const char* name = odd == &on.B01 ? "B01" : odd == &on.V ? "V" : odd == &on.D ? "D" : "Vb v";
+    refuse(b, "arena: node " + std::to_string(node) + " " + name + " (fp16, floats [" + std::to_string(odd->offset) +
+                  ", +" + std::to_string(odd->words()) + ")): padding after value " + std::to_string(odd->size()) +
+                  ": expected 0, got 0x1");
+  }
+  SECTION("an unknown header flag") {
+    std::vector<std::uint8_t> b = bytes;
+    setU32(b, 16, u32At(b, 16) | 4u);
+    refuse(b, "header: unknown flags " + std::to_string(u32At(b, 16) | 4u));
+  }
+  SECTION("a version-2 file with a precision word") {
+    std::vector<std::uint8_t> b = bytes;
+    setU32(b, 8, 2);
+    setU32(b, 16, u32At(b, 16));
+    refuse(b, "checksum mismatch in section budget");  // v2 requires the budget record, absent here
   }
 }

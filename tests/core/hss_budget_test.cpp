@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "core/hss_budget.h"
 #include "core/hss_operator.h"
+#include "core/hss_precision.h"
 #include "core/report.h"
 #include "hss_test_matrices.h"
 #include "matrix_rig.h"
@@ -83,4 +84,29 @@ TEST_CASE("hss_budget: bad budgets are refused with the values", "[core]") {
   ok.relativeError = 1e-2;
   base.tau = 0;
   REQUIRE_THROWS_WITH(core::buildHssToBudget(rig, base, ok), Catch::Contains("tau"));
+}
+
+TEST_CASE("hss_budget: over candidate precisions the smallest trial that meets the budget wins", "[core]") {
+  const core::Rig rig = budgetRig();
+  const core::HssOptions base = options(1e-3f, core::BandedMode::All);
+  core::HssBudget budget;
+  budget.relativeError = 3e-3;
+  const core::BudgetedHss b =
+      core::buildHssToBudget(rig, base, budget, 3, {}, {core::Precision::F16, core::Precision::F32});
+  checkResult(rig, b, budget);
+  bool tried16 = false, tried32 = false;
+  for (const core::BudgetTrial& t : b.trials) {
+    tried16 = tried16 || t.precision == core::Precision::F16;
+    tried32 = tried32 || t.precision == core::Precision::F32;
+  }
+  REQUIRE(tried16);
+  REQUIRE(tried32);
+  REQUIRE(core::storedPrecision(b.H) == b.options.precision);
+  REQUIRE(b.options.precision == core::Precision::F16);  // half the bytes; its rounding (~5e-4) fits in 3e-3
+  // a budget below what fp16 rounding alone costs: only fp32 can meet it, and it is chosen
+  budget.relativeError = 2e-5;
+  const core::BudgetedHss c =
+      core::buildHssToBudget(rig, base, budget, 1, {}, {core::Precision::BF16, core::Precision::F32});
+  checkResult(rig, c, budget);
+  REQUIRE(c.options.precision == core::Precision::F32);
 }
