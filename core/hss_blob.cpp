@@ -63,15 +63,15 @@ constexpr std::uint32_t kNodeUBanded = 1u, kNodeVBanded = 2u;
 // order; bits 28..31 zero. Banded taus are always fp32 (not coded).
 constexpr int kPrecisionFields = 7;
 const char* const kPrecisionFieldNames[kPrecisionFields] = {"D", "U", "V", "B01", "B10", "Ub v", "Vb v"};
-Block* precisionField(HssNode& n, int i) {
-  Block* const f[kPrecisionFields] = {&n.D, &n.U, &n.V, &n.B01, &n.B10, &n.Ub.v, &n.Vb.v};
+template <class Node>  // HssNode or const HssNode
+auto* precisionField(Node& n, int i) {
+  decltype(&n.D) const f[kPrecisionFields] = {&n.D, &n.U, &n.V, &n.B01, &n.B10, &n.Ub.v, &n.Vb.v};
   return f[i];
 }
 std::uint32_t precisionWord(const HssNode& n) {
-  HssNode& m = const_cast<HssNode&>(n);  // read only
   std::uint32_t w = 0;
   for (int i = 0; i < kPrecisionFields; ++i)
-    w |= static_cast<std::uint32_t>(precisionField(m, i)->precision) << (4 * i);
+    w |= static_cast<std::uint32_t>(precisionField(n, i)->precision) << (4 * i);
   return w;
 }
 

@@ -38,10 +38,8 @@ BandedBlock copyBanded(const HssMatrix& H, const BandedBlock& b, HssMatrix& out,
   return r;
 }
 
-}  // namespace
-
-HssMatrix withPrecision(const HssMatrix& H, Precision p) {
-  H.validate();
+/// A matrix with H's structure (sizes, p, q, τ, tree, node records) and an empty arena reserved for `words`.
+HssMatrix sameStructure(const HssMatrix& H, std::size_t words) {
   HssMatrix out;
   out.nRows = H.nRows;
   out.nCols = H.nCols;
@@ -50,7 +48,15 @@ HssMatrix withPrecision(const HssMatrix& H, Precision p) {
   out.tau = H.tau;
   out.levels = H.levels;
   out.nodes = H.nodes;
-  out.reserveArena(H.arenaFloats());
+  out.reserveArena(words);
+  return out;
+}
+
+}  // namespace
+
+HssMatrix withPrecision(const HssMatrix& H, Precision p) {
+  H.validate();
+  HssMatrix out = sameStructure(H, H.arenaFloats());
   for (std::size_t k = 0; k < H.nodes.size(); ++k) {  // the builder's order: D, U, V, B01, B10 per node
     const HssNode& n = H.nodes[k];
     HssNode& m = out.nodes[k];
@@ -71,15 +77,7 @@ HssMatrix withPrecision(const HssMatrix& H, Precision p) {
 }
 
 HssMatrix decodedToFp32(const HssMatrix& H) {
-  HssMatrix out;
-  out.nRows = H.nRows;
-  out.nCols = H.nCols;
-  out.p = H.p;
-  out.q = H.q;
-  out.tau = H.tau;
-  out.levels = H.levels;
-  out.nodes = H.nodes;
-  out.reserveArena(H.arenaFloats() * 2);
+  HssMatrix out = sameStructure(H, H.arenaFloats() * 2);
   auto copy = [&](const Block& b) {
     if (b.empty() && b.offset == 0 && b.rows == 0 && b.cols == 0) return Block();
     return out.append(H.decode(b));
