@@ -121,14 +121,64 @@ struct Work {
   Discard du, dv;
 };
 
-/// A(rows r0..r0+m, all columns except c0..c0+nc) as double.
-Eigen::MatrixXd rowBlockOutside(const Eigen::MatrixXf& A, int r0, int m, int c0, int nc) {
-  const int T = static_cast<int>(A.cols());
-  Eigen::MatrixXd X(m, T - nc);
-  X.leftCols(c0) = A.block(r0, 0, m, c0).cast<double>();
-  X.rightCols(T - c0 - nc) = A.block(r0, c0 + nc, m, T - c0 - nc).cast<double>();
-  return X;
-}
+/// The permuted matrix A = Pᵀ B Qᵀ without storing it (B is 3V x T; at 100,000 x 2,000 a copy is 2.4 GB): row
+/// block i of A is vertex p[i] of B, column j is column q[j]. Blocks are gathered on demand with the values a stored
+/// A would hold, so the build is the same as with the copy. Node rows are whole vertices (row0, nRows multiples of 3).
+struct PermutedView {
+  const Eigen::MatrixXf& B;
+  const std::vector<int>& p;
+  const std::vector<int>& q;
+
+  int rows() const { return static_cast<int>(B.rows()); }
+  int cols() const { return static_cast<int>(B.cols()); }
+
+  /// X(0.., x0..x0+nc) = A(r0..r0+m, c0..c0+nc), as X's scalar type; m and r0 multiples of 3. Cost: m·nc reads.
+  template <class Matrix>
+  void gather(int r0, int m, int c0, int nc, Matrix& X, int x0) const {
+    for (int j = 0; j < nc; ++j) {
+      const float* src = B.col(q[static_cast<std::size_t>(c0 + j)]).data();
+      auto dst = X.col(x0 + j);
+      for (int i = 0; i < m; i += 3) {
+        const float* s = src + 3 * static_cast<Eigen::Index>(p[static_cast<std::size_t>((r0 + i) / 3)]);
+        dst[i] = s[0];
+        dst[i + 1] = s[1];
+        dst[i + 2] = s[2];
+      }
+    }
+  }
+  Eigen::MatrixXf block(int r0, int c0, int m, int nc) const {
+    Eigen::MatrixXf X(m, nc);
+    gather(r0, m, c0, nc, X, 0);
+    return X;
+  }
+  /// A(rows r0..r0+m, all columns except c0..c0+nc) as double.
+  Eigen::MatrixXd rowBlockOutside(int r0, int m, int c0, int nc) const {
+    const int T = cols();
+    Eigen::MatrixXd X(m, T - nc);
+    gather(r0, m, 0, c0, X, 0);
+    gather(r0, m, c0 + nc, T - c0 - nc, X, c0);
+    return X;
+  }
+  /// A(all rows except r0..r0+m, c0..c0+nc) as double.
+  Eigen::MatrixXd colBlockOutside(int r0, int m, int c0, int nc) const {
+    const int R = rows();
+    Eigen::MatrixXd X(R - m, nc);
+    auto top = X.topRows(r0);
+    auto bottom = X.bottomRows(R - r0 - m);
+    for (int j = 0; j < nc; ++j) {  // as gather(), rows split around the node's own
+      const float* src = B.col(q[static_cast<std::size_t>(c0 + j)]).data();
+      for (int i = 0; i < R; i += 3) {
+        if (i >= r0 && i < r0 + m) continue;
+        const float* s = src + 3 * static_cast<Eigen::Index>(p[static_cast<std::size_t>(i / 3)]);
+        double* d = i < r0 ? &top(i, j) : &bottom(i - r0 - m, j);
+        d[0] = s[0];
+        d[1] = s[1];
+        d[2] = s[2];
+      }
+    }
+    return X;
+  }
+};
 
 Eigen::MatrixXd colsOutside(const Eigen::MatrixXd& X, int c0, int nc) {
   const Eigen::Index T = X.cols();
@@ -162,18 +212,18 @@ void checkInput(const Eigen::MatrixXf& B, const HssOptions& o) {
 }
 
 // ---- [steps] --------------------------------------------------------------------------------------------------
-// buildHss = reorderedPermutations → permutedMatrix → makeTree → per level L..1 {rowBasis, columnBasis,
+// buildHss = reorderedPermutations → makeTree (A a PermutedView of B) → per level L..1 {rowBasis, columnBasis,
 // couplings} → (bandedForm per level: bandedBases, absorbRotations) → writeArena. The per-node steps read the
 // children's Work and write their own node's, so every level is one forEachNode (cluster_tree.h).
 
-/// The build state: the permuted matrix A (3V x T), the tree (in H) and one Work per node.
+/// The build state: the permuted matrix A (3V x T, a view of B), the tree (in H) and one Work per node.
 struct Builder {
-  const Eigen::MatrixXf& A;
+  const PermutedView A;
   HssMatrix& H;
   double tau;
   std::vector<Work> W;
 
-  Builder(const Eigen::MatrixXf& a, HssMatrix& h, double t) : A(a), H(h), tau(t), W(h.nodes.size()) {}
+  Builder(const PermutedView& a, HssMatrix& h, double t) : A(a), H(h), tau(t), W(h.nodes.size()) {}
   Work& work(int id) { return W[static_cast<std::size_t>(id)]; }
 
   /// Leaf D_k = A(r_k, c_k).
@@ -188,8 +238,10 @@ struct Builder {
     const HssNode& n = H.node(id);
     Work& w = work(id);
     if (n.isLeaf()) {
-      w.U = leftBasisSparseRows(rowBlockOutside(A, n.row0, n.nRows, n.col0, n.nCols), tau, w.du);
-      w.Ut = w.U.transpose() * A.middleRows(n.row0, n.nRows).cast<double>();
+      w.U = leftBasisSparseRows(A.rowBlockOutside(n.row0, n.nRows, n.col0, n.nCols), tau, w.du);
+      // the float block cast in the product, as with a stored A: Eigen evaluates Uᵀ·(float → double) differently
+      // from Uᵀ·(a double matrix) in the last bits, and the blobs stay byte-identical this way
+      w.Ut = w.U.transpose() * A.block(n.row0, 0, n.nRows, A.cols()).cast<double>();
       return;
     }
     const Work& a = work(n.child[0]);
@@ -199,6 +251,10 @@ struct Builder {
     S.bottomRows(b.Ut.rows()) = b.Ut;
     w.U = leftBasis(colsOutside(S, n.col0, n.nCols), tau, w.du);
     w.Ut = w.U.transpose() * S;
+    // Ũ of the children has no other use left (their parent's couplings were made one level earlier; their V̂ stays
+    // for this level's column bases): freeing it here keeps one level of Ũ alive instead of two.
+    work(n.child[0]).Ut.resize(0, 0);
+    work(n.child[1]).Ut.resize(0, 0);
   }
 
   /// V side. Leaf k: V_k = right basis of A(~r_k, c_k) (exact: |c_k| is small); inner p of level l: V_p = right basis
@@ -207,10 +263,7 @@ struct Builder {
     const HssNode& n = H.node(id);
     Work& w = work(id);
     if (n.isLeaf()) {
-      const int R = H.nRows;
-      Eigen::MatrixXd X(R - n.nRows, n.nCols);
-      X.topRows(n.row0) = A.block(0, n.col0, n.row0, n.nCols).cast<double>();
-      X.bottomRows(R - n.row0 - n.nRows) = A.block(n.row0 + n.nRows, n.col0, R - n.row0 - n.nRows, n.nCols).cast<double>();
+      const Eigen::MatrixXd X = A.colBlockOutside(n.row0, n.nRows, n.col0, n.nCols);
       w.V = keptEigenvectors(gram(X), tau, w.dv);
       w.Vhat = w.V;
       return;
@@ -374,17 +427,6 @@ void reorderedPermutations(const Eigen::MatrixXf& B, const HssOptions& options, 
     throw AssertionError("buildHss: reorder returned permutations of the wrong size");
 }
 
-/// A = Pᵀ B Qᵀ: row block i of A = vertex p[i] of B, column j = column q[j].
-Eigen::MatrixXf permutedMatrix(const Eigen::MatrixXf& B, const std::vector<int>& p, const std::vector<int>& q) {
-  const int V = static_cast<int>(p.size()), T = static_cast<int>(q.size());
-  Eigen::MatrixXf A(3 * V, T);
-#pragma omp parallel for schedule(static)
-  for (int j = 0; j < T; ++j)
-    for (int i = 0; i < V; ++i)
-      A.block<3, 1>(3 * i, j) = B.block<3, 1>(3 * p[static_cast<std::size_t>(i)], q[static_cast<std::size_t>(j)]);
-  return A;
-}
-
 /// Progress within one level of the HSS pass: the row and column sides report after each node, so the bar moves
 /// during the leaf level (most of the build's time) instead of jumping once per level.
 /// fraction = (levels done + items done / (2 · nodes of the level)) / (L + 1).
@@ -427,7 +469,7 @@ void compressLevels(Builder& b, const Progress& progress, const CancelToken* can
     if (l < L) b.freeProjections(H.levels[static_cast<std::size_t>(l) + 1]);
     report(progress, "hss", static_cast<double>(L - l + 1) / static_cast<double>(L + 1));
   }
-  if (L == 0) b.work(0).D = b.A;
+  if (L == 0) b.work(0).D = b.A.block(0, 0, b.A.rows(), b.A.cols());
   for (int l = 0; l <= L; ++l) b.freeProjections(H.levels[static_cast<std::size_t>(l)]);
 }
 
@@ -472,12 +514,10 @@ HssMatrix buildHss(const Eigen::MatrixXf& B, const HssOptions& options, const Pr
 
   throwIfCancelled(cancel, "hss");
   report(progress, "hss", 0.0);
-  Eigen::MatrixXf A = permutedMatrix(B, H.p, H.q);
-  tm.normFrobenius = static_cast<double>(A.cast<double>().norm());
+  tm.normFrobenius = static_cast<double>(B.cast<double>().norm());  // = ‖A‖_F (a permutation), no copy
   makeTree(H, L);
-  Builder b(A, H, std::max(static_cast<double>(options.tau), kTauFloor));
+  Builder b(PermutedView{B, H.p, H.q}, H, std::max(static_cast<double>(options.tau), kTauFloor));
   compressLevels(b, progress, cancel);
-  A.resize(0, 0);
   b.discarded(tm);
   report(progress, "hss", 1.0);
   tm.hssSeconds = stage.lap() * 1e-3;
