@@ -227,7 +227,7 @@ const std::vector<std::string>& readableGltfExtensions() {
   return names;
 }
 
-std::vector<std::uint8_t> prepareForTinygltf(const std::vector<std::uint8_t>& bytes, bool binary,
+std::vector<std::uint8_t> prepareForTinygltf(std::vector<std::uint8_t> bytes, bool binary,
                                              const std::string& where) {
   // The JSON: the whole text, or the GLB's first chunk (the container was checked by the caller).
   std::size_t jsonOff = 0, jsonLen = bytes.size();

@@ -38,7 +38,7 @@ const std::vector<std::string>& readableGltfExtensions();
 ///    Draco itself, or not, depending on whether libdraco was loaded before it), and its index accessor, which
 ///    has no bufferView until decoded and which tinygltf rejects ("invalid bufferView"), is moved into it;
 ///    decodeGltfExtensions decodes it.
-std::vector<std::uint8_t> prepareForTinygltf(const std::vector<std::uint8_t>& bytes, bool binary,
+std::vector<std::uint8_t> prepareForTinygltf(std::vector<std::uint8_t> bytes, bool binary,
                                              const std::string& where);
 
 /// Decodes meshopt views and Draco primitives in place (InvalidInput naming

@@ -1417,11 +1417,13 @@ struct ConfinedFs {
 };
 
 /// tinygltf's model of the bytes, its extensions decoded into plain bufferViews (gltf_decode.h).
-ParsedModel parseModel(const std::vector<std::uint8_t>& rawBytes, bool binary, const std::string& where,
+ParsedModel parseModel(std::vector<std::uint8_t> rawBytes, bool binary, const std::string& where,
                        const std::string& baseDir) {
   if (binary) checkGlbContainer(rawBytes, where);
   checkGltfJson(rawBytes, binary, where);
-  const std::vector<std::uint8_t> bytes = prepareForTinygltf(rawBytes, binary, where);
+  // moved, not copied, when nothing needs rewriting: a 2.4 GB rig is held twice (file bytes, tinygltf's buffer),
+  // not three times, while tinygltf parses
+  const std::vector<std::uint8_t> bytes = prepareForTinygltf(std::move(rawBytes), binary, where);
   tinygltf::TinyGLTF loader;
   ConfinedFs confined{baseDir, where, {}};
   loader.SetFsCallbacks({&ConfinedFs::exists, &ConfinedFs::expand, &ConfinedFs::read, &ConfinedFs::write, &confined});
@@ -1454,15 +1456,16 @@ ParsedModel parseModel(const std::vector<std::uint8_t>& rawBytes, bool binary, c
   return pm;
 }
 
-/// The model in `path` (.glb or .gltf by extension; external URIs resolve beside it).
+/// The model in `path` (.glb or .gltf by extension; external URIs resolve beside it). The file bytes are freed
+/// when tinygltf has copied them, before the rig is decoded.
 ParsedModel parseModelFile(const std::string& path) {
   const std::string ext = fileExtension(path);
   if (ext != ".glb" && ext != ".gltf")
     throw FileError(path + ": expected a .glb or .gltf extension, got " + core::quoted(ext));
-  const auto bytes = readFileBytes(path);
+  std::vector<std::uint8_t> bytes = readFileBytes(path);
   std::string baseDir = std::filesystem::path(path).parent_path().string();
   if (baseDir.empty()) baseDir = ".";
-  return parseModel(bytes, ext == ".glb", path, baseDir);
+  return parseModel(std::move(bytes), ext == ".glb", path, baseDir);
 }
 
 }  // namespace

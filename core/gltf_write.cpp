@@ -436,6 +436,10 @@ json addClips(Builder& b, const Rig& rig) {
 tinygltf::Model buildModel(const Rig& rig) {
   rig.validate("saveGltf: rig " + quoted(rig.name));
   Builder b;
+  // B dominates the buffer (12·V bytes per target, identity mode and the neutral): reserve it once, so a 2.4 GB
+  // rig is not copied while the buffer grows
+  b.buf.reserve(static_cast<std::size_t>(rig.B.size() + rig.identity.I.size() + 6 * rig.n.rows()) * sizeof(float) +
+                (1u << 20));
   b.m.asset.version = "2.0";
   b.m.asset.generator = "FacePlay facepack";
   json fx = {{"version", kRigSchemaVersion}, {"name", rig.name}, {"synthetic", rig.synthetic}};
@@ -517,12 +521,28 @@ tinygltf::Model buildModel(const Rig& rig) {
 namespace {
 /// The model as GLB (binary) or glTF JSON bytes; `what` names it in the error.
 std::vector<std::uint8_t> serialize(const tinygltf::Model& model, bool binary, const std::string& what) {
+  /// An output stream buffer appending to a byte vector: the serialized rig is held once (a std::ostringstream's
+  /// string plus the copy out of it held it three times).
+  struct VectorSink : std::streambuf {
+    std::vector<std::uint8_t> bytes;
+    int_type overflow(int_type c) override {
+      if (!traits_type::eq_int_type(c, traits_type::eof())) bytes.push_back(static_cast<std::uint8_t>(c));
+      return traits_type::not_eof(c);
+    }
+    std::streamsize xsputn(const char* p, std::streamsize n) override {
+      bytes.insert(bytes.end(), reinterpret_cast<const std::uint8_t*>(p), reinterpret_cast<const std::uint8_t*>(p) + n);
+      return n;
+    }
+  };
   tinygltf::TinyGLTF writer;
-  std::ostringstream os(std::ios::binary);
-  if (!writer.WriteGltfSceneToStream(&model, os, false, binary))
+  VectorSink sink;
+  std::size_t total = 1u << 20;
+  for (const tinygltf::Buffer& b : model.buffers) total += b.data.size();
+  sink.bytes.reserve(binary ? total : 2 * total);  // a .gltf holds the buffers as base64 data: URIs (4/3)
+  std::ostream os(&sink);
+  if (!writer.WriteGltfSceneToStream(&model, os, false, binary) || !os)
     throw FileError(what + ": tinygltf failed to serialize it");
-  const std::string s = os.str();
-  return std::vector<std::uint8_t>(s.begin(), s.end());
+  return std::move(sink.bytes);
 }
 }  // namespace
 
