@@ -7,7 +7,9 @@
 // dense at relative error <= 0.2% and max vertex error <= 0.05 mm, the synthetic rig <= 4% at <= 0.6% and <= 0.1 mm,
 // smaller than every tuned baseline at the same error, matvec >= 3x dense; and the older paper-scale targets
 // (HSS+banded <= 8% at <= 0.6%, compression <= 120 s, speedup >= 5x).
-//   fplay_bench_compression_bench [--ict DIR] [--synth paper.glb] [--tau 1e-3] [--runs 21] [--skip-ict] [--json F]
+// (d, e, ...: further --synth rigs, e.g. `facepack synth --realism sculpted`.)
+//   fplay_bench_compression_bench [--ict DIR] [--synth paper.glb [--synth sculpted.glb]] [--tau 1e-3] [--runs 21]
+//                                 [--skip-ict] [--json F]
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -15,11 +17,13 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "core/error.h"
 #include "bench/bench_inputs.h"
 #include "core/file_io.h"
 #include "core/hss_build.h"
+#include "core/identity_targets.h"
 #include "core/report.h"
 #include "core/rig_io.h"
 #include "core/synth_rig.h"
@@ -144,12 +148,15 @@ nlohmann::json benchRig(const std::string& label, const core::Rig& rig, float ta
 
 int main(int argc, char** argv) {
   CLI::App cli{"compression_bench: every representation of B on ICT, ICT+identities and the synthetic rig"};
-  std::string ict = bench::defaultIctDir(), synth, jsonOut;
+  std::string ict = bench::defaultIctDir(), jsonOut;
+  std::vector<std::string> synth;
   float tau = 1e-3f;
   int runs = 21;
   bool skipIct = false;
   cli.add_option("--ict", ict, "ICT-FaceKit FaceXModel folder");
-  cli.add_option("--synth", synth, "synthetic rig (.glb from facepack synth); default: generate it in-process");
+  cli.add_option("--synth", synth,
+                 "synthetic rig(s) (.glb from facepack synth; repeatable: smooth, sculpted, ...); default: generate "
+                 "the smooth one in-process");
   cli.add_option("--tau", tau, "HSS tolerance");
   cli.add_option("--runs", runs, "matvec timing runs (median)");
   cli.add_flag("--skip-ict", skipIct, "only the synthetic rig");
@@ -164,21 +171,17 @@ int main(int argc, char** argv) {
     if (needIct) ictRig = core::loadRig(ict);
     if (!skipIct) {
       all["ict"] = benchRig("a", ictRig, tau, runs, false, {0.10, 0.002, 0.05}, ictRig.name);
-      core::Rig withId = ictRig;
-      withId.name = ictRig.name + "+identities";
-      const Eigen::Index T = ictRig.B.cols(), K = ictRig.identity.I.cols();
-      withId.B.resize(ictRig.B.rows(), T + K);
-      withId.B << ictRig.B, ictRig.identity.I;
-      withId.targetNames.insert(withId.targetNames.end(), ictRig.identity.names.begin(), ictRig.identity.names.end());
-      withId.rules = core::allPrimaryRules(withId.targetNames);
-      withId.jaw = core::JawRig();
-      withId.clips.clear();
-      withId.identity = core::IdentityBasis();
+      const core::Rig withId = core::identityModesAsTargets(ictRig);
       all["ict_identities"] = benchRig("b", withId, tau, runs, false, {0.10, 0.002, 0.05}, ictRig.name);
     }
-    core::Rig synthRig = bench::loadOrMakeSynthRig(synth, ictRig);
-    ictRig = core::Rig();
-    all["synthetic"] = benchRig("c", synthRig, tau, runs, true, {0.04, 0.006, 0.1}, synthRig.name);
+    if (synth.empty()) synth.push_back("");  // generated in-process
+    for (std::size_t i = 0; i < synth.size(); ++i) {
+      const core::Rig synthRig = bench::loadOrMakeSynthRig(synth[i], ictRig);
+      if (i + 1 == synth.size()) ictRig = core::Rig();
+      const std::string label(1, static_cast<char>('c' + i));
+      all[i == 0 ? std::string("synthetic") : "synthetic_" + label] =
+          benchRig(label, synthRig, tau, runs, true, {0.04, 0.006, 0.1}, synthRig.name);
+    }
     if (!jsonOut.empty()) core::writeFileAtomic(jsonOut, all.dump(2));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "compression_bench: error: %s\n", e.what());

@@ -254,12 +254,15 @@ struct Driver {
 
 // ---- [SECTION] corrective content --------------------------------------------------------------------------------
 
-Eigen::VectorXf correctiveColumn(const std::vector<const float*>& shapes, const Positions& n, const Triangles& T,
-                                 const MeshInfo& mi, std::mt19937& rng) {
-  const int V = static_cast<int>(n.rows());
-  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+/// The overlap mask of a driver set: m_v = clamp(g_v / (0.5 max g), 0, 1), g_v = (Π_i a_iv / max a_i)^{1/|S|};
+/// support = the vertices with m_v >= 1e-3. Empty support when the drivers do not overlap.
+struct OverlapMask {
+  std::vector<float> mask;
+  std::vector<int> support;
+};
+
+OverlapMask overlapMask(const std::vector<const float*>& shapes, int V) {
   const int m = static_cast<int>(shapes.size());
-  // normalized magnitudes and the overlap mask
   std::vector<float> maxA(m, 0.0f);
   for (int i = 0; i < m; ++i)
     for (int v = 0; v < V; ++v) maxA[i] = std::max(maxA[i], Eigen::Map<const Eigen::Vector3f>(shapes[i] + 3 * v).norm());
@@ -270,18 +273,134 @@ Eigen::VectorXf correctiveColumn(const std::vector<const float*>& shapes, const 
       p *= maxA[i] > 0 ? Eigen::Map<const Eigen::Vector3f>(shapes[i] + 3 * v).norm() / maxA[i] : 0.0f;
     g[v] = static_cast<float>(std::pow(p, 1.0 / m));
   }
-  const float gmax = g.maxCoeff();
-  Eigen::VectorXf col = Eigen::VectorXf::Zero(3 * V);
-  if (!(gmax > 0)) return col;
-  std::vector<int> support;
-  std::vector<float> mask(V, 0.0f);
+  OverlapMask om;
+  om.mask.assign(static_cast<std::size_t>(V), 0.0f);
+  const float gmax = V > 0 ? g.maxCoeff() : 0.0f;
+  if (!(gmax > 0)) return om;
   for (int v = 0; v < V; ++v) {
     const float mv = std::min(1.0f, g[v] / (0.5f * gmax));
     if (mv >= 1e-3f) {
-      mask[v] = mv;
-      support.push_back(v);
+      om.mask[v] = mv;
+      om.support.push_back(v);
     }
   }
+  return om;
+}
+
+/// Six seeded plane waves: w(x) = Σ_k a_k sin(ω_k·x + φ_k) d_k, |ω_k| = 2π/λ_k with λ_k in [λmin, λmax], d_k and
+/// the directions of ω_k random unit vectors, a_k in [0.5, 1] scaled so the field's mean squared norm is 1.
+struct Waves {
+  std::array<Eigen::Vector3f, 6> omega, dir;
+  std::array<float, 6> amp{}, phase{};
+
+  Eigen::Vector3f at(const Eigen::Vector3f& x) const {
+    Eigen::Vector3f w = Eigen::Vector3f::Zero();
+    for (std::size_t k = 0; k < amp.size(); ++k) w += amp[k] * std::sin(omega[k].dot(x) + phase[k]) * dir[k];
+    return w;
+  }
+};
+
+Eigen::Vector3f randomUnit(std::mt19937& rng) {
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  for (;;) {
+    const Eigen::Vector3f d(g(rng), g(rng), g(rng));
+    if (d.norm() > 1e-3f) return d.normalized();
+  }
+}
+
+Waves randomWaves(std::mt19937& rng, float lambdaMin, float lambdaMax) {
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  Waves w;
+  double sq = 0;
+  for (std::size_t k = 0; k < w.amp.size(); ++k) {
+    const float lambda = lambdaMin + (lambdaMax - lambdaMin) * u01(rng);
+    w.omega[k] = (6.2831853f / lambda) * randomUnit(rng);
+    w.dir[k] = randomUnit(rng);
+    w.amp[k] = 0.5f + 0.5f * u01(rng);
+    w.phase[k] = 6.2831853f * u01(rng);
+    sq += 0.5 * w.amp[k] * w.amp[k];  // mean of sin² = 1/2; independent waves
+  }
+  for (float& a : w.amp) a = static_cast<float>(a / std::sqrt(sq));
+  return w;
+}
+
+// Sculpted realism (synth_rig.h): detail of primaries and in-betweens, ρ and wavelengths in mean edge lengths.
+constexpr float kDetailRho = 0.2f, kDetailLambdaMin = 3.0f, kDetailLambdaMax = 10.0f;
+// Sculpted correctives: wrinkle amplitude relative to ‖D_v‖, wrinkle wavelengths, strokes.
+constexpr float kWrinkleRho = 0.15f, kWrinkleLambdaMin = 2.0f, kWrinkleLambdaMax = 5.0f;
+
+/// b_v += ρ ‖b_v‖ w(n_v) for every vertex of the 3V column `col` (the detail scales with the target's own motion).
+void addSculptedDetail(float* col, const Positions& n, float edge, std::mt19937& rng) {
+  const Waves w = randomWaves(rng, kDetailLambdaMin * edge, kDetailLambdaMax * edge);
+  for (Eigen::Index v = 0; v < n.rows(); ++v) {
+    Eigen::Map<Eigen::Vector3f> b(col + 3 * v);
+    const float a = b.norm();
+    if (a > 0) b += kDetailRho * a * w.at(n.row(v).transpose());
+  }
+}
+
+/// A sculpted corrective (synth_rig.h, realism sculpted): brush strokes and wrinkles of its own on the drivers'
+/// overlap mask; the drivers give only the mask and the local scale ‖D_v‖.
+Eigen::VectorXf sculptedCorrectiveColumn(const std::vector<const float*>& shapes, const Positions& n,
+                                         const MeshInfo& mi, std::mt19937& rng) {
+  const int V = static_cast<int>(n.rows());
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  const OverlapMask om = overlapMask(shapes, V);
+  Eigen::VectorXf col = Eigen::VectorXf::Zero(3 * static_cast<Eigen::Index>(V));
+  if (om.support.empty()) return col;
+  std::vector<float> dNorm(static_cast<std::size_t>(V), 0.0f);
+  float maxD = 0;
+  for (int v : om.support) {
+    Eigen::Vector3f d = Eigen::Vector3f::Zero();
+    for (const float* s : shapes) d += Eigen::Map<const Eigen::Vector3f>(s + 3 * v);
+    dNorm[v] = d.norm();
+    maxD = std::max(maxD, dNorm[v]);
+  }
+  struct Stroke {
+    Eigen::Vector3f center, dir;
+    float r, alpha;
+  };
+  std::vector<Stroke> strokes;
+  const int nStrokes = 3 + static_cast<int>(rng() % 4);
+  for (int k = 0; k < nStrokes; ++k) {
+    int c = om.support[rng() % om.support.size()];
+    for (int tries = 0; tries < 20 && om.mask[c] < 0.5f; ++tries) c = om.support[rng() % om.support.size()];
+    const Eigen::Vector3f N = mi.normal0.row(c).transpose();
+    Eigen::Vector3f t = randomUnit(rng);
+    t -= t.dot(N) * N;
+    t = t.norm() > 1e-3f ? Eigen::Vector3f(t.normalized()) : Eigen::Vector3f::Zero();
+    const float theta = 1.2f * u01(rng);  // mostly inflate / deflate, partly drag along the skin
+    const float r = (2.0f + 4.0f * u01(rng)) * mi.meanEdge;
+    const float alpha = (0.05f + 0.10f * u01(rng)) * maxD * ((rng() & 1u) ? 1.0f : -1.0f);
+    strokes.push_back({n.row(c).transpose(), std::sin(theta) * t, r, alpha});
+    strokes.back().dir += std::cos(theta) * N;  // the normal part uses each vertex's own normal below
+  }
+  const Waves w = randomWaves(rng, kWrinkleLambdaMin * mi.meanEdge, kWrinkleLambdaMax * mi.meanEdge);
+  for (int v : om.support) {
+    const Eigen::Vector3f x = n.row(v).transpose(), N = mi.normal0.row(v).transpose();
+    Eigen::Vector3f c = kWrinkleRho * dNorm[v] * w.at(x);
+    for (const Stroke& s : strokes) {
+      const float d2 = (x - s.center).squaredNorm();
+      if (d2 >= 9.0f * s.r * s.r) continue;
+      const Eigen::Vector3f tangentPart = s.dir - s.dir.dot(N) * N;  // the stroke's drag, on this vertex's plane
+      const float normalPart = std::sqrt(std::max(0.0f, 1.0f - tangentPart.squaredNorm()));
+      c += s.alpha * std::exp(-d2 / (s.r * s.r)) * (normalPart * N + tangentPart);
+    }
+    col.segment<3>(3 * static_cast<Eigen::Index>(v)) = om.mask[v] * c;
+  }
+  return col;
+}
+
+Eigen::VectorXf correctiveColumn(const std::vector<const float*>& shapes, const Positions& n, const Triangles& T,
+                                 const MeshInfo& mi, std::mt19937& rng) {
+  const int V = static_cast<int>(n.rows());
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  const int m = static_cast<int>(shapes.size());
+  Eigen::VectorXf col = Eigen::VectorXf::Zero(3 * V);
+  const OverlapMask om = overlapMask(shapes, V);
+  if (om.support.empty()) return col;
+  const std::vector<int>& support = om.support;
+  const std::vector<float>& mask = om.mask;
   // combined shape P = n + D
   Positions P = n;
   float maxD = 0;
@@ -392,11 +511,19 @@ Rig makeSynthRig(const Rig& base, const SynthOptions& options, const Progress& p
   for (int v = 0; v < V0; ++v)
     for (int i = 0; i < P0 && !face[v]; ++i) face[v] = Bp0.block<3, 1>(3 * v, i).norm() > 1e-4f;
   const Subdivision sub = subdivideLongestEdges(base.n, base.triangles, face, options.minVertices);
-  const Eigen::MatrixXf Bp = interpolateRows(Bp0, 3, sub);
+  Eigen::MatrixXf Bp = interpolateRows(Bp0, 3, sub);
   const Positions& n = sub.n;
   const Triangles& T = sub.triangles;
   const int V = static_cast<int>(n.rows());
   const MeshInfo mi = meshInfo(n, T);
+  const bool sculpted = options.realism == SynthRealism::Sculpted;
+  if (sculpted) {  // every primary's own fine detail, at every vertex (no interpolated rows remain)
+#pragma omp parallel for schedule(dynamic)
+    for (int i = 0; i < P0; ++i) {
+      std::mt19937 rng(options.seed * 2654435761u + static_cast<unsigned>(i) * 40503u + 17u);
+      addSculptedDetail(Bp.col(i).data(), n, mi.meanEdge, rng);
+    }
+  }
   report(progress, "synth: subdivide", 1.0);
 
   // 2.–3. in-betweens
@@ -410,6 +537,7 @@ Rig makeSynthRig(const Rig& base, const SynthOptions& options, const Progress& p
       std::mt19937 rng(options.seed * 7919u + static_cast<unsigned>(i) * 131u + static_cast<unsigned>(w0 * 1000));
       ibOf[i].push_back(static_cast<int>(ibs.size()));
       ibs.push_back(makeInBetween(Bp, i, w0, eyelid, n, mi, rng));
+      if (sculpted) addSculptedDetail(ibs.back().column.data(), n, mi.meanEdge, rng);  // sculpted key: own detail
     }
     report(progress, "synth: in-betweens", (i + 1.0) / P0);
   }
@@ -473,6 +601,26 @@ Rig makeSynthRig(const Rig& base, const SynthOptions& options, const Progress& p
   take(pairSets, nTarget - static_cast<int>(sets.size()));
   take(triples, nTarget - static_cast<int>(sets.size()));
   take(ibSets, nTarget - static_cast<int>(sets.size()));
+  if (static_cast<int>(sets.size()) < nTarget) {  // large requests (2,000 targets): every further third driver,
+    std::vector<std::tuple<float, int, int, int>> more;  // best overlap first, then every in-between key
+    for (const auto& [o, i, j] : pairs)
+      for (int k = 0; k < P0; ++k) {
+        if (k == i || k == j || antagonists(name(i), name(k)) || antagonists(name(j), name(k))) continue;
+        const float sc = std::min(overlap(i, k), overlap(j, k));
+        if (sc > 0.02f) more.emplace_back(-sc, i, j, k);
+      }
+    std::sort(more.begin(), more.end());
+    std::vector<std::vector<Driver>> extra;
+    for (const auto& [sc, i, j, k] : more) extra.push_back({{i, -1}, {j, -1}, {k, -1}});
+    take(extra, nTarget - static_cast<int>(sets.size()));
+    extra.clear();
+    for (const auto& [o, i, j] : pairs)
+      for (int side = 0; side < 2; ++side) {
+        const int p = side ? j : i, other = side ? i : j;
+        for (int k = 0; k < static_cast<int>(ibOf[p].size()); ++k) extra.push_back({{p, k}, {other, -1}});
+      }
+    take(extra, nTarget - static_cast<int>(sets.size()));
+  }
   const int NC = static_cast<int>(sets.size());
 
   // 5. corrective content, in parallel
@@ -495,7 +643,7 @@ Rig makeSynthRig(const Rig& base, const SynthOptions& options, const Progress& p
     for (const auto& d : sets[c])
       shapes.push_back(d.ib < 0 ? Bp.col(d.primary).data() : ibShape[ibOf[d.primary][d.ib]].data());
     std::mt19937 rng(options.seed * 1000003u + static_cast<unsigned>(c) * 7907u);
-    rig.B.col(P0 + NI + c) = correctiveColumn(shapes, n, T, mi, rng);
+    rig.B.col(P0 + NI + c) = sculpted ? sculptedCorrectiveColumn(shapes, n, mi, rng) : correctiveColumn(shapes, n, T, mi, rng);
     const int k = ++done;
     if (omp_get_thread_num() == 0) report(progress, "synth: correctives", static_cast<double>(k) / NC);
   }
@@ -503,7 +651,7 @@ Rig makeSynthRig(const Rig& base, const SynthOptions& options, const Progress& p
 
   // 6. names, rules, jaw, uv, clips
   rig.name = "synth-" + base.name + "-" + std::to_string(V) + "v-" + std::to_string(P0 + NI + NC) + "t-seed" +
-             std::to_string(options.seed);
+             std::to_string(options.seed) + (sculpted ? "-sculpted" : "");
   rig.synthetic = true;
   rig.n = n;
   rig.triangles = T;

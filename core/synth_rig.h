@@ -26,24 +26,43 @@
 //                                                             neutral edge lengths on the mask's vertices
 //              + 0.5 (1 − A_v(P)/A_v(n)) ‖D_v‖ N_v(P)         bulge where skin compresses (area ratio)
 //              + Σ_bumps α exp(−‖n_v − c‖² / r²) N_v(n) ]    2–4 sculpted bumps (seeded), r = 3–8 edge lengths
-// Deterministic for (base, options): seeded per corrective, parallel over correctives (OpenMP).
-// Cost: O(V log V) subdivision + O(V · T0²) driver scoring + Σ_correctives O(support); ~10–30 s for the default
-// size on 2 cores.
+// Realism (options.realism; docs/synth.md, "Realism"):
+//   smooth (default, the rig above): midpoint rows are exact means of their parents (36% of the default rig's
+//     vertices) and correctives are functions of their drivers' shapes, so much of its local low rank comes from
+//     the construction.
+//   sculpted: no vertex is interpolated and no corrective is a function of its drivers' shapes. Every primary and
+//     in-between column j gets its own fine sculpted detail, evaluated at every vertex (old and new):
+//       b_jv += ρ ‖b̄_jv‖ Σ_{k<6} a_k sin(ω_k·n_v + φ_k) d_k,      ρ = 0.2, |ω_k| = 2π/λ_k, λ_k in [3, 10] edges
+//     (b̄ = the column before detail; a_k, d_k, ω_k, φ_k seeded per column), and a corrective is its own sculpt:
+//       c = m ⊙ [ Σ_strokes α_s exp(−‖n_v − c_s‖²/r_s²) (cos θ_s N_v + sin θ_s t_s)      3–6 brush strokes
+//               + ρ_c ‖D_v‖ Σ_{k<6} a_k sin(ω_k·n_v + φ_k) d_k ]                         wrinkles, ρ_c = 0.15
+//     with the same overlap mask m (correctives live where their drivers overlap), α_s = (0.05–0.15) max ‖D‖ on
+//     the mask, r_s = 2–6 edges, t_s a seeded tangent; only m and the scale ‖D_v‖ come from the drivers.
+// Deterministic for (base, options): seeded per column and per corrective, parallel over them (OpenMP).
+// Cost: O(V log V) subdivision + O(V · T0²) driver scoring + Σ_correctives O(support) (+ O(V) per column for
+// sculpted detail); ~10–30 s for the default size on 2 cores.
 #pragma once
 #include <Eigen/Core>
 #include <array>
 #include <string>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "core/progress.h"
 #include "core/rig.h"
 
 namespace fplay::core {
 
+enum class SynthRealism { Smooth, Sculpted };
+/// The one name table of SynthRealism (`facepack synth --realism`).
+inline constexpr EnumName<SynthRealism> kSynthRealismNames[] = {{SynthRealism::Smooth, "smooth"},
+                                                                {SynthRealism::Sculpted, "sculpted"}};
+
 struct SynthOptions {
   int minVertices = 42000;   ///< >= base vertex count (else the base is kept as is), <= 4,000,000
-  int correctives = 600;     ///< >= 0
+  int correctives = 600;     ///< >= 0; fewer when the base has fewer distinct overlapping driver sets
   unsigned seed = 1;
+  SynthRealism realism = SynthRealism::Smooth;
 };
 
 struct SynthStats {

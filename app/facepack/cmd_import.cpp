@@ -12,10 +12,12 @@
 #include "core/clip_binding.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/identity_targets.h"
 #include "core/jaw_fit.h"
 #include "core/livelink_csv.h"
 #include "core/obj_folder_io.h"
 #include "core/rig_io.h"
+#include "core/text.h"
 
 namespace fplay::app {
 namespace {
@@ -25,7 +27,7 @@ struct ImportOptions {
   std::string output;
   std::string rig;                 ///< base rig for a clip.csv input
   std::vector<std::string> clips;  ///< extra Live Link CSVs
-  bool fitJaw = false, noJawFit = false, quiet = false;
+  bool fitJaw = false, noJawFit = false, identitiesAsTargets = false, quiet = false;
   core::ReadLimits limits;
 };
 
@@ -85,6 +87,14 @@ void runImport(const ImportOptions& o) {
                 r.openAngle * 57.29577951308232, r.rmsBefore, r.rmsAfter, r.maxBefore, r.maxAfter, r.rmsRebuilt,
                 r.maxRebuilt);
   }
+  if (o.identitiesAsTargets) {
+    const int K = rig.identity.nModes();
+    if (K == 0)
+      throw InvalidInput("import --identities-as-targets: rig " + core::quoted(rig.name) + " has no identity modes");
+    rig = core::identityModesAsTargets(std::move(rig));
+    std::printf("identity modes as targets: %d appended to B (%d targets), rig %s\n", K, rig.nTargets(),
+                rig.name.c_str());
+  }
   for (const auto& csv : clips) addCsvClip(rig, csv);
   rig.validate(o.output);
   core::saveRig(rig, o.output);
@@ -103,6 +113,9 @@ const RegisterCommand kImport{
       sub.add_option("--clip", o->clips, "Live Link Face CSV to add as a clip (repeatable)");
       sub.add_flag("--fit-jaw", o->fitJaw, "fit an LBS jaw to jawOpen/jawLeft/jawRight/jawForward (default for ICT)");
       sub.add_flag("--no-jaw-fit", o->noJawFit, "keep the jaw targets as plain blendshapes");
+      sub.add_flag("--identities-as-targets", o->identitiesAsTargets,
+                   "append the identity modes to B as primary targets (ICT: 57 + 100 = 157 columns; by default "
+                   "they stay a separate identity basis, not part of B)");
       sub.add_flag("-q,--quiet", o->quiet, "no progress bar");
       addReadLimitOptions(sub, o->limits);
       sub.callback([o] { runImport(*o); });

@@ -1,15 +1,21 @@
 // synth_rig_test.cpp — the synthetic rig generator on a tiny procedural face: valid subdivision, interpolated
-// primaries, in-betweens and 2-/3-way correctives localized to their drivers' overlap, determinism.
+// primaries, in-betweens and 2-/3-way correctives localized to their drivers' overlap, determinism; the sculpted
+// realism (no interpolated vertices, correctives outside the primaries' span, byte-identical per seed).
 #include <catch2/catch.hpp>
 #include <Eigen/Geometry>
+#include <Eigen/QR>
+#include <Eigen/SVD>
 #include <cmath>
 #include <map>
 #include <set>
 
 #include "core/error.h"
+#include "core/file_io.h"
+#include "core/rig_io.h"
 #include "core/rig_rules.h"
 #include "core/synth_rig.h"
 #include "test_grid_mesh.h"
+#include "test_paths.h"
 
 using namespace fplay;
 
@@ -148,4 +154,101 @@ TEST_CASE("synth_rig: bad options are rejected", "[core]") {
   empty.rules.targets.assign(g.nTargets(), core::TargetRule{});
   for (auto& t : empty.rules.targets) t.kind = core::TargetKind::Corrective;
   REQUIRE_THROWS_WITH(core::makeSynthRig(empty, core::SynthOptions()), Catch::Contains("expected primary targets"));
+}
+
+namespace {
+
+/// Vertices v (with a nonzero row in the primary columns) whose rows there equal the mean of two of their mesh
+/// neighbours' rows, to 1e-5 relative: the vertices a midpoint subdivision interpolated.
+int interpolatedVertices(const core::Rig& r) {
+  std::vector<int> cols;
+  for (int j = 0; j < r.nTargets(); ++j)
+    if (r.rules.targets[j].kind == core::TargetKind::Primary) cols.push_back(j);
+  auto row = [&](int v) {
+    Eigen::VectorXf x(3 * cols.size());
+    for (std::size_t k = 0; k < cols.size(); ++k) x.segment<3>(3 * k) = r.B.block<3, 1>(3 * v, cols[k]);
+    return x;
+  };
+  std::vector<std::set<int>> nb(r.nVertices());
+  for (Eigen::Index t = 0; t < r.triangles.rows(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      nb[r.triangles(t, k)].insert(r.triangles(t, (k + 1) % 3));
+      nb[r.triangles(t, (k + 1) % 3)].insert(r.triangles(t, k));
+    }
+  int count = 0;
+  for (int v = 0; v < r.nVertices(); ++v) {
+    const Eigen::VectorXf x = row(v);
+    if (x.norm() == 0.0f) continue;
+    const std::vector<int> ring(nb[v].begin(), nb[v].end());
+    bool interpolated = false;
+    for (std::size_t a = 0; a < ring.size() && !interpolated; ++a)
+      for (std::size_t b = a + 1; b < ring.size() && !interpolated; ++b)
+        interpolated = (x - 0.5f * (row(ring[a]) + row(ring[b]))).norm() <= 1e-5f * x.norm();
+    count += interpolated;
+  }
+  return count;
+}
+
+/// Numerical rank of X (σ_i > tol σ_1), in double.
+int numericalRank(const Eigen::MatrixXd& X, double tol) {
+  const Eigen::VectorXd s = Eigen::JacobiSVD<Eigen::MatrixXd>(X).singularValues();
+  int k = 0;
+  while (k < s.size() && s[k] > tol * s[0]) ++k;
+  return k;
+}
+
+}  // namespace
+
+TEST_CASE("synth_rig: sculpted realism has no interpolated vertices and correctives outside the primaries' span",
+          "[core]") {
+  const core::Rig g = gridRig(12);
+  core::SynthOptions o;
+  o.minVertices = 400;
+  o.correctives = 8;
+  o.seed = 3;
+  const core::Rig smooth = core::makeSynthRig(g, o);
+  o.realism = core::SynthRealism::Sculpted;
+  core::SynthStats st;
+  const core::Rig r = core::makeSynthRig(g, o, {}, &st);
+  REQUIRE(r.synthetic);
+  REQUIRE_NOTHROW(r.validate("sculpted"));
+  REQUIRE(r.nVertices() == smooth.nVertices());
+  REQUIRE(r.nTargets() == smooth.nTargets());
+  REQUIRE(st.correctives > 0);
+  REQUIRE(r.name.find("sculpted") != std::string::npos);
+
+  // The smooth rig's midpoints are interpolated (the check can see them); the sculpted rig has none.
+  REQUIRE(interpolatedVertices(smooth) > 0);
+  REQUIRE(interpolatedVertices(r) == 0);
+
+  // Correctives are not in the span of the primaries: projected off it, they keep full rank and most of their norm.
+  std::vector<int> prim, corr;
+  for (int j = 0; j < r.nTargets(); ++j) {
+    if (r.rules.targets[j].kind == core::TargetKind::Primary) prim.push_back(j);
+    if (r.rules.targets[j].kind == core::TargetKind::Corrective) corr.push_back(j);
+  }
+  Eigen::MatrixXd P(r.B.rows(), prim.size()), C(r.B.rows(), corr.size());
+  for (std::size_t k = 0; k < prim.size(); ++k) P.col(k) = r.B.col(prim[k]).cast<double>();
+  for (std::size_t k = 0; k < corr.size(); ++k) C.col(k) = r.B.col(corr[k]).cast<double>();
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(P);
+  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(P.rows(), P.cols());
+  const Eigen::MatrixXd R = C - Q * (Q.transpose() * C);
+  for (Eigen::Index k = 0; k < C.cols(); ++k) {
+    CAPTURE(k);
+    REQUIRE(R.col(k).norm() >= 0.5 * C.col(k).norm());
+  }
+  REQUIRE(numericalRank(R, 1e-3) == C.cols());
+  Eigen::MatrixXd PC(P.rows(), P.cols() + C.cols());
+  PC << P, C;
+  REQUIRE(numericalRank(PC, 1e-6) == numericalRank(P, 1e-6) + C.cols());
+
+  // Deterministic: the same seed gives a byte-identical rig file; another seed another rig.
+  const std::string dir = test::tmpDir("synth_sculpted");
+  core::saveRig(r, dir + "/a.glb");
+  core::saveRig(core::makeSynthRig(g, o), dir + "/b.glb");
+  REQUIRE(core::readFileBytes(dir + "/a.glb") == core::readFileBytes(dir + "/b.glb"));
+  o.seed = 4;
+  REQUIRE(core::makeSynthRig(g, o).B != r.B);
+  REQUIRE_THROWS_WITH(core::parseEnum(core::kSynthRealismNames, "rough", "--realism"),
+                      Catch::Contains("smooth") && Catch::Contains("sculpted") && Catch::Contains("rough"));
 }

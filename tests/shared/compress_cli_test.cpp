@@ -146,3 +146,48 @@ TEST_CASE("compress_cli: table --json lists every representation", "[shared]") {
   REQUIRE(slurp(dir + "/bad.txt.err").find("expected one of dense, csr") != std::string::npos);
   REQUIRE(run("compress " + glb + " -o " + dir + "/x.hss --banded sideways", dir + "/bad2.txt") != 0);
 }
+
+TEST_CASE("compress_cli: a 2000-target sculpted synth rig compresses and verifies (small-scale 100000 x 2000)",
+          "[shared]") {
+  // The path of issue 14 item 7 at 2,000 targets but only ~1,200 vertices: facepack synth --realism sculpted from
+  // a 64-primary base, then compress (dense bases: the banded build and its error sweep cost several times more
+  // here) and verify. T = 2,000 is also the default --max-targets of the readers.
+  const std::string dir = test::tmpDir("compress_cli_2000");
+  core::Rig base;
+  base.name = "cli-face-64";
+  const int n = 26;
+  test::fillGridMesh(base, n);
+  const int P = 64;
+  base.B = Eigen::MatrixXf::Zero(3 * n * n, P);
+  for (int k = 0; k < P; ++k) {
+    base.targetNames.push_back("shape" + std::to_string(k));
+    const float cx = 0.2f + 0.6f * std::fmod(0.37f * k, 1.0f), cy = 0.2f + 0.6f * std::fmod(0.61f * k + 0.1f, 1.0f);
+    for (int v = 0; v < n * n; ++v) {
+      const float d2 = std::pow(base.n(v, 0) - cx, 2.0f) + std::pow(base.n(v, 1) - cy, 2.0f);
+      if (d2 < 0.12f)
+        base.B.block<3, 1>(3 * v, k) = Eigen::Vector3f(0.01f * (k % 7), -0.03f, 0.05f) * std::exp(-d2 / 0.03f);
+    }
+  }
+  base.rules = core::allPrimaryRules(base.targetNames);
+  core::saveRig(base, dir + "/base.glb");
+  const std::string glb = dir + "/big.glb";
+  REQUIRE(run("synth " + dir + "/base.glb --vertices 1200 --correctives " + std::to_string(2000 - P) +
+                  " --realism sculpted --no-checks -q --json -o " + glb,
+              dir + "/s.txt") == 0);
+  const nlohmann::json s = nlohmann::json::parse(slurp(dir + "/s.txt"));
+  CAPTURE(s.dump());
+  REQUIRE(s["realism"] == "sculpted");
+  REQUIRE(s["vertices"].get<int>() >= 1200);
+  REQUIRE(s["targets"]["total"].get<int>() == 2000);
+
+  REQUIRE(run("compress " + glb + " -t 1e-3 --banded none -q --json -o " + dir + "/big.hss", dir + "/c.txt") == 0);
+  const nlohmann::json c = nlohmann::json::parse(slurp(dir + "/c.txt"));
+  REQUIRE(c["cols"].get<int>() == 2000);
+  REQUIRE(c["storage_bytes"].get<double>() < c["dense_bytes"].get<double>());
+  REQUIRE(run("verify " + glb + " " + dir + "/big.hss --json", dir + "/v.txt") == 0);
+  const nlohmann::json v = nlohmann::json::parse(slurp(dir + "/v.txt"));
+  CAPTURE(v.dump());
+  REQUIRE(v["relative_error"].get<double>() >= 0.0);
+  REQUIRE(v["relative_error"].get<double>() < 2e-2);
+  REQUIRE(v["dense_bytes"].get<double>() == Approx(4.0 * 3.0 * s["vertices"].get<double>() * 2000.0));
+}
