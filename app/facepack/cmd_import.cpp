@@ -16,6 +16,7 @@
 #include "core/clip_json.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/identity_targets.h"
 #include "core/jaw_fit.h"
 #include "core/livelink_csv.h"
 #include "core/obj_folder_io.h"
@@ -33,7 +34,8 @@ struct ImportOptions {
   std::vector<std::string> dropMaterials;  ///< OBJ folder: materials left out
   std::vector<std::string> materialColors; ///< OBJ folder: NAME=R,G,B
   std::vector<std::string> irises;         ///< OBJ folder: eyeball NAME=R,G,B
-  bool fitJaw = false, noJawFit = false, quiet = false, noIdentity = false, sparseTargets = false;
+  bool fitJaw = false, noJawFit = false, quiet = false, noIdentity = false, sparseTargets = false,
+       identitiesAsTargets = false;
   core::ReadLimits limits;
 };
 
@@ -118,6 +120,16 @@ void runImport(const ImportOptions& o) {
                 r.openAngle * 57.29577951308232, r.rmsBefore, r.rmsAfter, r.maxBefore, r.maxAfter, r.rmsRebuilt,
                 r.maxRebuilt);
   }
+  if (o.identitiesAsTargets) {
+    if (o.noIdentity)
+      throw InvalidInput("import: --no-identity and --identities-as-targets: expected one of them, got both");
+    const int K = rig.identity.nModes();
+    if (K == 0)
+      throw InvalidInput("import --identities-as-targets: rig " + core::quoted(rig.name) + " has no identity modes");
+    rig = core::identityModesAsTargets(std::move(rig));
+    std::printf("identity modes as targets: %d appended to B (%d targets), rig %s\n", K, rig.nTargets(),
+                rig.name.c_str());
+  }
   if (o.noIdentity) rig.identity = core::IdentityBasis();
   for (const auto& csv : clips) addClip(rig, csv);
   rig.validate(o.output);
@@ -144,6 +156,9 @@ const RegisterCommand kImport{
       sub.add_flag("--sparse-targets", o->sparseTargets, "write morph targets as sparse accessors (lossless)");
       sub.add_flag("--fit-jaw", o->fitJaw, "fit an LBS jaw to jawOpen/jawLeft/jawRight/jawForward (default for ICT)");
       sub.add_flag("--no-jaw-fit", o->noJawFit, "keep the jaw targets as plain blendshapes");
+      sub.add_flag("--identities-as-targets", o->identitiesAsTargets,
+                   "append the identity modes to B as primary targets (ICT: 57 + 100 = 157 columns; by default "
+                   "they stay a separate identity basis, not part of B)");
       sub.add_flag("-q,--quiet", o->quiet, "no progress bar");
       addReadLimitOptions(sub, o->limits);
       sub.callback([o] { runImport(*o); });
