@@ -66,6 +66,31 @@ if(FPLAY_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# ---- build speed (CI: 2 cores, no ccache, 30-minute rule; docs/benchmarks.md "Build and CI time") -------------
+# Precompiled headers: most of a TU's front-end time here is parsing the same large third-party headers (Catch2's
+# single header in every test, Eigen, nlohmann json, CLI11 in facepack, the STL). fplay_precompile(<target>
+# <header>...) gives <target> one PCH of those (CMake target_precompile_headers, built once per target, used by
+# every source of the target, new files included). Sources that must see a header first with their own macros
+# (the Catch2 runners: CATCH_CONFIG_RUNNER) set SKIP_PRECOMPILE_HEADERS. FPLAY_PCH defaults ON, but OFF when the
+# compiler launcher is ccache: ccache refuses to cache a TU built with a PCH unless sloppiness includes
+# pch_defines,time_macros, so the team's ccache dev builds keep their cross-worktree cache hits without it.
+# No unity builds: sources keep file-local helpers in anonymous namespaces with the same names (makeRig, ...), and
+# a batch list that breaks when somebody adds a file is worse than the seconds it would save.
+set(_fplay_pch_default ON)
+if(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache")
+  set(_fplay_pch_default OFF)
+endif()
+option(FPLAY_PCH "Precompiled headers for the heavy third-party headers (fplay_precompile)" ${_fplay_pch_default})
+function(fplay_precompile target)
+  if(FPLAY_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
+# The STL headers most sources include (with Eigen, in every PCH). <Eigen/Dense>: core's handle_model.h, jaw.h,
+# mesh_bvh.h and skin.h include <Eigen/Geometry>, which brings LU and SVD, into about half of all TUs anyway.
+set(FPLAY_PCH_STL <algorithm> <cmath> <cstdint> <cstdio> <cstring> <filesystem> <functional> <limits> <map>
+    <memory> <numeric> <optional> <set> <sstream> <stdexcept> <string> <unordered_map> <utility> <vector>)
+
 # ---- dependencies (all Debian packages; scripts/install-deps.sh) ---------------------------------------------
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

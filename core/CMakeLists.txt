@@ -8,5 +8,6 @@ target_link_libraries(fplay_core
           # draco after tinygltf: libdraco bundles an older tinygltf whose symbols must not win (tests/CMakeLists.txt)
           meshoptimizer::meshoptimizer draco::draco ${METIS_LIBRARY} ${FPLAY_NLOPT})
 set_target_properties(fplay_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+fplay_precompile(fplay_core <Eigen/Dense> ${FPLAY_PCH_STL})  # build speed: CMakeLists.txt "build speed"
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/version.cpp PROPERTIES
   COMPILE_DEFINITIONS "FPLAY_VERSION=\"${PROJECT_VERSION}\"")

@@ -9,18 +9,47 @@ find_package(Catch2 2 REQUIRED)
 
 # fplay_test_executable(<exe> <label> <main> SOURCES <srcs...> [LIBS <libs...>]): one Catch2 executable with the
 # test-path defines; each source file becomes one CTest entry "<label>.<file>" (filename tag, SKIP_RETURN_CODE 77).
-function(fplay_test_executable exe label main)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${exe} ${main} ${ARG_SOURCES})
-  target_include_directories(${exe} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests)
-  target_link_libraries(${exe} PRIVATE Catch2::Catch2 fplay_core fplay_warnings nlohmann_json::nlohmann_json ${ARG_LIBS})
-  target_compile_definitions(${exe} PRIVATE
+# Build speed (CMakeLists.txt "build speed"): each Catch2 runner (main_core.cpp, main_shared.cpp, main_gpu.cpp —
+# Catch's whole implementation, the slowest test TU) is compiled once, into an object library
+# fplay_test_main_<name> that every executable using it links, not once per executable; and all test executables
+# share one precompiled header of Catch2, Eigen/Dense, nlohmann json and the STL (fplay_test_pch).
+function(fplay_test_settings target)
+  target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests)
+  target_link_libraries(${target} PRIVATE Catch2::Catch2 fplay_core fplay_warnings nlohmann_json::nlohmann_json)
+  target_compile_definitions(${target} PRIVATE
     FPLAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     FPLAY_BINARY_DIR="${CMAKE_BINARY_DIR}"
     FPLAY_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/_test_tmp"
     FPLAY_SHARED_DIR="${FPLAY_SHARED_DIR}"
     FPLAY_ICT_DIR="${FPLAY_ICT_DIR}"
     FPLAY_LIVELINK_DIR="${FPLAY_LIVELINK_DIR}")
+endfunction()
+
+# fplay_test_pch: the test executables' precompiled header (Catch2, Eigen/Dense, nlohmann json, the STL), built once
+# in this object library of one empty source and reused by every test executable (PRECOMPILE_HEADERS_REUSE_FROM:
+# same compiler flags; the executables' extra -D / -I do not touch these headers).
+if(FPLAY_PCH)
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fplay_test_pch.cpp CONTENT "// the test PCH's carrier (tests/CMakeLists.txt)\n")
+  add_library(fplay_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/fplay_test_pch.cpp)
+  fplay_test_settings(fplay_test_pch)
+  fplay_precompile(fplay_test_pch <catch2/catch.hpp> <Eigen/Dense> <nlohmann/json.hpp> ${FPLAY_PCH_STL})
+endif()
+
+function(fplay_test_executable exe label main)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  get_filename_component(_main_name ${main} NAME_WE)
+  set(_main_lib fplay_test_${_main_name})
+  if(NOT TARGET ${_main_lib})  # main_gpu.cpp's runner asks fplay_gpu for the device: it links what its users link
+    add_library(${_main_lib} OBJECT ${CMAKE_SOURCE_DIR}/tests/${_main_name}.cpp)
+    fplay_test_settings(${_main_lib})
+    target_link_libraries(${_main_lib} PRIVATE ${ARG_LIBS})
+  endif()
+  add_executable(${exe} ${ARG_SOURCES})
+  fplay_test_settings(${exe})
+  target_link_libraries(${exe} PRIVATE ${_main_lib} ${ARG_LIBS})
+  if(FPLAY_PCH)  # the one test PCH (fplay_test_pch above), not one per executable (~10 s CPU each)
+    set_target_properties(${exe} PROPERTIES PRECOMPILE_HEADERS_REUSE_FROM fplay_test_pch)
+  endif()
   foreach(_src ${ARG_SOURCES})
     get_filename_component(_name ${_src} NAME_WE)
     add_test(NAME ${label}.${_name} COMMAND ${exe} "-#" "[#${_name}]" --warn NoTests)

@@ -31,5 +31,8 @@ if(FPLAY_HAVE_CUDA)  # PUBLIC: FPLAY_HAVE_CUDA=1 and the CUDA runtime reach the 
   target_link_libraries(fplay_app PUBLIC fplay_gpu)
 endif()
 
+# build speed (CMakeLists.txt "build speed"): nlohmann json (script.h, 12 of 48 sources) and ImGui (15) too
+fplay_precompile(fplay_app <Eigen/Dense> <nlohmann/json.hpp> <imgui.h> ${FPLAY_PCH_STL})
+
 add_executable(faceplay main.cpp)
 target_link_libraries(faceplay PRIVATE fplay_app fplay_warnings)
