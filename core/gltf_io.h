@@ -77,6 +77,17 @@ Rig loadGltfFromMemory(const std::vector<std::uint8_t>& bytes, bool binary, cons
 /// (Clip::validate). Throws FileError / InvalidInput like loadGltf; an empty vector when the file has no animation.
 std::vector<Clip> loadGltfClips(const std::string& path);
 
+/// Every animation of a .glb / .gltf, to bind to another rig (rig_animation.h): its control clips (loadGltfClips)
+/// and its translation / rotation / scale channels on any node as skeletal clips whose track nodes index
+/// `nodeNames` (the file's node names, "node<i>" when unnamed), so they bind to a rig's skeleton by name. Throws
+/// like loadGltfClips, and InvalidInput for a bad TRS sampler (naming the animation and channel).
+struct GltfAnimations {
+  std::vector<Clip> clips;
+  std::vector<SkeletalClip> skeletal;
+  std::vector<std::string> nodeNames;
+};
+GltfAnimations loadGltfAnimations(const std::string& path);
+
 /// A clip file for `rig` holding `clips` (control clips of rig, see above). Throws InvalidInput when a clip names a
 /// control the rig lacks or has no keys.
 std::vector<std::uint8_t> gltfClipBytes(const Rig& rig, const std::vector<Clip>& clips, bool binary);

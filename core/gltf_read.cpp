@@ -1035,7 +1035,7 @@ std::vector<SkeletalClip> readSkeletalClips(const Reader& rd, const Skin& skin, 
       const int sn = ch.target_node >= 0 && ch.target_node < static_cast<int>(map.skinNodeOf.size())
                          ? map.skinNodeOf[static_cast<size_t>(ch.target_node)]
                          : -1;
-      if (sn < 0 || !skin.present()) {
+      if (sn < 0) {  // every node -1 without a kept skin (readSkin)
         ++other;
         continue;
       }
@@ -1327,6 +1327,27 @@ std::vector<Clip> importClips(const ParsedModel& pm, const std::string& where) {
   return readClips(rd, fx, fxw, rules, ps, mn, unused);
 }
 
+/// The animations alone: the clips phase, and the TRS channels on any node of the file as skeletal clips whose
+/// tracks index the file's nodes (a skeleton of every node, so nothing but the node's name is needed to bind them).
+GltfAnimations importAnimations(const ParsedModel& pm, const std::string& where) {
+  GltfAnimations a;
+  a.clips = importClips(pm, where);
+  const tinygltf::Model& m = pm.m;
+  const Reader rd{m, where, ReadLimits()};
+  Skin nodes;
+  SkinNodes map;
+  for (std::size_t n = 0; n < m.nodes.size(); ++n) {
+    SkinNode sn;
+    sn.name = m.nodes[n].name.empty() ? "node" + std::to_string(n) : m.nodes[n].name;
+    nodes.nodes.push_back(sn);
+    a.nodeNames.push_back(sn.name);
+    map.skinNodeOf.push_back(static_cast<int>(n));
+  }
+  std::vector<std::string> unused;
+  a.skeletal = readSkeletalClips(rd, nodes, map, unused);
+  return a;
+}
+
 // =============================================================================================================
 // [SECTION] containers and models
 // =============================================================================================================
@@ -1493,6 +1514,10 @@ Rig loadGltf(const std::string& path, const Progress& progress, const ReadLimits
 }
 
 std::vector<Clip> loadGltfClips(const std::string& path) { return importClips(parseModelFile(path), path); }
+
+GltfAnimations loadGltfAnimations(const std::string& path) {
+  return importAnimations(parseModelFile(path), path);
+}
 
 bool isGltfClipFile(const std::string& path) {
   const std::string ext = fileExtension(path);

@@ -172,7 +172,7 @@ void parseObj(const std::string& path, bool topology, ObjData& out) {
 /// Vertex colours from the neutral's materials (each vertex takes the Kd of the first kept face that uses it), and
 /// options.dropMaterials: their triangles go, and so do the vertices no kept triangle uses (rows of n, uv, B, I).
 void applyMaterials(Rig& rig, const ObjData& n0, const std::vector<int>& triMaterial, const ObjFolderOptions& options,
-                    const std::string& neutralPath) {
+                    const std::string& neutralPath, std::vector<std::vector<int>>* groups) {
   const Eigen::Index V = rig.nVertices(), F = rig.nTriangles();
   auto materialIndex = [&](const std::string& name, const char* what) {
     const auto it = std::find(n0.materialNames.begin(), n0.materialNames.end(), name);
@@ -242,7 +242,23 @@ void applyMaterials(Rig& rig, const ObjData& n0, const std::vector<int>& triMate
         for (int k = 0; k < 3; ++k) rig.colors(v, k) = std::clamp(iris[k], 0.0f, 1.0f);
     }
   }
-  if (options.dropMaterials.empty()) return;
+  std::vector<int> groupOf(n0.materialNames.size(), -1);
+  for (size_t g = 0; g < options.groupMaterials.size(); ++g)
+    groupOf[materialIndex(options.groupMaterials[g], "group material")] = static_cast<int>(g);
+  if (groups) groups->assign(options.groupMaterials.size(), {});
+  auto fillGroups = [&](const std::vector<int>& newIndex) {
+    if (!groups) return;
+    for (Eigen::Index v = 0; v < V; ++v) {
+      const int m = vertexMaterial[static_cast<size_t>(v)];
+      const int g = m >= 0 ? groupOf[static_cast<size_t>(m)] : -1;
+      const int nv = newIndex.empty() ? static_cast<int>(v) : newIndex[static_cast<size_t>(v)];
+      if (g >= 0 && nv >= 0) (*groups)[static_cast<size_t>(g)].push_back(nv);
+    }
+  };
+  if (options.dropMaterials.empty()) {
+    fillGroups({});
+    return;
+  }
   // Keep a vertex that a kept triangle uses, or that no triangle used in the first place.
   std::vector<int> newIndex(static_cast<size_t>(V), -1);
   std::vector<Eigen::Index> keep;
@@ -251,6 +267,7 @@ void applyMaterials(Rig& rig, const ObjData& n0, const std::vector<int>& triMate
       newIndex[static_cast<size_t>(v)] = static_cast<int>(keep.size());
       keep.push_back(v);
     }
+  fillGroups(newIndex);
   const Eigen::Index K = static_cast<Eigen::Index>(keep.size());
   auto gatherRows = [&](auto& m) {
     std::decay_t<decltype(m)> out(K, m.cols());
@@ -281,7 +298,8 @@ void applyMaterials(Rig& rig, const ObjData& n0, const std::vector<int>& triMate
 
 bool isIctFolder(const std::string& dir) { return fs::exists(fs::path(dir) / "generic_neutral_mesh.obj"); }
 
-Rig loadObjFolder(const std::string& dir, const Progress& progress, const ObjFolderOptions& options) {
+Rig loadObjFolder(const std::string& dir, const Progress& progress, const ObjFolderOptions& options,
+                  std::vector<std::vector<int>>* groups) {
   const fs::path root(dir);
   if (!fs::is_directory(root)) throw FileError(dir + ": expected a folder of OBJ files, not found or not a folder");
   std::vector<std::string> objs;
@@ -432,7 +450,7 @@ Rig loadObjFolder(const std::string& dir, const Progress& progress, const ObjFol
     rig.identity.names.push_back(f.substr(0, f.size() - 4));
   }
   rig.rules = allPrimaryRules(rig.targetNames);
-  applyMaterials(rig, n0, triMaterial, options, neutralPath);
+  applyMaterials(rig, n0, triMaterial, options, neutralPath, groups);
   rig.validate(dir);
   report(progress, stage, 1.0);
   return rig;

@@ -39,11 +39,16 @@ struct ObjFolderOptions {
   /// centroid (the front, the face looking down +z) get the iris colour, within 11° black (the pupil). For eyeballs
   /// whose iris is a texture (ICT's sclera shell covers its iris mesh), so that an untextured render shows a gaze.
   std::vector<std::pair<std::string, Eigen::Vector3f>> irises;
+  /// Materials whose vertices loadObjFolder returns in `groups` (one list per name, in the rig's vertex numbering;
+  /// a vertex counts for the material of the first kept face using it): e.g. ICT's eyeballs for a head skin
+  /// (head_skin.h). Needs every face to have a material, like the colours; an unknown name is an InvalidInput.
+  std::vector<std::string> groupMaterials;
 };
 
 /// Loads an OBJ folder as described above (rig.name = the folder's name). Throws FileError for a missing folder,
 /// no neutral, unreadable/unparsable OBJs or vertex-count mismatches; InvalidInput for non-finite coordinates.
 Rig loadObjFolder(const std::string& dir, const Progress& progress = Progress(),
-                  const ObjFolderOptions& options = ObjFolderOptions());
+                  const ObjFolderOptions& options = ObjFolderOptions(),
+                  std::vector<std::vector<int>>* groups = nullptr);
 
 }  // namespace fplay::core

@@ -12,7 +12,9 @@
 #                  vertex colours from ICT's materials (a skin tone for its grey face and head, whiter sclera,
 #                  brown irises with pupils painted on the front of the eyeball shells, which cover ICT's
 #                  textured iris meshes; teeth, gums and eyelashes as ICT has them), the translucent eye overlays (M_EyeOcclusion, M_EyeBlend,
-#                  M_LacrimalFluid) left out, and the authored clip assets/src/default_clip.json
+#                  M_LacrimalFluid) left out, a head skin (core/head_skin.h: root, head at the neck pivot, the jaw,
+#                  eye_L / eye_R at the sphere fits of the sclera shells, which turn with their irises) so that Live
+#                  Link head and eye rotations play, and the authored clip assets/src/default_clip.json
 #   ict-face.hss   facepack compress, hss-banded (--banded all), τ = 1e-3
 #   LICENSE-ICT-FaceKit.txt, CREDITS-ICT-FaceKit.md   ICT-FaceKit's licence (MIT) and credits, copied verbatim
 set -euo pipefail
@@ -28,6 +30,7 @@ mkdir -p "$out"
   --material-color M_Face=0.78,0.58,0.48 --material-color M_BackHead=0.78,0.58,0.48 \
   --material-color M_ScleraLeft=0.88,0.88,0.86 --material-color M_ScleraRight=0.88,0.88,0.86 \
   --iris M_ScleraLeft=0.30,0.18,0.08 --iris M_ScleraRight=0.30,0.18,0.08 \
+  --eye-left M_ScleraLeft,M_IrisLeft --eye-right M_ScleraRight,M_IrisRight \
   --clip "$root/assets/src/default_clip.json"
 # One thread for the HSS build: its reductions then run in one order, whatever the machine's core count.
 OMP_NUM_THREADS=1 "$facepack" compress "$out/ict-face.glb" -o "$out/ict-face.hss" -q --banded all -t 1e-3

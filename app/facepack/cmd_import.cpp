@@ -14,6 +14,8 @@
 #include "app/facepack/read_limits_option.h"
 #include "core/clip_binding.h"
 #include "core/clip_json.h"
+#include "core/head_skin.h"
+#include "core/rig_animation.h"
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/jaw_fit.h"
@@ -33,6 +35,7 @@ struct ImportOptions {
   std::vector<std::string> dropMaterials;  ///< OBJ folder: materials left out
   std::vector<std::string> materialColors; ///< OBJ folder: NAME=R,G,B
   std::vector<std::string> irises;         ///< OBJ folder: eyeball NAME=R,G,B
+  std::string eyeLeft, eyeRight;           ///< OBJ folder: SHELL[,MATERIAL...] of each eyeball → a head skin
   bool fitJaw = false, noJawFit = false, quiet = false, noIdentity = false, sparseTargets = false;
   core::ReadLimits limits;
 };
@@ -50,31 +53,42 @@ std::pair<std::string, Eigen::Vector3f> parseNamedColor(const std::string& s, co
   return {s.substr(0, eq), Eigen::Vector3f(c[0], c[1], c[2])};
 }
 
-void addClip(core::Rig& rig, const std::string& csv) {
-  const bool authored = core::fileExtension(csv) == ".json";
-  core::Clip clip = authored ? core::loadClipJson(csv) : core::loadLiveLinkCsv(csv);
-  if (clip.name.empty()) clip.name = std::filesystem::path(csv).stem().string();
-  const core::ClipBinding binding = core::bindClip(clip, rig.rules);
-  int mapped = 0;
-  for (const auto& c : binding.controlsOfChannel) mapped += c.empty() ? 0 : 1;
-  if (mapped == 0)
-    throw InvalidInput(csv + ": no clip channel drives a control of rig \"" + rig.name + "\" (" +
-                       std::to_string(clip.nChannels()) + " channels, " + std::to_string(rig.nControls()) +
-                       " controls)");
-  if (authored && !binding.unmapped.empty())  // authored tracks name controls: a typo is an error
-    throw InvalidInput(csv + ": track(s) " + core::listNames(binding.unmapped) + " name no control of rig \"" +
-                       rig.name + "\" (controls: " + core::listNames(rig.rules.controls) + ")");
-  if (!binding.unmapped.empty()) {
-    std::string names;
-    for (size_t i = 0; i < binding.unmapped.size(); ++i) names += (i ? ", " : "") + binding.unmapped[i];
-    std::fprintf(stderr, "facepack import: %s: %zu channel(s) drive no rig control: %s\n", csv.c_str(),
-                 binding.unmapped.size(), names.c_str());
+/// Adds the animations of `path` (Live Link CSV, authored JSON, or a glTF's weights and joint tracks) to the rig;
+/// one that drives nothing is an error (core::loadRigAnimations).
+/// "a,b,c" → {a, b, c} (empty items dropped).
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= s.size()) {
+    const std::size_t comma = std::min(s.find(',', start), s.size());
+    if (comma > start) out.push_back(s.substr(start, comma - start));
+    start = comma + 1;
   }
-  std::printf("clip \"%s\": %d keys, %.2f s, %d of %d channels mapped\n", clip.name.c_str(), clip.nKeys(),
-              clip.duration(), mapped, clip.nChannels());
-  // A rig's clips name rig controls (clip.h): one channel per driven control, in clip-channel order (a channel
-  // driving a split control, e.g. CheekPuff -> cheekPuff_L/_R, becomes two channels with the same values).
-  rig.clips.push_back(core::toControlClip(clip, binding, rig.rules));
+  return out;
+}
+
+void addClip(core::Rig& rig, const std::string& path) {
+  const bool authored = core::fileExtension(path) == ".json";
+  for (core::RigAnimation& a : core::loadRigAnimations(path, rig)) {
+    if (authored && !a.unmapped.empty())  // authored tracks name controls: a typo is an error
+      throw InvalidInput(path + ": track(s) " + core::listNames(a.unmapped) + " name no control of rig \"" +
+                         rig.name + "\" (controls: " + core::listNames(rig.rules.controls) + ")");
+    if (!a.unmapped.empty()) {
+      std::string names;
+      for (size_t i = 0; i < a.unmapped.size(); ++i) names += (i ? ", " : "") + a.unmapped[i];
+      std::fprintf(stderr, "facepack import: %s: %zu channel(s) drive no rig control: %s\n", path.c_str(),
+                   a.unmapped.size(), names.c_str());
+    }
+    const double seconds = a.controls.nKeys() > 0 ? a.controls.duration() : a.endTime();
+    std::printf("clip \"%s\": %d keys, %.2f s, %d of %d channels mapped%s\n", a.name().c_str(), a.controls.nKeys(),
+                seconds, a.sourceChannels - static_cast<int>(a.unmapped.size()), a.sourceChannels,
+                a.skeletal.tracks.empty() ? ""
+                                          : (", " + std::to_string(a.skeletal.tracks.size()) + " joint tracks").c_str());
+    // A rig's clips name rig controls (clip.h): one channel per driven control, in clip-channel order (a channel
+    // driving a split control, e.g. CheekPuff -> cheekPuff_L/_R, becomes two channels with the same values).
+    if (a.controls.nKeys() > 0) rig.clips.push_back(std::move(a.controls));
+    if (!a.skeletal.tracks.empty()) rig.skeletalClips.push_back(std::move(a.skeletal));
+  }
 }
 
 void runImport(const ImportOptions& o) {
@@ -86,6 +100,8 @@ void runImport(const ImportOptions& o) {
   core::checkOutputIsNotInput(o.output, inputs);
   ProgressBar bar(o.quiet);
   core::Rig rig;
+  std::vector<std::vector<std::string>> eyeMaterials;  // left, right: shell first
+  std::vector<std::vector<int>> groups;                // their vertices, in groupMaterials order
   std::vector<std::string> clips = o.clips;
   const std::string ext = core::fileExtension(o.input);
   bool fromFolder = false;
@@ -100,11 +116,18 @@ void runImport(const ImportOptions& o) {
     if ((!o.dropMaterials.empty() || !o.materialColors.empty() || !o.irises.empty()) && !fromFolder)
       throw InvalidInput("import: --drop-material, --material-color and --iris apply only to an OBJ folder input, "
                          "got " + o.input);
-    core::ObjFolderOptions objOptions{o.dropMaterials, {}, {}};
+    core::ObjFolderOptions objOptions{o.dropMaterials, {}, {}, {}};
     for (const auto& mc : o.materialColors)
       objOptions.materialColors.push_back(parseNamedColor(mc, "--material-color"));
     for (const auto& ic : o.irises) objOptions.irises.push_back(parseNamedColor(ic, "--iris"));
-    rig = fromFolder ? core::loadObjFolder(o.input, bar.callback(), objOptions)
+    if (!o.eyeLeft.empty() || !o.eyeRight.empty()) {
+      if (o.eyeLeft.empty() || o.eyeRight.empty() || !fromFolder)
+        throw InvalidInput("import: --eye-left and --eye-right go together, and only with an OBJ folder input");
+      eyeMaterials = {splitList(o.eyeLeft), splitList(o.eyeRight)};
+      for (const auto& eye : eyeMaterials)
+        objOptions.groupMaterials.insert(objOptions.groupMaterials.end(), eye.begin(), eye.end());
+    }
+    rig = fromFolder ? core::loadObjFolder(o.input, bar.callback(), objOptions, &groups)
                      : core::loadRig(o.input, bar.callback(), o.limits);
   }
   bar.finish();
@@ -117,6 +140,24 @@ void runImport(const ImportOptions& o) {
                 "rebuilt RMS %.2e, max %.2e\n",
                 r.openAngle * 57.29577951308232, r.rmsBefore, r.rmsAfter, r.maxBefore, r.maxAfter, r.rmsRebuilt,
                 r.maxRebuilt);
+  }
+  if (!eyeMaterials.empty()) {  // after the jaw fit: the jaw is a joint of the head skin
+    core::EyeVertices eyes[2];
+    std::size_t g = 0;
+    for (int e = 0; e < 2; ++e)
+      for (std::size_t m = 0; m < eyeMaterials[static_cast<std::size_t>(e)].size(); ++m, ++g) {
+        if (m == 0) eyes[e].shell = groups[g];
+        eyes[e].all.insert(eyes[e].all.end(), groups[g].begin(), groups[g].end());
+      }
+    rig.skin = core::makeHeadSkin(rig, eyes[0], eyes[1], o.input);
+    const auto& q = rig.skin.nodes[1].rest.t;
+    std::printf("head skin: neck pivot (%.3f, %.3f, %.3f), eye centres", q.x(), q.y(), q.z());
+    for (const char* eye : {"eye_L", "eye_R"}) {
+      const int n = rig.skin.nodeIndex(eye);
+      const Eigen::Vector3f c = q + rig.skin.nodes[static_cast<std::size_t>(n)].rest.t;
+      std::printf(" %s (%.3f, %.3f, %.3f)", eye, c.x(), c.y(), c.z());
+    }
+    std::printf(" (mesh units)\n");
   }
   if (o.noIdentity) rig.identity = core::IdentityBasis();
   for (const auto& csv : clips) addClip(rig, csv);
@@ -140,6 +181,10 @@ const RegisterCommand kImport{
                      "OBJ folder: NAME=R,G,B replaces that material's colour (linear, 0..1; repeatable)");
       sub.add_option("--iris", o->irises,
                      "OBJ folder: NAME=R,G,B paints an iris (and a black pupil) on the front of eyeball material NAME");
+      sub.add_option("--eye-left", o->eyeLeft,
+                     "OBJ folder: SHELL[,MATERIAL...]: the left eyeball's materials (its centre is a sphere fit of "
+                     "SHELL); with --eye-right the rig gets a head skin: neck and eye joints for head and eye turns");
+      sub.add_option("--eye-right", o->eyeRight, "OBJ folder: SHELL[,MATERIAL...]: the right eyeball's materials");
       sub.add_flag("--no-identity", o->noIdentity, "leave out the identity modes");
       sub.add_flag("--sparse-targets", o->sparseTargets, "write morph targets as sparse accessors (lossless)");
       sub.add_flag("--fit-jaw", o->fitJaw, "fit an LBS jaw to jawOpen/jawLeft/jawRight/jawForward (default for ICT)");
