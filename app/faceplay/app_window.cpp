@@ -182,7 +182,12 @@ int runWindow(const AppOptions& o, std::ostream& err) {
     if (!o.scriptPath.empty()) events = loadScript(o.scriptPath);
     startSession(c.session, o, err);
     const std::vector<std::string> unused = unusedLines(c.session.rig());
-    if (!unused.empty()) {
+    const std::vector<std::string>& unmapped = c.session.startupUnmapped();  // the --clip file's
+    if (!unmapped.empty()) {
+      c.ui.listTitle = "Unmapped channels (" + std::to_string(unmapped.size()) + ") in " + o.clipPath;
+      c.ui.listLines = unmapped;
+      for (const auto& u : unused) c.ui.listLines.push_back("not used from the rig: " + u);
+    } else if (!unused.empty()) {
       c.ui.listTitle = "Not used from " + o.rigPath + " (" + std::to_string(unused.size()) + ")";
       c.ui.listLines = unused;
     }

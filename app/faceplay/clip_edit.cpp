@@ -156,13 +156,24 @@ core::Clip TimelineClip::baked() const {
   return c;
 }
 
-TimelineClip importedClip(core::Clip controlClip) {
+TimelineClip importedClip(core::Clip controlClip, core::SkeletalClip skeletal, const core::RigRules* rules) {
   TimelineClip t;
+  if (controlClip.nKeys() == 0 && rules) {  // joints only: a keyless clip over the controls
+    const std::string name = controlClip.name;
+    controlClip = core::Clip();
+    controlClip.name = name;
+    controlClip.channels = rules->controls;
+    controlClip.values.resize(0, static_cast<Eigen::Index>(rules->controls.size()));
+  }
   const std::optional<double> rate = captureFrameRate(controlClip);
-  t.fps = rate.value_or(kDefaultClipFps);
+  const std::optional<double> jointRate =
+      skeletal.tracks.empty() ? std::nullopt : captureFrameRate(skeletal.tracks.front().keys);
+  t.fps = rate.value_or(jointRate.value_or(kDefaultClipFps));
   t.dense = rate.has_value() && controlClip.nKeys() >= 10;
   t.length = controlClip.endTime();
+  if (!skeletal.tracks.empty()) t.length = std::max(t.length, skeletal.endTime());
   t.keys = std::move(controlClip);
+  t.skeletal = std::move(skeletal);
   return t;
 }
 

@@ -64,6 +64,9 @@ struct TimelineClip {
   double fps = kDefaultClipFps;   ///< frame steps, key snapping, the layer's ease, Live Link export
   bool dense = false;             ///< a capture with a key every frame: editing adds offsets (offset_layer.h)
   OffsetLayer layer;
+  /// The clip's joint tracks on the rig's skin (skeletal_clip.h; none for most clips): played, scrubbed and
+  /// exported with the keys (head turns, Live Link head / eye rotations); the keys' edits leave it as it is.
+  core::SkeletalClip skeletal;
 
   const std::string& name() const { return keys.name; }
   /// keys(t) + layer(t); none while the clip has no keys (the pose is then left as it is).
@@ -75,9 +78,11 @@ struct TimelineClip {
   core::Clip baked() const;
 };
 
-/// The timeline clip of an imported control clip: length = its last key, fps = captureFrameRate (else
-/// kDefaultClipFps), dense when it has a capture rate and >= 10 keys.
-TimelineClip importedClip(core::Clip controlClip);
+/// The timeline clip of an imported control clip and its skeletal part: length = the last key of either, fps =
+/// captureFrameRate (else kDefaultClipFps), dense when it has a capture rate and >= 10 keys. A control clip without
+/// keys (only joints move) becomes a keyless clip over every control of `rules`.
+TimelineClip importedClip(core::Clip controlClip, core::SkeletalClip skeletal = {},
+                          const core::RigRules* rules = nullptr);
 
 /// A new, keyless clip over every control of `rules`. Throws InvalidInput for a length that is not finite and
 /// positive or a frame rate outside kClipFrameRates.

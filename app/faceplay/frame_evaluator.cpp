@@ -27,7 +27,7 @@ void CpuFrameEvaluator::evaluate(const Eigen::VectorXf& x, render::VertexSink& s
   if (sink.nVertices() != rig_.nVertices())
     throw InvalidInput("CpuFrameEvaluator: sink: expected " + std::to_string(rig_.nVertices()) + " vertices, got " +
                        std::to_string(sink.nVertices()));
-  core::evaluateFrame(rig_, M_, x, frame_);
+  core::evaluateFrame(rig_, M_, x, frame_, skinPose());
   t.weights = frame_.timings.weights;
   t.matvec = frame_.timings.matvec;
   t.lbs = frame_.timings.lbs;
@@ -36,7 +36,7 @@ void CpuFrameEvaluator::evaluate(const Eigen::VectorXf& x, render::VertexSink& s
   t.heatmap = 0.0;
   core::Stopwatch sw;
   if (heatmap_) {  // o_ref from the frame's own w: positions only
-    core::evaluatePositions(rig_, *reference_, x, frame_.w, oRef_);
+    core::evaluatePositions(rig_, *reference_, x, frame_.w, oRef_, nullptr, skinPose());
     maxError_ = core::vertexDistances(frame_.positions, oRef_, error_);
     t.heatmap = sw.lap();
   }

@@ -47,6 +47,20 @@ class FrameEvaluator {
   /// Heatmap on/off (needs the reference operator); maxError() is the largest distance of the last frame.
   virtual void setHeatmap(bool on) = 0;
   virtual float maxError() const = 0;
+  /// The skeleton pose the next evaluate() uses for a rig with a skin (PlayerSession::skinPose; copied), null for
+  /// the rest pose. An evaluator without a skin path (CUDA refuses skinned rigs) never sees a skinned rig.
+  void setSkinPose(const core::SkinPose* pose) {
+    if (pose)
+      skinPose_ = *pose;
+    else
+      skinPose_.clear();
+  }
+
+ protected:
+  const core::SkinPose* skinPose() const { return skinPose_.empty() ? nullptr : &skinPose_; }
+
+ private:
+  core::SkinPose skinPose_;
 };
 
 class CpuFrameEvaluator final : public FrameEvaluator {

@@ -61,7 +61,7 @@ int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
 
     FrameTimings t;
     auto renderFrame = [&](const Eigen::VectorXf& x) {
-      evaluateInto(evaluator, x, *mesh, quantities, t);
+      evaluateInto(evaluator, x, *mesh, quantities, t, session.skinPose());
       const core::Stopwatch sw;
       target.bind();
       renderer.clear(o.width, o.height, base.background);

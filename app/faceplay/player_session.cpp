@@ -13,6 +13,7 @@
 #include "core/file_io.h"
 #include "core/gltf_io.h"
 #include "core/livelink_csv.h"
+#include "core/rig_animation.h"
 #include "core/rig_io.h"
 #include "core/text.h"
 
@@ -86,8 +87,21 @@ void PlayerSession::installRig(std::shared_ptr<core::Rig> rig, std::unique_ptr<R
   x_ = Eigen::VectorXf::Zero(rig_->nControls());
   mirror_ = mirrorTable(rig_->rules.controls);
   clips_.clear();
+  auto skeletalOf = [&](const std::string& name) {  // a glTF animation's joint tracks go with its weights
+    for (const core::SkeletalClip& s : rig_->skeletalClips)
+      if (s.name == name) return s;
+    return core::SkeletalClip();
+  };
   for (const core::Clip& c : rig_->clips)
-    clips_.push_back(importedClip(core::toControlClip(c, core::bindClip(c, rig_->rules), rig_->rules, kTimelineClip)));
+    clips_.push_back(importedClip(core::toControlClip(c, core::bindClip(c, rig_->rules), rig_->rules, kTimelineClip),
+                                  skeletalOf(c.name)));
+  for (const core::SkeletalClip& s : rig_->skeletalClips) {
+    bool paired = false;
+    for (const core::Clip& c : rig_->clips) paired = paired || c.name == s.name;
+    core::Clip named;
+    named.name = s.name;
+    if (!paired) clips_.push_back(importedClip(named, s, &rig_->rules));
+  }
   clipPaths_.assign(clips_.size(), "");
   undo_.clear();
   playback_ = Playback();
@@ -193,13 +207,16 @@ std::vector<std::string> PlayerSession::applyStartupPose(const std::string& pose
   }
   if (!clipPath.empty()) {
     const auto unmapped = importClipFile(clipPath, /*asEdit=*/false);
+    startupUnmapped_ = unmapped;
     if (!unmapped.empty()) {
       std::string w = clipPath + ": " + std::to_string(unmapped.size()) + " channel(s) drive no control:";
       for (const auto& u : unmapped) w += " " + u;
       warnings.push_back(w);
     }
   }
-  if (const core::Clip* c = clip()) seek(time ? *time : 0.5 * (c->startTime() + c->endTime()));
+  if (const core::Clip* c = clip())
+    seek(time ? *time
+              : c->nKeys() > 0 ? 0.5 * (c->startTime() + c->endTime()) : 0.5 * timelineClip()->length);
   poseEdited_ = clipsEdited_ = false;  // the start is what the files hold
   return warnings;
 }
@@ -218,12 +235,9 @@ void startSession(PlayerSession& session, const AppOptions& o, std::ostream& err
 }
 
 std::vector<std::string> unusedLines(const core::Rig& rig) {
-  std::vector<std::string> lines = rig.unused;
-  if (rig.skin.present())
-    lines.push_back("skin \"" + rig.skin.name + "\" (" + std::to_string(rig.skin.nJoints()) +
-                    " joints): evaluated on the CPU (the CUDA frame path does not run skins); its skeletal clips are "
-                    "not played on the timeline yet (rest pose)");
-  return lines;
+  // A skin is used (its clips play); that the CUDA frame path does not run it yet is the evaluator's note
+  // (makeFrameEvaluator: "FrameGpu: rig ... has a skin ... evaluated on the CPU").
+  return rig.unused;
 }
 
 void PlayerSession::savePose(const std::string& path) {
@@ -244,29 +258,20 @@ std::vector<std::string> PlayerSession::importClip(const std::string& path) { re
 
 std::vector<std::string> PlayerSession::importClipFile(const std::string& path, bool asEdit) {
   const std::string ext = core::fileExtension(path);
-  std::vector<core::Clip> imported;
-  std::vector<std::string> unmapped;
-  if (ext == ".csv") {
-    core::Clip c = core::loadLiveLinkCsv(path);
-    if (c.name.empty()) c.name = fs::path(path).stem().string();
-    const core::ClipBinding b = core::bindClip(c, rig_->rules);
-    unmapped = b.unmapped;
-    imported.push_back(core::toControlClip(c, b, rig_->rules, kTimelineClip));
-  } else if (ext == ".glb" || ext == ".gltf") {
-    const std::vector<core::Clip> clips = core::loadGltfClips(path);  // the clips alone: B is not read
-    if (clips.empty()) throw FileError(path + ": expected at least one animation, got none");
-    for (const core::Clip& c : clips) {
-      const core::ClipBinding b = core::bindClip(c, rig_->rules);
-      for (const auto& u : b.unmapped) unmapped.push_back(c.name + ": " + u);
-      imported.push_back(core::toControlClip(c, b, rig_->rules, kTimelineClip));
-    }
-  } else {
+  if (ext != ".csv" && ext != ".glb" && ext != ".gltf")
     throw FileError(path + ": clip import: expected a .csv (Live Link Face) or .glb/.gltf file, got \"" + ext + "\"");
+  std::vector<TimelineClip> imported;
+  std::vector<std::string> unmapped;
+  // glTF: the file's animations alone (B is not read); a clip driving nothing throws (rig_animation.h)
+  for (core::RigAnimation& a : core::loadRigAnimations(path, *rig_, kTimelineClip)) {
+    unmapped.insert(unmapped.end(), a.unmapped.begin(), a.unmapped.end());
+    if (a.controls.name.empty()) a.controls.name = fs::path(path).stem().string();
+    imported.push_back(importedClip(std::move(a.controls), std::move(a.skeletal), &rig_->rules));
   }
   if (asEdit) beginEdit("import clip");
   const int first = static_cast<int>(clips_.size());
   for (auto& c : imported) {
-    clips_.push_back(importedClip(std::move(c)));
+    clips_.push_back(std::move(c));
     clipPaths_.push_back(path);
   }
   ++changes_;
@@ -278,6 +283,7 @@ void PlayerSession::setActiveClip(int i) {
   if (i < -1 || i >= static_cast<int>(clips_.size()))
     throw InvalidInput("clip: expected -1.." + std::to_string(clips_.size() - 1) + ", got " + std::to_string(i));
   active_ = i;
+  skinPose_.clear();  // the rest pose until the playhead moves over the clip's joint tracks
   playback_.pause();
   playback_.seek(0.0);
   clampPlayback();
@@ -294,8 +300,12 @@ void PlayerSession::clampPlayback() {
 }
 
 void PlayerSession::sampleClip() {
+  skinPose_.clear();
   if (active_ < 0) return;
-  if (std::optional<Eigen::VectorXf> x = clips_[active_].sample(playback_.time())) x_ = std::move(*x);
+  const TimelineClip& c = clips_[active_];
+  if (std::optional<Eigen::VectorXf> x = c.sample(playback_.time())) x_ = std::move(*x);
+  if (rig_->skin.present() && !c.skeletal.tracks.empty())
+    skinPose_ = core::sampleSkinPose(rig_->skin, c.skeletal, playback_.time());
 }
 
 double PlayerSession::frameRate() const { return active_ >= 0 ? clips_[active_].fps : playback_.targetFps; }
@@ -466,11 +476,22 @@ void PlayerSession::exportClip(const std::string& path) {
   const core::Clip c = clips_[active_].baked();
   bool replaced = false;
   for (auto& existing : out.clips)
-    if (existing.name == c.name) {
+    if (existing.name == c.name && c.nKeys() > 0) {
       existing = c;
       replaced = true;
     }
-  if (!replaced) out.clips.push_back(c);
+  if (!replaced && c.nKeys() > 0) out.clips.push_back(c);
+  if (!clips_[active_].skeletal.tracks.empty()) {  // the joint tracks, under the same name
+    core::SkeletalClip s = clips_[active_].skeletal;
+    s.name = c.name;
+    bool replacedSkeletal = false;
+    for (auto& existing : out.skeletalClips)
+      if (existing.name == s.name) {
+        existing = s;
+        replacedSkeletal = true;
+      }
+    if (!replacedSkeletal) out.skeletalClips.push_back(std::move(s));
+  }
   core::saveRig(out, path);
   clipsEdited_ = false;
 }

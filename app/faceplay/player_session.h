@@ -94,15 +94,18 @@ class PlayerSession {
   /// warnings ("p.json: control \"x\" is not in the rig; ignored", "c.csv: 2 channel(s) drive no control: a b").
   std::vector<std::string> applyStartupPose(const std::string& posePath, const std::string& clipPath,
                                             std::optional<double> time);
+  /// The channels of applyStartupPose's clip file that drive nothing (the window lists them in its popup).
+  const std::vector<std::string>& startupUnmapped() const { return startupUnmapped_; }
   /// Saves x (marks the pose saved).
   void savePose(const std::string& path);
   /// Applies a pose file (undoable); returns the control names it had that the rig lacks.
   std::vector<std::string> loadPose(const std::string& path);
 
   // [SECTION] clips and timeline
-  /// Imports a Live Link Face CSV (.csv) or the clips of a glTF file (.glb/.gltf: a rig or a clip file) as timeline
-  /// clips (undoable) and makes the first one active. Returns the unmapped channel names (shown in a popup).
-  /// Throws FileError / InvalidInput.
+  /// Imports a Live Link Face CSV (.csv) or the animations of a glTF file (.glb/.gltf: a rig or a clip file; weights
+  /// and joint tracks, core::loadRigAnimations) as timeline clips (undoable) and makes the first one active. Returns
+  /// the channels that drive nothing (shown in a popup). Throws FileError / InvalidInput (also for a clip that drives
+  /// nothing at all, naming it and its channels).
   std::vector<std::string> importClip(const std::string& path);
   const std::vector<TimelineClip>& clips() const { return clips_; }
   int activeClip() const { return active_; }
@@ -125,6 +128,9 @@ class PlayerSession {
   /// Scrub: moves the playhead and samples the clip. Paused, t may go past the clip's end (not before 0).
   void seek(double t);
   void step(int frames);      ///< frame step at the clip's frame rate (pauses)
+  /// The skeleton's pose at the playhead (the active clip's joint tracks sampled there) for a rig with a skin, or
+  /// null: the rest pose (no skin, no joint tracks, no clip). Pass it to the evaluator with the controls.
+  const core::SkinPose* skinPose() const { return skinPose_.empty() ? nullptr : &skinPose_; }
   /// The clip's frame rate, or the display rate (Playback::targetFps) without a clip.
   double frameRate() const;
 
@@ -207,6 +213,8 @@ class PlayerSession {
   std::unique_ptr<BackgroundHssBuild> build_;
   std::vector<std::unique_ptr<BackgroundHssBuild>> dropped_;  ///< cancelled or for a replaced rig, maybe running
   Eigen::VectorXf x_;
+  std::vector<std::string> startupUnmapped_;
+  core::SkinPose skinPose_;  ///< sampled with x_ when the active clip moves joints; empty = rest
   std::vector<int> mirror_;
   std::vector<TimelineClip> clips_;
   std::vector<std::string> clipPaths_;  ///< per clip: where it was last saved
@@ -226,8 +234,8 @@ std::string blobPathBeside(const std::string& rigPath);
 /// ...". Throws what those throw (the caller prints "faceplay: error: ..." and exits 1).
 void startSession(PlayerSession& session, const AppOptions& options, std::ostream& err);
 
-/// What of the rig's file the player does not use or runs only on the CPU, one line each (core::Rig::unused, and
-/// the skin when there is one): startSession prints them as notes, opening a rig lists them in the popup.
+/// What of the rig's file the player does not use, one line each (core::Rig::unused): startSession prints them as
+/// notes, opening a rig lists them in the popup.
 std::vector<std::string> unusedLines(const core::Rig& rig);
 
 }  // namespace fplay::app

@@ -10,8 +10,9 @@
 namespace fplay::app {
 
 void evaluateInto(FrameEvaluator& evaluator, const Eigen::VectorXf& x, render::VertexSink& mesh,
-                  MeshQuantities& quantities, FrameTimings& timings) {
+                  MeshQuantities& quantities, FrameTimings& timings, const core::SkinPose* skinPose) {
   quantities.configure(evaluator);
+  evaluator.setSkinPose(skinPose);
   evaluator.evaluate(x, mesh, timings);
   quantities.update(evaluator, mesh);
 }
@@ -87,7 +88,7 @@ void SceneView::update(AppContext& c, render::Renderer& renderer, FrameTimings& 
       c.camera.frame(c.session.rig().n);
       c.ui.frameRequested = false;
     }
-    if (!evaluationStopped_ && c.evaluator) evaluateInto(*c.evaluator, c.session.controls(), *mesh_, c.quantities, t);
+    if (!evaluationStopped_ && c.evaluator) evaluateInto(*c.evaluator, c.session.controls(), *mesh_, c.quantities, t, c.session.skinPose());
   } catch (const std::exception& e) {
     // do not report the same failure every frame: see the policy in the header
     fallBack(c, e, creatingCuda || (c.evaluator && c.evaluator->isCuda()));

@@ -22,9 +22,10 @@ namespace fplay::app {
 
 struct AppContext;
 
-/// One frame into the mesh: quantities.configure(ev), ev.evaluate(x, mesh, t), quantities.update(ev, mesh).
+/// One frame into the mesh: quantities.configure(ev), ev.evaluate(x, mesh, t) with the skeleton pose (null: rest;
+/// PlayerSession::skinPose), quantities.update(ev, mesh).
 void evaluateInto(FrameEvaluator& evaluator, const Eigen::VectorXf& x, render::VertexSink& mesh,
-                  MeshQuantities& quantities, FrameTimings& timings);
+                  MeshQuantities& quantities, FrameTimings& timings, const core::SkinPose* skinPose = nullptr);
 /// `base` with the shown quantity's style (scalar colouring) applied.
 render::DrawOptions sceneDrawOptions(const render::DrawOptions& base, const MeshQuantities& quantities);
 

@@ -3,13 +3,15 @@
 // the default face (no arguments) at rest and at its clip's jaw-open time matches its goldens and shows its eyes,
 // gums and tongue,
 // the two poses differ, the demo clip is the default, --bench-frames prints every stage, and bad input exits
-// nonzero with a message on stderr.
+// nonzero with a message on stderr; --clip skel.glb turns a skinned rig's head and a clip driving nothing exits 1;
+// Live Link's HeadYaw turns the default face's head towards +x.
 #include <catch2/catch.hpp>
 #include <cstdlib>
 
 
 #include "app_test_rig.h"
 #include "app_test_util.h"
+#include "gltf_corpus.h"
 #include "core/hss_blob.h"
 #include "core/hss_build.h"
 #include "core/rig_io.h"
@@ -174,4 +176,67 @@ TEST_CASE("headless_render: bad input exits nonzero with the reason on stderr", 
   const int rc = test::runFaceplay(dir + "/tiny.glb --headless --repr hss -o " + dir + "/z.png --size 32x32", dir + "/6.log");
   INFO(test::slurp(dir + "/6.log"));
   REQUIRE(rc == 0);
+}
+
+TEST_CASE("headless_render: --clip skel.glb plays its joint tracks; a clip that drives nothing exits 1", "[app]") {
+  const std::string dir = test::tmpDir("headless_skeletal");
+  core::Rig file = test::makeSkinnedTestRig();
+  file.clips.clear();
+  core::saveRig(file, dir + "/skel.glb");
+  const std::string common = dir + "/skel.glb --headless --clip " + dir + "/skel.glb --size 64x64 -o ";
+  REQUIRE(test::runFaceplay(common + dir + "/rest.png --time 0", dir + "/rest.log") == 0);
+  const int rc = test::runFaceplay(common + dir + "/turned.png --time 0.5", dir + "/turned.log");
+  INFO(test::slurp(dir + "/turned.log"));
+  REQUIRE(rc == 0);
+  // the head turned by 0.6 rad at 0.5 s: the image changes
+  const render::ImageDiff d = render::compareImages(render::loadPng(dir + "/rest.png"), render::loadPng(dir + "/turned.png"), 8);
+  REQUIRE(d.fractionDiffering > 0.01);
+  // on a rig without a skeleton the same file drives nothing
+  core::saveRig(test::tinyRig(), dir + "/tiny.glb");
+  REQUIRE(test::runFaceplay(dir + "/tiny.glb --headless --clip " + dir + "/skel.glb -o " + dir + "/x.png",
+                            dir + "/none.log") == 1);
+  REQUIRE_THAT(test::slurp(dir + "/none.log"),
+               Catch::Contains("faceplay: error: " + dir + "/skel.glb: no clip channel drives a control of rig \"tiny\"") &&
+                   Catch::Contains("clip \"turn\", channels: head rotation, neck translation"));
+  REQUIRE_FALSE(std::filesystem::exists(dir + "/x.png"));
+}
+
+namespace {
+/// Mean column of the default face's sclera pixels (bright and neutral, materialPixels' test).
+double scleraColumn(const render::Image& img) {
+  double sum = 0.0;
+  int n = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const std::size_t p = 4 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x));
+      const int r = img.pixels[p], g = img.pixels[p + 1], b = img.pixels[p + 2];
+      if (r > 110 && std::abs(r - b) < 14 && std::abs(r - g) < 14) {
+        sum += x;
+        ++n;
+      }
+    }
+  return n > 0 ? sum / n : -1.0;
+}
+}  // namespace
+
+TEST_CASE("headless_render: the default face turns its head with Live Link's HeadYaw, towards +x for yaw > 0",
+          "[app]") {
+  const std::string dir = test::tmpDir("headless_head_turn");
+  // 0.4 rad of head yaw over a second, nothing else (the head joint of assets/ict-face.glb's head skin)
+  core::writeFileAtomic(dir + "/turn.csv", "Timecode,BlendshapeCount,HeadYaw\n10:00:00:00.000,1,0.4\n"
+                                           "10:00:00:30.000,1,0.4\n10:00:01:00.000,1,0.4\n");
+  REQUIRE(test::runFaceplay("--headless --time 0 --size 256x256 -o " + dir + "/rest.png", dir + "/rest.log") == 0);
+  const int rc = test::runFaceplay("--headless --clip " + dir + "/turn.csv --time 0.5 --size 256x256 -o " + dir +
+                                       "/turned.png",
+                                   dir + "/turned.log");
+  INFO(test::slurp(dir + "/turned.log"));
+  REQUIRE(rc == 0);
+  const render::Image rest = render::loadPng(dir + "/rest.png"), turned = render::loadPng(dir + "/turned.png");
+  const double a = scleraColumn(rest), b = scleraColumn(turned);
+  CAPTURE(a, b);
+  REQUIRE(a > 0.0);
+  REQUIRE(b > 0.0);
+  // the front view puts +x on the right: the eyes (8 cm in front of the neck pivot) move right by ~3 cm
+  REQUIRE(b - a > 0.05 * rest.width);
+  REQUIRE_THAT(test::slurp(dir + "/turned.log"), !Catch::Contains("drive no control"));
 }

@@ -1,11 +1,16 @@
 // player_session_test.cpp — the player's model without GL: symmetry lock, undo/redo of slider and key edits,
 // keying / deleting at the playhead, clip playback sampling, bad input keeping the current rig, clip import from a
-// .glb and clip export.
+// .glb and clip export; a skinned glb's skeletal clip playing (o = LBS of the sampled joint matrices), exported
+// and read back, --clip skel.glb, a clip that drives nothing.
 #include <catch2/catch.hpp>
 #include <sstream>
 
+#include "app/faceplay/frame_evaluator.h"
 #include "app/faceplay/player_session.h"
 #include "app_test_rig.h"
+#include "core/dense_operator.h"
+#include "core/rig_rules.h"
+#include "gltf_corpus.h"
 #include "core/file_io.h"
 #include "core/gltf_io.h"
 #include "core/livelink_csv.h"
@@ -290,4 +295,92 @@ TEST_CASE("player_session: editing a dense capture adds an eased offset, not a o
   REQUIRE(s.deleteKeyAtPlayhead());  // the offset there goes first, the capture's keys stay
   REQUIRE(s.timelineClip()->layer.empty());
   REQUIRE(s.clip()->nKeys() == 61);
+}
+
+TEST_CASE("player_session: a skinned glb's skeletal clip plays on the timeline: o is LBS of the sampled joints",
+          "[app]") {
+  core::Rig file = test::makeSkinnedTestRig();  // joints neck, head; clip "turn": head LINEAR, neck STEP over 1 s
+  file.clips.clear();
+  const std::string dir = test::tmpDir("session_skeletal");
+  core::saveGltf(file, dir + "/skel.glb");
+  app::PlayerSession s;
+  s.openRig(dir + "/skel.glb");
+  REQUIRE(s.clips().size() == 1);
+  const app::TimelineClip& tc = *s.timelineClip();
+  REQUIRE(tc.name() == "turn");
+  REQUIRE(tc.keys.nKeys() == 0);  // joints only: a keyless clip over the controls
+  REQUIRE(tc.skeletal.tracks.size() == 2);
+  REQUIRE(tc.length == 1.0);  // the clip's length covers the joint tracks
+  REQUIRE(s.skinPose() == nullptr);  // before the playhead moves: the rest pose
+
+  const auto M = core::makeDenseOperator(s.rig().B);
+  app::CpuFrameEvaluator ev(s.rig(), *M, nullptr);
+  render::HostVertexSink sink(s.rig().nVertices());
+  app::FrameTimings t;
+  auto positionsAt = [&](double time) {
+    s.seek(time);
+    ev.setSkinPose(s.skinPose());
+    ev.evaluate(s.controls(), sink, t);
+    return ev.positions();
+  };
+  for (const double time : {0.25, 0.4, 0.8}) {
+    CAPTURE(time);
+    const core::Positions o = positionsAt(time);
+    // the expectation from the file's own rig: n + B f(x), then LBS with the joint matrices sampled at t
+    core::Positions p = file.n;
+    const Eigen::VectorXf d = file.B * core::activate(file.rules, s.controls());
+    for (int v = 0; v < file.nVertices(); ++v)
+      for (int k = 0; k < 3; ++k) p(v, k) += d(3 * v + k);
+    core::JointMatrices K;
+    core::jointMatrices(file.skin, core::sampleSkinPose(file.skin, file.skeletalClips[0], time), K);
+    core::applySkinLbs(file.skin, K, p);
+    REQUIRE((o - p).cwiseAbs().maxCoeff() < 1e-5f);
+    REQUIRE((o - file.n).cwiseAbs().maxCoeff() > 0.01f);  // the head turned
+  }
+  // playing moves the joints with the playhead
+  s.seek(0.0);
+  s.play();
+  REQUIRE(s.tick(0.5));
+  REQUIRE(s.skinPose() != nullptr);
+  REQUIRE((*s.skinPose())[2].r.angularDistance(Eigen::Quaternionf(Eigen::AngleAxisf(0.6f, Eigen::Vector3f::UnitY()))) <
+          1e-4f);
+  // export with the clip: the joint tracks are written and read back as they were
+  s.playback().pause();
+  s.exportClip(dir + "/out.glb");
+  const core::Rig back = core::loadRig(dir + "/out.glb");
+  REQUIRE(back.skeletalClips.size() == 1);
+  REQUIRE(back.skeletalClips[0].tracks.size() == 2);
+  for (std::size_t i = 0; i < 2; ++i)
+    REQUIRE(back.skeletalClips[0].tracks[i].keys.values == file.skeletalClips[0].tracks[i].keys.values);
+}
+
+TEST_CASE("player_session: --clip skel.glb loads its joint tracks; a clip that drives nothing is an error", "[app]") {
+  core::Rig file = test::makeSkinnedTestRig();
+  file.clips.clear();
+  const std::string dir = test::tmpDir("session_clip_skel");
+  core::saveGltf(file, dir + "/skel.glb");
+  app::AppOptions o;
+  o.rigPath = dir + "/skel.glb";
+  o.clipPath = dir + "/skel.glb";
+  o.representation = "dense";
+  std::ostringstream err;
+  app::PlayerSession s;
+  app::startSession(s, o, err);
+  REQUIRE(s.clips().size() == 2);  // the rig's own and the imported one
+  REQUIRE(s.activeClip() == 1);
+  REQUIRE(s.timelineClip()->skeletal.tracks.size() == 2);
+  REQUIRE(s.playback().time() == Approx(0.5));  // the midpoint of the joint tracks' 1 s
+  REQUIRE(s.skinPose() != nullptr);
+  REQUIRE(s.startupUnmapped().empty());
+  // the same file on a rig without a skeleton drives nothing
+  app::PlayerSession tiny = tinySession();
+  REQUIRE_THROWS_WITH(tiny.applyStartupPose("", dir + "/skel.glb", std::nullopt),
+                      Catch::Contains(dir + "/skel.glb: no clip channel drives a control of rig \"tiny\"") &&
+                          Catch::Contains("clip \"turn\", channels: head rotation, neck translation"));
+  // a Live Link take with a channel that drives nothing: listed for the popup
+  core::writeFileAtomic(dir + "/take.csv",
+                        "Timecode,BlendshapeCount,JawOpen,HeadYaw\n10:00:00:00.000,2,0.5,0.1\n10:00:00:01.000,2,0,0\n");
+  app::PlayerSession t2 = tinySession();
+  REQUIRE(t2.applyStartupPose("", dir + "/take.csv", std::nullopt).size() == 1);
+  REQUIRE(t2.startupUnmapped() == std::vector<std::string>{"HeadYaw"});
 }
