@@ -1,6 +1,6 @@
 // cmd_import_test.cpp — `facepack import` (app/facepack/cmd_import.cpp) on files the test writes: a glTF rig
 // re-exported byte for byte, Live Link CSV clips added through the clip binding, and the errors for broken CSVs,
-// unknown clip channels, inconsistent OBJ folders and contradictory or missing options (no output file is left).
+// unknown clip channels, a glTF clip's joint tracks (and one that drives nothing), inconsistent OBJ folders and contradictory or missing options (no output file is left).
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -9,6 +9,7 @@
 #include "core/gltf_io.h"
 #include "core/rig_io.h"
 #include "facepack_run.h"
+#include "gltf_corpus.h"
 #include "io_test_rig.h"
 #include "test_paths.h"
 
@@ -147,4 +148,30 @@ TEST_CASE("facepack import: bad rigs and options exit nonzero with a message nam
   r = facepack("import", dir);
   REQUIRE(r.code != 0);
   REQUIRE_FALSE(std::filesystem::exists(dir + "/z.glb"));
+}
+
+TEST_CASE("facepack import --clip x.glb adds its weights and joint tracks; a clip driving nothing exits 1", "[cli]") {
+  const std::string dir = test::tmpDir("cli_import_skeletal");
+  core::Rig skinned = test::makeSkinnedTestRig();  // its joints neck, head; skeletal clip "turn"
+  skinned.clips.clear();
+  core::saveRig(skinned, dir + "/skel.glb");
+  core::Rig bare = skinned;
+  bare.skeletalClips.clear();
+  core::saveRig(bare, dir + "/bare.glb");
+  // the joint tracks onto a skinned rig without clips
+  FacepackResult r =
+      facepack("import " + arg(dir + "/bare.glb") + " --clip " + arg(dir + "/skel.glb") + " -q -o " + arg(dir + "/a.glb"), dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Contains("clip \"turn\": 0 keys") && Contains("2 of 2 channels mapped, 2 joint tracks"));
+  const core::Rig a = core::loadRig(dir + "/a.glb");
+  REQUIRE(a.skeletalClips.size() == 1);
+  REQUIRE(a.skeletalClips[0].tracks.size() == 2);
+  // onto a rig without a skeleton: nothing to drive
+  core::saveRig(test::makeIoTestRig(), dir + "/plain.glb");
+  r = facepack("import " + arg(dir + "/plain.glb") + " --clip " + arg(dir + "/skel.glb") + " -q -o " + arg(dir + "/b.glb"), dir);
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.err, Contains(dir + "/skel.glb: no clip channel drives a control of rig \"io-test\"") &&
+                          Contains("clip \"turn\", channels: head rotation, neck translation"));
+  REQUIRE_FALSE(std::filesystem::exists(dir + "/b.glb"));
 }
