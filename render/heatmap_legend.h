@@ -1,9 +1,12 @@
-// heatmap_legend.h — the error heatmap's legend drawn into an image on the CPU, so headless heatmap PNGs carry it
-// (the window draws the same legend with ImGui: app/faceplay/error_heatmap.cpp). A dark box along the bottom
-// edge holds the title, a colour bar through colormap.h (the shader's Turbo) from 0 at the left to `max` at the right,
-// and three tick labels (0, max/2, max, with the unit). Text is stb_easy_font (ASCII, Debian's libstb), scaled by
-// 1 / 2 / 3 for images under 400 / 800 / wider pixels; images under 96 px wide get the bar alone.
+// heatmap_legend.h — the error heatmap's legend, laid out and painted by one piece of code onto a LegendCanvas:
+// an image on the CPU (drawHeatmapLegend: headless heatmap PNGs carry it) or the window's ImGui draw list
+// (app/faceplay/error_heatmap.cpp), so both show the same pixels. A dark box along the bottom edge holds the title,
+// a colour bar through colormap.h (the shader's Turbo) from 0 at the left to `max` at the right, and three tick
+// labels (0, max/2, max, with the unit). Text is stb_easy_font (ASCII, Debian's libstb) painted as filled quads,
+// scaled by 1 / 2 / 3 for canvases under 400 / 800 / wider pixels; canvases under 96 x 64 px get the bar alone.
 #pragma once
+#include <array>
+#include <cstdint>
 #include <string>
 
 #include "render/image.h"
@@ -17,7 +20,23 @@ struct LegendPlacement {
   bool text = false;                                ///< labels drawn (the image is wide enough)
 };
 
-/// Draws over the bottom of `image`. `max` > 0 (the value at the top of the colour map), `unit` ("mm",
+/// Where the legend's pixels go: filled rectangles [x0, x1) x [y0, y1) in canvas pixels (row 0 at the top), `alpha`
+/// of the colour over what is there.
+class LegendCanvas {
+ public:
+  virtual ~LegendCanvas() = default;
+  virtual void fillRect(int x0, int y0, int x1, int y1, std::array<std::uint8_t, 3> rgb, float alpha) = 0;
+};
+
+/// Paints the legend along the bottom of a width x height canvas (the layout above; nothing outside its box).
+/// Throws InvalidInput for a canvas under 16 x 16 pixels or a max that is not finite and positive.
+LegendPlacement paintHeatmapLegend(LegendCanvas& canvas, int width, int height, float max, const std::string& unit,
+                                   const std::string& title);
+/// The rows the legend takes at the bottom of a canvas this wide with text (its box and the margin below it): a
+/// window reserves this much and paints a 64-pixel-high canvas shifted up by the rest.
+int heatmapLegendRows(int width);
+
+/// Draws over the bottom of `image` (paintHeatmapLegend on the image). `max` > 0 (the value at the top of the colour map), `unit` ("mm",
 /// "mesh units"), `title` ("|o - o_dense|"). Throws InvalidInput for an image under 16 x 16 pixels or a max that is
 /// not finite and positive.
 LegendPlacement drawHeatmapLegend(Image& image, float max, const std::string& unit, const std::string& title);

@@ -4,11 +4,29 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "app/faceplay/app_context.h"
-#include "render/colormap.h"
+#include "render/heatmap_legend.h"
 
 namespace fplay::app {
+
+namespace {
+/// The window's legend canvas: canvas pixels → screen pixels from `origin` in the window's draw list.
+class ImGuiLegendCanvas final : public render::LegendCanvas {
+ public:
+  ImGuiLegendCanvas(ImDrawList* list, ImVec2 origin) : list_(list), origin_(origin) {}
+  void fillRect(int x0, int y0, int x1, int y1, std::array<std::uint8_t, 3> rgb, float alpha) override {
+    list_->AddRectFilled(ImVec2(origin_.x + static_cast<float>(x0), origin_.y + static_cast<float>(y0)),
+                         ImVec2(origin_.x + static_cast<float>(x1), origin_.y + static_cast<float>(y1)),
+                         IM_COL32(rgb[0], rgb[1], rgb[2], static_cast<int>(std::lround(255.0f * alpha))));
+  }
+
+ private:
+  ImDrawList* list_;
+  ImVec2 origin_;
+};
+}  // namespace
 
 void ErrorHeatmap::setRig(const core::Rig& rig) {
   unit_ = core::reportUnit(rig.name, meshUnitOption);
@@ -47,23 +65,15 @@ void ErrorHeatmap::drawUi(const AppContext& c) {
   const char* u = unit_.name.c_str();
   ImGui::TextWrapped("%s per vertex, %s", legendTitle(core::representationName(c.session.representation())).c_str(), u);
   tip(unit_.source.c_str());
-  ImDrawList* dl = ImGui::GetWindowDrawList();
-  const ImVec2 p0 = ImGui::GetCursorScreenPos();
-  const float w = ImGui::GetContentRegionAvail().x, h = 16;
-  const int n = 48;
-  for (int i = 0; i < n; ++i) {
-    const auto a = render::colormap(float(i) / n), b = render::colormap(float(i + 1) / n);
-    dl->AddRectFilledMultiColor(ImVec2(p0.x + w * i / n, p0.y), ImVec2(p0.x + w * (i + 1) / n, p0.y + h),
-                                ImColor(a[0], a[1], a[2]), ImColor(b[0], b[1], b[2]), ImColor(b[0], b[1], b[2]),
-                                ImColor(a[0], a[1], a[2]));
-  }
-  ImGui::Dummy(ImVec2(w, h));
+  // the same legend as headless PNGs (render/heatmap_legend.h), painted into the window's draw list
   const float top = toReadout(max);
-  ImGui::Text("0");
-  ImGui::SameLine(w * 0.42f);
-  ImGui::Text("%.3g", top * 0.5f);
-  ImGui::SameLine(w - 70);
-  ImGui::Text("%.3g %s", top, u);
+  const int w = std::max(static_cast<int>(ImGui::GetContentRegionAvail().x), 96);
+  const int rows = render::heatmapLegendRows(w), canvasH = std::max(64, rows);
+  const ImVec2 at = ImGui::GetCursorScreenPos();
+  ImGuiLegendCanvas canvas(ImGui::GetWindowDrawList(), ImVec2(at.x, at.y - static_cast<float>(canvasH - rows)));
+  if (std::isfinite(top) && top > 0.0f)
+    render::paintHeatmapLegend(canvas, w, canvasH, top, unit_.name, legendTitle(core::representationName(c.session.representation())));
+  ImGui::Dummy(ImVec2(static_cast<float>(w), static_cast<float>(rows)));
   ImGui::Checkbox("auto range", &autoRange);
   tip("On: the top of the colour scale follows this frame's largest error. Off: a fixed top, so colours compare "
       "across frames and representations.");
