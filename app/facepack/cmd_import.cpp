@@ -16,6 +16,8 @@
 #include "core/clip_json.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/gltf_io.h"
+#include "core/gltf_quantize.h"
 #include "core/jaw_fit.h"
 #include "core/livelink_csv.h"
 #include "core/obj_folder_io.h"
@@ -34,6 +36,7 @@ struct ImportOptions {
   std::vector<std::string> materialColors; ///< OBJ folder: NAME=R,G,B
   std::vector<std::string> irises;         ///< OBJ folder: eyeball NAME=R,G,B
   bool fitJaw = false, noJawFit = false, quiet = false, noIdentity = false, sparseTargets = false;
+  float quantizeTargets = 0.0f;            ///< --quantize-targets TOL (mesh units); 0 = off
   core::ReadLimits limits;
 };
 
@@ -121,7 +124,18 @@ void runImport(const ImportOptions& o) {
   if (o.noIdentity) rig.identity = core::IdentityBasis();
   for (const auto& csv : clips) addClip(rig, csv);
   rig.validate(o.output);
-  core::saveRig(rig, o.output, {o.sparseTargets});
+  if (o.quantizeTargets > 0.0f) {
+    if (core::fileExtension(o.output) != ".glb" || !o.sparseTargets)
+      throw InvalidInput("import: --quantize-targets: expected a .glb output and --sparse-targets, got " +
+                         core::quoted(o.output) + (o.sparseTargets ? "" : " without --sparse-targets"));
+    core::TargetQuantizationReport q;
+    core::writeFileAtomic(o.output, core::quantizeMorphTargets(core::gltfBytes(rig, true, {true}), o.quantizeTargets, &q));
+    std::printf("quantized %d of %d targets (KHR_mesh_quantization, normalized SHORT); max error %.3g mesh units "
+                "(tolerance %.3g); the others stay float\n",
+                q.quantizedTargets, q.targets, q.maxError, static_cast<double>(o.quantizeTargets));
+  } else {
+    core::saveRig(rig, o.output, {o.sparseTargets});
+  }
   std::printf("wrote %s: %d vertices, %d triangles, %d targets, %d controls, %d identity modes, jaw %s, %zu clips\n",
               o.output.c_str(), rig.nVertices(), rig.nTriangles(), rig.nTargets(), rig.nControls(),
               rig.identity.nModes(), rig.jaw.present ? "yes" : "no", rig.clips.size());
@@ -142,6 +156,10 @@ const RegisterCommand kImport{
                      "OBJ folder: NAME=R,G,B paints an iris (and a black pupil) on the front of eyeball material NAME");
       sub.add_flag("--no-identity", o->noIdentity, "leave out the identity modes");
       sub.add_flag("--sparse-targets", o->sparseTargets, "write morph targets as sparse accessors (lossless)");
+      sub.add_option("--quantize-targets", o->quantizeTargets,
+                     "with --sparse-targets: KHR_mesh_quantization (normalized SHORT) for each target whose deltas "
+                     "lie in [-1, 1] and round within TOL mesh units (ICT, cm: 1e-4 = 1 um); others stay float")
+          ->check(CLI::PositiveNumber);
       sub.add_flag("--fit-jaw", o->fitJaw, "fit an LBS jaw to jawOpen/jawLeft/jawRight/jawForward (default for ICT)");
       sub.add_flag("--no-jaw-fit", o->noJawFit, "keep the jaw targets as plain blendshapes");
       sub.add_flag("-q,--quiet", o->quiet, "no progress bar");

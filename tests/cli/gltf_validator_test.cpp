@@ -8,7 +8,9 @@
 #include <cstdlib>
 
 #include "core/demo_rig.h"
+#include "core/file_io.h"
 #include "core/gltf_io.h"
+#include "core/gltf_quantize.h"
 #include "core/rig_io.h"
 #include "facepack_run.h"
 #include "gltf_corpus.h"
@@ -66,6 +68,23 @@ TEST_CASE("glTF-Validator: skin, skeletal clip, rest pose, material and node tra
   r.material.baseColor = Eigen::Vector4f(0.8f, 0.6f, 0.5f, 1.0f);
   r.meshTransform = test::rotationX(0.5f);
   requireClean(r, dir, "features");
+}
+
+TEST_CASE("glTF-Validator: quantized morph targets (KHR_mesh_quantization) are written cleanly", "[cli]") {
+  requireValidator();
+  const std::string dir = test::tmpDir("validator_quantized");
+  for (const auto& [name, rig] : {std::pair<const char*, core::Rig>{"io", test::makeIoTestRig()},
+                                  {"demo", core::makeDemoRig({0})}}) {
+    const std::string path = dir + "/" + name + "-quantized.glb";
+    core::TargetQuantizationReport q;
+    core::writeFileAtomic(path, core::quantizeMorphTargets(core::gltfBytes(rig, true, {true}), 1e-4f, &q));
+    REQUIRE(q.quantizedTargets > 0);
+    const test::ValidatorReport r = test::validateGltf(path, dir);
+    INFO(path << "\n" << r.text);
+    REQUIRE(r.ran);
+    CHECK(r.errors == 0);
+    CHECK(r.warnings == 0);
+  }
 }
 
 TEST_CASE("glTF-Validator: facepack import output has no errors and no warnings", "[cli]") {
