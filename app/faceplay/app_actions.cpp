@@ -115,9 +115,15 @@ bool actionExportClipOnly(AppContext& c, const std::string& path) {
       c.ui.listLines = notCarried;
     }
   });
-  if (ok && c.ui.quitAfterSave) {
+  if (ok && c.ui.quitAfterSave) {  // the question's Save asked where: go on with what it was asked for
     c.ui.quitAfterSave = false;
-    actionRequestQuit(c);
+    if (c.ui.openAfterAnswer) {
+      const auto [rigPath, hss] = *c.ui.openAfterAnswer;
+      c.ui.openAfterAnswer.reset();
+      actionRequestOpenRig(c, rigPath, hss);
+    } else {
+      actionRequestQuit(c);
+    }
   }
   return ok;
 }
@@ -126,7 +132,7 @@ bool actionOpenFile(AppContext& c, const std::string& path) {
   OpenTarget t;
   if (!guarded(c, [&] { t = classifyFile(path); })) return false;
   switch (t.kind) {
-    case FileKind::Rig: return actionOpenRig(c, t.path);
+    case FileKind::Rig: return actionRequestOpenRig(c, t.path);
     case FileKind::Blob: return actionAttachBlob(c, t.path);
     case FileKind::Clip: return actionImportClip(c, t.path);
     case FileKind::Pose: return actionLoadPose(c, t.path);

@@ -53,6 +53,9 @@ struct UiState {
   bool quit = false;                 ///< leave the loop now (after the unsaved-work question, or a script's "quit")
   bool quitAfterSave = false;        ///< the question's Save asked where to save the clip: quit once it is
   bool confirmQuit = false;          ///< the Save / Discard / Cancel question is on screen (actionRequestQuit)
+  /// The question was asked before opening this rig (path, blob; actionRequestOpenRig), not before quitting: Save
+  /// or Discard open it, Cancel keeps the current one.
+  std::optional<std::pair<std::string, std::string>> openAfterAnswer;
   bool closePopups = false;          ///< Esc: close the open menu, or cancel the dialog, this frame (never quits)
   std::string openMenu;              ///< a script's open_menu: the main-menu entry to open next frame
   std::vector<std::string> dropped;  ///< files dropped on the window, opened next frame (actionOpenFile)
@@ -83,6 +86,10 @@ struct AppContext {
 // [SECTION] actions — every edit the menus, panels, shortcuts and scripts perform. Errors go to ui.errors (the
 // popup); the session is left as it was. Each returns true on success.
 bool actionOpenRig(AppContext& c, const std::string& path, const std::string& hssPath = "");
+/// File > Open, a recent or dropped file that is a rig, File > Open demo rig: opens it at once without unsaved work
+/// (true when it opened), else asks Save / Discard / Cancel as quitting does and opens it after Save or Discard
+/// (false now). Scripts' open_rig opens at once.
+bool actionRequestOpenRig(AppContext& c, const std::string& path, const std::string& hssPath = "");
 bool actionAttachBlob(AppContext& c, const std::string& path);
 bool actionImportClip(AppContext& c, const std::string& path);
 bool actionSavePose(AppContext& c, const std::string& path);
@@ -102,7 +109,8 @@ void actionRequestQuit(AppContext& c);
 /// for one); true when everything was saved.
 bool actionSaveWork(AppContext& c);
 enum class QuitAnswer { Save, Discard, Cancel };
-/// The question's buttons (scripts' "answer"): Save quits once saved, Discard quits, Cancel stays.
+/// The question's buttons (scripts' "answer"): Save quits (or opens the rig asked for) once saved, Discard quits (or
+/// opens it), Cancel stays.
 void answerQuit(AppContext& c, QuitAnswer a);
 /// At start: offers the journal a previous run left for this rig (errors go to the popup, the file is kept).
 void offerRecovery(AppContext& c);

@@ -55,7 +55,7 @@ void drawMenuBar(AppContext& c) {
       c.ui.pathAction = PathAction::OpenAny;
     if (item("Open rig...", nullptr, "A .glb / .gltf rig or a folder of OBJ targets (ICT-FaceKit layout)."))
       c.ui.pathAction = PathAction::OpenRig;
-    if (item("Open demo rig", nullptr, "The procedural demo face (no files needed).")) actionOpenRig(c, "");
+    if (item("Open demo rig", nullptr, "The procedural demo face (no files needed).")) actionRequestOpenRig(c, "");
     if (item("Load .hss blob...", nullptr, "A compressed blob made by `facepack compress` for this rig."))
       c.ui.pathAction = PathAction::AttachBlob;
     if (ImGui::BeginMenu("Recent files")) {
@@ -176,7 +176,7 @@ bool saves(PathAction a) {
 bool runPathAction(AppContext& c, PathAction a, const std::string& path) {
   switch (a) {
     case PathAction::OpenAny: return actionOpenFile(c, path);
-    case PathAction::OpenRig: return actionOpenRig(c, path);
+    case PathAction::OpenRig: return actionRequestOpenRig(c, path);
     case PathAction::AttachBlob: return actionAttachBlob(c, path);
     case PathAction::ImportClip: return actionImportClip(c, path);
     case PathAction::SavePose: return actionSavePose(c, path);
@@ -274,7 +274,10 @@ void drawPopups(AppContext& c) {
       c.ui.pathAction = PathAction::None;
       ImGui::CloseCurrentPopup();
       if (ok && runPathAction(c, a, path) && a != PathAction::Screenshot) c.ui.recent.add(path);
-      if (cancel) c.ui.quitAfterSave = false;
+      if (cancel) {
+        c.ui.quitAfterSave = false;
+        c.ui.openAfterAnswer.reset();
+      }
     }
     ImGui::EndPopup();
   }

@@ -34,22 +34,44 @@ bool actionSaveWork(AppContext& c) {
   return !s.unsaved();
 }
 
+bool actionRequestOpenRig(AppContext& c, const std::string& path, const std::string& hssPath) {
+  if (!c.session.unsaved()) return actionOpenRig(c, path, hssPath);
+  c.ui.openAfterAnswer = std::make_pair(path, hssPath);
+  c.ui.confirmQuit = true;
+  return false;
+}
+
+namespace {
+/// Save done or Discard: quit, or open the rig the question was asked for.
+void leaveWork(AppContext& c) {
+  c.journal.discard();
+  if (!c.ui.openAfterAnswer) {
+    c.ui.quit = true;
+    return;
+  }
+  const auto [path, hss] = *c.ui.openAfterAnswer;
+  c.ui.openAfterAnswer.reset();
+  if (actionOpenRig(c, path, hss) && !path.empty()) c.ui.recent.add(path);
+}
+}  // namespace
+
 void answerQuit(AppContext& c, QuitAnswer a) {
   c.ui.confirmQuit = false;
   switch (a) {
     case QuitAnswer::Save:
       if (actionSaveWork(c)) {
-        c.journal.discard();
-        c.ui.quit = true;
+        leaveWork(c);
       } else if (c.ui.pathAction == PathAction::ExportClipOnly) {
-        c.ui.quitAfterSave = true;  // asked where to save the clip: quit once it is saved
+        c.ui.quitAfterSave = true;  // asked where to save the clip: go on (quit or open) once it is saved
+      } else {
+        c.ui.openAfterAnswer.reset();
       }
       break;
-    case QuitAnswer::Discard:
-      c.journal.discard();
-      c.ui.quit = true;
+    case QuitAnswer::Discard: leaveWork(c); break;
+    case QuitAnswer::Cancel:
+      c.ui.status = c.ui.openAfterAnswer ? "open cancelled" : "quit cancelled";
+      c.ui.openAfterAnswer.reset();
       break;
-    case QuitAnswer::Cancel: c.ui.status = "quit cancelled"; break;
   }
 }
 
@@ -108,17 +130,22 @@ void drawWorkDialogs(AppContext& c) {
   if (c.ui.confirmQuit && !ImGui::IsPopupOpen("Unsaved changes")) ImGui::OpenPopup("Unsaved changes");
   if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     const PlayerSession& s = c.session;
-    ImGui::TextUnformatted("Save your changes before quitting?");
+    if (c.ui.openAfterAnswer)
+      ImGui::Text("Save your changes before opening %s?",
+                  c.ui.openAfterAnswer->first.empty() ? "the demo rig" : c.ui.openAfterAnswer->first.c_str());
+    else
+      ImGui::TextUnformatted("Save your changes before quitting?");
     if (s.poseEdited()) ImGui::BulletText("the pose (saved to %s)", c.ui.lastPosePath.c_str());
     if (s.clipsEdited())
       ImGui::BulletText("the clip keys (%s)", s.clipPath().empty() ? "you choose where" : s.clipPath().c_str());
     QuitAnswer a = QuitAnswer::Cancel;
     bool answered = esc;
     if (ImGui::Button("Save", ImVec2(100, 0))) answered = (a = QuitAnswer::Save, true);
-    tip("Save the pose and the clip, then quit.");
+    tip(c.ui.openAfterAnswer ? "Save the pose and the clip, then open the other rig." : "Save the pose and the clip, then quit.");
     ImGui::SameLine();
     if (ImGui::Button("Discard", ImVec2(100, 0))) answered = (a = QuitAnswer::Discard, true);
-    tip("Quit without saving: the changes are lost.");
+    tip(c.ui.openAfterAnswer ? "Open the other rig without saving: the changes are lost."
+                             : "Quit without saving: the changes are lost.");
     ImGui::SameLine();
     if (ImGui::Button("Cancel", ImVec2(100, 0))) answered = (a = QuitAnswer::Cancel, true);
     tip("Keep working (Esc).");

@@ -76,6 +76,7 @@ void dumpState(AppContext& c, const std::string& path) {
   j["unsaved"] = c.session.unsaved();
   j["open_popups"] = c.ui.openPopups;
   j["quit_question"] = c.ui.confirmQuit;
+  j["question_opens"] = c.ui.openAfterAnswer ? nlohmann::ordered_json(c.ui.openAfterAnswer->first) : nlohmann::ordered_json(nullptr);
   j["restore_offered"] = c.recovered.has_value();
   j["status"] = c.ui.status;
   core::writeFileAtomic(path, j.dump(2) + "\n");

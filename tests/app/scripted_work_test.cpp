@@ -1,7 +1,8 @@
 // scripted_work_test.cpp — issue 12's animator sessions in the real window under Xvfb (`faceplay --script`):
 // three poses keyed at 0, 1 and 2 s on an empty timeline export as a clip alone (glTF clip file and Live Link CSV);
 // Esc with a menu open closes the menu and the window stays; quitting with unsaved work asks first; a SIGKILL after
-// an edit leaves a crash journal that the next start restores; dropping each file type opens it.
+// an edit leaves a crash journal that the next start restores; dropping each file type opens it (a rig dropped over
+// unsaved work asks Save / Discard / Cancel first).
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -213,8 +214,16 @@ TEST_CASE("scripted_work: dropping each file type opens it (rig, OBJ folder, blo
                                                    drop(0.5, dir + "/take.csv", "csv.json") +
                                                    drop(0.7, dir + "/clipfile.glb", "clipfile.json") +
                                                    drop(0.9, dir + "/pose.json", "pose.json.out") +
-                                                   drop(1.1, dir + "/objs", "objs.json") + R"(
-    {"t": 1.4, "do": "quit"}]})");
+                                                   R"({"t": 1.05, "do": "set_slider", "control": "jawOpen", "value": 0.7},
+    )" + drop(1.1, dir + "/objs", "objs_question.json") + R"(
+    {"t": 1.25, "do": "answer", "button": "cancel"},
+    {"t": 1.25, "do": "next_frame"}, {"t": 1.25, "do": "next_frame"},
+    {"t": 1.3, "do": "dump_state", "path": "objs_cancelled.json"},
+    )" + drop(1.35, dir + "/objs", "objs_question2.json") + R"(
+    {"t": 1.5, "do": "answer", "button": "discard"},
+    {"t": 1.5, "do": "next_frame"}, {"t": 1.5, "do": "next_frame"},
+    {"t": 1.55, "do": "dump_state", "path": "objs.json"},
+    {"t": 1.7, "do": "quit"}]})");
   const int rc = test::runFaceplay("--demo-small --script " + q(dir + "/events.json"), dir + "/run.log", x.env());
   INFO(test::slurp(dir + "/run.log"));
   REQUIRE(rc == 0);
@@ -227,7 +236,20 @@ TEST_CASE("scripted_work: dropping each file type opens it (rig, OBJ folder, blo
   const auto pose = state(dir + "/pose.json.out");
   REQUIRE(pose["controls"]["jawOpen"].get<float>() == Approx(0.5f));
   REQUIRE(pose["controls"]["mouthSmile"].get<float>() == Approx(0.25f));
-  const auto objs = state(dir + "/objs.json");
+  // a rig dropped over unsaved work (a slider moved) asks Save / Discard / Cancel first
+  const auto question = state(dir + "/objs_question.json");
+  REQUIRE(question["unsaved"] == true);
+  REQUIRE(question["quit_question"] == true);
+  REQUIRE_THAT(question["question_opens"].get<std::string>(), Catch::EndsWith("objs"));
+  REQUIRE(question["rig"] == "tiny");
+  const auto cancelled = state(dir + "/objs_cancelled.json");  // Cancel keeps the rig and the work
+  REQUIRE(cancelled["quit_question"] == false);
+  REQUIRE(cancelled["question_opens"].is_null());
+  REQUIRE(cancelled["rig"] == "tiny");
+  REQUIRE(cancelled["controls"]["jawOpen"].get<float>() == Approx(0.7f));
+  REQUIRE(state(dir + "/objs_question2.json")["quit_question"] == true);
+  const auto objs = state(dir + "/objs.json");  // Discard opens it
+  REQUIRE(objs["quit_question"] == false);
   REQUIRE(objs["errors"].empty());
   REQUIRE(objs["rig"] == "objs");  // the OBJ folder is the rig now (named after its folder)
 }
