@@ -13,6 +13,13 @@
 //           geometry only where all drivers act.
 // [SECTION] Jaw: hinge below the ears, skin weights smooth over the lower face; jawOpen's blendshape is only the
 //           residual lip/cheek shaping on top of the rotation.
+// [SECTION] Mouth and eyes: the shell is cut along the mouth line (the row of vertices nearest y = -4.6 between the
+//           corners is duplicated; the copies bound the lower lip and take the jaw weight of the row below, the
+//           originals that of the row above), so jawOpen opens a mouth; an almond-shaped hole is cut over each eye
+//           socket (its triangles and the vertices only they use are dropped). Behind them sit rigid parts with no
+//           blendshape deltas, appended after the shell: a dark red mouth cavity, upper teeth (jaw weight 0) and
+//           lower teeth (jaw weight 1), and two eyeballs placed behind every rim vertex of their hole, white with a
+//           brown iris and a black pupil painted on the front. Rig::colors gives every vertex its part's colour.
 // Cost: O(V·T) to fill B plus O(V·P²) for the corrective overlap search (P = primaries + in-betweens).
 #include "core/demo_rig.h"
 
@@ -259,6 +266,91 @@ void fillField(const Field& f, const Support& s, const Positions& n, Eigen::Matr
   }
 }
 
+
+// [SECTION] Mouth, eyes and the rigid parts ----------------------------------------------------------------------
+constexpr float kMouthY = -4.6f, kMouthHalfWidth = 2.1f;    ///< the mouth line and its corners (cm)
+constexpr float kEyeX = 3.2f, kEyeY = 1.75f;                  ///< eye hole centre (left eye; the right mirrors it)
+constexpr float kEyeHalfWidth = 1.15f, kEyeHalfHeight = 0.45f;
+constexpr float kEyeballRadius = 1.5f;
+
+const Eigen::Vector3f kSkin(0.80f, 0.60f, 0.50f), kSclera(0.90f, 0.90f, 0.88f), kIris(0.32f, 0.20f, 0.10f),
+    kPupil(0.03f, 0.03f, 0.03f), kTeeth(0.92f, 0.90f, 0.82f), kCavity(0.35f, 0.05f, 0.07f);
+
+bool inEyeHole(float x, float y) {
+  const float u = (std::abs(x) - kEyeX) / kEyeHalfWidth, v = (y - kEyeY) / kEyeHalfHeight;
+  return u * u + v * v < 1.0f;
+}
+
+/// The parts appended after the shell: positions, triangles (part-local indices), colours and jaw weights.
+struct Parts {
+  std::vector<Eigen::Vector3f> p, colour;
+  std::vector<float> jaw;
+  std::vector<Eigen::Vector3i> tri;
+};
+
+/// A closed latitude-longitude ellipsoid (two poles, columns wrapping), outward-wound. colourOf(unit direction).
+template <class ColourOf>
+void addEllipsoid(Parts& parts, const Eigen::Vector3f& c, const Eigen::Vector3f& r, int nLat, int nLon, float jaw,
+                  ColourOf colourOf) {
+  const int base = static_cast<int>(parts.p.size());
+  auto add = [&](const Eigen::Vector3f& d) {
+    parts.p.push_back(c + r.cwiseProduct(d));
+    parts.colour.push_back(colourOf(d));
+    parts.jaw.push_back(jaw);
+  };
+  for (int i = 0; i < nLat; ++i) {
+    const double theta = kPi * (i + 1) / (nLat + 1);
+    for (int j = 0; j < nLon; ++j) {
+      const double phi = 2.0 * kPi * j / nLon;
+      add(Eigen::Vector3f(static_cast<float>(std::sin(theta) * std::sin(phi)), static_cast<float>(std::cos(theta)),
+                          static_cast<float>(std::sin(theta) * std::cos(phi))));
+    }
+  }
+  const int top = base + nLat * nLon, bottom = top + 1;
+  add(Eigen::Vector3f::UnitY());
+  add(-Eigen::Vector3f::UnitY());
+  for (int i = 0; i + 1 < nLat; ++i)
+    for (int j = 0; j < nLon; ++j) {
+      const int j1 = (j + 1) % nLon;
+      const int a = base + i * nLon + j, b = base + (i + 1) * nLon + j, cc = base + i * nLon + j1,
+                d = base + (i + 1) * nLon + j1;
+      parts.tri.emplace_back(a, b, cc);
+      parts.tri.emplace_back(cc, b, d);
+    }
+  for (int j = 0; j < nLon; ++j) {
+    const int j1 = (j + 1) % nLon;
+    parts.tri.emplace_back(top, base + j, base + j1);
+    parts.tri.emplace_back(bottom, base + (nLat - 1) * nLon + j1, base + (nLat - 1) * nLon + j);
+  }
+}
+
+/// Keeps the triangles `keep` says to keep and the vertices they use (order kept), renumbering n, uv, triangles.
+template <class Keep>
+void dropTriangles(Rig& rig, Keep keep) {
+  std::vector<int> kept;
+  for (int f = 0; f < rig.nTriangles(); ++f)
+    if (keep(f)) kept.push_back(f);
+  std::vector<int> newIndex(rig.nVertices(), -1);
+  for (int f : kept)
+    for (int k = 0; k < 3; ++k) newIndex[rig.triangles(f, k)] = 0;
+  int V = 0;
+  for (int& i : newIndex)
+    if (i == 0) i = V++;
+  Positions n(V, 3);
+  TexCoords uv(V, 2);
+  for (int v = 0; v < rig.nVertices(); ++v)
+    if (newIndex[v] >= 0) {
+      n.row(newIndex[v]) = rig.n.row(v);
+      uv.row(newIndex[v]) = rig.uv.row(v);
+    }
+  Triangles t(static_cast<Eigen::Index>(kept.size()), 3);
+  for (std::size_t f = 0; f < kept.size(); ++f)
+    for (int k = 0; k < 3; ++k) t(static_cast<Eigen::Index>(f), k) = newIndex[rig.triangles(kept[f], k)];
+  rig.n = std::move(n);
+  rig.uv = std::move(uv);
+  rig.triangles = std::move(t);
+}
+
 // [SECTION] Demo clip -------------------------------------------------------------------------------------------
 /// A smooth pulse: 0 outside [t0, t1], sin² rising to `peak` in the middle.
 float pulse(double t, double t0, double t1, float peak) {
@@ -364,6 +456,69 @@ Rig makeDemoRig(const DemoRigOptions& options) {
   }
   FPLAY_ASSERT(f == F, "demo rig triangle count");
 
+  // [SECTION] The mouth cut: row iCut between the corners gets a second copy of its interior vertices, used by the
+  // band below it (the lower lip).
+  const int iCut = static_cast<int>(std::lround(std::acos(kMouthY / kRy) * (nLat + 1) / kPi)) - 1;
+  std::vector<int> cutCopy(cols, -1);  // column → the copy's index
+  {
+    int next = V;
+    for (int j = 0; j < cols; ++j) {
+      const int v = iCut * cols + j;
+      const bool front = rig.n(v, 2) > 0.0f;
+      // interior: both neighbours inside the mouth's width too, so the corners stay shared
+      auto inside = [&](int jj) { return jj >= 0 && jj < cols && std::abs(rig.n(iCut * cols + jj, 0)) < kMouthHalfWidth; };
+      if (front && inside(j - 1) && inside(j) && inside(j + 1)) cutCopy[j] = next++;
+    }
+    const int added = next - V;
+    rig.n.conservativeResize(next, 3);
+    rig.uv.conservativeResize(next, 2);
+    for (int j = 0; j < cols; ++j)
+      if (cutCopy[j] >= 0) {
+        rig.n.row(cutCopy[j]) = rig.n.row(iCut * cols + j);
+        rig.uv.row(cutCopy[j]) = rig.uv.row(iCut * cols + j);
+      }
+    for (int j = 0; j < nLon; ++j) {  // the band (iCut, iCut + 1): its first two triangles of column j
+      const int f0 = 2 * (iCut * nLon + j);
+      for (int ff = f0; ff < f0 + 2; ++ff)
+        for (int k = 0; k < 3; ++k) {
+          const int v = rig.triangles(ff, k);
+          if (v / cols == iCut && cutCopy[v % cols] >= 0) rig.triangles(ff, k) = cutCopy[v % cols];
+        }
+    }
+    FPLAY_ASSERT(added > 0, "demo rig mouth cut");
+  }
+  // The jaw weight each cut vertex takes: the row above for the originals, the row below for the copies.
+  std::vector<std::pair<int, int>> cutWeightFrom;  // (original vertex index before the eye holes, weight source)
+  for (int j = 0; j < cols; ++j)
+    if (cutCopy[j] >= 0) {
+      cutWeightFrom.emplace_back(iCut * cols + j, (iCut - 1) * cols + j);
+      cutWeightFrom.emplace_back(cutCopy[j], (iCut + 1) * cols + j);
+    }
+  // [SECTION] The eye holes (the cut's weight sources are renumbered with the vertices).
+  {
+    const Positions before = rig.n;
+    auto keep = [&](int tri) {
+      Eigen::Vector3f c = Eigen::Vector3f::Zero();
+      for (int k = 0; k < 3; ++k) c += before.row(rig.triangles(tri, k)).transpose();
+      c /= 3.0f;
+      return !(c.z() > 0.0f && inEyeHole(c.x(), c.y()));
+    };
+    std::vector<int> used(rig.nVertices(), 0);
+    for (int tri = 0; tri < rig.nTriangles(); ++tri)
+      if (keep(tri))
+        for (int k = 0; k < 3; ++k) used[rig.triangles(tri, k)] = 1;
+    std::vector<int> renum(rig.nVertices(), -1);
+    int next = 0;
+    for (int v = 0; v < rig.nVertices(); ++v)
+      if (used[v]) renum[v] = next++;
+    dropTriangles(rig, keep);
+    for (auto& [v, from] : cutWeightFrom) {
+      v = renum[v];
+      from = renum[from];
+    }
+  }
+  const int shellV = rig.nVertices();
+
   // [SECTION] Primaries and in-betweens.
   std::vector<Field> fields;
   for (const FieldSpec& s : kPrimaries) {
@@ -456,7 +611,7 @@ Rig makeDemoRig(const DemoRigOptions& options) {
   }
 
   // [SECTION] B: base fields, then correctives δ = a·(Πφ / max Πφ)·(n̂ - ½ mean d̂), on their supports only.
-  rig.B.setZero(3 * static_cast<Eigen::Index>(V), T);
+  rig.B.setZero(3 * static_cast<Eigen::Index>(shellV), T);
 #pragma omp parallel for schedule(dynamic)
   for (int j = 0; j < T; ++j) {
     if (j < nBase) {
@@ -495,13 +650,67 @@ Rig makeDemoRig(const DemoRigOptions& options) {
   jaw.leftControl = rig.controlIndex("jawLeft");
   jaw.rightControl = rig.controlIndex("jawRight");
   jaw.forwardControl = rig.controlIndex("jawForward");
-  jaw.skinWeights.resize(V);
-  for (int v = 0; v < V; ++v) {
+  jaw.skinWeights.resize(shellV);
+  for (int v = 0; v < shellV; ++v) {
     const float x = rig.n(v, 0), y = rig.n(v, 1), z = rig.n(v, 2);
     const float ax = std::abs(x);
     // The band is narrow between the lips and widens towards the cheeks.
     const float yHi = -4.35f + 0.25f * ax, yLo = -4.95f - 0.25f * ax;
     jaw.skinWeights[v] = smoothstep(yHi, yLo, y) * smoothstep(-3.0f, 1.5f, z);
+  }
+  {
+    const Eigen::VectorXf s0 = jaw.skinWeights;
+    for (const auto& [v, from] : cutWeightFrom)
+      if (v >= 0 && from >= 0) jaw.skinWeights[v] = s0[from];
+  }
+
+  // [SECTION] The rigid parts behind the mouth and the eyes (no deltas: B's rows stay 0).
+  Parts parts;
+  const int partLat = options.resolution == 1 ? 18 : 7, partLon = options.resolution == 1 ? 28 : 12;
+  const float zMouth = frontPoint(0.0f, kMouthY).z();
+  auto flat = [](const Eigen::Vector3f& colour) { return [colour](const Eigen::Vector3f&) { return colour; }; };
+  addEllipsoid(parts, {0.0f, kMouthY - 0.2f, zMouth - 2.0f}, {2.2f, 1.5f, 1.6f}, partLat, partLon, 0.0f, flat(kCavity));
+  addEllipsoid(parts, {0.0f, kMouthY + 0.3f, zMouth - 0.75f}, {1.5f, 0.3f, 0.3f}, partLat / 2 + 1, partLon, 0.0f,
+               flat(kTeeth));
+  addEllipsoid(parts, {0.0f, kMouthY - 0.35f, zMouth - 0.85f}, {1.35f, 0.28f, 0.3f}, partLat / 2 + 1, partLon, 1.0f,
+               flat(kTeeth));
+  for (float side : {1.0f, -1.0f}) {
+    // behind every rim vertex of the hole: the centre's z is the lowest that keeps the sphere under the rim
+    float cz = 1e30f;
+    for (int v = 0; v < shellV; ++v) {
+      const float dx = rig.n(v, 0) - side * kEyeX, dy = rig.n(v, 1) - kEyeY;
+      const float u = dx / kEyeHalfWidth, w = dy / kEyeHalfHeight;
+      if (rig.n(v, 2) <= 0.0f || u * u + w * w > 1.6f || dx * dx + dy * dy >= kEyeballRadius * kEyeballRadius) continue;
+      cz = std::min(cz, rig.n(v, 2) - std::sqrt(kEyeballRadius * kEyeballRadius - dx * dx - dy * dy) - 0.03f);
+    }
+    FPLAY_ASSERT(cz < 1e29f, "demo rig eye hole rim");
+    auto eyeColour = [](const Eigen::Vector3f& d) {
+      const float front = d.z();  // cos of the angle from the view axis
+      return front > 0.985f ? kPupil : front > 0.93f ? kIris : kSclera;
+    };
+    addEllipsoid(parts, {side * kEyeX, kEyeY, cz}, Eigen::Vector3f::Constant(kEyeballRadius), partLat, partLon, 0.0f,
+                 eyeColour);
+  }
+  const int nPart = static_cast<int>(parts.p.size()), Vall = shellV + nPart;
+  rig.n.conservativeResize(Vall, 3);
+  rig.uv.conservativeResize(Vall, 2);
+  rig.colors.resize(Vall, 3);
+  rig.colors.topRows(shellV).rowwise() = kSkin.transpose();
+  jaw.skinWeights.conservativeResize(Vall);
+  for (int k = 0; k < nPart; ++k) {
+    rig.n.row(shellV + k) = parts.p[k].transpose();
+    rig.uv.row(shellV + k) << 0.0f, 0.0f;
+    rig.colors.row(shellV + k) = parts.colour[k].transpose();
+    jaw.skinWeights[shellV + k] = parts.jaw[k];
+  }
+  const Eigen::Index F0 = rig.triangles.rows();
+  rig.triangles.conservativeResize(F0 + static_cast<Eigen::Index>(parts.tri.size()), 3);
+  for (std::size_t t = 0; t < parts.tri.size(); ++t)
+    rig.triangles.row(F0 + static_cast<Eigen::Index>(t)) = (parts.tri[t].array() + shellV).transpose();
+  {
+    Eigen::MatrixXf B = Eigen::MatrixXf::Zero(3 * static_cast<Eigen::Index>(Vall), rig.B.cols());
+    B.topRows(3 * static_cast<Eigen::Index>(shellV)) = rig.B;
+    rig.B = std::move(B);
   }
 
   rig.clips.push_back(demoClip(rig.rules));

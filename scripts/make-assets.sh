@@ -8,7 +8,9 @@
 #             assets/
 #
 # What it makes (assets/README.md says more):
-#   ict-face.glb   facepack import of FaceXModel: jaw fitted (LBS), no identity modes, sparse morph targets,
+#   ict-face.glb   facepack import of FaceXModel: jaw fitted (LBS), no identity modes, sparse morph targets
+#                  (KHR_mesh_quantization, normalized SHORT, for each target whose deltas round within 1e-4 cm =
+#                  1 um; the others, and the positions, float),
 #                  vertex colours from ICT's materials (a skin tone for its grey face and head, whiter sclera,
 #                  brown irises with pupils painted on the front of the eyeball shells, which cover ICT's
 #                  textured iris meshes; teeth, gums and eyelashes as ICT has them), the translucent eye overlays (M_EyeOcclusion, M_EyeBlend,
@@ -24,6 +26,7 @@ out=${3:-$root/assets}
 [[ -d $ict/FaceXModel ]] || { echo "make-assets.sh: $ict/FaceXModel: no ICT-FaceKit there" >&2; exit 1; }
 mkdir -p "$out"
 "$facepack" import "$ict/FaceXModel" -o "$out/ict-face.glb" -q --no-identity --sparse-targets \
+  --quantize-targets 1e-4 \
   --drop-material M_EyeOcclusion --drop-material M_EyeBlend --drop-material M_LacrimalFluid \
   --material-color M_Face=0.78,0.58,0.48 --material-color M_BackHead=0.78,0.58,0.48 \
   --material-color M_ScleraLeft=0.88,0.88,0.86 --material-color M_ScleraRight=0.88,0.88,0.86 \

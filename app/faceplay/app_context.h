@@ -15,6 +15,7 @@
 #include "app/faceplay/mesh_quantity.h"
 #include "app/faceplay/player_session.h"
 #include "app/faceplay/recovery_journal.h"
+#include "app/faceplay/view_framing.h"
 #include "render/camera.h"
 #include "render/renderer.h"
 
@@ -64,7 +65,9 @@ struct UiState {
   float newClipLength = 5.0f;
   int newClipFps = 30;
   int openPopups = 0;                ///< ImGui popups open after the last frame (menus, dialogs; dump_state)
-  bool frameRequested = true;        ///< F: frame the model
+  bool frameRequested = true;        ///< F, View > a view: frame the model (view_framing.h) from `view`
+  CameraView view;                   ///< --camera, View > Front / Side / Three-quarter
+  bool frameAll = false;             ///< --frame-all, View > Frame all: the active clip's frames too
   StatsState stats;
 };
 

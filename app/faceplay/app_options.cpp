@@ -8,6 +8,7 @@
 #include <regex>
 
 #include "app/faceplay/evaluator_device.h"
+#include "app/faceplay/view_framing.h"
 #include "core/review_results.h"
 #include "core/text.h"
 
@@ -46,6 +47,10 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
       ->check(CLI::IsMember({"mm", "cm", "m", "none"}));
   cli.add_flag("--no-legend", o.noLegend, "headless: no heatmap legend drawn into the image");
   cli.add_flag("--wireframe", o.wireframe, "wireframe overlay");
+  cli.add_option("--camera", o.camera,
+                 "view: front, side, three-quarter, or AZ,EL,DIST (degrees, degrees, mesh units from the centre); "
+                 "default: front, fitted to every target's range");
+  cli.add_flag("--frame-all", o.frameAll, "frame the clip's frames too (head turns, summed shapes), not only the rig's targets");
   cli.add_option("--recovery-file", o.recoveryPath,
                  "windowed: the crash journal of unsaved work (default ~/.local/state/faceplay/recovery.json; "
                  "scripted runs keep none unless given)");
@@ -136,10 +141,12 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
       return usage("--review / --resume: expected the rig as --review RIG A B (or none with --resume), got \"" +
                    o.rigPath + "\" as well");
     // the player's view options would show one side differently or name it: a review has none of them
-    for (const char* player : {"--repr", "--heatmap", "--wireframe", "--clip", "--demo-small", "--demo-procedural"})
+    for (const char* player : {"--repr", "--heatmap", "--wireframe", "--clip", "--demo-small", "--demo-procedural",
+                               "--camera", "--frame-all"})
       if (cli.count(player) > 0)
         return usage(std::string(player) + " is the player's: a review shows both sides alike (expected none of "
-                     "--repr, --heatmap, --wireframe, --clip, --demo-small, --demo-procedural with --review / --resume)");
+                     "--repr, --heatmap, --wireframe, --clip, --demo-small, --demo-procedural, --camera, --frame-all with "
+                     "--review / --resume)");
     if (*reviewOpt && !*outOpt && !*resumeOpt) return usage("--review: expected --out results.csv or --resume results.csv");
     if (*outOpt && *resumeOpt) return usage("--out and --resume: expected one (a resumed review appends to its file)");
     if (*reviewOpt) {
@@ -182,6 +189,15 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
     if (end == o.heatmapRange.c_str() || *end != '\0' || !(v > 0.0) || !std::isfinite(v)) {
       r.exitCode = 2;
       r.message = "faceplay: --heatmap-range: expected auto or a number > 0, got \"" + o.heatmapRange + "\"\n";
+      return r;
+    }
+  }
+  if (!o.camera.empty()) {
+    try {
+      parseCameraView(o.camera);
+    } catch (const std::exception& e) {
+      r.exitCode = 2;
+      r.message = std::string("faceplay: ") + e.what() + "\n";
       return r;
     }
   }

@@ -4,7 +4,7 @@
 //                                                procedural demo rig)
 //   faceplay --headless (--pose p.json | --clip c.csv [--time 1.5]) -o out.png [--size WxH] [--repr NAME]
 //            [--bench-frames N] [--heatmap [--heatmap-range auto|MAX] [--mesh-unit U] [--no-legend]] [--wireframe]
-//            [--device cpu|cuda|auto]
+//            [--device cpu|cuda|auto] [--camera front|side|three-quarter|AZ,EL,DIST] [--frame-all]
 //   faceplay [--recovery-file PATH] ...           (the crash journal, recovery_journal.h)
 //   faceplay --script events.json [rig] ...       (windowed, replays timed input events; tests run it under Xvfb)
 //   faceplay --review rig.glb A B [--trials N] [--source S] [--seed S] [--reviewer NAME] [--mode M] [--segment SEC]
@@ -43,6 +43,8 @@ struct AppOptions {
   std::string heatmapRange;    ///< --heatmap-range: "" (the fixed default), "auto", or a number in the readout unit
   std::string meshUnit;        ///< --mesh-unit: "" (known rigs, core/mesh_unit.h) or mm / cm / m / none
   bool noLegend = false;       ///< --no-legend: headless heatmap PNGs without the legend
+  std::string camera;          ///< --camera: "" (the default view) or a view view_framing.h parses (checked here)
+  bool frameAll = false;       ///< --frame-all: frame the clip's frames too, not only the rig's range (view_framing.h)
   std::string recoveryPath;    ///< --recovery-file; "" → RecoveryJournal::defaultPath() (windowed, not scripted)
   std::string scriptPath;
   int demoResolution = 1;      ///< --demo-small: 0 (the ~2k-vertex demo rig, for tests)

@@ -191,6 +191,8 @@ int runWindow(const AppOptions& o, std::ostream& err) {
     return 1;
   }
   c.ui.draw.wireframe = o.wireframe;
+  if (!o.camera.empty()) c.ui.view = parseCameraView(o.camera);
+  c.ui.frameAll = o.frameAll;
   configureHeatmap(dynamic_cast<ErrorHeatmap&>(*c.quantities.find("heatmap")), o);
   c.quantities.show(*c.quantities.find("heatmap"), o.heatmap);
   c.device = o.device;

@@ -10,6 +10,7 @@
 #include "app/faceplay/evaluator_device.h"
 #include "app/faceplay/player_session.h"
 #include "app/faceplay/scene_view.h"
+#include "app/faceplay/view_framing.h"
 #include "core/stopwatch.h"
 #include "render/egl_context.h"
 #include "render/gl_renderer.h"
@@ -45,7 +46,11 @@ int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
     const std::unique_ptr<render::MeshBuffers> mesh = renderer.createMesh(rig.nVertices(), rig.triangles);
     render::applyRigColors(*mesh, rig.colors);
     render::OrbitCamera camera;
-    camera.frame(rig.n);
+    Bounds box = rangeBounds(rig);
+    if (o.frameAll && session.timelineClip())
+      addClipBounds(box, rig, session.representations().dense(), session.timelineClip()->baked(),
+                    session.timelineClip()->length);
+    applyView(camera, o.camera.empty() ? CameraView{} : parseCameraView(o.camera), box);
     MeshQuantities quantities;
     auto& heat = dynamic_cast<ErrorHeatmap&>(*quantities.find("heatmap"));
     configureHeatmap(heat, o);

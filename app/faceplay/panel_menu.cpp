@@ -98,7 +98,20 @@ void drawMenuBar(AppContext& c) {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("View")) {
-    if (item("Frame model", "F", "Fit the face in the view.")) c.ui.frameRequested = true;
+    if (item("Frame model", "F", "Fit the face, every shape at full weight, in the view.")) c.ui.frameRequested = true;
+    if (ImGui::MenuItem("Frame all", nullptr, &c.ui.frameAll)) c.ui.frameRequested = true;
+    tip("Also fit every frame of the clip (head turns, shapes summed) when framing.");
+    const struct { const char* label; const char* name; const char* tipText; } views[] = {
+        {"Front", "front", "Look at the face from the front."},
+        {"Side", "side", "Look at the face from its left side (+x)."},
+        {"Three-quarter", "three-quarter", "Look from 35 degrees to the side and 12 degrees above."}};
+    for (const auto& v : views) {
+      if (ImGui::MenuItem(v.label, nullptr, cameraViewName(c.ui.view) == v.name)) {
+        c.ui.view = parseCameraView(v.name);
+        c.ui.frameRequested = true;
+      }
+      tip(v.tipText);
+    }
     ImGui::MenuItem("Wireframe", "W", &c.ui.draw.wireframe);
     tip("Draw the mesh's edges over the surface.");
     for (std::size_t i = 0; i < c.quantities.size(); ++i) {  // the mesh's quantities (mesh_quantity.h)

@@ -84,7 +84,11 @@ void SceneView::update(AppContext& c, render::Renderer& renderer, FrameTimings& 
     }
     if (c.evaluatorChanged) rebuildEvaluator(c, creatingCuda);
     if (c.ui.frameRequested) {
-      c.camera.frame(c.session.rig().n);
+      Bounds box = rangeBounds(c.session.rig());
+      if (c.ui.frameAll && c.session.timelineClip())
+        addClipBounds(box, c.session.rig(), c.session.representations().dense(), c.session.timelineClip()->baked(),
+                      c.session.timelineClip()->length);
+      applyView(c.camera, c.ui.view, box);
       c.ui.frameRequested = false;
     }
     if (!evaluationStopped_ && c.evaluator) evaluateInto(*c.evaluator, c.session.controls(), *mesh_, c.quantities, t);

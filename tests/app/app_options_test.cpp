@@ -145,3 +145,20 @@ TEST_CASE("app_options: --time nan, inf and -inf are refused (exit 2)", "[app]")
     REQUIRE(r.message.find("--time: expected a finite number of seconds") != std::string::npos);
   }
 }
+
+TEST_CASE("app_options: --camera and --frame-all choose the view; a bad view is a usage error", "[app]") {
+  auto r = parse({"--headless", "-o", "o.png", "--camera", "three-quarter", "--frame-all"});
+  REQUIRE_FALSE(r.exitCode);
+  REQUIRE(r.options.camera == "three-quarter");
+  REQUIRE(r.options.frameAll);
+  r = parse({"face.glb", "--camera", "30,10,40"});  // the window takes them too
+  REQUIRE_FALSE(r.exitCode);
+  REQUIRE(r.options.camera == "30,10,40");
+  REQUIRE_FALSE(r.options.frameAll);
+  for (const char* bad : {"top", "30,10", "30,10,0"}) {
+    CAPTURE(bad);
+    r = parse({"--headless", "-o", "o.png", "--camera", bad});
+    REQUIRE(r.exitCode == 2);
+    REQUIRE_THAT(r.message, Catch::Contains("--camera"));
+  }
+}

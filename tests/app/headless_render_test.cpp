@@ -1,15 +1,18 @@
 // headless_render_test.cpp — `faceplay --headless` end to end (EGL, no window): the demo rig at two poses matches
 // the golden PNGs (tests/app/golden, made by this program: see docs/player.md to regenerate) within a tolerance,
 // the default face (no arguments) at rest and at its clip's jaw-open time matches its goldens and shows its eyes,
-// gums and tongue,
+// teeth, gums and tongue, a node-rotated face renders like the same face pre-transformed, --camera turns the view, a
+// flat plane seen edge-on and a shape far outside the neutral's box show,
 // the two poses differ, the demo clip is the default, --bench-frames prints every stage, and bad input exits
 // nonzero with a message on stderr.
 #include <catch2/catch.hpp>
 #include <cstdlib>
+#include <cstring>
 
 
 #include "app_test_rig.h"
 #include "app_test_util.h"
+#include "gltf_corpus.h"
 #include "core/hss_blob.h"
 #include "core/hss_build.h"
 #include "core/rig_io.h"
@@ -86,6 +89,8 @@ TEST_CASE("headless_render: no arguments render the default face; eyes, and an o
   REQUIRE(open.gumRed >= 40);                     // the mouth's inside: gums and tongue
   REQUIRE(open.gumRed >= 4 * (rest.gumRed + 5));  // ... which the closed mouth hides
   REQUIRE(open.neutralBright >= 25);              // the eyes stay open
+  // and the teeth show: the clip draws the lips back from them while the jaw is open (assets/src/default_clip.json)
+  REQUIRE(open.neutralBright >= rest.neutralBright + 20);
 }
 
 TEST_CASE("headless_render: no pose plays the rig's own clip, at its midpoint by default", "[app]") {
@@ -174,4 +179,87 @@ TEST_CASE("headless_render: bad input exits nonzero with the reason on stderr", 
   const int rc = test::runFaceplay(dir + "/tiny.glb --headless --repr hss -o " + dir + "/z.png --size 32x32", dir + "/6.log");
   INFO(test::slurp(dir + "/6.log"));
   REQUIRE(rc == 0);
+}
+
+TEST_CASE("headless_render: a node-rotated face renders as the same face pre-transformed; --camera views", "[app]") {
+  // issue 13: the rig is the mesh in world space — a node transform applied at import frames like geometry that
+  // was moved beforehand. Here the test rig's mesh node turns it 0.7 rad about x (the writer keeps n, B in the
+  // node's space and the rotation on the node); the other file holds the rotated geometry with no node transform.
+  const std::string dir = test::tmpDir("headless_node_rotated");
+  // Rig::n and B are world space; meshTransform is the node's matrix the writer stores (with n, B brought into
+  // the node's space): node.glb holds the quad as made and the rotation on its node, moved.glb the rotated quad
+  core::Rig moved = test::tinyRig();
+  moved.clips.clear();
+  const Eigen::Matrix4f G = test::rotationX(0.7f);
+  const Eigen::Matrix3f R = G.topLeftCorner<3, 3>();
+  for (int v = 0; v < moved.nVertices(); ++v) {
+    moved.n.row(v) = (R * moved.n.row(v).transpose()).transpose();
+    for (int j = 0; j < moved.nTargets(); ++j) moved.B.block<3, 1>(3 * v, j) = R * moved.B.block<3, 1>(3 * v, j);
+  }
+  core::saveRig(moved, dir + "/moved.glb");
+  core::Rig rig = moved;
+  rig.meshTransform = G;
+  core::saveRig(rig, dir + "/node.glb");
+  {  // the file does hold the quad unrotated, and the rotation on its node
+    const std::vector<std::uint8_t> glb = core::readFileBytes(dir + "/node.glb");
+    std::uint32_t length = 0;
+    std::memcpy(&length, glb.data() + 12, 4);
+    REQUIRE_THAT(std::string(glb.begin() + 20, glb.begin() + 20 + length), Catch::Contains("\"rotation\""));
+  }
+  const std::string pose = dir + "/pose.json";
+  core::writeFileAtomic(pose, R"({"version": 1, "rig": "tiny", "controls": {"jawOpen": 1.0}})");
+  std::vector<render::Image> renders;
+  for (const char* name : {"node", "moved"}) {
+    const std::string out = dir + "/" + name + ".png";
+    REQUIRE(test::runFaceplay("\"" + dir + "/" + name + ".glb\" --headless --pose \"" + pose + "\" -o \"" + out +
+                                  "\" --size 128x128",
+                              dir + "/" + name + ".log") == 0);
+    renders.push_back(render::loadPng(out));
+  }
+  const render::ImageDiff same = render::compareImages(renders[0], renders[1], 24);
+  CAPTURE(same.meanAbs, same.fractionDiffering);
+  REQUIRE(same.meanAbs <= 0.5);
+  REQUIRE(same.fractionDiffering <= 0.002);
+  // the view options turn the camera: a side view of the same pose differs; bad values exit 2 naming --camera
+  const std::string side = dir + "/side.png";
+  REQUIRE(test::runFaceplay("\"" + dir + "/node.glb\" --headless --pose \"" + pose + "\" --camera side -o \"" + side +
+                                "\" --size 128x128",
+                            dir + "/side.log") == 0);
+  CHECK(render::compareImages(renders[0], render::loadPng(side), 24).fractionDiffering > 0.02);
+  REQUIRE(test::runFaceplay("--headless --demo-small --camera 0,95,3 -o \"" + dir + "/bad.png\"", dir + "/bad.log") == 2);
+  REQUIRE_THAT(test::slurp(dir + "/bad.log"), Catch::Contains("--camera") && Catch::Contains("elevation"));
+}
+
+TEST_CASE("headless_render: a flat plane the front would see edge-on, and a shape far outside the neutral, show",
+          "[app]") {
+  const std::string dir = test::tmpDir("headless_framing");
+  // the test quad laid into the xz plane: the front view sees it edge-on (blank before the framing looked at the
+  // range box); the default view now looks from above
+  core::Rig flat = test::tinyRig();
+  for (int v = 0; v < flat.nVertices(); ++v) {
+    const float x = flat.n(v, 0), y = flat.n(v, 1);
+    flat.n.row(v) << x, 0.0f, y;
+  }
+  flat.B.setZero();
+  core::saveRig(flat, dir + "/flat.glb");
+  // a target that moves the quad 20 units towards the camera: outside the neutral's box and its near plane
+  core::Rig far = test::tinyRig();
+  far.clips.clear();
+  for (int v = 0; v < far.nVertices(); ++v) far.B(3 * v + 2, 3) = 20.0f;  // mouthSmile
+  core::saveRig(far, dir + "/far.glb");
+  core::writeFileAtomic(dir + "/smile.json", R"({"version": 1, "rig": "tiny", "controls": {"mouthSmile": 1.0}})");
+  auto covered = [](const render::Image& img) {  // pixels that are not the background (the corner's colour)
+    int n = 0;
+    for (size_t p = 0; p + 3 < img.pixels.size(); p += 4)
+      n += std::abs(img.pixels[p] - img.pixels[0]) + std::abs(img.pixels[p + 1] - img.pixels[1]) +
+                   std::abs(img.pixels[p + 2] - img.pixels[2]) > 24 ? 1 : 0;
+    return n;
+  };
+  REQUIRE(test::runFaceplay("\"" + dir + "/flat.glb\" --headless -o \"" + dir + "/flat.png\" --size 128x128",
+                            dir + "/flat.log") == 0);
+  CHECK(covered(render::loadPng(dir + "/flat.png")) > 500);
+  REQUIRE(test::runFaceplay("\"" + dir + "/far.glb\" --headless --pose \"" + dir + "/smile.json\" -o \"" + dir +
+                                "/far.png\" --size 128x128",
+                            dir + "/far.log") == 0);
+  CHECK(covered(render::loadPng(dir + "/far.png")) > 30);
 }

@@ -28,6 +28,30 @@ bool sameBits(const M& a, const M& b) {
   return a.rows() == b.rows() && a.cols() == b.cols() &&
          std::memcmp(a.data(), b.data(), sizeof(typename M::Scalar) * static_cast<std::size_t>(a.size())) == 0;
 }
+/// The connected part of each vertex (union-find over the triangles' edges); -1 for a vertex no triangle uses.
+std::vector<int> connectedParts(const core::Rig& rig) {
+  std::vector<int> parent(rig.nVertices());
+  for (int v = 0; v < rig.nVertices(); ++v) parent[v] = v;
+  auto find = [&](int v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  std::vector<char> used(rig.nVertices(), 0);
+  for (int f = 0; f < rig.nTriangles(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      used[rig.triangles(f, k)] = 1;
+      parent[find(rig.triangles(f, k))] = find(rig.triangles(f, (k + 1) % 3));
+    }
+  std::vector<int> label(rig.nVertices(), -1), part(rig.nVertices(), -1);
+  int next = 0;
+  for (int v = 0; v < rig.nVertices(); ++v) {
+    if (!used[v]) continue;
+    const int root = find(v);
+    if (label[root] < 0) label[root] = next++;
+    part[v] = label[root];
+  }
+  return part;
+}
 }  // namespace
 
 TEST_CASE("demo_rig: counts meet the minimums", "[core]") {
@@ -148,9 +172,21 @@ TEST_CASE("demo_rig: no degenerate triangles; neutral normals point outward", "[
     CHECK(minArea > 1e-4);  // cm²
     core::Positions N;
     core::vertexNormals(rig.n, rig.triangles, N);
-    const Eigen::RowVector3f centroid = rig.n.colwise().mean();
+    // every connected part (the head shell, the mouth cavity, the teeth, the eyeballs) faces out of its own centre
+    const std::vector<int> part = connectedParts(rig);
+    const int nParts = *std::max_element(part.begin(), part.end()) + 1;
+    CHECK(nParts == 6);
+    Eigen::MatrixXf centroid = Eigen::MatrixXf::Zero(nParts, 3);
+    Eigen::VectorXf count = Eigen::VectorXf::Zero(nParts);
+    for (int v = 0; v < rig.nVertices(); ++v) {
+      REQUIRE(part[v] >= 0);  // every vertex is used by a triangle
+      centroid.row(part[v]) += rig.n.row(v);
+      count[part[v]] += 1.0f;
+    }
+    for (int k = 0; k < nParts; ++k) centroid.row(k) /= count[k];
     int inward = 0;
-    for (int v = 0; v < rig.nVertices(); ++v) inward += N.row(v).dot(rig.n.row(v) - centroid) <= 0.0f ? 1 : 0;
+    for (int v = 0; v < rig.nVertices(); ++v)
+      inward += N.row(v).dot(rig.n.row(v) - Eigen::RowVector3f(centroid.row(part[v]))) <= 0.0f ? 1 : 0;
     CHECK(inward == 0);
     // Face forward: the nose tip is the frontmost vertex, near x = 0.
     Eigen::Index tip;
@@ -180,4 +216,39 @@ TEST_CASE("demo_rig: the jaw hinges the lower face only", "[core]") {
   core::applyJawLbs(rig.jaw, x, P);
   CHECK(P(chin, 1) < rig.n(chin, 1) - 2.0f);  // the chin drops by centimetres
   CHECK(P.row(brow) == rig.n.row(brow));
+}
+
+TEST_CASE("demo_rig: jawOpen opens a mouth; eyeballs, teeth and a mouth cavity in their own colours", "[core]") {
+  for (int res : {0, 1}) {
+    CAPTURE(res);
+    const core::Rig& rig = demo(res);
+    REQUIRE(rig.colors.rows() == rig.nVertices());
+    // the mouth cut: vertex pairs at one neutral position, split by jawOpen
+    std::vector<std::pair<int, int>> twins;
+    for (int a = 0; a < rig.nVertices(); ++a)
+      if (std::abs(rig.n(a, 1) + 4.6f) < 0.6f && rig.n(a, 2) > 5.0f)
+        for (int b = a + 1; b < rig.nVertices(); ++b)
+          if (rig.n.row(a) == rig.n.row(b)) twins.emplace_back(a, b);
+    CAPTURE(twins.size());
+    REQUIRE(twins.size() >= (res == 1 ? 5u : 1u));  // the cut between the mouth corners
+    Eigen::VectorXf x = Eigen::VectorXf::Zero(rig.nControls());
+    x[rig.controlIndex("jawOpen")] = 1.0f;
+    core::Positions P = rig.n;
+    core::applyJawLbs(rig.jaw, x, P);
+    float gap = 0.0f;
+    for (const auto& [a, b] : twins) gap = std::max(gap, (P.row(a) - P.row(b)).norm());
+    CHECK(gap > 0.8f);  // cm: the lips part
+    // colours: skin, white sclera, a dark pupil at each eye, teeth, a dark red cavity
+    int sclera = 0, pupilL = 0, pupilR = 0, redCavity = 0;
+    for (int v = 0; v < rig.nVertices(); ++v) {
+      const Eigen::RowVector3f c = rig.colors.row(v);
+      if (c.minCoeff() > 0.85f) ++sclera;
+      if (c.maxCoeff() < 0.1f) (rig.n(v, 0) > 0 ? pupilL : pupilR) += 1;
+      if (c[0] > 3.0f * c[1] && c[0] < 0.5f) ++redCavity;
+    }
+    CHECK(sclera > 20);
+    CHECK(pupilL >= 1);
+    CHECK(pupilR >= 1);
+    CHECK(redCavity > 20);
+  }
 }

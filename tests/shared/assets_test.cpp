@@ -1,9 +1,10 @@
 // assets_test.cpp — assets/ (the default face) is exactly what scripts/make-assets.sh makes from ICT-FaceKit: the
 // script runs into a scratch folder with this build's facepack and every generated file must equal the committed
 // one byte for byte; the committed blob's fingerprint is the committed rig's; the rig has its colours, no identity
-// modes and the default clip; assets/ stays under 16 MB. Needs ../shared (ICT-FaceKit): exits 77 without it.
+// modes and the default clip, its morph targets are quantized (KHR_mesh_quantization); assets/ stays under 16 MB. Needs ../shared (ICT-FaceKit): exits 77 without it.
 #include <catch2/catch.hpp>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <sys/wait.h>
 
@@ -49,6 +50,12 @@ TEST_CASE("assets: the blob is the rig's, the rig is the default face, and asset
   REQUIRE(rig.clips[0].name == "default");
   REQUIRE(rig.clips[0].startTime() == 0.0);
   REQUIRE(rig.clips[0].duration() >= 5.0);
+  // the morph targets are quantized where that keeps 1 um (KHR_mesh_quantization, core/gltf_quantize.h)
+  const std::vector<std::uint8_t> glb = core::readFileBytes(assetsDir() + "/ict-face.glb");
+  std::uint32_t jsonLength = 0;
+  std::memcpy(&jsonLength, glb.data() + 12, 4);
+  const std::string json(glb.begin() + 20, glb.begin() + 20 + jsonLength);
+  REQUIRE_THAT(json, Catch::Contains(R"("extensionsRequired":["KHR_mesh_quantization"])"));
   std::uintmax_t bytes = 0;
   for (const auto& e : fs::recursive_directory_iterator(assetsDir()))
     if (e.is_regular_file()) bytes += e.file_size();
