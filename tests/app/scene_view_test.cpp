@@ -37,7 +37,8 @@ TEST_CASE("scene_view: the first frame makes the buffers and the evaluator, eval
   REQUIRE_FALSE(c.rigChanged);
   REQUIRE_FALSE(c.evaluatorChanged);
   REQUIRE_FALSE(c.ui.frameRequested);
-  REQUIRE(c.camera.target.isApprox(Eigen::Vector3f(1, 1, 0)));  // the 3x3 grid's centre
+  // the centre of the range box (view_framing.h): the 3x3 grid, and jawOpen lifting vertex 1 to z = 1
+  REQUIRE(c.camera.target.isApprox(Eigen::Vector3f(1, 1, 0.5f)));
   const auto& mesh = dynamic_cast<const render::NullMesh&>(*view.mesh());
   const core::Positions P =
       core::evaluateFrame(c.session.rig(), c.session.representations().dense(), c.session.controls()).positions;
