@@ -457,7 +457,9 @@ Rig makeDemoRig(const DemoRigOptions& options) {
   FPLAY_ASSERT(f == F, "demo rig triangle count");
 
   // [SECTION] The mouth cut: row iCut between the corners gets a second copy of its interior vertices, used by the
-  // band below it (the lower lip).
+  // band below it (the lower lip). Mouth, eyes and parts at resolution 1 only: the small rig stays a closed shell
+  // for the tests built on it (picking, BVH ties, corrective choice).
+  const bool features = options.resolution == 1;
   const int iCut = static_cast<int>(std::lround(std::acos(kMouthY / kRy) * (nLat + 1) / kPi)) - 1;
   std::vector<int> cutCopy(cols, -1);  // column → the copy's index
   {
@@ -467,7 +469,7 @@ Rig makeDemoRig(const DemoRigOptions& options) {
       const bool front = rig.n(v, 2) > 0.0f;
       // interior: both neighbours inside the mouth's width too, so the corners stay shared
       auto inside = [&](int jj) { return jj >= 0 && jj < cols && std::abs(rig.n(iCut * cols + jj, 0)) < kMouthHalfWidth; };
-      if (front && inside(j - 1) && inside(j) && inside(j + 1)) cutCopy[j] = next++;
+      if (features && front && inside(j - 1) && inside(j) && inside(j + 1)) cutCopy[j] = next++;
     }
     const int added = next - V;
     rig.n.conservativeResize(next, 3);
@@ -485,7 +487,7 @@ Rig makeDemoRig(const DemoRigOptions& options) {
           if (v / cols == iCut && cutCopy[v % cols] >= 0) rig.triangles(ff, k) = cutCopy[v % cols];
         }
     }
-    FPLAY_ASSERT(added > 0, "demo rig mouth cut");
+    FPLAY_ASSERT(added > 0 || !features, "demo rig mouth cut");
   }
   // The jaw weight each cut vertex takes: the row above for the originals, the row below for the copies.
   std::vector<std::pair<int, int>> cutWeightFrom;  // (original vertex index before the eye holes, weight source)
@@ -501,7 +503,7 @@ Rig makeDemoRig(const DemoRigOptions& options) {
       Eigen::Vector3f c = Eigen::Vector3f::Zero();
       for (int k = 0; k < 3; ++k) c += before.row(rig.triangles(tri, k)).transpose();
       c /= 3.0f;
-      return !(c.z() > 0.0f && inEyeHole(c.x(), c.y()));
+      return !(features && c.z() > 0.0f && inEyeHole(c.x(), c.y()));
     };
     std::vector<int> used(rig.nVertices(), 0);
     for (int tri = 0; tri < rig.nTriangles(); ++tri)
@@ -665,6 +667,10 @@ Rig makeDemoRig(const DemoRigOptions& options) {
   }
 
   // [SECTION] The rigid parts behind the mouth and the eyes (no deltas: B's rows stay 0).
+  if (!features) {
+    rig.clips.push_back(demoClip(rig.rules));
+    return rig;
+  }
   Parts parts;
   const int partLat = options.resolution == 1 ? 18 : 7, partLon = options.resolution == 1 ? 28 : 12;
   const float zMouth = frontPoint(0.0f, kMouthY).z();

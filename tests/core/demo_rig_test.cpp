@@ -175,7 +175,7 @@ TEST_CASE("demo_rig: no degenerate triangles; neutral normals point outward", "[
     // every connected part (the head shell, the mouth cavity, the teeth, the eyeballs) faces out of its own centre
     const std::vector<int> part = connectedParts(rig);
     const int nParts = *std::max_element(part.begin(), part.end()) + 1;
-    CHECK(nParts == 6);
+    CHECK(nParts == (res == 1 ? 6 : 1));  // the small rig is the closed shell alone
     Eigen::MatrixXf centroid = Eigen::MatrixXf::Zero(nParts, 3);
     Eigen::VectorXf count = Eigen::VectorXf::Zero(nParts);
     for (int v = 0; v < rig.nVertices(); ++v) {
@@ -219,7 +219,8 @@ TEST_CASE("demo_rig: the jaw hinges the lower face only", "[core]") {
 }
 
 TEST_CASE("demo_rig: jawOpen opens a mouth; eyeballs, teeth and a mouth cavity in their own colours", "[core]") {
-  for (int res : {0, 1}) {
+  CHECK(demo(0).colors.rows() == 0);  // the small rig (tests) stays the closed shell
+  for (int res : {1}) {
     CAPTURE(res);
     const core::Rig& rig = demo(res);
     REQUIRE(rig.colors.rows() == rig.nVertices());
@@ -230,7 +231,7 @@ TEST_CASE("demo_rig: jawOpen opens a mouth; eyeballs, teeth and a mouth cavity i
         for (int b = a + 1; b < rig.nVertices(); ++b)
           if (rig.n.row(a) == rig.n.row(b)) twins.emplace_back(a, b);
     CAPTURE(twins.size());
-    REQUIRE(twins.size() >= (res == 1 ? 5u : 1u));  // the cut between the mouth corners
+    REQUIRE(twins.size() >= 5);  // the cut between the mouth corners
     Eigen::VectorXf x = Eigen::VectorXf::Zero(rig.nControls());
     x[rig.controlIndex("jawOpen")] = 1.0f;
     core::Positions P = rig.n;
