@@ -55,7 +55,7 @@ void drawMenuBar(AppContext& c) {
       c.ui.pathAction = PathAction::OpenAny;
     if (item("Open rig...", nullptr, "A .glb / .gltf rig or a folder of OBJ targets (ICT-FaceKit layout)."))
       c.ui.pathAction = PathAction::OpenRig;
-    if (item("Open demo rig", nullptr, "The procedural demo face (no files needed).")) actionOpenRig(c, "");
+    if (item("Open demo rig", nullptr, "The procedural demo face (no files needed).")) actionRequestOpenRig(c, "");
     if (item("Load .hss blob...", nullptr, "A compressed blob made by `facepack compress` for this rig."))
       c.ui.pathAction = PathAction::AttachBlob;
     if (ImGui::BeginMenu("Recent files")) {
@@ -98,7 +98,20 @@ void drawMenuBar(AppContext& c) {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("View")) {
-    if (item("Frame model", "F", "Fit the face in the view.")) c.ui.frameRequested = true;
+    if (item("Frame model", "F", "Fit the face, every shape at full weight, in the view.")) c.ui.frameRequested = true;
+    if (ImGui::MenuItem("Frame all", nullptr, &c.ui.frameAll)) c.ui.frameRequested = true;
+    tip("Also fit every frame of the clip (head turns, shapes summed) when framing.");
+    const struct { const char* label; const char* name; const char* tipText; } views[] = {
+        {"Front", "front", "Look at the face from the front."},
+        {"Side", "side", "Look at the face from its left side (+x)."},
+        {"Three-quarter", "three-quarter", "Look from 35 degrees to the side and 12 degrees above."}};
+    for (const auto& v : views) {
+      if (ImGui::MenuItem(v.label, nullptr, cameraViewName(c.ui.view) == v.name)) {
+        c.ui.view = parseCameraView(v.name);
+        c.ui.frameRequested = true;
+      }
+      tip(v.tipText);
+    }
     ImGui::MenuItem("Wireframe", "W", &c.ui.draw.wireframe);
     tip("Draw the mesh's edges over the surface.");
     for (std::size_t i = 0; i < c.quantities.size(); ++i) {  // the mesh's quantities (mesh_quantity.h)
@@ -176,7 +189,7 @@ bool saves(PathAction a) {
 bool runPathAction(AppContext& c, PathAction a, const std::string& path) {
   switch (a) {
     case PathAction::OpenAny: return actionOpenFile(c, path);
-    case PathAction::OpenRig: return actionOpenRig(c, path);
+    case PathAction::OpenRig: return actionRequestOpenRig(c, path);
     case PathAction::AttachBlob: return actionAttachBlob(c, path);
     case PathAction::ImportClip: return actionImportClip(c, path);
     case PathAction::SavePose: return actionSavePose(c, path);
@@ -274,7 +287,10 @@ void drawPopups(AppContext& c) {
       c.ui.pathAction = PathAction::None;
       ImGui::CloseCurrentPopup();
       if (ok && runPathAction(c, a, path) && a != PathAction::Screenshot) c.ui.recent.add(path);
-      if (cancel) c.ui.quitAfterSave = false;
+      if (cancel) {
+        c.ui.quitAfterSave = false;
+        c.ui.openAfterAnswer.reset();
+      }
     }
     ImGui::EndPopup();
   }
