@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "core/error.h"
+#include "core/gemv_kernels.h"
 #include "core/hss_matvec.h"
 
 namespace fplay::core {
@@ -74,25 +75,24 @@ HssFlat flattenHss(const HssMatrix& H) {
 }
 
 void flatMatvec(const HssFlat& Hf, const float* x, float* f, float* y, const int* rowMap) {
-  const Eigen::Map<const Eigen::VectorXf> xv(x, Hf.nCols);
   constexpr int kRowBlock = 256;
   const int nBlocks = (Hf.fRows + kRowBlock - 1) / kRowBlock;
+  const std::size_t ldF = static_cast<std::size_t>(std::max<Eigen::Index>(Hf.F.rows(), 1));
 #pragma omp parallel
   {
 #pragma omp for schedule(static)
-    for (int b = 0; b < nBlocks; ++b) {
+    for (int b = 0; b < nBlocks; ++b) {  // f = F x, by blocks of rows (gemv_kernels.h: split-independent rows)
       const int r0 = b * kRowBlock, nr = std::min(kRowBlock, Hf.fRows - r0);
-      Eigen::Map<Eigen::VectorXf>(f + r0, nr).noalias() = Hf.F.middleRows(r0, nr) * xv;
+      gemvN(nr, Hf.nCols, Hf.F.data() + r0, ldF, x, f + r0);
     }
-    Eigen::VectorXf yk;
+    std::vector<float> yk;
 #pragma omp for schedule(dynamic, 1)
-    for (int i = 0; i < static_cast<int>(Hf.leaves.size()); ++i) {
+    for (int i = 0; i < static_cast<int>(Hf.leaves.size()); ++i) {  // y(r_k) = D_k x(c_k) + U_k f_k
       const HssFlatLeaf& L = Hf.leaves[i];
-      yk.resize(L.nRows);
-      yk.noalias() = Eigen::Map<const Eigen::MatrixXf>(Hf.arena.data() + L.D, L.nRows, L.nCols) * xv.segment(L.col0, L.nCols);
+      yk.resize(static_cast<std::size_t>(L.nRows));
+      gemvN(L.nRows, L.nCols, Hf.arena.data() + L.D, static_cast<std::size_t>(L.nRows), x + L.col0, yk.data());
       if (L.ku > 0)
-        yk.noalias() += Eigen::Map<const Eigen::MatrixXf>(Hf.arena.data() + L.U, L.nRows, L.ku) *
-                        Eigen::Map<const Eigen::VectorXf>(f + L.fOffset, L.ku);
+        gemvN(L.nRows, L.ku, Hf.arena.data() + L.U, static_cast<std::size_t>(L.nRows), f + L.fOffset, yk.data(), true);
       for (int v = 0; v < L.nRows / 3; ++v) {
         const int pv = L.row0 / 3 + v;
         const long long o = 3LL * (rowMap ? rowMap[pv] : pv);

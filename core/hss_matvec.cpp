@@ -10,6 +10,7 @@
 
 #include "core/banded_householder.h"
 #include "core/error.h"
+#include "core/gemv_kernels.h"
 
 namespace fplay::core {
 
@@ -25,7 +26,8 @@ constexpr int kCutLevel = 4;
 
 /// Rows [r0, r1) of op(M) X into Y (overwritten, or += when accumulate) for a dense column-major M (m x n): op = N
 /// takes rows r0..r1 of M, op = T columns r0..r1 of M (as rows of Mᵀ). X: n x k (op = N) or m x k (op = T), leading
-/// dimension ldx; Y: the full output with leading dimension ldy (rows r0..r1 are written). One GEMV when k == 1.
+/// dimension ldx; Y: the full output with leading dimension ldy (rows r0..r1 are written). k == 1: one gemv of
+/// gemv_kernels.h (run-time ISA dispatch; a row's result does not depend on r0, r1); k > 1: Eigen's GEMM.
 void rowsTimes(const Eigen::Map<const Eigen::MatrixXf>& M, Trans op, int r0, int r1, const float* X, int ldx, int k,
                float* Y, int ldy, bool accumulate) {
   const int outRows = op == Trans::N ? static_cast<int>(M.rows()) : static_cast<int>(M.cols());
@@ -36,16 +38,18 @@ void rowsTimes(const Eigen::Map<const Eigen::MatrixXf>& M, Trans op, int r0, int
     if (!accumulate) y.setZero();
     return;
   }
+  if (k == 1) {
+    const std::size_t lda = static_cast<std::size_t>(M.rows());
+    if (op == Trans::N)
+      gemvN(r1 - r0, inRows, M.data() + r0, lda, X, Y + r0, accumulate);
+    else
+      gemvT(inRows, r1 - r0, M.data() + static_cast<std::size_t>(r0) * lda, lda, X, Y + r0, accumulate);
+    return;
+  }
   const bool whole = r0 == 0 && r1 == outRows;
   auto product = [&](const auto& Mop) {  // Mop: the r1 - r0 rows of op(M)
-    if (k == 1) {
-      Eigen::Map<Eigen::VectorXf> yv(Y + r0, r1 - r0);
-      Eigen::Map<const Eigen::VectorXf> xv(X, inRows);
-      if (accumulate) yv.noalias() += Mop * xv; else yv.noalias() = Mop * xv;
-    } else {
-      MapC x(X, inRows, k, Eigen::OuterStride<>(ldx));
-      if (accumulate) y.noalias() += Mop * x; else y.noalias() = Mop * x;
-    }
+    MapC x(X, inRows, k, Eigen::OuterStride<>(ldx));
+    if (accumulate) y.noalias() += Mop * x; else y.noalias() = Mop * x;
   };
   if (op == Trans::N) {
     if (whole) product(M); else product(M.middleRows(r0, r1 - r0));

@@ -1,6 +1,6 @@
 // sparse_operators.cpp — CSR, vertex-block, fp16 vertex-block and active-column operators (sparse_operators.h).
 //
-// [SECTION] validation helpers   [SECTION] half floats   [SECTION] CSR   [SECTION] vertex blocks
+// [SECTION] validation helpers   [SECTION] CSR   [SECTION] vertex blocks
 // [SECTION] fp16 vertex blocks   [SECTION] active columns
 #include "core/sparse_operators.h"
 
@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/half_float.h"
 
 namespace fplay::core {
 namespace {
@@ -42,62 +43,7 @@ void checkBatch(int k, const std::string& who) {
 
 }  // namespace
 
-// ---- [SECTION] half floats ---------------------------------------------------------------------------------------
-
-std::uint16_t floatToHalf(float f) {
-  std::uint32_t x;
-  std::memcpy(&x, &f, 4);
-  const std::uint32_t sign = (x >> 16) & 0x8000u;
-  const std::uint32_t absx = x & 0x7fffffffu;
-  if (absx >= 0x7f800000u) return static_cast<std::uint16_t>(sign | (absx > 0x7f800000u ? 0x7e00u : 0x7c00u));
-  if (absx >= 0x477ff000u) return static_cast<std::uint16_t>(sign | 0x7c00u);  // rounds to >= 65520: inf
-  if (absx < 0x38800000u) {                                                     // below 2^-14: subnormal half
-    if (absx < 0x33000000u) return static_cast<std::uint16_t>(sign);            // below 2^-25: rounds to 0
-    const std::uint32_t e = absx >> 23;
-    const std::uint32_t m = (absx & 0x7fffffu) | 0x800000u;
-    const int shift = static_cast<int>(126 - e);  // 14..24+
-    std::uint32_t h = m >> shift;
-    const std::uint32_t rem = m & ((1u << shift) - 1u), half = 1u << (shift - 1);
-    if (rem > half || (rem == half && (h & 1u))) ++h;
-    return static_cast<std::uint16_t>(sign | h);
-  }
-  std::uint32_t h = absx - 0x38000000u;  // rebias exponent 127 → 15 (mantissa stays in the low 23 bits)
-  h = (h + 0xfffu + ((h >> 13) & 1u)) >> 13;
-  return static_cast<std::uint16_t>(sign | h);
-}
-
-float halfToFloat(std::uint16_t h) {
-  const std::uint32_t sign = static_cast<std::uint32_t>(h & 0x8000u) << 16;
-  const std::uint32_t e = (h >> 10) & 0x1fu, m = h & 0x3ffu;
-  std::uint32_t x;
-  if (e == 0) {
-    if (m == 0) {
-      x = sign;
-    } else {
-      const float f = static_cast<float>(m) * 5.9604644775390625e-08f;  // m · 2^-24
-      std::memcpy(&x, &f, 4);
-      x |= sign;
-    }
-  } else if (e == 31) {
-    x = sign | 0x7f800000u | (m << 13);
-  } else {
-    x = sign | ((e + 112u) << 23) | (m << 13);
-  }
-  float f;
-  std::memcpy(&f, &x, 4);
-  return f;
-}
-
 namespace {
-
-/// Decode for normal halves and ±0 only (the fp16 operator never stores subnormals): two integer ops + select.
-inline float halfToFloatNormal(std::uint16_t h) {
-  const std::uint32_t mag = h & 0x7fffu;
-  const std::uint32_t x = (static_cast<std::uint32_t>(h & 0x8000u) << 16) | (mag ? (mag << 13) + 0x38000000u : 0u);
-  float f;
-  std::memcpy(&f, &x, 4);
-  return f;
-}
 
 // ---- [SECTION] CSR -----------------------------------------------------------------------------------------------
 
@@ -308,26 +254,39 @@ class VertexBlockFp16Operator final : public BlendshapeOperator {
     for (std::size_t n = 0; n < vertices.size(); ++n)
       for (int e = ptr_[vertices[n]]; e < ptr_[vertices[n] + 1]; ++e)
         for (int c = 0; c < 3; ++c)
-          out(3 * n + c, col_[e]) = halfToFloatNormal(val_[3 * static_cast<std::size_t>(e) + c]) * scale_[col_[e]];
+          out(3 * n + c, col_[e]) = halfToFloat(val_[3 * static_cast<std::size_t>(e) + c]) * scale_[col_[e]];
     return out;
   }
 
  private:
+  /// d = B̂ diag(s) w with ws = diag(s) w: the values of kChunk vertices at a time decoded in bulk (decodeHalf:
+  /// F16C / AVX-512 where the CPU has them) into per-thread scratch, then the same 3-vector loop as vblock.
   void applyScaled(const float* ws, float* d) const {
-    const Eigen::Index nv = rows_ / 3;
-#pragma omp parallel for schedule(static)
-    for (Eigen::Index v = 0; v < nv; ++v) {
-      float x = 0, y = 0, z = 0;
-      for (int e = ptr_[v]; e < ptr_[v + 1]; ++e) {
-        const float s = ws[col_[e]];
-        const std::uint16_t* b = &val_[3 * static_cast<std::size_t>(e)];
-        x += s * halfToFloatNormal(b[0]);
-        y += s * halfToFloatNormal(b[1]);
-        z += s * halfToFloatNormal(b[2]);
+    constexpr Eigen::Index kChunk = 32;
+    const Eigen::Index nv = rows_ / 3, nChunks = (nv + kChunk - 1) / kChunk;
+#pragma omp parallel
+    {
+      std::vector<float> buf;
+#pragma omp for schedule(static)
+      for (Eigen::Index c = 0; c < nChunks; ++c) {
+        const Eigen::Index v0 = c * kChunk, v1 = std::min(nv, v0 + kChunk);
+        const std::size_t e0 = static_cast<std::size_t>(ptr_[v0]), e1 = static_cast<std::size_t>(ptr_[v1]);
+        buf.resize(3 * (e1 - e0));
+        decodeHalf(val_.data() + 3 * e0, buf.data(), 3 * (e1 - e0));
+        for (Eigen::Index v = v0; v < v1; ++v) {
+          float x = 0, y = 0, z = 0;
+          for (int e = ptr_[v]; e < ptr_[v + 1]; ++e) {
+            const float s = ws[col_[e]];
+            const float* b = &buf[3 * (static_cast<std::size_t>(e) - e0)];
+            x += s * b[0];
+            y += s * b[1];
+            z += s * b[2];
+          }
+          d[3 * v] = x;
+          d[3 * v + 1] = y;
+          d[3 * v + 2] = z;
+        }
       }
-      d[3 * v] = x;
-      d[3 * v + 1] = y;
-      d[3 * v + 2] = z;
     }
   }
 

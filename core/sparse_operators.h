@@ -27,6 +27,7 @@
 #include <memory>
 
 #include "core/blendshape_operator.h"
+#include "core/half_float.h"  // floatToHalf / halfToFloat (the fp16 encoding below)
 
 namespace fplay::core {
 
@@ -42,9 +43,5 @@ std::unique_ptr<BlendshapeOperator> makeVertexBlockFp16Operator(const Eigen::Mat
 
 /// Dense B, but apply() touches only columns with w_j != 0: name() "active-dense".
 std::unique_ptr<BlendshapeOperator> makeActiveDenseOperator(const Eigen::MatrixXf& B);
-
-/// IEEE binary16 encode (round to nearest even, overflow → ±inf) and decode, exposed for tests.
-std::uint16_t floatToHalf(float f);
-float halfToFloat(std::uint16_t h);
 
 }  // namespace fplay::core

@@ -1,0 +1,76 @@
+// half_float_test.cpp — core/half_float.h: fp16 / bf16 encode rounding, and the bulk fp16 decode at every level
+// this CPU supports bit-identical to the scalar decode for every one of the 65,536 halves.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include "core/half_float.h"
+#include "core/simd_level.h"
+
+using namespace fplay;
+
+namespace {
+std::uint32_t bits(float f) {
+  std::uint32_t b;
+  std::memcpy(&b, &f, 4);
+  return b;
+}
+}  // namespace
+
+TEST_CASE("half_float: bulk fp16 decode equals the scalar decode at every supported level", "[core]") {
+  // every half except the NaNs (F16C raises FE_INVALID on a signaling one; the tests trap it), then 7 more: a tail
+  // after the last full vector
+  std::vector<std::uint16_t> all;
+  for (std::uint32_t h = 0; h < 65536; ++h)
+    if (!std::isnan(core::halfToFloat(static_cast<std::uint16_t>(h)))) all.push_back(static_cast<std::uint16_t>(h));
+  for (std::uint16_t h : {0x3c00, 0xbc00, 0x0001, 0x7bff, 0xfc00, 0x0400, 0x8000}) all.push_back(h);
+  for (const core::SimdLevel level : core::supportedSimdLevels()) {
+    CAPTURE(core::enumName(core::kSimdLevelNames, level));
+    std::vector<float> out(all.size(), -1.0f);
+    core::decodeHalf(level, all.data(), out.data(), all.size());
+    std::size_t mismatches = 0;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (bits(core::halfToFloat(all[i])) != bits(out[i])) ++mismatches;
+    }
+    CHECK(mismatches == 0);
+  }
+  std::vector<float> out(3);
+  core::decodeHalf(all.data() + 0x3c00, out.data(), 3);  // (0x3c00 < the first NaN: all[i] == i there)  // the active level: 1, 1 + 2^-10, 1 + 2^-9
+  CHECK(out[0] == 1.0f);
+  CHECK(out[1] == 1.0f + 0x1p-10f);
+  CHECK(out[2] == 1.0f + 0x1p-9f);
+}
+
+TEST_CASE("half_float: fp16 encode rounds to nearest even and round-trips every half", "[core]") {
+  for (std::uint32_t h = 0; h < 65536; ++h) {
+    const float f = core::halfToFloat(static_cast<std::uint16_t>(h));
+    if (std::isnan(f)) continue;
+    REQUIRE(core::floatToHalf(f) == h);
+  }
+  CHECK(core::floatToHalf(1.0f + 0x1p-11f) == 0x3c00);  // halfway: even (down)
+  CHECK(core::floatToHalf(1.0f + 3 * 0x1p-11f) == 0x3c02);  // halfway: even (up)
+  CHECK(core::floatToHalf(70000.0f) == 0x7c00);  // overflow: inf
+  CHECK(core::halfToFloat(0x0001) == 0x1p-24f);  // the smallest subnormal
+}
+
+TEST_CASE("half_float: bf16 encode rounds to nearest even; decode is exact", "[core]") {
+  CHECK(core::floatToBf16(1.0f) == 0x3f80);
+  CHECK(core::bf16ToFloat(0x3f80) == 1.0f);
+  CHECK(core::floatToBf16(1.0f + 0x1p-8f) == 0x3f80);  // halfway: even (down)
+  CHECK(core::floatToBf16(1.0f + 3 * 0x1p-8f) == 0x3f82);  // halfway: even (up)
+  CHECK(core::floatToBf16(-2.5f) == 0xc020);
+  CHECK(core::floatToBf16(3.4e38f) == 0x7f80);  // rounds past the largest bf16: inf
+  CHECK(std::isnan(core::bf16ToFloat(core::floatToBf16(std::nanf("")))));
+  std::vector<std::uint16_t> in = {0x3f80, 0xc020, 0x0000, 0x8000, 0x7f80, 0x0001, 0x4049};
+  std::vector<float> out(in.size());
+  core::decodeBf16(in.data(), out.data(), in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) CHECK(bits(out[i]) == static_cast<std::uint32_t>(in[i]) << 16);
+  for (std::uint32_t b = 0; b < 65536; ++b) {  // every non-NaN bf16 round-trips
+    const float f = core::bf16ToFloat(static_cast<std::uint16_t>(b));
+    if (std::isnan(f)) continue;
+    REQUIRE(core::floatToBf16(f) == b);
+  }
+}
