@@ -8,5 +8,9 @@ target_link_libraries(fplay_core
           # draco after tinygltf: libdraco bundles an older tinygltf whose symbols must not win (tests/CMakeLists.txt)
           meshoptimizer::meshoptimizer draco::draco ${METIS_LIBRARY} ${FPLAY_NLOPT})
 set_target_properties(fplay_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(FPLAY_HAVE_OPENBLAS)  # dense_operator.cpp's DenseGemv::OpenBlas
+  target_link_libraries(fplay_core PRIVATE PkgConfig::OPENBLAS)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dense_operator.cpp PROPERTIES COMPILE_DEFINITIONS FPLAY_HAVE_OPENBLAS=1)
+endif()
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/version.cpp PROPERTIES
   COMPILE_DEFINITIONS "FPLAY_VERSION=\"${PROJECT_VERSION}\"")

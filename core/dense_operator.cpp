@@ -6,11 +6,59 @@
 
 #include "core/error.h"
 #include "core/finite.h"
+#include "core/gemv_kernels.h"
+
+#if FPLAY_HAVE_OPENBLAS
+#include <cblas.h>
+extern "C" void openblas_set_num_threads(int);
+#endif
 
 namespace fplay::core {
 
-DenseOperator::DenseOperator(std::shared_ptr<const Eigen::MatrixXf> B) : B_(std::move(B)) {
+bool denseGemvAvailable(DenseGemv g) {
+#if FPLAY_HAVE_OPENBLAS
+  (void)g;
+  return true;
+#else
+  return g != DenseGemv::OpenBlas;
+#endif
+}
+
+std::vector<DenseGemv> availableDenseGemvs() {
+  std::vector<DenseGemv> out;
+  for (const auto& e : kDenseGemvNames)
+    if (denseGemvAvailable(e.value)) out.push_back(e.value);
+  return out;
+}
+
+namespace {
+/// d(rows) = B(rows, :) w for one row block with the chosen GEMV.
+void blockGemv(DenseGemv g, const Eigen::MatrixXf& B, Eigen::Index r0, Eigen::Index n, const float* w, float* d) {
+  switch (g) {
+    case DenseGemv::Eigen:
+      Eigen::Map<Eigen::VectorXf>(d, n).noalias() = B.middleRows(r0, n) * Eigen::Map<const Eigen::VectorXf>(w, B.cols());
+      return;
+    case DenseGemv::Kernels:
+      gemvN(static_cast<int>(n), static_cast<int>(B.cols()), B.data() + r0, static_cast<std::size_t>(B.rows()), w, d);
+      return;
+    case DenseGemv::OpenBlas:
+#if FPLAY_HAVE_OPENBLAS
+      cblas_sgemv(CblasColMajor, CblasNoTrans, static_cast<int>(n), static_cast<int>(B.cols()), 1.0f, B.data() + r0,
+                  static_cast<int>(B.rows()), w, 1, 0.0f, d, 1);
+#endif
+      return;
+  }
+}
+}  // namespace
+
+DenseOperator::DenseOperator(std::shared_ptr<const Eigen::MatrixXf> B, DenseGemv gemv) : B_(std::move(B)), gemv_(gemv) {
   if (!B_) throw InvalidInput("DenseOperator: B: expected a matrix, got nullptr");
+  if (!denseGemvAvailable(gemv_))
+    throw InvalidInput(std::string("DenseOperator: gemv: \"") + enumName(kDenseGemvNames, gemv_) +
+                       "\" is not in this build (configure with OpenBLAS: libopenblas-dev)");
+#if FPLAY_HAVE_OPENBLAS
+  if (gemv_ == DenseGemv::OpenBlas) openblas_set_num_threads(1);  // one thread per row block: OpenMP splits them
+#endif
   if (B_->rows() % 3 != 0)
     throw InvalidInput("DenseOperator: B: expected a multiple of 3 rows (3V), got " + std::to_string(B_->rows()));
   if (!allFinite(*B_)) {
@@ -26,19 +74,18 @@ DenseOperator::DenseOperator(std::shared_ptr<const Eigen::MatrixXf> B) : B_(std:
 
 void DenseOperator::apply(const float* w, float* d) const {
   const Eigen::MatrixXf& B = *B_;
-  const Eigen::Index R = B.rows(), T = B.cols();
-  Eigen::Map<const Eigen::VectorXf> wm(w, T);
+  const Eigen::Index R = B.rows();
   // Row blocks of 4096 (a multiple of 3 and of the SIMD width) so threads write disjoint parts of d.
   constexpr Eigen::Index kBlock = 4096 * 3;
   const Eigen::Index nBlocks = (R + kBlock - 1) / kBlock;
   if (nBlocks <= 1) {
-    Eigen::Map<Eigen::VectorXf>(d, R).noalias() = B * wm;
+    blockGemv(gemv_, B, 0, R, w, d);
     return;
   }
 #pragma omp parallel for schedule(static)
   for (Eigen::Index b = 0; b < nBlocks; ++b) {
     const Eigen::Index r0 = b * kBlock, n = std::min(kBlock, R - r0);
-    Eigen::Map<Eigen::VectorXf>(d + r0, n).noalias() = B.middleRows(r0, n) * wm;
+    blockGemv(gemv_, B, r0, n, w, d + r0);
   }
 }
 
@@ -67,8 +114,8 @@ std::unique_ptr<BlendshapeOperator> makeDenseOperator(const Eigen::MatrixXf& B) 
   return std::make_unique<DenseOperator>(std::make_shared<const Eigen::MatrixXf>(B));
 }
 
-std::unique_ptr<BlendshapeOperator> makeDenseOperator(std::shared_ptr<const Eigen::MatrixXf> B) {
-  return std::make_unique<DenseOperator>(std::move(B));
+std::unique_ptr<BlendshapeOperator> makeDenseOperator(std::shared_ptr<const Eigen::MatrixXf> B, DenseGemv gemv) {
+  return std::make_unique<DenseOperator>(std::move(B), gemv);
 }
 
 }  // namespace fplay::core

@@ -8,7 +8,8 @@
 # .gl (the GL/EGL loader libraries, unpacked into / as docs/gpu.md says), .devshared (ICT-FaceKit and Live Link data).
 # Make them here once:
 #   ../shared/tools/device-deps.sh fetch .devdeps libeigen3-dev libnlopt-cxx-dev libtinygltf-dev nlohmann-json3-dev \
-#       libstb-dev libcli11-dev libxxhash-dev libtinyobjloader-dev libmetis-dev catch2 libmeshoptimizer-dev libdraco-dev
+#       libstb-dev libcli11-dev libxxhash-dev libtinyobjloader-dev libmetis-dev catch2 libmeshoptimizer-dev libdraco-dev \
+#       libopenblas-dev libopenblas0-pthread libopenblas-pthread-dev   (optional: without them the dense OpenBLAS row is absent)
 #   ../shared/tools/device-deps.sh fetch .devapp --no-deps libglfw3 libglfw3-dev libimgui-dev libepoxy0 libepoxy-dev \
 #       libglm-dev libx11-6 libx11-data libx11-dev libx11-xcb1 libxcb1 libxcb1-dev libxau6 libxau-dev libxdmcp6 \
 #       libxdmcp-dev libbsd0 x11proto-dev xtrans-dev libpthread-stubs0-dev libegl-dev libgl-dev libglx-dev \

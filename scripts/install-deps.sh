@@ -9,6 +9,7 @@ PKGS=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libnlopt-cxx-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   libcli11-dev libxxhash-dev libtinyobjloader-dev libmetis-dev libmeshoptimizer-dev libdraco-dev
+  libopenblas-dev
   catch2
   libglfw3-dev libglm-dev libimgui-dev libepoxy-dev
   libegl-dev libgl-dev libegl1-mesa-dev libgl1-mesa-dri libegl-mesa0 libgles-dev
