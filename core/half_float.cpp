@@ -65,8 +65,32 @@ std::uint16_t floatToBf16(float f) {
 }
 
 namespace {
+/// halfToFloat without the subnormal branch's int → float conversion (F. Giesen's exact decode): rebias the exponent,
+/// then fix up inf / NaN, and zero / subnormals by one exact float subtraction of 2^-14. Same bits as halfToFloat.
+inline float halfToFloatFast(std::uint16_t h) {
+  constexpr std::uint32_t kShiftedExp = 0x7c00u << 13;
+  std::uint32_t o = (static_cast<std::uint32_t>(h) & 0x7fffu) << 13;
+  const std::uint32_t exp = kShiftedExp & o;
+  o += (127u - 15u) << 23;
+  if (exp == kShiftedExp) {
+    o += (128u - 16u) << 23;  // inf / NaN
+  } else if (exp == 0) {      // zero / subnormal: (1.m · 2^-14) − 2^-14 = 0.m · 2^-14, exact
+    o += 1u << 23;
+    constexpr std::uint32_t kMagic = 113u << 23;
+    float f, magic;
+    std::memcpy(&f, &o, 4);
+    std::memcpy(&magic, &kMagic, 4);
+    f -= magic;
+    std::memcpy(&o, &f, 4);
+  }
+  o |= (static_cast<std::uint32_t>(h) & 0x8000u) << 16;
+  float out;
+  std::memcpy(&out, &o, 4);
+  return out;
+}
+
 void decodeHalfScalar(const std::uint16_t* in, float* out, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) out[i] = halfToFloat(in[i]);
+  for (std::size_t i = 0; i < n; ++i) out[i] = halfToFloatFast(in[i]);
 }
 
 #if defined(__x86_64__)

@@ -1,8 +1,6 @@
 // frame_evaluator.cpp — the CPU evaluator: core::evaluateFrame, then one copy into the mapped vertex buffers.
 #include "app/faceplay/frame_evaluator.h"
 
-#include <omp.h>
-
 #include <cstring>
 
 #include "core/error.h"
@@ -20,14 +18,15 @@ CpuFrameEvaluator::CpuFrameEvaluator(const core::Rig& rig, const core::Blendshap
 }
 
 std::string CpuFrameEvaluator::device() const {
-  return "CPU (OpenMP, " + std::to_string(omp_get_max_threads()) + " threads)";
+  return "CPU (OpenMP, up to " + std::to_string(threads_.maxThreads()) + " threads, " +
+         std::to_string(threads_.current()) + " now)";
 }
 
 void CpuFrameEvaluator::evaluate(const Eigen::VectorXf& x, render::VertexSink& sink, FrameTimings& t) {
   if (sink.nVertices() != rig_.nVertices())
     throw InvalidInput("CpuFrameEvaluator: sink: expected " + std::to_string(rig_.nVertices()) + " vertices, got " +
                        std::to_string(sink.nVertices()));
-  core::evaluateFrame(rig_, M_, x, frame_);
+  core::runThreaded(threads_, [&] { core::evaluateFrame(rig_, M_, x, frame_); });
   t.weights = frame_.timings.weights;
   t.matvec = frame_.timings.matvec;
   t.lbs = frame_.timings.lbs;

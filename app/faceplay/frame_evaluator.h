@@ -1,7 +1,9 @@
 // frame_evaluator.h — evaluates one frame o = LBS_jaw(n + M f(x)) and its normals INTO a render::VertexSink, so
 // the renderer draws whatever the evaluator wrote without another copy (docs/player.md, "Evaluation interface").
 //   CpuFrameEvaluator   core::evaluateFrame on the CPU (one core::Frame), then writes the mapped GL buffers
-//                       (VertexSink::mapHost)
+//                       (VertexSink::mapHost). Its OpenMP team size is chosen per frame at run time
+//                       (core/thread_choice.h: 1 thread or all, from the measured frame times), so a busy core —
+//                       the renderer, the UI, another program — does not multiply the frame time.
 //   CudaFrameEvaluator  (app/faceplay/cuda_frame_evaluator.h, CUDA builds) the matvec, LBS, normals and heatmap on
 //                       the device, written into the sink's GL buffers through CUDA–GL interop (cuda_gl_interop.h)
 // Heatmap: with a reference operator (dense B), the evaluator also writes per-vertex ‖o − o_ref‖₂ (mesh units) into
@@ -13,6 +15,7 @@
 #include "core/blendshape_operator.h"
 #include "core/rig.h"
 #include "core/rig_eval.h"
+#include "core/thread_choice.h"
 #include "render/vertex_sink.h"
 
 namespace fplay::app {
@@ -37,7 +40,7 @@ class FrameEvaluator {
  public:
   virtual ~FrameEvaluator() = default;
   virtual std::string representation() const = 0;  ///< the operator's name(), e.g. "hss-banded"
-  virtual std::string device() const = 0;          ///< "CPU (OpenMP, 2 threads)" or "CUDA <device name>; ..."
+  virtual std::string device() const = 0;  ///< "CPU (OpenMP, up to 2 threads, 2 now)" or "CUDA <device name>; ..."
   virtual bool isCuda() const = 0;                 ///< CudaFrameEvaluator (the window's fallback policy asks)
   /// x: nControls finite values. Writes sink positions + normals (+ scalars when heatmap is on). Throws InvalidInput
   /// when x or the sink's vertex count does not match the rig.
@@ -65,6 +68,8 @@ class CpuFrameEvaluator final : public FrameEvaluator {
   /// The last frame's positions / normals (V x 3), for tests.
   const core::Positions& positions() const { return frame_.positions; }
   const core::Positions& normals() const { return frame_.normals; }
+  /// The per-frame team-size choice (tests, the stats panel).
+  const core::ThreadChoice& threads() const { return threads_; }
 
  private:
   const core::Rig& rig_;
@@ -72,6 +77,7 @@ class CpuFrameEvaluator final : public FrameEvaluator {
   const core::BlendshapeOperator* reference_;
   bool heatmap_ = false;
   float maxError_ = 0.0f;
+  core::ThreadChoice threads_;  ///< team size of evaluateFrame, chosen from the frame times
   core::Frame frame_;      ///< the last frame: w, o, N
   core::Positions oRef_;   ///< o_ref, positions only (heatmap frames)
   Eigen::VectorXf error_;  ///< e_v (heatmap frames)
