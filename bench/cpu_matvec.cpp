@@ -202,7 +202,8 @@ int main(int argc, char** argv) {
     std::printf("\n");
     const core::Rig ictRig = core::loadRig(ict);
     run("ICT-FaceKit", ictRig, tau, reps, busyReps, !noTune);
-    if (!noSynth) run("paper-scale SYNTHETIC rig", bench::loadOrMakeSynthRig(synth, ictRig), tau, reps, busyReps, !noTune);
+    if (!noSynth)
+      run("paper-scale SYNTHETIC rig", bench::loadOrMakeSynthRig(synth, ictRig), tau, reps, busyReps, !noTune);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cpu_matvec: error: %s\n", e.what());
     return 1;

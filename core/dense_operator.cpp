@@ -36,7 +36,8 @@ namespace {
 void blockGemv(DenseGemv g, const Eigen::MatrixXf& B, Eigen::Index r0, Eigen::Index n, const float* w, float* d) {
   switch (g) {
     case DenseGemv::Eigen:
-      Eigen::Map<Eigen::VectorXf>(d, n).noalias() = B.middleRows(r0, n) * Eigen::Map<const Eigen::VectorXf>(w, B.cols());
+      Eigen::Map<Eigen::VectorXf>(d, n).noalias() =
+          B.middleRows(r0, n) * Eigen::Map<const Eigen::VectorXf>(w, B.cols());
       return;
     case DenseGemv::Kernels:
       gemvN(static_cast<int>(n), static_cast<int>(B.cols()), B.data() + r0, static_cast<std::size_t>(B.rows()), w, d);

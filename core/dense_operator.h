@@ -30,8 +30,8 @@ inline constexpr EnumName<DenseGemv> kDenseGemvNames[] = {
 bool denseGemvAvailable(DenseGemv g);
 /// The available GEMVs, in kDenseGemvNames order.
 std::vector<DenseGemv> availableDenseGemvs();
-/// What DenseOperator uses unless told: kernels (measured the fastest here with AVX2, docs/benchmarks.md,
-/// "CPU matvec").
+/// What DenseOperator uses unless told: kernels (in every build, AVX2 / AVX-512 where the CPU has them; about as
+/// fast as OpenBLAS on the development VM and 2-10x faster than the SSE2 Eigen build: docs/benchmarks.md, "CPU matvec").
 inline constexpr DenseGemv kDefaultDenseGemv = DenseGemv::Kernels;
 
 class DenseOperator final : public BlendshapeOperator {

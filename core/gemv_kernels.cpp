@@ -76,7 +76,8 @@ FPLAY_KERNEL_INLINE void gemvNBody(int m, int n, const float* A, std::size_t lda
   }
   int j = 0;
   bool start = !accumulate;
-  for (; j + 4 <= n; j += 4, start = false) panelN<W, 4>(m, A + static_cast<std::size_t>(j) * lda, lda, x + j, y, start);
+  for (; j + 4 <= n; j += 4, start = false)
+    panelN<W, 4>(m, A + static_cast<std::size_t>(j) * lda, lda, x + j, y, start);
   for (; j < n; ++j, start = false) panelN<W, 1>(m, A + static_cast<std::size_t>(j) * lda, lda, x + j, y, start);
 }
 

@@ -133,6 +133,23 @@ BlockPattern blockPattern(const Eigen::MatrixXf& B, float eps) {
   return p;
 }
 
+/// d(v) = Σ_e w[col[e]] · b_e over vertex v's blocks e = e0 .. e1-1, b_e = the 3 floats at vals + 3 (e − e0)
+/// (vblock's values, or the fp16 form's decoded scratch). One accumulation order for every form and batch.
+template <class Col>
+inline void blockRowProduct(int e0, int e1, const Col* col, const float* vals, const float* w, float* d) {
+  float x = 0, y = 0, z = 0;
+  for (int e = e0; e < e1; ++e) {
+    const float s = w[col[e]];
+    const float* b = vals + 3 * static_cast<std::size_t>(e - e0);
+    x += s * b[0];
+    y += s * b[1];
+    z += s * b[2];
+  }
+  d[0] = x;
+  d[1] = y;
+  d[2] = z;
+}
+
 class VertexBlockOperator final : public BlendshapeOperator {
  public:
   VertexBlockOperator(const Eigen::MatrixXf& B, float eps) : rows_(B.rows()), cols_(B.cols()) {
@@ -154,40 +171,18 @@ class VertexBlockOperator final : public BlendshapeOperator {
   void apply(const float* w, float* d) const override {
     const Eigen::Index nv = rows_ / 3;
 #pragma omp parallel for schedule(static)
-    for (Eigen::Index v = 0; v < nv; ++v) {
-      float x = 0, y = 0, z = 0;
-      for (int e = ptr_[v]; e < ptr_[v + 1]; ++e) {
-        const float s = w[col_[e]];
-        const float* b = &val_[3 * static_cast<std::size_t>(e)];
-        x += s * b[0];
-        y += s * b[1];
-        z += s * b[2];
-      }
-      d[3 * v] = x;
-      d[3 * v + 1] = y;
-      d[3 * v + 2] = z;
-    }
+    for (Eigen::Index v = 0; v < nv; ++v)
+      blockRowProduct(ptr_[v], ptr_[v + 1], col_.data(), val_.data() + 3 * static_cast<std::size_t>(ptr_[v]), w,
+                      d + 3 * v);
   }
   void applyBatch(const float* W, int k, float* D) const override {
     checkBatch(k, name());
     const Eigen::Index nv = rows_ / 3;
 #pragma omp parallel for schedule(static)
     for (Eigen::Index v = 0; v < nv; ++v)
-      for (int b = 0; b < k; ++b) {
-        const float* w = W + static_cast<std::size_t>(b) * cols_;
-        float x = 0, y = 0, z = 0;
-        for (int e = ptr_[v]; e < ptr_[v + 1]; ++e) {
-          const float s = w[col_[e]];
-          const float* bl = &val_[3 * static_cast<std::size_t>(e)];
-          x += s * bl[0];
-          y += s * bl[1];
-          z += s * bl[2];
-        }
-        float* d = D + static_cast<std::size_t>(b) * rows_ + 3 * v;
-        d[0] = x;
-        d[1] = y;
-        d[2] = z;
-      }
+      for (int b = 0; b < k; ++b)
+        blockRowProduct(ptr_[v], ptr_[v + 1], col_.data(), val_.data() + 3 * static_cast<std::size_t>(ptr_[v]),
+                        W + static_cast<std::size_t>(b) * cols_, D + static_cast<std::size_t>(b) * rows_ + 3 * v);
   }
   Eigen::MatrixXf vertexRows(const std::vector<int>& vertices) const override {
     checkVertices(vertices, rows_ / 3, name());
@@ -273,19 +268,9 @@ class VertexBlockFp16Operator final : public BlendshapeOperator {
         const std::size_t e0 = static_cast<std::size_t>(ptr_[v0]), e1 = static_cast<std::size_t>(ptr_[v1]);
         buf.resize(3 * (e1 - e0));
         decodeHalf(val_.data() + 3 * e0, buf.data(), 3 * (e1 - e0));
-        for (Eigen::Index v = v0; v < v1; ++v) {
-          float x = 0, y = 0, z = 0;
-          for (int e = ptr_[v]; e < ptr_[v + 1]; ++e) {
-            const float s = ws[col_[e]];
-            const float* b = &buf[3 * (static_cast<std::size_t>(e) - e0)];
-            x += s * b[0];
-            y += s * b[1];
-            z += s * b[2];
-          }
-          d[3 * v] = x;
-          d[3 * v + 1] = y;
-          d[3 * v + 2] = z;
-        }
+        for (Eigen::Index v = v0; v < v1; ++v)
+          blockRowProduct(ptr_[v], ptr_[v + 1], col_.data(),
+                          buf.data() + 3 * (static_cast<std::size_t>(ptr_[v]) - e0), ws, d + 3 * v);
       }
     }
   }

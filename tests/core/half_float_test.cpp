@@ -38,7 +38,8 @@ TEST_CASE("half_float: bulk fp16 decode equals the scalar decode at every suppor
     CHECK(mismatches == 0);
   }
   std::vector<float> out(3);
-  core::decodeHalf(all.data() + 0x3c00, out.data(), 3);  // (0x3c00 < the first NaN: all[i] == i there)  // the active level: 1, 1 + 2^-10, 1 + 2^-9
+  // the active level: 1, 1 + 2^-10, 1 + 2^-9 (0x3c00 is below the first NaN, so all[i] == i there)
+  core::decodeHalf(all.data() + 0x3c00, out.data(), 3);
   CHECK(out[0] == 1.0f);
   CHECK(out[1] == 1.0f + 0x1p-10f);
   CHECK(out[2] == 1.0f + 0x1p-9f);
