@@ -1,7 +1,12 @@
-// half_float.cpp — fp16 / bf16 codecs (half_float.h).
+// half_float.cpp — fp16 / bf16 encode and decode (half_float.h); the bulk fp16 decode has F16C and AVX-512 builds.
 #include "core/half_float.h"
 
 #include <cstring>
+#include <string>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "core/error.h"
 
@@ -55,15 +60,85 @@ std::uint16_t floatToBf16(float f) {
   std::uint32_t x;
   std::memcpy(&x, &f, 4);
   if ((x & 0x7fffffffu) > 0x7f800000u) return static_cast<std::uint16_t>((x >> 16) | 0x40u);  // quiet NaN
-  x += 0x7fffu + ((x >> 16) & 1u);  // round to nearest even (overflow rounds to inf)
+  x += 0x7fffu + ((x >> 16) & 1u);  // round to nearest even (overflow carries into inf)
   return static_cast<std::uint16_t>(x >> 16);
 }
 
-float bf16ToFloat(std::uint16_t h) {
-  const std::uint32_t x = static_cast<std::uint32_t>(h) << 16;
-  float f;
-  std::memcpy(&f, &x, 4);
-  return f;
+namespace {
+/// halfToFloat without the subnormal branch's int → float conversion (F. Giesen's exact decode): rebias the exponent,
+/// then fix up inf / NaN, and zero / subnormals by one exact float subtraction of 2^-14. Same bits as halfToFloat.
+inline float halfToFloatFast(std::uint16_t h) {
+  constexpr std::uint32_t kShiftedExp = 0x7c00u << 13;
+  std::uint32_t o = (static_cast<std::uint32_t>(h) & 0x7fffu) << 13;
+  const std::uint32_t exp = kShiftedExp & o;
+  o += (127u - 15u) << 23;
+  if (exp == kShiftedExp) {
+    o += (128u - 16u) << 23;  // inf / NaN
+  } else if (exp == 0) {      // zero / subnormal: (1.m · 2^-14) − 2^-14 = 0.m · 2^-14, exact
+    o += 1u << 23;
+    constexpr std::uint32_t kMagic = 113u << 23;
+    float f, magic;
+    std::memcpy(&f, &o, 4);
+    std::memcpy(&magic, &kMagic, 4);
+    f -= magic;
+    std::memcpy(&o, &f, 4);
+  }
+  o |= (static_cast<std::uint32_t>(h) & 0x8000u) << 16;
+  float out;
+  std::memcpy(&out, &o, 4);
+  return out;
+}
+
+void decodeHalfScalar(const std::uint16_t* in, float* out, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = halfToFloatFast(in[i]);
+}
+
+#if defined(__x86_64__)
+__attribute__((target("avx,f16c"))) void decodeHalfF16c(const std::uint16_t* in, float* out, std::size_t n) {
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8)
+    _mm256_storeu_ps(out + i, _mm256_cvtph_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(in + i))));
+  decodeHalfScalar(in + i, out + i, n - i);
+}
+// _mm512_cvtph_ps starts from GCC 12's self-initialized _mm512_undefined_ps: a false maybe-uninitialized warning.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+__attribute__((target("avx512f"))) void decodeHalfAvx512(const std::uint16_t* in, float* out, std::size_t n) {
+  std::size_t i = 0;
+  for (; i + 16 <= n; i += 16)
+    _mm512_storeu_ps(out + i, _mm512_cvtph_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(in + i))));
+  decodeHalfScalar(in + i, out + i, n - i);
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+#endif
+}  // namespace
+
+void decodeHalf(SimdLevel level, const std::uint16_t* in, float* out, std::size_t n) {
+  if (!simdSupported(level))
+    throw InvalidInput(std::string("decodeHalf: level \"") + enumName(kSimdLevelNames, level) +
+                       "\": not supported by this CPU");
+#if defined(__x86_64__)
+  if (level == SimdLevel::Avx512) return decodeHalfAvx512(in, out, n);
+  if (level == SimdLevel::Avx2) return decodeHalfF16c(in, out, n);
+#endif
+  decodeHalfScalar(in, out, n);
+}
+
+void decodeHalf(const std::uint16_t* in, float* out, std::size_t n) {
+#if defined(__x86_64__)
+  const SimdLevel level = simdLevel();
+  if (level == SimdLevel::Avx512) return decodeHalfAvx512(in, out, n);
+  if (level == SimdLevel::Avx2) return decodeHalfF16c(in, out, n);
+#endif
+  decodeHalfScalar(in, out, n);
+}
+
+void decodeBf16(const std::uint16_t* in, float* out, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = bf16ToFloat(in[i]);
 }
 
 std::uint16_t encodeHalf(Precision p, float f) {
@@ -82,27 +157,14 @@ bool halfIsFinite(Precision p, std::uint16_t h) {
 
 void decodeHalves(Precision p, const void* src, std::size_t n, float* dst) {
   FPLAY_ASSERT(p != Precision::F32, "decodeHalves: a half precision");
-  const unsigned char* s = static_cast<const unsigned char*>(src);
-  if (p == Precision::BF16) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t x = (static_cast<std::uint32_t>(s[2 * i]) | static_cast<std::uint32_t>(s[2 * i + 1]) << 8) << 16;
-      std::memcpy(dst + i, &x, 4);
-    }
-    return;
+  if (reinterpret_cast<std::uintptr_t>(src) % alignof(std::uint16_t) == 0) {
+    const auto* h = static_cast<const std::uint16_t*>(src);
+    return p == Precision::F16 ? decodeHalf(h, dst, n) : decodeBf16(h, dst, n);
   }
-  // fp16 → fp32 without branches: the magnitude bits shifted into a float's exponent/mantissa position are the
-  // value times 2^-112 (normal and subnormal halves alike, exactly), so one multiply by 2^112 rebiases them. Finite
-  // halves only (validated on load); inf / NaN would decode to large finite values.
+  const unsigned char* s = static_cast<const unsigned char*>(src);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t h = static_cast<std::uint32_t>(s[2 * i]) | static_cast<std::uint32_t>(s[2 * i + 1]) << 8;
-    const std::uint32_t mag = (h & 0x7fffu) << 13;
-    float f;
-    std::memcpy(&f, &mag, 4);
-    f *= 5.192296858534828e+33f;  // 2^112
-    std::uint32_t bits;
-    std::memcpy(&bits, &f, 4);
-    bits |= (h & 0x8000u) << 16;
-    std::memcpy(dst + i, &bits, 4);
+    const auto h = static_cast<std::uint16_t>(s[2 * i] | s[2 * i + 1] << 8);
+    dst[i] = decodeHalf(p, h);
   }
 }
 

@@ -44,5 +44,4 @@ std::unique_ptr<BlendshapeOperator> makeVertexBlockFp16Operator(const Eigen::Mat
 /// Dense B, but apply() touches only columns with w_j != 0: name() "active-dense".
 std::unique_ptr<BlendshapeOperator> makeActiveDenseOperator(const Eigen::MatrixXf& B);
 
-
 }  // namespace fplay::core
