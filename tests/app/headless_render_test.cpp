@@ -243,6 +243,8 @@ TEST_CASE("headless_render: the default face turns its head with Live Link's Hea
   // the front view puts +x on the right: the eyes (8 cm in front of the neck pivot) move right by ~3 cm
   REQUIRE(b - a > 0.05 * rest.width);
   REQUIRE_THAT(test::slurp(dir + "/turned.log"), !Catch::Contains("drive no control"));
+}
+
 TEST_CASE("headless_render: a node-rotated face renders as the same face pre-transformed; --camera views", "[app]") {
   // issue 13: the rig is the mesh in world space — a node transform applied at import frames like geometry that
   // was moved beforehand. Here the test rig's mesh node turns it 0.7 rad about x (the writer keeps n, B in the
