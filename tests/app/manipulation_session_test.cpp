@@ -59,7 +59,7 @@ TEST_CASE("manipulation_session: pick, drag, release, undo and the tint in the r
   // undo: the pose before the click
   REQUIRE(undone["controls"] == start["controls"]);
   REQUIRE(undone["influence"] == true);
-  // the screenshots are of the whole window; the region of influence tints the face red (none before)
+  // the screenshots are of the whole window; the region of influence tints the face red
   auto reddish = [](const render::Image& im) {
     const std::size_t ch = im.pixels.size() / (static_cast<std::size_t>(im.width) * im.height);
     int n = 0;
@@ -71,6 +71,7 @@ TEST_CASE("manipulation_session: pick, drag, release, undo and the tint in the r
   REQUIRE(tinted.width == 1280);
   REQUIRE(tinted.height == 800);
   CAPTURE(reddish(tinted), reddish(plain));
-  REQUIRE(reddish(tinted) > 200);
-  REQUIRE(reddish(plain) < 20);
+  // (the default face has red lips and gums of its own, and its clip opens the mouth: the tint adds to them)
+  REQUIRE(reddish(tinted) > reddish(plain) + 200);
+  REQUIRE(reddish(tinted) > 3 * reddish(plain));
 }
