@@ -26,7 +26,7 @@ TEST_CASE("half_float: bulk fp16 decode equals the scalar decode at every suppor
   // after the last full vector
   std::vector<std::uint16_t> all;
   for (std::uint32_t h = 0; h < 65536; ++h)
-    if (!std::isnan(core::halfToFloat(static_cast<std::uint16_t>(h)))) all.push_back(static_cast<std::uint16_t>(h));
+    if ((h & 0x7c00u) != 0x7c00u || (h & 0x3ffu) == 0) all.push_back(static_cast<std::uint16_t>(h));  // NaN by its bits: isnan on a signaling NaN traps too
   for (std::uint16_t h : {0x3c00, 0xbc00, 0x0001, 0x7bff, 0xfc00, 0x0400, 0x8000}) all.push_back(h);
   for (const core::SimdLevel level : core::supportedSimdLevels()) {
     CAPTURE(core::enumName(core::kSimdLevelNames, level));
