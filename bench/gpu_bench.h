@@ -1,7 +1,10 @@
-// gpu_bench.h — what every GPU benchmark does first: find the CUDA device and say which card the figures are for.
+// gpu_bench.h — what every GPU benchmark does first: find the CUDA device and say which card the figures are for;
+// and the median they report.
 #pragma once
+#include <algorithm>
 #include <cstdio>
 #include <optional>
+#include <vector>
 
 #include "gpu/device_info.h"
 
@@ -18,6 +21,12 @@ inline std::optional<gpu::DeviceInfo> announceDevice(const char* prog, float tau
   std::printf("%s: %s (compute %d.%d, %.1f GiB), tau %.0e, median of %d %s\n", prog, d.name.c_str(), d.computeMajor,
               d.computeMinor, d.memoryGiB, tau, n, what);
   return d;
+}
+
+/// The median of the samples (the upper one of an even count; 0 for none): what every GPU figure reports.
+inline double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
 }  // namespace fplay::bench

@@ -46,13 +46,9 @@
 #include "gpu/hss_gpu.h"
 
 using namespace fplay;
+using bench::median;
 
 namespace {
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
 
 std::vector<float> download(const float* d, std::size_t n) {
   std::vector<float> h(n);

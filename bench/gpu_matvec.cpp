@@ -35,6 +35,7 @@
 #include "gpu/hss_gpu.h"
 
 using namespace fplay;
+using bench::median;
 
 namespace {
 
@@ -54,11 +55,6 @@ double relErr(const std::vector<float>& a, const std::vector<float>& b) {
   return (da - db).norm() / std::max(db.norm(), 1e-300);
 }
 
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
 
 /// Times op.apply(dW, dOut, dBase) with events on op.stream(): {hot median ms, cold median ms}.
 template <class Op>

@@ -160,10 +160,6 @@ GemvFn pick(SimdLevel l, bool transposed) {
   return transposed ? gemvTPortable : gemvNPortable;
 }
 
-void checked(SimdLevel l) {
-  if (!simdSupported(l))
-    throw InvalidInput(std::string("gemv: level \"") + enumName(kSimdLevelNames, l) + "\": not supported by this CPU");
-}
 
 }  // namespace
 
@@ -175,12 +171,12 @@ void gemvT(int m, int n, const float* A, std::size_t lda, const float* x, float*
 }
 void gemvN(SimdLevel level, int m, int n, const float* A, std::size_t lda, const float* x, float* y,
            bool accumulate) {
-  checked(level);
+  requireSimd(level, "gemv");
   pick(level, false)(m, n, A, lda, x, y, accumulate);
 }
 void gemvT(SimdLevel level, int m, int n, const float* A, std::size_t lda, const float* x, float* y,
            bool accumulate) {
-  checked(level);
+  requireSimd(level, "gemv");
   pick(level, true)(m, n, A, lda, x, y, accumulate);
 }
 

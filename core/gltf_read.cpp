@@ -604,9 +604,7 @@ JawJoint findJawJoint(const tinygltf::Model& m, const MeshNodes& mn, const json&
     if (jj.node >= 0) {
       if (jn == jj.node) jj.slot = static_cast<int>(k);
     } else {
-      const std::string lower = toLower(m.nodes[static_cast<size_t>(jn)].name);
-      if (lower.find("jaw") != std::string::npos && lower.find("root") == std::string::npos && jj.slot < 0)
-        jj.slot = static_cast<int>(k);
+      if (jj.slot < 0 && isJawJointName(m.nodes[static_cast<size_t>(jn)].name)) jj.slot = static_cast<int>(k);
     }
   }
   if (jj.node >= 0 && jj.slot < 0)

@@ -521,8 +521,7 @@ tinygltf::Model buildModel(const Rig& rig, const GltfWriteOptions& options) {
     if (rig.skin.present()) {  // the jaw joint is the skin's joint named like one (as the reader finds it)
       fx["jaw"].erase("joint");
       for (const int j : rig.skin.joints) {
-        const std::string lower = toLower(rig.skin.nodes[static_cast<size_t>(j)].name);
-        if (lower.find("jaw") != std::string::npos && lower.find("root") == std::string::npos) {
+        if (isJawJointName(rig.skin.nodes[static_cast<size_t>(j)].name)) {
           fx["jaw"]["joint"] = skinNodes[static_cast<size_t>(j)];
           break;
         }

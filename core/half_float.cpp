@@ -118,9 +118,7 @@ __attribute__((target("avx512f"))) void decodeHalfAvx512(const std::uint16_t* in
 }  // namespace
 
 void decodeHalf(SimdLevel level, const std::uint16_t* in, float* out, std::size_t n) {
-  if (!simdSupported(level))
-    throw InvalidInput(std::string("decodeHalf: level \"") + enumName(kSimdLevelNames, level) +
-                       "\": not supported by this CPU");
+  requireSimd(level, "decodeHalf");
 #if defined(__x86_64__)
   if (level == SimdLevel::Avx512) return decodeHalfAvx512(in, out, n);
   if (level == SimdLevel::Avx2) return decodeHalfF16c(in, out, n);

@@ -225,9 +225,7 @@ void HssMatrix::validate() const {
                          "), columns [" + std::to_string(n.col0) + ", +" + std::to_string(n.nCols) +
                          ") outside the " + std::to_string(nRows) + " x " + std::to_string(nCols) + " matrix");
     if (n.row0 % 3 || n.nRows % 3) throw InvalidInput(where + ": row range not in whole vertices");
-    if (k > 0) {
-      if (n.parent < 0 || n.parent >= k)
-        throw InvalidInput(where + ": parent " + std::to_string(n.parent) + " must precede it");
+    if (k > 0) {  // n.parent in [0, k): checked above
       const HssNode& par = nodes[static_cast<std::size_t>(n.parent)];
       if (par.child[0] != k && par.child[1] != k)
         throw InvalidInput(where + ": parent " + std::to_string(n.parent) + " does not list it as a child (orphan)");

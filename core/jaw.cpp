@@ -2,6 +2,7 @@
 #include "core/jaw.h"
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace fplay::core {
 
@@ -20,6 +21,11 @@ Eigen::Vector3f jawParameters(const JawRig& jaw, const Eigen::VectorXf& x) {
   const float side = controlValue(x, jaw.leftControl, "leftControl") - controlValue(x, jaw.rightControl, "rightControl");
   const float fwd = controlValue(x, jaw.forwardControl, "forwardControl");
   return Eigen::Vector3f(open, side, fwd);
+}
+
+bool isJawJointName(const std::string& name) {
+  const std::string lower = toLower(name);
+  return lower.find("jaw") != std::string::npos && lower.find("root") == std::string::npos;
 }
 
 Eigen::Affine3f jawTransform(const JawRig& jaw, const Eigen::Vector3f& params) {

@@ -7,6 +7,8 @@
 //   LBS:  p_v' = (1 - s_v) p_v + s_v T(x) p_v, s_v = skinWeights[v] in [0,1]
 // A control index of -1 means that parameter is absent (held at 0). Cost: T(x) O(1); LBS O(V).
 #pragma once
+#include <string>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -29,6 +31,10 @@ struct JawRig {
   float fitRmsError = -1.0f;     ///< when derived by fitting (jaw_fit.h): RMS residual, mesh units; -1 if not fitted
   float fitMaxError = -1.0f;     ///< ditto, max per-vertex residual
 };
+
+/// Whether a skin joint's node name marks it as the jaw (contains "jaw", not "root", any case): how the glTF reader
+/// finds the jaw joint of a skin without extras, and how the writer names it back.
+bool isJawJointName(const std::string& name);
 
 /// The three jaw parameters (open, side, forward) from the controls x; absent controls give 0.
 Eigen::Vector3f jawParameters(const JawRig& jaw, const Eigen::VectorXf& x);

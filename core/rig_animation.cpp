@@ -49,8 +49,9 @@ RigAnimation bindAnimation(const Clip& source, SkeletalClip skeletal, std::vecto
   const ClipBinding b = bindClip(source, rig.rules);
   std::vector<std::string> used;
   if (liveLink) skeletal = headEyeTracks(source, rig.skin, &used);
-  bool drives = !skeletal.tracks.empty();
-  for (const auto& c : b.controlsOfChannel) drives = drives || !c.empty();
+  const bool anyControl =
+      std::any_of(b.controlsOfChannel.begin(), b.controlsOfChannel.end(), [](const auto& c) { return !c.empty(); });
+  const bool drives = anyControl || !skeletal.tracks.empty();
   for (const auto& u : b.unmapped)
     if (std::find(used.begin(), used.end(), u) == used.end()) a.unmapped.push_back(u);
   a.unmapped.insert(a.unmapped.end(), extraUnmapped.begin(), extraUnmapped.end());
@@ -65,8 +66,6 @@ RigAnimation bindAnimation(const Clip& source, SkeletalClip skeletal, std::vecto
                        (joints ? ", " + std::to_string(rig.skin.nJoints()) + " joints" : std::string()) +
                        "): clip " + quoted(source.name) + ", channels: " + listNames(channels));
   }
-  bool anyControl = false;
-  for (const auto& c : b.controlsOfChannel) anyControl = anyControl || !c.empty();
   if (anyControl && source.nKeys() > 0) {
     a.controls = toControlClip(source, b, rig.rules, options);
   } else {

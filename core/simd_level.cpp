@@ -49,10 +49,13 @@ std::atomic<int>& levelSlot() {
 
 SimdLevel simdLevel() { return static_cast<SimdLevel>(levelSlot().load(std::memory_order_relaxed)); }
 
-void setSimdLevel(SimdLevel l) {
+void requireSimd(SimdLevel l, const std::string& who) {
   if (!simdSupported(l))
-    throw InvalidInput(std::string("setSimdLevel: level \"") + enumName(kSimdLevelNames, l) +
-                       "\": this CPU does not support it");
+    throw InvalidInput(who + ": level \"" + enumName(kSimdLevelNames, l) + "\": not supported by this CPU");
+}
+
+void setSimdLevel(SimdLevel l) {
+  requireSimd(l, "setSimdLevel");
   levelSlot().store(static_cast<int>(l), std::memory_order_relaxed);
 }
 

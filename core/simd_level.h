@@ -9,6 +9,7 @@
 // rounding only (FMA, summation order of the lanes): tests/core/gemv_kernels_test.cpp compares each supported
 // level with Portable.
 #pragma once
+#include <string>
 #include <vector>
 
 #include "core/enum_names.h"
@@ -22,6 +23,8 @@ inline constexpr EnumName<SimdLevel> kSimdLevelNames[] = {
 
 /// True when this CPU (and this build) can run level l. Portable: always.
 bool simdSupported(SimdLevel l);
+/// Throws InvalidInput "<who>: level \"<name>\": not supported by this CPU" unless simdSupported(l).
+void requireSimd(SimdLevel l, const std::string& who);
 /// Every supported level, Portable first.
 std::vector<SimdLevel> supportedSimdLevels();
 /// The level the kernels use: the best supported one, unless the environment variable FPLAY_SIMD names another

@@ -3,7 +3,6 @@
 
 #include <omp.h>
 
-#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -60,10 +59,6 @@ double ThreadChoice::estimate(int threads) const {
 
 ScopedOmpThreads::ScopedOmpThreads(int n) : previous_(omp_get_max_threads()) { omp_set_num_threads(n); }
 ScopedOmpThreads::~ScopedOmpThreads() { omp_set_num_threads(previous_); }
-
-double threadChoiceNowMs() {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 namespace {
 class ThreadAdaptiveOperator final : public BlendshapeOperator {

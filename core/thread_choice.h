@@ -22,6 +22,7 @@
 #include <mutex>
 
 #include "core/blendshape_operator.h"
+#include "core/stopwatch.h"
 
 namespace fplay::core {
 
@@ -79,17 +80,15 @@ class ScopedOmpThreads {
   int previous_;
 };
 
-double threadChoiceNowMs();
-
 template <class F>
 int runThreaded(ThreadChoice& choice, F&& f) {
   const int n = choice.next();
-  const double t0 = threadChoiceNowMs();
+  const Stopwatch sw;
   {
     ScopedOmpThreads scope(n);
     f();
   }
-  choice.record(n, threadChoiceNowMs() - t0);
+  choice.record(n, sw.ms());
   return n;
 }
 

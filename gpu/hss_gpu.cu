@@ -3,6 +3,7 @@
 #include "gpu/hss_gpu.h"
 
 #include <algorithm>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -388,7 +389,9 @@ HssGpu::HssGpu(const core::HssMatrix& Hin, const HssGpuOptions& options) : impl_
   Impl& s = *impl_;
   // fp16 / bf16 blocks (core/hss_precision.h) run as their exact float32 values: the device sweeps read float32
   // arenas. A native half path for the nested sweeps is not written yet (the flat form has one: hss_flat_gpu.h).
-  const core::HssMatrix H = Hin.anyHalf() ? core::decodedToFp32(Hin) : Hin;
+  std::optional<core::HssMatrix> decoded;  // only for a matrix with half blocks: no copy of a float32 one
+  if (Hin.anyHalf()) decoded = core::decodedToFp32(Hin);
+  const core::HssMatrix& H = decoded ? *decoded : Hin;
   const SharedMemoryLimits limits = sharedMemoryLimits();
   s.plan = makeHssGpuPlan(H, options, limits);  // validates H and the options
   s.nRows = H.nRows;

@@ -62,6 +62,8 @@ nlohmann::json timingJson(const BuildResult& r) {
 
 void runCompress(const CompressOptions& o) {
   core::checkOutputIsNotInput(o.output, {o.input});
+  if (o.compareReorder && (o.relError > 0 || o.maxErrorMm > 0))  // before any work, and before the blob is written
+    throw InvalidInput("--compare-reorder: not with an error budget (one tau search per reordering)");
   ProgressBar bar(o.quiet || o.json);
   const core::Rig rig = core::loadRig(o.input, bar.callback(), o.limits);
   if (rig.nTargets() == 0)
@@ -138,7 +140,6 @@ void runCompress(const CompressOptions& o) {
   j["storage_bytes"] = main.H.storageBytes();
   j["blob_bytes"] = blob;
   j["output"] = o.output;
-  if (o.compareReorder && budgeted) throw InvalidInput("--compare-reorder: not with an error budget (one tau search per reordering)");
   if (o.compareReorder) {
     nlohmann::json cmp = nlohmann::json::object();
     for (core::ReorderMethod m : {core::ReorderMethod::KernighanLin, core::ReorderMethod::Metis}) {

@@ -185,7 +185,7 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
   }
   if (!o.heatmapRange.empty() && o.heatmapRange != "auto") {
     char* end = nullptr;
-    const double v = std::strtod(o.heatmapRange.c_str(), &end);
+    const float v = std::strtof(o.heatmapRange.c_str(), &end);  // as configureHeatmap reads it (headless.cpp)
     if (end == o.heatmapRange.c_str() || *end != '\0' || !(v > 0.0) || !std::isfinite(v)) {
       r.exitCode = 2;
       r.message = "faceplay: --heatmap-range: expected auto or a number > 0, got \"" + o.heatmapRange + "\"\n";

@@ -1,6 +1,7 @@
 // headless.cpp — EGL context + offscreen target, evaluate → mesh buffers → GlRenderer → PNG; --bench-frames.
 #include "app/faceplay/headless.h"
 
+#include <cstdlib>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -31,7 +32,7 @@ StageStats stageStats(std::vector<double> s) {
 void configureHeatmap(ErrorHeatmap& heat, const AppOptions& o) {
   heat.meshUnitOption = o.meshUnit;
   heat.autoRange = o.heatmapRange == "auto";
-  if (!o.heatmapRange.empty() && !heat.autoRange) heat.fixedTop = std::stof(o.heatmapRange);  // readout unit
+  if (!o.heatmapRange.empty() && !heat.autoRange) heat.fixedTop = std::strtof(o.heatmapRange.c_str(), nullptr);  // readout unit; validated by parseAppOptions
 }
 
 int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {

@@ -103,7 +103,9 @@ void answerRecovery(AppContext& c, bool restore) {
 }
 
 void updateJournal(AppContext& c) {
-  if (!c.journal.on()) return;
+  // One write per edit, not per frame of it: a slider held or a vertex dragged changes the session every frame, and
+  // each write is the whole journal, fsync'd. The edit is written on the frame it ends.
+  if (!c.journal.on() || ImGui::IsAnyItemActive() || c.manipulation.dragging()) return;
   try {
     c.journal.update(c.session);
   } catch (const std::exception& e) {

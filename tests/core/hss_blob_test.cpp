@@ -149,6 +149,15 @@ void fixChecksums(std::vector<std::uint8_t>& b) {
     setU64(b, 88 + 32 * static_cast<std::size_t>(s) + 16, XXH64(b.data() + sectionOffset(b, s), sectionSize(b, s), 0));
   setU64(b, 216, XXH64(b.data(), 216, 0));
 }
+/// The mutated blob b, checksums recomputed and written to `bad`, fails with `expected` from the file and from memory.
+void requireRefused(const std::string& bad, std::vector<std::uint8_t> b, const std::string& expected) {
+  fixChecksums(b);
+  writeBytes(bad, b);
+  CAPTURE(expected);
+  REQUIRE_THROWS_AS(core::loadHssBlob(bad), FileError);
+  REQUIRE_THROWS_WITH(core::loadHssBlob(bad), bad + ": " + expected);
+  REQUIRE_THROWS_WITH(core::loadHssBlobFromMemory(b.data(), b.size(), "mem.hss"), "mem.hss: " + expected);
+}
 
 }  // namespace
 
@@ -456,15 +465,7 @@ TEST_CASE("hss_blob: valid checksums over an invalid structure or arena are refu
   auto node = [&](const std::vector<std::uint8_t>& b, int k, std::size_t field) {
     return sectionOffset(b, 2) + 200 * static_cast<std::size_t>(k) + field;
   };
-  // each mutation, checksums recomputed, must fail with `expected` from the file and from memory
-  auto refuse = [&](std::vector<std::uint8_t> b, const std::string& expected) {
-    fixChecksums(b);
-    writeBytes(bad, b);
-    CAPTURE(expected);
-    REQUIRE_THROWS_AS(core::loadHssBlob(bad), FileError);
-    REQUIRE_THROWS_WITH(core::loadHssBlob(bad), bad + ": " + expected);
-    REQUIRE_THROWS_WITH(core::loadHssBlobFromMemory(b.data(), b.size(), "mem.hss"), "mem.hss: " + expected);
-  };
+  auto refuse = [&](std::vector<std::uint8_t> b, const std::string& expected) { requireRefused(bad, b, expected); };
   REQUIRE_NOTHROW(core::loadHssBlobFromMemory(bytes.data(), bytes.size(), "mem.hss"));
 
   SECTION("a level count larger than the tree's") {
@@ -600,14 +601,7 @@ TEST_CASE("hss_blob: corrupt version-3 fields are refused naming the section, fi
   auto arenaByte = [&](const std::vector<std::uint8_t>& b, const core::Block& blk, std::size_t value) {
     return sectionOffset(b, 3) + 4 * blk.offset + 2 * value;
   };
-  auto refuse = [&](std::vector<std::uint8_t> b, const std::string& expected) {
-    fixChecksums(b);
-    writeBytes(bad, b);
-    CAPTURE(expected);
-    REQUIRE_THROWS_AS(core::loadHssBlob(bad), FileError);
-    REQUIRE_THROWS_WITH(core::loadHssBlob(bad), bad + ": " + expected);
-    REQUIRE_THROWS_WITH(core::loadHssBlobFromMemory(b.data(), b.size(), "mem.hss"), "mem.hss: " + expected);
-  };
+  auto refuse = [&](std::vector<std::uint8_t> b, const std::string& expected) { requireRefused(bad, b, expected); };
   REQUIRE(u32At(bytes, 8) == 3);
   REQUIRE(u32At(bytes, precisionWord(bytes, 3)) != 0);
   SECTION("a precision code outside the table") {
