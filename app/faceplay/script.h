@@ -5,7 +5,7 @@
 //   set_slider (control, value)    play    pause    seek (time)    step (frames)    key    delete_key    undo    redo
 //   save_pose (path)    load_pose (path)    import_clip (path)    export_clip (path)    open_rig (path[, hss])
 //   set_repr (name)    toggle (what: "wireframe" | "heatmap" | "symmetry")    frame
-//   screenshot (path: PNG of the whole window, UI included)    dump_state (path: JSON with time, playing,
+//   screenshot (path: PNG of the whole window, UI included, as this frame draws it)    dump_state (path: JSON with time, playing,
 //   representation, controls, fps, dropped frames, error messages, the clip's keys / length / fps / interpolation,
 //   unsaved flags, open popups, the quit question and the restore offer)
 //   mouse_drag (button: "left"|"middle"|"right", from: [x,y], to: [x,y], alt: bool, steps: int)

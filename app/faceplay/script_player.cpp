@@ -250,6 +250,9 @@ void ScriptPlayer::runDue(AppContext& c, ViewportInput& input, int viewHeight, d
     const ScriptEvent& e = events_[next_++];
     if (e.action == "next_frame") break;  // the events after it see this frame drawn
     runScriptEvent(c, input, viewHeight, e);
+    // Events of a later t run on a later frame, also when a slow frame makes several due at once (a loaded machine):
+    // a screenshot is of its own frame, a play before a pause sees a frame played.
+    if (next_ < events_.size() && events_[next_].t > e.t) break;
   }
   if (!events_.empty() && next_ == events_.size() && ++framesAfterLast_ > 2) c.ui.quit = true;
 }

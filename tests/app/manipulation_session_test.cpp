@@ -18,7 +18,9 @@ TEST_CASE("manipulation_session: pick, drag, release, undo and the tint in the r
   REQUIRE(x.ready());
   const std::string script = dir + "/events.json";
   // (585, 372): the right mouth corner of the demo face in the 1280x800 window's 3D view
+  // the default clip is paused first: the pose compared before and after is at one playhead
   core::writeFileAtomic(script, R"({"events": [
+    {"t": 0.1, "do": "pause"},
     {"t": 0.2, "do": "dump_state", "path": "start.json"},
     {"t": 0.3, "do": "pick", "at": [585, 372]},
     {"t": 0.4, "do": "drag", "to": [590, 380], "steps": 6},

@@ -13,7 +13,8 @@
 
 using namespace fplay;
 
-TEST_CASE("script_player: events run at their time; the app quits on the third frame from the last event", "[app]") {
+TEST_CASE("script_player: events run at their time, a later t on a later frame; the app quits on the third frame "
+          "from the last event", "[app]") {
   app::AppContext c;
   c.session.openRig(test::tinyRig(), "tiny");
   app::ViewportInput input;
@@ -27,13 +28,17 @@ TEST_CASE("script_player: events run at their time; the app quits on the third f
   REQUIRE_FALSE(p.empty());
   p.runDue(c, input, 100, 0.05);
   REQUIRE(c.session.controls()[3] == 0.0f);  // not yet
-  p.runDue(c, input, 100, 0.25);
+  p.runDue(c, input, 100, 0.25);  // t = 0.1 and 0.2 are both due: this frame runs the first only
   REQUIRE(c.session.controls()[3] == Approx(0.7f));
+  REQUIRE_FALSE(c.quantities.find("heatmap")->shown());
+  p.runDue(c, input, 100, 0.25);  // both events of t = 0.2
   REQUIRE(c.quantities.find("heatmap")->shown());
   REQUIRE(c.ui.draw.wireframe);
   REQUIRE(c.session.representation() == core::Representation::Dense);
   p.runDue(c, input, 100, 1.0);
   REQUIRE(c.session.representation() == core::Representation::VBlock);
+  REQUIRE_FALSE(std::filesystem::exists(dump));  // t = 0.4: the next frame
+  p.runDue(c, input, 100, 1.0);
   const auto j = nlohmann::json::parse(core::readFileText(dump));
   REQUIRE(j["representation"] == "vblock");
   REQUIRE(j["heatmap"] == true);

@@ -47,7 +47,9 @@ TEST_CASE("scripted_session: slider, play, save pose, orbit and screenshot in th
   const double t = s2["time"].get<double>();
   CAPTURE(t);
   REQUIRE_FALSE(s2["playing"].get<bool>());
-  REQUIRE(t > 1.5);  // at least ~1 s of wall time between play and pause (events run at or after their t)
+  // play and pause run on different frames (a later t runs on a later frame), so the playhead moved; how far depends
+  // on the frame times (~1 s on an idle machine, a frame's worth when one frame takes longer than the script's gaps)
+  REQUIRE(t > 1.0);
   REQUIRE(t < 8.0);
   REQUIRE(s2["clip"] == "demo");
 
