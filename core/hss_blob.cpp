@@ -1,5 +1,6 @@
 // hss_blob.cpp — the `.hss` file (format v1; v2 = v1 + the error budget record; v3 = v2 + each block's precision,
-// fp32 / fp16 / bf16; every byte in docs/hss-blob.md): writer, mmap loader, validation.
+// fp32 / fp16 / bf16; v4 = v3 + the global truncation HssOptions::globalTau; every byte in docs/hss-blob.md): writer,
+// mmap loader, validation.
 //
 // [SECTION] byte layout constants and little-endian helpers
 // [SECTION] fingerprint
@@ -46,8 +47,10 @@ constexpr char kMagic[8] = {'F', 'P', 'L', 'A', 'Y', 'H', 'S', 'S'};
 constexpr std::uint32_t kVersion = 1;         // no error budget: byte-identical to earlier builds' files
 constexpr std::uint32_t kVersionBudget = 2;   // version 1 + the error budget record at kBudgetAt
 constexpr std::uint32_t kVersionPrecision = 3;  // + per-block precision codes in the node records (half blocks)
+constexpr std::uint32_t kVersionGlobalTau = 4;  // + HssOptions::globalTau in the record's word at kGlobalTauAt
 constexpr std::size_t kBudgetAt = 224;        // v2: 6 x 4-byte fields, then xxh64 of [224, 248) at 248
 constexpr std::size_t kBudgetHashAt = 248;
+constexpr std::size_t kGlobalTauAt = 244;     // v4: the budget record's last word (reserved 0 in v2, v3)
 constexpr std::size_t kHeaderBytes = 256;     // header incl. section table and header checksum, zero padded
 constexpr std::size_t kSectionTable = 88;     // offset of the section table inside the header
 constexpr std::size_t kSectionEntry = 32;     // bytes per section table entry
@@ -57,7 +60,8 @@ constexpr std::size_t kAlign = 64;            // every section starts on a 64-by
 constexpr int kSections = 4;
 const char* const kSectionNames[kSections] = {"p", "q", "nodes", "arena"};
 constexpr std::uint32_t kFlagBanded = 1u;     // header flags bit 0: some basis is in banded form
-constexpr std::uint32_t kFlagBudget = 2u;     // v3 header flags bit 1: the budget record at kBudgetAt is present
+constexpr std::uint32_t kFlagBudget = 2u;     // v3, v4 header flags bit 1: the budget record at kBudgetAt is present
+constexpr std::uint32_t kFlagGlobalTau = 4u;  // v4 header flags bit 2: globalTau at kGlobalTauAt (record checksummed)
 constexpr std::uint32_t kNodeUBanded = 1u, kNodeVBanded = 2u;
 // v3 node record word at +36: 4 bits per block, code = position in kPrecisionNames (0 fp32, 1 fp16, 2 bf16), in this
 // order; bits 28..31 zero. Banded taus are always fp32 (not coded).
@@ -213,7 +217,16 @@ void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& 
         throw InvalidInput(path + ": error budget: " + name + ": expected a finite value >= 0, got " + describe(v));
   const bool anyBanded = H.anyBanded();
   const bool anyHalf = H.anyHalf();
-  const std::uint32_t version = anyHalf ? kVersionPrecision : budget ? kVersionBudget : kVersion;
+  const float globalTau = options.globalTau;
+  if (!std::isfinite(globalTau) || globalTau < 0.0f || globalTau >= 1.0f)
+    throw InvalidInput(path + ": options.globalTau: expected a finite value in [0, 1), got " + describe(globalTau));
+  const bool global = globalTau > 0.0f;
+  // the oldest version that holds everything: files without the newer fields stay byte-identical to older builds'
+  const std::uint32_t version = global    ? kVersionGlobalTau
+                                : anyHalf ? kVersionPrecision
+                                : budget  ? kVersionBudget
+                                          : kVersion;
+  const bool precisionWords = version >= kVersionPrecision;
   try {
     validateHssBlob(HssBlob{H, options, rig, version, std::nullopt}, anyBanded);
   } catch (const InvalidInput& e) {
@@ -256,7 +269,7 @@ void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& 
     w.i32(n.col0);
     w.i32(n.nCols);
     w.u32((n.uBanded ? kNodeUBanded : 0u) | (n.vBanded ? kNodeVBanded : 0u));
-    w.u32(anyHalf ? precisionWord(n) : 0u);  // v1 / v2: reserved 0
+    w.u32(precisionWords ? precisionWord(n) : 0u);  // v1 / v2: reserved 0
     w.block(n.D);
     w.block(n.U);
     w.block(n.V);
@@ -280,7 +293,7 @@ void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& 
   for (char c : kMagic) h.put(c);
   h.u32(version);
   h.u32(static_cast<std::uint32_t>(kHeaderBytes));
-  h.u32((anyBanded ? kFlagBanded : 0u) | (version == kVersionPrecision && budget ? kFlagBudget : 0u));
+  h.u32((anyBanded ? kFlagBanded : 0u) | (precisionWords && budget ? kFlagBudget : 0u) | (global ? kFlagGlobalTau : 0u));
   h.f32(H.tau);
   h.f32(options.tau);
   h.i32(options.levels);
@@ -308,13 +321,16 @@ void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& 
   FPLAY_ASSERT(hdr.size() == kHeaderHashAt, "section table layout");
   h.u64(XXH64(hdr.data(), kHeaderHashAt, 0));
   h.padTo(kBudgetAt);
-  if (budget) {
-    h.f32(budget->relativeError);
-    h.f32(budget->maxVertexError);
-    h.f32(budget->metRelativeError);
-    h.f32(budget->metMaxVertexError);
-    h.f32(budget->mmPerMeshUnit);
-    h.u32(0);  // reserved
+  if (budget || global) {
+    const ErrorBudget none;  // v4 without a budget: zero fields (flag bit 1 clear)
+    const ErrorBudget& b = budget ? *budget : none;
+    h.f32(b.relativeError);
+    h.f32(b.maxVertexError);
+    h.f32(b.metRelativeError);
+    h.f32(b.metMaxVertexError);
+    h.f32(b.mmPerMeshUnit);
+    FPLAY_ASSERT(hdr.size() == kGlobalTauAt, "global tau layout");
+    h.f32(globalTau);  // v2, v3: reserved 0
     FPLAY_ASSERT(hdr.size() == kBudgetHashAt, "budget record layout");
     h.u64(XXH64(hdr.data() + kBudgetAt, kBudgetHashAt - kBudgetAt, 0));
   }
@@ -370,10 +386,11 @@ std::shared_ptr<const BlobBytes> mapFile(const std::string& path) {
   });
 }
 
-/// The version-2 error budget record at kBudgetAt (docs/hss-blob.md): its checksum, a zero reserved word, every
-/// field finite and >= 0. `fail` builds the FileError naming the file.
+/// The record at kBudgetAt (docs/hss-blob.md): its checksum; the word at kGlobalTauAt zero unless `globalTau`
+/// (version 4, flag bit 2: then HssOptions::globalTau, finite in (0, 1)); with `budget` (version 2, or flag bit 1)
+/// every budget field finite and >= 0, else all of them 0. `fail` builds the FileError naming the file.
 template <class Fail>
-ErrorBudget readErrorBudget(const std::uint8_t* header, const Fail& fail) {
+void readBudgetRecord(const std::uint8_t* header, bool budget, bool globalTau, HssBlob& blob, const Fail& fail) {
   Reader r(header, kHeaderBytes);
   r.seek(kBudgetHashAt);
   if (r.u64() != XXH64(header + kBudgetAt, kBudgetHashAt - kBudgetAt, 0))
@@ -385,8 +402,19 @@ ErrorBudget readErrorBudget(const std::uint8_t* header, const Fail& fail) {
   b.metRelativeError = r.f32();
   b.metMaxVertexError = r.f32();
   b.mmPerMeshUnit = r.f32();
-  if (const std::uint32_t reserved = r.u32(); reserved != 0)
+  if (globalTau) {
+    const float g = r.f32();
+    if (!std::isfinite(g) || g <= 0.0f || g >= 1.0f)  // isfinite first: no NaN compare (FP traps in Debug tests)
+      throw fail("header: global tau: expected a finite value in (0, 1), got " + describe(g));
+    blob.options.globalTau = g;
+  } else if (const std::uint32_t reserved = r.u32(); reserved != 0) {
     throw fail("budget: reserved: expected 0, got " + std::to_string(reserved));
+  }
+  if (!budget) {
+    for (std::size_t i = kBudgetAt; i < kGlobalTauAt; ++i)  // by bytes: no float compare of what may be a NaN
+      if (header[i] != 0) throw fail("budget: expected zero fields without header flag bit 1 (no budget recorded)");
+    return;
+  }
   for (const auto& [name, v] : {std::pair{"relative error", b.relativeError},
                                 std::pair{"max vertex error", b.maxVertexError},
                                 std::pair{"met relative error", b.metRelativeError},
@@ -394,7 +422,7 @@ ErrorBudget readErrorBudget(const std::uint8_t* header, const Fail& fail) {
                                 std::pair{"mm per mesh unit", b.mmPerMeshUnit}})
     if (!std::isfinite(v) || v < 0.0f)  // isfinite first: no NaN compare (FP traps in Debug tests)
       throw fail("budget: " + std::string(name) + ": expected a finite value >= 0, got " + describe(v));
-  return b;
+  blob.budget = b;
 }
 
 
@@ -421,10 +449,9 @@ HssBlob parseBlob(const std::shared_ptr<const BlobBytes>& bytes, const std::stri
   Reader r(base, kHeaderBytes);
   r.seek(8);
   const std::uint32_t version = r.u32();
-  if (version != kVersion && version != kVersionBudget && version != kVersionPrecision)
+  if (version < kVersion || version > kVersionGlobalTau)
     throw fail("unsupported version " + std::to_string(version) + " (this build reads versions " +
-               std::to_string(kVersion) + ", " + std::to_string(kVersionBudget) + " and " +
-               std::to_string(kVersionPrecision) + ")");
+               std::to_string(kVersion) + " to " + std::to_string(kVersionGlobalTau) + ")");
   {
     Reader hr(base, kHeaderBytes);
     hr.seek(kHeaderHashAt);
@@ -436,8 +463,9 @@ HssBlob parseBlob(const std::shared_ptr<const BlobBytes>& bytes, const std::stri
   const std::uint32_t flags = r.u32();
   HssBlob blob;
   blob.version = version;
-  if (version == kVersionBudget || (version == kVersionPrecision && (flags & kFlagBudget)))
-    blob.budget = readErrorBudget(base, fail);
+  const bool hasBudget = version == kVersionBudget || (version >= kVersionPrecision && (flags & kFlagBudget));
+  const bool hasGlobalTau = version >= kVersionGlobalTau && (flags & kFlagGlobalTau);
+  if (hasBudget || hasGlobalTau) readBudgetRecord(base, hasBudget, hasGlobalTau, blob, fail);
   blob.H.tau = r.f32();
   blob.options.tau = r.f32();
   blob.options.levels = r.i32();
@@ -510,7 +538,9 @@ HssBlob parseBlob(const std::shared_ptr<const BlobBytes>& bytes, const std::stri
   for (int s = 0; s < kSections; ++s)
     if (XXH64(base + off[s], static_cast<std::size_t>(sz[s]), 0) != sum[s])
       throw fail(std::string("checksum mismatch in section ") + kSectionNames[s]);
-  const std::uint32_t knownFlags = version == kVersionPrecision ? (kFlagBanded | kFlagBudget) : kFlagBanded;
+  const std::uint32_t knownFlags = version >= kVersionGlobalTau   ? (kFlagBanded | kFlagBudget | kFlagGlobalTau)
+                                  : version >= kVersionPrecision ? (kFlagBanded | kFlagBudget)
+                                                                 : kFlagBanded;
   if (flags & ~knownFlags) throw fail("header: unknown flags " + std::to_string(flags));
 
   // Everything below is sized by sections that lie inside the file.
@@ -535,7 +565,7 @@ HssBlob parseBlob(const std::shared_ptr<const BlobBytes>& bytes, const std::stri
     const std::uint32_t reserved = nr.u32();  // v3: the precision word
     if (nf & ~(kNodeUBanded | kNodeVBanded))
       throw fail("inconsistent node table: node " + std::to_string(k) + ": unknown flags " + std::to_string(nf));
-    if (reserved != 0 && version != kVersionPrecision)
+    if (reserved != 0 && version < kVersionPrecision)
       throw fail("inconsistent node table: node " + std::to_string(k) + ": reserved field " + std::to_string(reserved) +
                  ", expected 0");
     n.uBanded = nf & kNodeUBanded;

@@ -48,17 +48,19 @@ struct HssBlob {
   HssOptions options;        ///< the options it was built with (τ, levels, banded mode, reorder method)
   RigFingerprint rig;
   std::uint32_t version = 0;
-  std::optional<ErrorBudget> budget;  ///< version 2: the budget record; version 1: none
+  std::optional<ErrorBudget> budget;  ///< versions 2, 3, 4 (flag): the budget record; version 1: none
 };
 
 /// Writes atomically (file_io.h). Throws FileError naming the path; InvalidInput (nothing written) when H fails
-/// validateHssBlob or its size disagrees with the fingerprint. Without a budget the file is format version 1
-/// (byte-identical to what earlier builds wrote); with one, version 2 (version 1 + the budget record, hss-blob.md).
-/// A budget with a negative or non-finite field → InvalidInput naming the path and field.
+/// validateHssBlob or its size disagrees with the fingerprint. The file is the oldest format version that holds
+/// what it records (hss-blob.md), so files without the newer fields stay byte-identical to earlier builds': version
+/// 1 (no budget, fp32), 2 (+ the budget record), 3 (+ half-precision blocks), 4 (+ options.globalTau > 0, the
+/// global truncation the matrix was built with). A budget with a negative or non-finite field, or an
+/// options.globalTau outside [0, 1) → InvalidInput naming the path and field.
 void saveHssBlob(const std::string& path, const HssMatrix& H, const HssOptions& options, const RigFingerprint& rig,
                  const ErrorBudget* budget = nullptr);
 
-/// Maps and validates (versions 1 and 2). Throws FileError naming the path and what is wrong: bad magic, unsupported version,
+/// Maps and validates (versions 1 to 4; version 4 sets options.globalTau, else it is 0). Throws FileError naming the path and what is wrong: bad magic, unsupported version,
 /// truncated (expected N bytes, got M), checksum mismatch in section S, inconsistent node table, ...
 /// A FIFO, device or other non-regular file is refused without blocking. Every count in the file is checked against
 /// the file's size before anything is allocated, and validateHssBlob passes before the blob is returned.

@@ -25,7 +25,7 @@ struct HssOptions {
   float tau = 1e-3f;                ///< relative truncation tolerance per block (σ_i <= τ σ_1 dropped); >= 0
   /// Global truncation: also drop σ_i <= globalTau·‖B‖_F in every compression (the same absolute bar for every
   /// block: blocks that move little keep few directions; docs/hss.md "Global truncation"). 0 = off (the paper's
-  /// relative rule alone). In [0, 1). Not recorded in the blob header (HssMatrix::tau is τ).
+  /// relative rule alone). In [0, 1). A blob saved with it > 0 records it (hss_blob.h, format version 4).
   float globalTau = 0.0f;
   int levels = -1;                  ///< tree depth; -1 = hssLevels(V, T, banded)
   BandedMode banded = BandedMode::None;

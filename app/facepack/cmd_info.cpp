@@ -10,6 +10,7 @@
 #include "app/facepack/progress_bar.h"
 #include "core/hss_blob.h"
 #include "core/rig_io.h"
+#include "core/text.h"
 
 namespace fplay::app {
 namespace {
@@ -98,6 +99,7 @@ void runBlobInfo(const InfoOptions& o) {
   j["cols"] = H.nCols;
   j["fingerprint"] = {{"vertices", b.rig.nVertices}, {"targets", b.rig.nTargets}, {"hash", b.rig.hash}};
   j["tau"] = H.tau;
+  j["global_tau"] = b.options.globalTau;  // 0 = off (format versions 1-3 never record one)
   j["banded"] = core::toString(b.options.banded);
   j["reorder"] = core::toString(b.options.reorder.method);
   j["weight_exponent"] = b.options.reorder.weightExponent;
@@ -119,7 +121,8 @@ void runBlobInfo(const InfoOptions& o) {
   std::printf("blob           %s (.hss version %u)\n", o.input.c_str(), b.version);
   std::printf("made for       V = %u vertices, T = %u targets, rig hash %016llx\n", b.rig.nVertices, b.rig.nTargets,
               static_cast<unsigned long long>(b.rig.hash));
-  std::printf("options        tau %.1e, reorder %s (weight exponent %g), banded %s, %d levels, %zu nodes\n", H.tau,
+  std::printf("options        tau %.1e%s, reorder %s (weight exponent %g), banded %s, %d levels, %zu nodes\n", H.tau,
+              b.options.globalTau > 0 ? (", global tau " + core::describe(b.options.globalTau)).c_str() : "",
               core::toString(b.options.reorder.method).c_str(), b.options.reorder.weightExponent,
               core::toString(b.options.banded).c_str(), H.nLevels() - 1, H.nodes.size());
   std::printf("storage        %.2f MB = %.2f%% of dense %.2f MB (file %.2f MB with the node table)\n", payload / 1e6,

@@ -2,6 +2,8 @@
 // rig fingerprint) and measures how far P·H·Q is from the rig's dense B (core/report.h). A blob compressed to an
 // error budget (version 2) also shows the budget, what compress measured, and whether this measurement meets it.
 // A blob with fp16 / bf16 blocks (version 3, core/hss_precision.h) is measured as stored: the sweeps decode it.
+// The τ shown is the one the build used: -t's, and the global truncation (--global-tau) when the blob records one
+// (version 4).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -49,6 +51,7 @@ void runVerify(const VerifyOptions& o) {
   j["synthetic"] = rig.synthetic;
   j["operator"] = op->name();
   j["tau"] = blob.options.tau;
+  j["global_tau"] = blob.options.globalTau;  // 0 = off (format versions 1-3 never record one)
   j["banded"] = core::toString(blob.options.banded);
   j["precision"] = core::toString(core::storedPrecision(blob.H));
   j["reorder"] = core::toString(blob.options.reorder.method);
@@ -79,8 +82,9 @@ void runVerify(const VerifyOptions& o) {
   }
   const double dense = j["dense_bytes"].get<double>();
   std::printf("rig                 %s%s\n", rig.name.c_str(), rig.synthetic ? " (SYNTHETIC)" : "");
-  std::printf("blob                %s: version %u, %s, tau %.1e, reorder %s, banded %s, precision %s\n",
+  std::printf("blob                %s: version %u, %s, tau %.1e%s, reorder %s, banded %s, precision %s\n",
               o.blob.c_str(), blob.version, op->name().c_str(), blob.options.tau,
+              blob.options.globalTau > 0 ? (", global tau " + core::describe(blob.options.globalTau)).c_str() : "",
               j["reorder"].get<std::string>().c_str(), j["banded"].get<std::string>().c_str(),
               j["precision"].get<std::string>().c_str());
   std::printf("storage             dense %.2f MB, HSS %.2f MB (%.2f%%), blob file %.2f MB (%.2f%%)\n", dense / 1e6,

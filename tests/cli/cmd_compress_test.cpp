@@ -153,3 +153,26 @@ TEST_CASE("facepack compress --precision: fp16 / bf16 blobs (version 3) meet the
   REQUIRE(r.code != 0);
   REQUIRE_THAT(r.err, Contains("--precision") && Contains("fp8"));
 }
+
+TEST_CASE("facepack compress --global-tau: the blob records it (version 4); verify and info report it", "[cli]") {
+  const std::string dir = test::tmpDir("cli_compress_global_tau");
+  core::saveRig(test::makeIoTestRig(), dir + "/rig.glb");
+  const std::string rig = arg(dir + "/rig.glb"), blob = arg(dir + "/g.hss");
+  FacepackResult r = facepack("compress " + rig + " --global-tau 1e-3 -q -o " + blob, dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  nlohmann::json v = nlohmann::json::parse(facepack("verify " + rig + " " + blob + " --json", dir).out);
+  CHECK(v["version"] == 4);
+  CHECK(v["global_tau"].get<double>() == Approx(1e-3));
+  CHECK(v["tau"].get<double>() == Approx(1e-3));
+  r = facepack("verify " + rig + " " + blob + " -q", dir);
+  CHECK_THAT(r.out, Contains("version 4") && Contains("tau 1.0e-03, global tau 0.001"));
+  v = nlohmann::json::parse(facepack("info " + blob + " --json", dir).out);
+  CHECK(v["global_tau"].get<double>() == Approx(1e-3));
+  CHECK_THAT(facepack("info " + blob, dir).out, Contains("global tau 0.001"));
+  // without it: the older version and 0
+  REQUIRE(facepack("compress " + rig + " -q -o " + arg(dir + "/p.hss"), dir).code == 0);
+  v = nlohmann::json::parse(facepack("verify " + rig + " " + arg(dir + "/p.hss") + " --json", dir).out);
+  CHECK(v["version"] == 1);
+  CHECK(v["global_tau"].get<double>() == 0.0);
+}

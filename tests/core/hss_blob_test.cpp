@@ -300,8 +300,8 @@ TEST_CASE("hss_blob: truncated, corrupted and foreign files are refused with the
     b[0] = 'X';
     REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("bad magic"));
     b = bytes;
-    b[8] = 4;  // 1, 2 and 3 are read (2 = 1 + the error budget record, 3 = 2 + block precisions)
-    REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("unsupported version 4") && Catch::Contains("versions 1, 2 and 3"));
+    b[8] = 5;  // 1 to 4 are read (2 = 1 + the error budget record, 3 = 2 + block precisions, 4 = 3 + global tau)
+    REQUIRE_THROWS_WITH(loadBad(b), Catch::Contains("unsupported version 5") && Catch::Contains("versions 1 to 4"));
   }
   SECTION("bit flips: header and each section") {
     std::vector<std::uint8_t> b = bytes;
@@ -658,4 +658,70 @@ TEST_CASE("hss_blob: corrupt version-3 fields are refused naming the section, fi
     setU32(b, 16, u32At(b, 16));
     refuse(b, "checksum mismatch in section budget");  // v2 requires the budget record, absent here
   }
+}
+
+TEST_CASE("hss_blob: the global truncation is recorded (version 4), with or without a budget and half blocks", "[core]") {
+  const std::string dir = test::tmpDir("hss_blob_global_tau");
+  const core::Rig rig = makeRig(17);
+  core::ErrorBudget budget;
+  budget.relativeError = 3e-3f;
+  budget.metRelativeError = 2e-3f;
+  for (bool half : {false, true})
+    for (bool withBudget : {false, true}) {
+      CAPTURE(half, withBudget);
+      core::HssMatrix H = makeH(18);
+      if (half) H = core::withPrecision(H, core::Precision::F16);
+      const std::string plain = dir + "/plain.hss", global = dir + "/global.hss";
+      core::HssOptions opt = makeOptions();
+      core::saveHssBlob(plain, H, opt, core::fingerprint(rig), withBudget ? &budget : nullptr);
+      opt.globalTau = 4.5e-5f;
+      core::saveHssBlob(global, H, opt, core::fingerprint(rig), withBudget ? &budget : nullptr);
+      const core::HssBlob P = core::loadHssBlobFor(plain, rig), G = core::loadHssBlobFor(global, rig);
+      CHECK(P.version == (half ? 3u : withBudget ? 2u : 1u));  // without it: the older version, as before
+      CHECK(P.options.globalTau == 0.0f);
+      REQUIRE(G.version == 4);
+      CHECK(G.options.globalTau == 4.5e-5f);
+      CHECK(G.options.precision == P.options.precision);
+      REQUIRE(G.budget.has_value() == withBudget);
+      if (withBudget) CHECK(G.budget->metRelativeError == budget.metRelativeError);
+      // the same matrix: only the version, flags, checksums and the record's global-tau word differ
+      const std::vector<std::uint8_t> p = readBytes(plain), g = readBytes(global);
+      REQUIRE(p.size() == g.size());
+      CHECK(std::equal(g.begin() + 256, g.end(), p.begin() + 256));  // an all-fp32 node's precision word is 0
+      for (std::size_t i = 0; i < 256; ++i)
+        if (i != 8 && i != 16 && (i < 216 || i >= 224) && i < 244) REQUIRE(p[i] == g[i]);
+      CHECK(std::memcmp(G.H.arena(), P.H.arena(), 4 * P.H.arenaFloats()) == 0);
+      // deterministic
+      core::saveHssBlob(dir + "/again.hss", G.H, G.options, G.rig, G.budget ? &*G.budget : nullptr);
+      CHECK(readBytes(dir + "/again.hss") == g);
+    }
+  const core::HssMatrix H = makeH(18);
+  core::HssOptions opt = makeOptions();
+  opt.globalTau = std::numeric_limits<float>::quiet_NaN();
+  REQUIRE_THROWS_WITH(core::saveHssBlob(dir + "/nan.hss", H, opt, core::fingerprint(rig)),
+                      Catch::Contains("nan.hss") && Catch::Contains("options.globalTau: expected a finite value in [0, 1), got NaN"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/nan.hss"));
+
+  // corrupt records, checksums made to match, are refused naming the field and value
+  opt.globalTau = 4.5e-5f;
+  const std::string good = dir + "/good.hss", bad = dir + "/bad.hss";
+  core::saveHssBlob(good, H, opt, core::fingerprint(rig));
+  const std::vector<std::uint8_t> bytes = readBytes(good);
+  auto withRecord = [&](std::size_t at, float v) {
+    std::vector<std::uint8_t> b = bytes;
+    std::memcpy(b.data() + at, &v, 4);
+    setU64(b, 248, XXH64(b.data() + 224, 24, 0));
+    return b;
+  };
+  requireRefused(bad, withRecord(244, -1.0f), "header: global tau: expected a finite value in (0, 1), got -1");
+  requireRefused(bad, withRecord(244, std::numeric_limits<float>::infinity()),
+                 "header: global tau: expected a finite value in (0, 1), got inf");
+  requireRefused(bad, withRecord(232, 1e-3f), "budget: expected zero fields without header flag bit 1 (no budget recorded)");
+  std::vector<std::uint8_t> b = bytes;
+  b[244] ^= 0x01;
+  writeBytes(bad, b);
+  REQUIRE_THROWS_WITH(core::loadHssBlob(bad), Catch::Contains("checksum mismatch in section budget"));
+  b = bytes;  // a version-3 file cannot carry the flag
+  b[8] = 3;
+  requireRefused(bad, b, "header: unknown flags " + std::to_string(b[16]));
 }
