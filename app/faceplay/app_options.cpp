@@ -33,7 +33,10 @@ ParsedArgs parseAppOptions(int argc, char** argv) {
   auto* timeOpt = cli.add_option("--time", time, "clip time in seconds (default: the clip's midpoint)");
   cli.add_option("-o,--output", o.outPath, "output PNG (headless)");
   auto* sizeOpt = cli.add_option("--size", size, "image / window size WxH (default 512x512 headless, 1280x800 window)");
-  auto* reprOpt = cli.add_option("--repr", o.representation, "representation: dense, csr, vblock, vblock-fp16, active-dense, hss, hss-banded");
+  auto* reprOpt = cli.add_option("--repr", o.representation,
+                                 "representation: dense, csr, vblock, vblock-fp16, pca, local-pca, active-dense, hss, "
+                                 "hss-banded, or auto (the smallest meeting the blob's error budget, default relative "
+                                 "error 2e-3 and 0.1 mm, then the fastest; shown in the stats panel / headless output)");
   cli.add_option("--device", o.device,
                  "evaluate on: cpu, cuda (dense / hss / hss-banded on the GPU), auto (cuda when a device is present)")
       ->check(CLI::IsMember(deviceChoices()));

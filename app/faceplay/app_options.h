@@ -28,6 +28,9 @@ struct ReviewArgs {
   std::string reviewer;
 };
 
+/// `--repr auto`: the smallest representation meeting the error budget, then the fastest (representation_set.h).
+inline constexpr const char* kAutoRepresentation = "auto";
+
 struct AppOptions {
   std::string rigPath;         ///< empty → the procedural demo rig (only with --demo-procedural / --demo-small)
   std::string hssPath;         ///< empty → "<rig stem>.hss" beside the rig when present
@@ -36,7 +39,7 @@ struct AppOptions {
   std::optional<double> time;  ///< clip time, seconds; default: the clip's midpoint
   int width = 1280, height = 800;  ///< window size, or the --size of a headless render
   bool sizeGiven = false;
-  std::string representation = "dense";
+  std::string representation = "dense";  ///< a representation name (core/representation.h) or kAutoRepresentation
   std::string device = "auto";  ///< --device: cpu | cuda | auto (app/faceplay/evaluator_device.h)
   int benchFrames = 0;
   bool heatmap = false, wireframe = false;

@@ -40,6 +40,13 @@ int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
     PlayerSession session;
     startSession(session, o, err);
     const core::Rig& rig = session.rig();
+    if (const core::RepresentationChoice* ch = session.representations().autoChoice()) {
+      const RepresentationSet& reps = session.representations();
+      out << "faceplay: --repr auto: " << ch->reason << "\n";
+      for (const std::string& line : core::choiceLines(*ch, static_cast<double>(reps.dense().storageBytes()),
+                                                       reps.autoLengthScale(), reps.autoUnitName()))
+        out << "  " << line << "\n";
+    }
 
     render::EglContext gl;
     render::OffscreenTarget target(o.width, o.height);
@@ -103,7 +110,8 @@ int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
       char line[160];
       out << "faceplay bench: rig \"" << rig.name << "\"" << (rig.synthetic ? " (synthetic)" : "") << " V="
           << rig.nVertices() << " T=" << rig.nTargets() << " F=" << rig.nTriangles() << ", repr "
-          << evaluator.representation() << " on " << evaluator.device() << " (--device " << o.device << "), " << o.width << "x" << o.height << ", "
+          << evaluator.representation() << (session.representations().autoChoice() ? " (--repr auto)" : "")
+          << " on " << evaluator.device() << " (--device " << o.device << "), " << o.width << "x" << o.height << ", "
           << o.benchFrames << " frames" << (clip ? " of clip \"" + clip->name + "\"" : std::string(" (rest pose)"))
           << ", GL " << gl.rendererString() << " (" << gl.mode() << ")\n";
       std::snprintf(line, sizeof line, "%-8s %10s %10s\n", "stage", "median_ms", "mean_ms");

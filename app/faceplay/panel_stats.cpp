@@ -87,6 +87,13 @@ void drawStatsPanel(AppContext& c) {
   if (c.evaluator) ImGui::TextWrapped("device: %s", c.evaluator->device().c_str());
   const std::string origin = reps.origin(cur);
   if (!origin.empty()) ImGui::TextDisabled("%s", origin.c_str());
+  if (const core::RepresentationChoice* ch = reps.autoChoice()) {  // --repr auto: what it chose at startup and why
+    ImGui::TextWrapped("auto: %s", ch->reason.c_str());
+    std::string lines;
+    for (const std::string& l : core::choiceLines(*ch, double(denseBytes), reps.autoLengthScale(), reps.autoUnitName()))
+      lines += l + "\n";
+    tip(lines.c_str());
+  }
 
   ImGui::Separator();
   ImGui::Checkbox("wireframe (W)", &c.ui.draw.wireframe);

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "app/faceplay/clip_edit.h"
+#include "app/faceplay/evaluator_device.h"
 #include "app/faceplay/pose_io.h"
 #include "core/clip_binding.h"
 #include "core/demo_rig.h"
@@ -223,7 +224,14 @@ std::vector<std::string> PlayerSession::applyStartupPose(const std::string& pose
 
 void startSession(PlayerSession& session, const AppOptions& o, std::ostream& err) {
   session.openRig(o.rigPath, o.hssPath, o.demoResolution);
-  session.setRepresentation(core::parseRepresentation(o.representation));
+  if (o.representation == kAutoRepresentation) {
+    AutoChoiceOptions ao;
+    ao.meshUnit = o.meshUnit;
+    ao.cudaDevice = wantsCuda(o.device, core::Representation::Dense);
+    session.setRepresentation(session.representations().chooseAutomatically(ao).choice().representation);
+  } else {
+    session.setRepresentation(core::parseRepresentation(o.representation));
+  }
   for (const auto& w : session.applyStartupPose(o.posePath, o.clipPath, o.time))
     err << "faceplay: warning: " << w << "\n";
   for (const auto& u : unusedLines(session.rig())) err << "faceplay: note: " << session.rig().name << ": " << u << "\n";

@@ -230,7 +230,7 @@ class PlayerSession {
 std::string blobPathBeside(const std::string& rigPath);
 
 /// What `faceplay` (window and --headless) does first: opens options' rig (the demo rig when none) with its blob,
-/// switches to --repr, applies the startup pose (applyStartupPose); warnings go to `err` as "faceplay: warning:
+/// switches to --repr (`auto`: RepresentationSet::chooseAutomatically, for the device --device resolves to), applies the startup pose (applyStartupPose); warnings go to `err` as "faceplay: warning:
 /// ...". Throws what those throw (the caller prints "faceplay: error: ..." and exits 1).
 void startSession(PlayerSession& session, const AppOptions& options, std::ostream& err);
 

@@ -1,5 +1,6 @@
 // representation_set_test.cpp — app::RepresentationSet: blobs attach per name ("hss" and "hss-banded" side by
-// side), lazy builds, origins and the HssMatrix the CUDA evaluator uploads; app::BackgroundHssBuild + adopt().
+// side), lazy builds, origins and the HssMatrix the CUDA evaluator uploads; app::BackgroundHssBuild + adopt();
+// --repr auto (chooseAutomatically) on a rig where the tuned baseline wins and one where HSS wins.
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include "app/faceplay/background_build.h"
 #include "app/faceplay/representation_set.h"
 #include "app_test_rig.h"
+#include "matrix_rig.h"
 #include "core/hss_blob.h"
 #include "core/hss_build.h"
 #include "test_paths.h"
@@ -131,4 +133,97 @@ TEST_CASE("background_build: choosing an unbuilt HSS representation keeps the cu
   REQUIRE_FALSE(c.session.representations().built(R::HssBanded));
   c.session.stopBuilds();  // the dropped build's thread has ended after this
   REQUIRE(c.session.stopBuilds() == 0);
+}
+
+namespace {
+/// V vertices x T targets: `sparse` — target j moves 8 vertices of its own with irregular values (what vertex blocks
+/// with a drop threshold store best); else every vertex moves in every target, B of rank 2 (what HSS stores best).
+std::shared_ptr<const core::Rig> choiceRig(bool sparse) {
+  const int V = 1024, T = 32;
+  Eigen::MatrixXf B = Eigen::MatrixXf::Zero(3 * V, T);
+  for (int j = 0; j < T; ++j)
+    for (int i = 0; i < 3 * V; ++i)
+      if (!sparse)
+        B(i, j) = std::sin(1.0f + 0.01f * static_cast<float>(i) + 0.3f * static_cast<float>(j));
+      else if (i / 3 >= 32 * j && i / 3 < 32 * j + 8)
+        B(i, j) = std::sin(12.9898f * static_cast<float>(i) + 78.233f * static_cast<float>(j));
+  return std::make_shared<const core::Rig>(test::matrixRig(B, sparse ? "sparse" : "rank2"));
+}
+std::shared_ptr<const core::HssMatrix> bandedHss(const core::Rig& rig) {
+  core::HssOptions o;
+  o.banded = core::BandedMode::All;
+  return std::make_shared<const core::HssMatrix>(core::buildHss(rig.B, o));
+}
+}  // namespace
+
+TEST_CASE("representation_set: --repr auto picks the tuned vertex blocks where they are smaller at the budget", "[app]") {
+  const auto rig = choiceRig(true);
+  app::RepresentationSet reps(rig);
+  reps.adopt(core::Representation::HssBanded, bandedHss(*rig));
+  const core::RepresentationChoice& c = reps.chooseAutomatically();
+  CAPTURE(c.reason);
+  CHECK(c.budget.relativeError == 2e-3);  // the default: the rig's unit is unknown, so no mm limit
+  CHECK(c.budget.maxVertexError == 0);
+  REQUIRE(c.candidates.size() == 4);  // dense, hss-banded (built), vblock-fp16, vblock
+  CHECK(c.choice().representation == core::Representation::VBlockFp16);
+  CHECK(c.choice().relativeError <= 2e-3);
+  CHECK(c.choice().matvecMs >= 0);  // timed
+  for (const core::ChoiceCandidate& k : c.candidates)
+    if (k.excluded.empty() && c.budget.admits(k.relativeError, k.maxVertexError))
+      CHECK(k.storageBytes >= c.choice().storageBytes);
+  // the tuned operator is installed as vblock-fp16 and says where it came from
+  CHECK(reps.built(core::Representation::VBlockFp16));
+  CHECK(reps.get(core::Representation::VBlockFp16).storageBytes() == c.choice().storageBytes);
+  CHECK_THAT(reps.origin(core::Representation::VBlockFp16), Catch::Contains("--repr auto: vblock-fp16 (drop threshold"));
+  REQUIRE(reps.autoChoice() == &c);
+  CHECK_THAT(c.reason, Catch::StartsWith("vblock-fp16 (drop threshold"));
+}
+
+TEST_CASE("representation_set: --repr auto picks HSS where it is smaller, with the blob's recorded budget", "[app]") {
+  const auto rig = choiceRig(false);
+  const auto H = bandedHss(*rig);
+  {
+    app::RepresentationSet reps(rig);
+    reps.adopt(core::Representation::HssBanded, H);
+    const core::RepresentationChoice& c = reps.chooseAutomatically();
+    CAPTURE(c.reason);
+    CHECK(c.choice().representation == core::Representation::HssBanded);
+    CHECK(c.choice().errorSource == "measured");
+    CHECK_FALSE(reps.built(core::Representation::VBlockFp16));  // the losing baselines are not kept
+    // on a CUDA device only its representations compete (no vertex blocks: no CUDA path)
+    app::AutoChoiceOptions cuda;
+    cuda.cudaDevice = true;
+    const core::RepresentationChoice& g = reps.chooseAutomatically(cuda);
+    CHECK(g.candidates.size() == 2);
+    CHECK(g.choice().representation == core::Representation::HssBanded);
+    CHECK_THAT(g.reason, Catch::Contains("device CUDA: only dense, hss, hss-banded"));
+  }
+  // a blob with a budget: its limits are the budget and its recorded errors are used, not re-measured
+  const std::string dir = test::tmpDir("representation_set_auto");
+  core::HssOptions o;
+  o.banded = core::BandedMode::All;
+  core::ErrorBudget rec;
+  rec.relativeError = 1e-4f;
+  rec.metRelativeError = 5e-5f;
+  rec.metMaxVertexError = 1e-4f;
+  core::saveHssBlob(dir + "/b.hss", *H, o, core::fingerprint(*rig), &rec);
+  app::RepresentationSet reps(rig);
+  reps.attachBlob(dir + "/b.hss");
+  const core::RepresentationChoice& c = reps.chooseAutomatically();
+  CAPTURE(c.reason);
+  CHECK(c.budget.relativeError == Approx(1e-4));
+  CHECK_THAT(c.budget.source, Catch::Contains("b.hss"));
+  CHECK(c.choice().representation == core::Representation::HssBanded);
+  CHECK(c.choice().errorSource == "recorded by facepack compress");
+  CHECK(c.choice().relativeError == Approx(5e-5));
+  // an unaffordable error measurement excludes a blob without a record instead of stalling the start
+  core::saveHssBlob(dir + "/n.hss", *H, o, core::fingerprint(*rig));
+  app::RepresentationSet plain(rig);
+  plain.attachBlob(dir + "/n.hss");
+  app::AutoChoiceOptions noTime;
+  noTime.errorSeconds = 0;
+  const core::RepresentationChoice& n = plain.chooseAutomatically(noTime);
+  REQUIRE(n.candidates.size() == 4);
+  CHECK_THAT(n.candidates[1].excluded, Catch::Contains("errors not recorded"));
+  CHECK(n.choice().representation != core::Representation::HssBanded);
 }
