@@ -159,12 +159,13 @@ std::shared_ptr<const core::HssMatrix> bandedHss(const core::Rig& rig) {
 TEST_CASE("representation_set: --repr auto picks the tuned vertex blocks where they are smaller at the budget", "[app]") {
   const auto rig = choiceRig(true);
   app::RepresentationSet reps(rig);
-  reps.adopt(core::Representation::HssBanded, bandedHss(*rig));
+  const auto H = bandedHss(*rig);  // its blocks are too small to band: it may come out as plain hss
+  reps.adopt(core::hssRepresentation(H->anyBanded()), H);
   const core::RepresentationChoice& c = reps.chooseAutomatically();
   CAPTURE(c.reason);
   CHECK(c.budget.relativeError == 2e-3);  // the default: the rig's unit is unknown, so no mm limit
   CHECK(c.budget.maxVertexError == 0);
-  REQUIRE(c.candidates.size() == 4);  // dense, hss-banded (built), vblock-fp16, vblock
+  REQUIRE(c.candidates.size() == 4);  // dense, the HSS (built), vblock-fp16, vblock
   CHECK(c.choice().representation == core::Representation::VBlockFp16);
   CHECK(c.choice().relativeError <= 2e-3);
   CHECK(c.choice().matvecMs >= 0);  // timed
