@@ -619,8 +619,13 @@ bool isIdentity(const Eigen::Matrix4d& M) { return M == Eigen::Matrix4d::Identit
 struct PrimitiveGeometry {
   std::vector<std::vector<float>> P;          ///< per primitive: nv x 3, placed (MeshInstance::placement)
   std::vector<std::vector<std::uint32_t>> I;  ///< per primitive: 3 F_k local vertex indices
+  /// per primitive: an earlier primitive of the same instance with the very same attribute and target accessors
+  /// (one vertex block drawn with several materials, as FacePlay's writer and other tools write it), whose vertices
+  /// it indexes; -1 = its own vertices
+  std::vector<int> sharedWith;
+  std::vector<size_t> firstVertex;            ///< per primitive: its vertex block's first rig vertex
   size_t V = 0, F = 0;                        ///< totals
-  bool allUv = true;                          ///< every primitive has TEXCOORD_0
+  bool anyUv = false;                         ///< some primitive has TEXCOORD_0 (the others get (0, 0))
   bool allColor = true;                       ///< every primitive has COLOR_0
 };
 
@@ -632,16 +637,28 @@ PrimitiveGeometry readPrimitiveGeometry(const Reader& rd, const PrimitiveSet& ps
   PrimitiveGeometry g;
   g.P.resize(ps.prims.size());
   g.I.resize(ps.prims.size());
+  g.sharedWith.assign(ps.prims.size(), -1);
+  g.firstVertex.assign(ps.prims.size(), 0);
   for (size_t k = 0; k < ps.prims.size(); ++k) {
     const PrimRef& pr = ps.prims[k];
     const auto& prim = m.meshes[static_cast<size_t>(pr.mesh)].primitives[static_cast<size_t>(pr.prim)];
     const std::string pctx = "mesh " + std::to_string(pr.mesh) + " primitive " + std::to_string(pr.prim);
+    for (size_t o = 0; o < k && g.sharedWith[k] < 0; ++o) {
+      const PrimRef& po = ps.prims[o];
+      const auto& other = m.meshes[static_cast<size_t>(po.mesh)].primitives[static_cast<size_t>(po.prim)];
+      if (g.sharedWith[o] < 0 && po.instance == pr.instance && other.attributes == prim.attributes &&
+          other.targets == prim.targets)
+        g.sharedWith[k] = static_cast<int>(o);
+    }
+    const bool shared = g.sharedWith[k] >= 0;  // then only its indices, into the owner's vertices
+    const size_t owner = shared ? static_cast<size_t>(g.sharedWith[k]) : k;
+    g.firstVertex[k] = shared ? g.firstVertex[owner] : g.V;
     auto it = prim.attributes.find("POSITION");
     if (it == prim.attributes.end()) throw InvalidInput(rd.where + ": " + pctx + ": expected a POSITION attribute");
-    g.P[k] = rd.floats(it->second, "POSITION", TINYGLTF_TYPE_VEC3);
-    const size_t nv = g.P[k].size() / 3;
+    if (!shared) g.P[k] = rd.floats(it->second, "POSITION", TINYGLTF_TYPE_VEC3);
+    const size_t nv = g.P[owner].size() / 3;
     const Eigen::Matrix4d G = ps.instances[pr.instance].placement();
-    if (!isIdentity(G))
+    if (!shared && !isIdentity(G))
       for (size_t i = 0; i < nv; ++i) {
         const Eigen::Vector4d p(g.P[k][3 * i], g.P[k][3 * i + 1], g.P[k][3 * i + 2], 1.0);
         const Eigen::Vector4d q = G * p;
@@ -658,9 +675,9 @@ PrimitiveGeometry readPrimitiveGeometry(const Reader& rd, const PrimitiveSet& ps
                          std::to_string(g.I[k].size()));
     if (G.topLeftCorner<3, 3>().determinant() < 0)
       for (size_t t = 0; t + 2 < g.I[k].size(); t += 3) std::swap(g.I[k][t + 1], g.I[k][t + 2]);
-    if (prim.attributes.find("TEXCOORD_0") == prim.attributes.end()) g.allUv = false;
+    if (prim.attributes.find("TEXCOORD_0") != prim.attributes.end()) g.anyUv = true;
     if (prim.attributes.find("COLOR_0") == prim.attributes.end()) g.allColor = false;
-    g.V += nv;
+    if (!shared) g.V += nv;
     g.F += g.I[k].size() / 3;
     if (g.V > rd.limits.maxVertices)
       throw InvalidInput(rd.where + ": " + pctx + ": " + std::to_string(g.V) + " vertices in the primitives so far " +
@@ -707,7 +724,7 @@ SkinWeights fillGeometry(const Reader& rd, const PrimitiveSet& ps, const Primiti
   rig.n.resize(static_cast<Eigen::Index>(g.V), 3);
   rig.triangles.resize(static_cast<Eigen::Index>(g.F), 3);
   rig.B = Eigen::MatrixXf::Zero(static_cast<Eigen::Index>(3 * g.V), ps.T);
-  if (g.allUv) rig.uv.resize(static_cast<Eigen::Index>(g.V), 2);
+  if (g.anyUv) rig.uv = TexCoords::Zero(static_cast<Eigen::Index>(g.V), 2);
   if (g.allColor) rig.colors.resize(static_cast<Eigen::Index>(g.V), 3);
   SkinWeights sw;
   sw.s = Eigen::VectorXf::Zero(static_cast<Eigen::Index>(g.V));
@@ -718,6 +735,14 @@ SkinWeights fillGeometry(const Reader& rd, const PrimitiveSet& ps, const Primiti
     const PrimRef& pr = ps.prims[k];
     const auto& prim = m.meshes[static_cast<size_t>(pr.mesh)].primitives[static_cast<size_t>(pr.prim)];
     const MeshInstance& inst = ps.instances[pr.instance];
+    if (g.sharedWith[k] >= 0) {  // the owner filled the vertices: only the triangles
+      for (size_t t = 0; t < g.I[k].size() / 3; ++t)
+        for (int c = 0; c < 3; ++c)
+          rig.triangles(static_cast<Eigen::Index>(f0 + t), c) =
+              static_cast<int>(g.firstVertex[k] + g.I[k][3 * t + static_cast<size_t>(c)]);
+      f0 += g.I[k].size() / 3;
+      continue;
+    }
     const size_t nv = g.P[k].size() / 3;
     for (size_t i = 0; i < nv; ++i)
       for (int c = 0; c < 3; ++c) rig.n(static_cast<Eigen::Index>(v0 + i), c) = g.P[k][3 * i + static_cast<size_t>(c)];
@@ -725,7 +750,7 @@ SkinWeights fillGeometry(const Reader& rd, const PrimitiveSet& ps, const Primiti
       for (int c = 0; c < 3; ++c)
         rig.triangles(static_cast<Eigen::Index>(f0 + t), c) =
             static_cast<int>(v0 + g.I[k][3 * t + static_cast<size_t>(c)]);
-    if (g.allUv) {
+    if (g.anyUv && prim.attributes.count("TEXCOORD_0")) {
       const auto uv = rd.floats(prim.attributes.at("TEXCOORD_0"), "TEXCOORD_0", TINYGLTF_TYPE_VEC2, nv);
       for (size_t i = 0; i < nv; ++i)
         for (int c = 0; c < 2; ++c) rig.uv(static_cast<Eigen::Index>(v0 + i), c) = uv[2 * i + static_cast<size_t>(c)];
@@ -1109,38 +1134,158 @@ Eigen::VectorXf readRestPose(const tinygltf::Model& m, const PrimitiveSet& ps, c
   return any ? x : Eigen::VectorXf();
 }
 
-/// Phase 10: the base colour of the rig mesh's first primitive's material; textures are listed as unused.
-Material readMaterial(const tinygltf::Model& m, const PrimitiveSet& ps, std::vector<std::string>& unused) {
-  Material mat;
-  int mi = -1;
+/// The encoded bytes of each image tinygltf loaded (data: uri, bufferView or confined file) and why the ones that
+/// did not decode failed; filled by captureImage while tinygltf parses.
+struct ImageCapture {
+  std::map<int, std::vector<std::uint8_t>> encoded;
+  std::map<int, std::string> errors;
+};
+
+/// tinygltf's image callback: keeps the bytes and decodes them to RGBA (tinygltf::LoadImageData, stb: PNG, JPEG);
+/// an image that does not decode is recorded, never a failed file (readSurface lists it as unused).
+bool captureImage(tinygltf::Image* image, const int index, std::string*, std::string*, int, int,
+                  const unsigned char* bytes, int size, void* self) {
+  auto& cap = *static_cast<ImageCapture*>(self);
+  cap.encoded[index].assign(bytes, bytes + std::max(size, 0));
+  std::string err, warn;
+  if (!tinygltf::LoadImageData(image, index, &err, &warn, 0, 0, bytes, size, nullptr)) {
+    while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
+    cap.errors[index] = err.empty() ? std::string("stb_image cannot decode it") : err;
+    image->image.clear();
+  }
+  return true;
+}
+
+/// "image/png" or "image/jpeg" from the bytes' signature, else "".
+std::string imageMimeType(const std::vector<std::uint8_t>& b) {
+  if (b.size() >= 8 && std::memcmp(b.data(), "\x89PNG\r\n\x1a\n", 8) == 0) return "image/png";
+  if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return "image/jpeg";
+  return "";
+}
+
+/// glTF texture `ti` as a decoded Texture, or a reason why it cannot be drawn.
+std::optional<Texture> readTexture(const tinygltf::Model& m, const ImageCapture& cap, int ti, std::string& why) {
+  const auto& gt = m.textures[static_cast<size_t>(ti)];
+  const int si = gt.source;
+  if (si < 0 || si >= static_cast<int>(m.images.size())) {
+    why = "texture " + std::to_string(ti) + ": source " + std::to_string(si) + " out of range [0, " +
+          std::to_string(m.images.size()) + ")";
+    return std::nullopt;
+  }
+  const auto& im = m.images[static_cast<size_t>(si)];
+  const std::string ictx = "image " + std::to_string(si) + " (" + quoted(im.name.empty() ? im.uri : im.name) + ")";
+  const auto enc = cap.encoded.find(si);
+  if (enc == cap.encoded.end()) {
+    why = ictx + ": not loaded (uri " + quoted(im.uri) + " not found beside the file)";
+    return std::nullopt;
+  }
+  if (const auto e = cap.errors.find(si); e != cap.errors.end()) {
+    why = ictx + ": does not decode: " + e->second;
+    return std::nullopt;
+  }
+  Texture t;
+  t.mimeType = imageMimeType(enc->second);
+  if (t.mimeType.empty()) {
+    why = ictx + ": expected a PNG or JPEG image (glTF 2.0 core), got other bytes";
+    return std::nullopt;
+  }
+  const size_t px = static_cast<size_t>(std::max(im.width, 0)) * static_cast<size_t>(std::max(im.height, 0));
+  const size_t bytesPer = im.bits == 16 ? 2 : 1;
+  if (im.component != 4 || px == 0 || im.image.size() != px * 4 * bytesPer) {
+    why = ictx + ": decoded to an unexpected layout (" + std::to_string(im.width) + "x" + std::to_string(im.height) +
+          ", " + std::to_string(im.component) + " components of " + std::to_string(im.bits) + " bits)";
+    return std::nullopt;
+  }
+  t.name = gt.name.empty() ? im.name : gt.name;
+  t.encoded = enc->second;
+  t.width = im.width;
+  t.height = im.height;
+  t.rgba.resize(px * 4);
+  for (size_t i = 0; i < px * 4; ++i) t.rgba[i] = im.image[i * bytesPer + bytesPer - 1];  // 16-bit: the high byte
+  if (gt.sampler >= 0 && gt.sampler < static_cast<int>(m.samplers.size())) {
+    const auto& sm = m.samplers[static_cast<size_t>(gt.sampler)];
+    t.wrapS = sm.wrapS;
+    t.wrapT = sm.wrapT;
+    t.magFilter = sm.magFilter;
+    t.minFilter = sm.minFilter;
+  }
+  return t;
+}
+
+/// Phase 10: the surface (material.h): every material of the file (base colour factor, base colour texture on
+/// TEXCOORD_0, alphaMode, doubleSided) and one triangle range per merged primitive with its material. Nothing
+/// when no primitive has a material. What cannot be drawn (a texture index out of range, an image that does not
+/// decode or is not PNG / JPEG, another texCoord set, the other PBR textures) is listed as unused, by name.
+Surface readSurface(const tinygltf::Model& m, const ImageCapture& cap, const PrimitiveSet& ps,
+                    const PrimitiveGeometry& g, bool hasUv, std::vector<std::string>& unused) {
+  Surface surf;
+  const int M = static_cast<int>(m.materials.size());
+  bool any = false;
   for (const PrimRef& pr : ps.prims)
-    if (pr.mesh == ps.bestMesh) {
-      mi = m.meshes[static_cast<size_t>(pr.mesh)].primitives[static_cast<size_t>(pr.prim)].material;
-      break;
+    any = any || m.meshes[static_cast<size_t>(pr.mesh)].primitives[static_cast<size_t>(pr.prim)].material >= 0;
+  if (!any) return surf;
+  std::map<int, std::pair<int, std::string>> textureOf;  // glTF texture → surf.textures index, or -1 and why not
+  for (int k = 0; k < M; ++k) {
+    const auto& gm = m.materials[static_cast<size_t>(k)];
+    const std::string mctx = "material " + std::to_string(k) + " (" + quoted(gm.name) + ")";
+    Material mat;
+    mat.name = gm.name;
+    const auto& f = gm.pbrMetallicRoughness.baseColorFactor;
+    if (f.size() == 4)
+      for (int c = 0; c < 4; ++c)
+        mat.baseColor(c) = std::isfinite(f[static_cast<size_t>(c)])
+                               ? static_cast<float>(std::clamp(f[static_cast<size_t>(c)], 0.0, 1.0))
+                               : 1.0f;
+    mat.alphaMode = gm.alphaMode == "MASK" || gm.alphaMode == "BLEND" ? gm.alphaMode : "OPAQUE";
+    mat.alphaCutoff = std::isfinite(gm.alphaCutoff) && gm.alphaCutoff >= 0 ? static_cast<float>(gm.alphaCutoff) : 0.5f;
+    mat.doubleSided = gm.doubleSided;
+    const auto& bct = gm.pbrMetallicRoughness.baseColorTexture;
+    const int ti = bct.index;
+    if (ti >= 0) {
+      std::string why;
+      if (ti >= static_cast<int>(m.textures.size())) {
+        why = "texture " + std::to_string(ti) + " out of range [0, " + std::to_string(m.textures.size()) + ")";
+      } else if (bct.texCoord != 0) {
+        why = "texCoord " + std::to_string(bct.texCoord) + " (only TEXCOORD_0 is read)";
+      } else if (!hasUv) {
+        why = "the mesh has no TEXCOORD_0";
+      } else {
+        auto it = textureOf.find(ti);
+        if (it == textureOf.end()) {
+          std::optional<Texture> t = readTexture(m, cap, ti, why);
+          if (t) surf.textures.push_back(std::move(*t));
+          it = textureOf.emplace(ti, std::make_pair(t ? static_cast<int>(surf.textures.size()) - 1 : -1, why)).first;
+        }
+        mat.baseColorTexture = it->second.first;
+        why = it->second.second;
+      }
+      if (mat.baseColorTexture < 0)
+        unused.push_back(mctx + ": baseColorTexture: " + why + " (drawn with its base colour factor)");
     }
-  if (mi < 0 || mi >= static_cast<int>(m.materials.size())) return mat;
-  const auto& gm = m.materials[static_cast<size_t>(mi)];
-  mat.present = true;
-  mat.name = gm.name;
-  const auto& f = gm.pbrMetallicRoughness.baseColorFactor;
-  if (f.size() == 4)
-    for (int c = 0; c < 4; ++c) mat.baseColor(c) = std::isfinite(f[static_cast<size_t>(c)])
-                                                      ? static_cast<float>(std::clamp(f[static_cast<size_t>(c)], 0.0, 1.0))
-                                                      : 1.0f;
-  if (gm.pbrMetallicRoughness.baseColorTexture.index >= 0)
-    unused.push_back("material " + std::to_string(mi) + " (" + core::quoted(gm.name) +
-                     "): baseColorTexture (textures are not drawn; the base colour factor is)");
-  for (size_t k = 0; k < m.materials.size(); ++k)
-    if (static_cast<int>(k) != mi) {
-      bool used = false;
-      for (const PrimRef& pr : ps.prims)
-        used = used || m.meshes[static_cast<size_t>(pr.mesh)].primitives[static_cast<size_t>(pr.prim)].material ==
-                           static_cast<int>(k);
-      if (used)
-        unused.push_back("material " + std::to_string(k) + " (" + core::quoted(m.materials[k].name) +
-                         "): one material is drawn for the whole rig (material " + std::to_string(mi) + ")");
+    const std::pair<const char*, int> others[] = {
+        {"metallicRoughnessTexture", gm.pbrMetallicRoughness.metallicRoughnessTexture.index},
+        {"normalTexture", gm.normalTexture.index},
+        {"occlusionTexture", gm.occlusionTexture.index},
+        {"emissiveTexture", gm.emissiveTexture.index}};
+    for (const auto& [what, index] : others)
+      if (index >= 0) unused.push_back(mctx + ": " + what + " (only the base colour is drawn)");
+    surf.materials.push_back(std::move(mat));
+  }
+  if (surf.materials.empty()) surf.materials.emplace_back();  // every primitive's material out of range
+  int f0 = 0;
+  for (size_t k = 0; k < ps.prims.size(); ++k) {
+    const PrimRef& pr = ps.prims[k];
+    int mi = m.meshes[static_cast<size_t>(pr.mesh)].primitives[static_cast<size_t>(pr.prim)].material;
+    if (mi >= M) {
+      unused.push_back("mesh " + std::to_string(pr.mesh) + " primitive " + std::to_string(pr.prim) + ": material " +
+                       std::to_string(mi) + " out of range [0, " + std::to_string(M) + ") (drawn without one)");
+      mi = -1;
     }
-  return mat;
+    const int nt = static_cast<int>(g.I[k].size() / 3);
+    surf.ranges.push_back({f0, nt, mi});
+    f0 += nt;
+  }
+  return surf;
 }
 
 /// The weights keys of one animation on the rig's targets: the weights channels of its mesh nodes merged by the
@@ -1263,6 +1408,7 @@ std::vector<Clip> readClips(const Reader& rd, const json& fx, const std::string&
 struct ParsedModel {
   tinygltf::Model m;
   std::vector<std::string> unused;
+  ImageCapture images;
 };
 
 Rig importModel(const ParsedModel& pm, const std::string& where, const Progress& progress, const ReadLimits& limits) {
@@ -1296,7 +1442,7 @@ Rig importModel(const ParsedModel& pm, const std::string& where, const Progress&
   rig.clips = readClips(rd, fx, fxw, rig.rules, ps, mn, rig.unused);
   rig.skeletalClips = readSkeletalClips(rd, rig.skin, skinNodes, rig.unused);
   rig.restPose = readRestPose(m, ps, mn, rig.rules, where);
-  rig.material = readMaterial(m, ps, rig.unused);
+  rig.surface = readSurface(m, pm.images, ps, g, rig.uv.rows() > 0, rig.unused);
   if (mn.meshNode >= 0 && m.nodes[static_cast<size_t>(mn.meshNode)].skin < 0)
     rig.meshTransform = graph.world[static_cast<size_t>(mn.meshNode)].cast<float>();
   rig.name = jsonGet<std::string>(fx, "name", fxw, "");
@@ -1458,12 +1604,8 @@ ParsedModel parseModel(std::vector<std::uint8_t> rawBytes, bool binary, const st
   tinygltf::TinyGLTF loader;
   ConfinedFs confined{baseDir, where, {}};
   loader.SetFsCallbacks({&ConfinedFs::exists, &ConfinedFs::expand, &ConfinedFs::read, &ConfinedFs::write, &confined});
-  loader.SetImageLoader(
-      [](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
-        return true;  // textures are not part of a rig; skip decoding
-      },
-      nullptr);
   ParsedModel pm;
+  loader.SetImageLoader(&captureImage, &pm.images);
   tinygltf::Model& model = pm.m;
   std::string err, warn;
   bool ok = false;

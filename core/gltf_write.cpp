@@ -148,11 +148,21 @@ bool meshNodePose(const Rig& rig, NodePose& pose) {
   return true;
 }
 
-/// POSITION (min/max), TEXCOORD_0, COLOR_0, indices and one POSITION morph target per column of B (dense, or
-/// sparse with options.sparseTargets); with a mesh node pose G, positions G⁻¹ n and deltas L⁻¹ d (L = G's linear
-/// part), so the file's world geometry is the rig's.
-void addGeometry(Builder& b, const Rig& rig, const GltfWriteOptions& options, tinygltf::Primitive& prim,
-                 const NodePose* nodePose) {
+/// The triangle ranges written as primitives: the surface's non-empty material ranges, or all triangles as one.
+std::vector<MaterialRange> primitiveRanges(const Rig& rig) {
+  std::vector<MaterialRange> out;
+  for (const MaterialRange& r : rig.surface.ranges)
+    if (r.nTriangles > 0) out.push_back(r);
+  if (out.empty()) out.push_back({0, rig.nTriangles(), rig.surface.empty() ? -1 : 0});
+  return out;
+}
+
+/// POSITION (min/max), TEXCOORD_0, COLOR_0, indices (one accessor per primitive range, returned; prim gets the
+/// first) and one POSITION morph target per column of B (dense, or sparse with options.sparseTargets); with a
+/// mesh node pose G, positions G⁻¹ n and deltas L⁻¹ d (L = G's linear part), so the file's world geometry is the
+/// rig's.
+std::vector<int> addGeometry(Builder& b, const Rig& rig, const GltfWriteOptions& options, tinygltf::Primitive& prim,
+                             const NodePose* nodePose, const std::vector<MaterialRange>& ranges) {
   const size_t V = static_cast<size_t>(rig.nVertices());
   Eigen::Matrix4d Ginv = Eigen::Matrix4d::Identity();
   if (nodePose) Ginv = nodePose->matrix().cast<double>().inverse();
@@ -179,10 +189,12 @@ void addGeometry(Builder& b, const Rig& rig, const GltfWriteOptions& options, ti
   if (rig.colors.rows() == static_cast<Eigen::Index>(V) && V > 0)
     prim.attributes["COLOR_0"] =
         b.addFloats(rig.colors.data(), V, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false, "COLOR_0");
-  {
-    std::vector<std::uint32_t> idx(static_cast<size_t>(rig.nTriangles()) * 3);
-    for (Eigen::Index t = 0; t < rig.triangles.rows(); ++t)
-      for (int c = 0; c < 3; ++c) idx[static_cast<size_t>(3 * t + c)] = static_cast<std::uint32_t>(rig.triangles(t, c));
+  std::vector<int> indexAccessors;
+  for (const MaterialRange& r : ranges) {
+    std::vector<std::uint32_t> idx(static_cast<size_t>(r.nTriangles) * 3);
+    for (Eigen::Index t = 0; t < r.nTriangles; ++t)
+      for (int c = 0; c < 3; ++c)
+        idx[static_cast<size_t>(3 * t + c)] = static_cast<std::uint32_t>(rig.triangles(r.firstTriangle + t, c));
     tinygltf::Accessor a;
     a.bufferView = b.addView(idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
     a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
@@ -190,8 +202,9 @@ void addGeometry(Builder& b, const Rig& rig, const GltfWriteOptions& options, ti
     a.type = TINYGLTF_TYPE_SCALAR;
     a.name = "indices";
     b.m.accessors.push_back(a);
-    prim.indices = static_cast<int>(b.m.accessors.size()) - 1;
+    indexAccessors.push_back(static_cast<int>(b.m.accessors.size()) - 1);
   }
+  prim.indices = indexAccessors.front();
   std::vector<float> d;
   for (int j = 0; j < rig.nTargets(); ++j) {
     const std::string& name = rig.targetNames[static_cast<size_t>(j)];
@@ -208,6 +221,41 @@ void addGeometry(Builder& b, const Rig& rig, const GltfWriteOptions& options, ti
         {{"POSITION", options.sparseTargets
                           ? b.addSparseVec3(col, V, name)
                           : b.addFloats(col, V, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true, name)}});
+  }
+  return indexAccessors;
+}
+
+/// The surface's materials, with their base colour textures: each texture's image embedded in the buffer as it
+/// was read (a bufferView with its mimeType), its sampler, the texture.
+void addSurface(Builder& b, const Rig& rig) {
+  for (const Texture& t : rig.surface.textures) {
+    tinygltf::Image im;
+    im.name = t.name;
+    im.mimeType = t.mimeType;
+    im.bufferView = b.addView(t.encoded.data(), t.encoded.size(), 0);
+    b.m.images.push_back(im);
+    tinygltf::Sampler sm;
+    sm.wrapS = t.wrapS;
+    sm.wrapT = t.wrapT;
+    sm.magFilter = t.magFilter;
+    sm.minFilter = t.minFilter;
+    b.m.samplers.push_back(sm);
+    tinygltf::Texture tex;
+    tex.name = t.name;
+    tex.source = static_cast<int>(b.m.images.size()) - 1;
+    tex.sampler = static_cast<int>(b.m.samplers.size()) - 1;
+    b.m.textures.push_back(tex);
+  }
+  for (const Material& m : rig.surface.materials) {
+    tinygltf::Material mat;
+    mat.name = m.name;
+    const Eigen::Vector4f& c = m.baseColor;
+    mat.pbrMetallicRoughness.baseColorFactor = {c(0), c(1), c(2), c(3)};
+    mat.pbrMetallicRoughness.baseColorTexture.index = m.baseColorTexture;
+    mat.alphaMode = m.alphaMode;
+    mat.alphaCutoff = m.alphaMode == "MASK" ? m.alphaCutoff : 0.5;
+    mat.doubleSided = m.doubleSided;
+    b.m.materials.push_back(mat);
   }
 }
 
@@ -502,7 +550,8 @@ tinygltf::Model buildModel(const Rig& rig, const GltfWriteOptions& options) {
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   NodePose nodePose;
   const bool placed = meshNodePose(rig, nodePose);
-  addGeometry(b, rig, options, prim, placed ? &nodePose : nullptr);
+  const std::vector<MaterialRange> ranges = primitiveRanges(rig);
+  const std::vector<int> indexAccessors = addGeometry(b, rig, options, prim, placed ? &nodePose : nullptr, ranges);
   tinygltf::Node meshNode;
   meshNode.name = rig.name.empty() ? "face" : rig.name;
   meshNode.mesh = 0;
@@ -528,18 +577,15 @@ tinygltf::Model buildModel(const Rig& rig, const GltfWriteOptions& options) {
       }
     }
   }
-  if (rig.material.present) {
-    tinygltf::Material mat;
-    mat.name = rig.material.name;
-    const Eigen::Vector4f& c = rig.material.baseColor;
-    mat.pbrMetallicRoughness.baseColorFactor = {c(0), c(1), c(2), c(3)};
-    b.m.materials.push_back(mat);
-    prim.material = 0;
-  }
+  addSurface(b, rig);
 
   tinygltf::Mesh mesh;
   mesh.name = rig.name;
-  mesh.primitives.push_back(prim);
+  for (size_t k = 0; k < ranges.size(); ++k) {  // one primitive per material range, over the same vertex accessors
+    prim.indices = indexAccessors[k];
+    prim.material = ranges[k].material;
+    mesh.primitives.push_back(prim);
+  }
   mesh.weights.assign(static_cast<size_t>(rig.nTargets()), 0.0);
   if (rig.restPose.size() == rig.nControls() && rig.nControls() > 0) {
     const Eigen::VectorXf w0 = activate(rig.rules, rig.restPose);

@@ -175,6 +175,7 @@ void Rig::validate(const std::string& where) const {
                            describe(restPose[c]));
   }
   if (!allFinite(meshTransform)) throw InvalidInput(where + ": mesh transform: expected finite values");
+  validateSurface(surface, V, triangles.rows(), uv.rows(), where);
   skin.validate(V, where);
   for (const SkeletalClip& sc : skeletalClips) {
     if (!skin.present())

@@ -19,6 +19,7 @@
 
 #include "core/clip.h"
 #include "core/jaw.h"
+#include "core/material.h"
 #include "core/mesh_arrays.h"
 #include "core/rig_rules.h"
 #include "core/skeletal_clip.h"
@@ -31,13 +32,6 @@ struct IdentityBasis {
   std::vector<std::string> names;  ///< K mode names
   Eigen::MatrixXf I;               ///< 3V x K, same row layout as B
   int nModes() const { return static_cast<int>(names.size()); }
-};
-
-/// The surface colour of the rig (glTF pbrMetallicRoughness.baseColorFactor of the rig mesh's first material).
-struct Material {
-  bool present = false;
-  std::string name;
-  Eigen::Vector4f baseColor = Eigen::Vector4f::Ones();  ///< linear RGBA in [0, 1]
 };
 
 struct Rig {
@@ -65,7 +59,8 @@ struct Rig {
   Eigen::Matrix4f meshTransform = Eigen::Matrix4f::Identity();
   Skin skin;                                ///< a skeleton other than the jaw (skin.h): o = LBS_skin(LBS_jaw(...))
   std::vector<SkeletalClip> skeletalClips;  ///< its animations (skeletal_clip.h), named like their glTF animation
-  Material material;
+  /// The materials per triangle range (material.h): glTF materials of every primitive, drawn and written back.
+  Surface surface;
   /// What the file held that FacePlay does not use, one line each ("mesh 2 primitive 0: mode LINES (only TRIANGLES
   /// is read)", "extension \"KHR_materials_sheen\" (not read; ignored)"): facepack info and the player list it.
   std::vector<std::string> unused;

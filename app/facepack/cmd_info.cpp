@@ -76,10 +76,22 @@ nlohmann::json rigInfo(const core::Rig& rig) {
     skeletal.push_back({{"name", c.name}, {"tracks", c.tracks.size()}, {"duration", c.endTime() - c.startTime()}});
   j["skeletalClips"] = skeletal;
   j["restPose"] = rig.restPose.size() > 0;
-  if (rig.material.present)
-    j["material"] = {{"name", rig.material.name},
-                     {"baseColor", {rig.material.baseColor(0), rig.material.baseColor(1), rig.material.baseColor(2),
-                                    rig.material.baseColor(3)}}};
+  nlohmann::json materials = nlohmann::json::array();
+  std::vector<int> triangles(rig.surface.materials.size(), 0);
+  for (const core::MaterialRange& r : rig.surface.ranges)
+    if (r.material >= 0) triangles[static_cast<size_t>(r.material)] += r.nTriangles;
+  for (size_t k = 0; k < rig.surface.materials.size(); ++k) {
+    const core::Material& m = rig.surface.materials[k];
+    nlohmann::json mj = {{"name", m.name},
+                         {"baseColor", {m.baseColor(0), m.baseColor(1), m.baseColor(2), m.baseColor(3)}},
+                         {"triangles", triangles[k]}};
+    if (m.baseColorTexture >= 0) {
+      const core::Texture& t = rig.surface.textures[static_cast<size_t>(m.baseColorTexture)];
+      mj["baseColorTexture"] = {{"name", t.name}, {"mimeType", t.mimeType}, {"width", t.width}, {"height", t.height}};
+    }
+    materials.push_back(mj);
+  }
+  j["materials"] = materials;
   j["unused"] = rig.unused;
   return j;
 }
@@ -180,10 +192,19 @@ void runInfo(const InfoOptions& o) {
       std::printf("  %-24s %6zu tracks %8.2f s\n", c.name.c_str(), c.tracks.size(), c.endTime() - c.startTime());
   }
   if (rig.restPose.size() > 0) std::printf("rest pose      the file's default weights\n");
-  if (rig.material.present)
-    std::printf("material       %s, base colour (%.3f, %.3f, %.3f, %.3f)\n", rig.material.name.c_str(),
-                rig.material.baseColor(0), rig.material.baseColor(1), rig.material.baseColor(2),
-                rig.material.baseColor(3));
+  if (!rig.surface.empty()) {
+    std::printf("materials      %zu over %zu triangle ranges, %zu textures\n", rig.surface.materials.size(),
+                rig.surface.ranges.size(), rig.surface.textures.size());
+    for (const core::Material& m : rig.surface.materials) {
+      std::printf("  %-24s base colour (%.3f, %.3f, %.3f, %.3f)", m.name.c_str(), m.baseColor(0), m.baseColor(1),
+                  m.baseColor(2), m.baseColor(3));
+      if (m.baseColorTexture >= 0) {
+        const core::Texture& t = rig.surface.textures[static_cast<size_t>(m.baseColorTexture)];
+        std::printf(", texture %s %dx%d (%s)", t.name.c_str(), t.width, t.height, t.mimeType.c_str());
+      }
+      std::printf("\n");
+    }
+  }
   if (!rig.unused.empty()) {
     std::printf("not used       %zu (in the file, not played or drawn)\n", rig.unused.size());
     for (const auto& u : rig.unused) std::printf("  %s\n", u.c_str());

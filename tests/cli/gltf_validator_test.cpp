@@ -1,6 +1,7 @@
 // gltf_validator_test.cpp — every kind of file FacePlay writes passes the Khronos glTF-Validator with 0 errors and
 // 0 warnings: the demo rig, the io test rig (.glb and .gltf: every schema feature), a rig without jaw, identity, UVs
-// or clips, a skinned rig with a skeletal clip, a rig with a rest pose, a material and a node transform, and what
+// or clips, a skinned rig with a skeletal clip, a rig with a rest pose, a material and a node transform, a rig with
+// three materials and an embedded texture (one primitive per material over shared accessors), and what
 // `facepack import` writes. Needs node and the npm package gltf-validator (scripts/install-deps.sh); exits 77
 // (Skipped) saying so when they are absent.
 #include <catch2/catch.hpp>
@@ -16,6 +17,7 @@
 #include "gltf_corpus.h"
 #include "gltf_validator.h"
 #include "io_test_rig.h"
+#include "material_test_rig.h"
 #include "test_paths.h"
 
 using namespace fplay;
@@ -63,11 +65,21 @@ TEST_CASE("glTF-Validator: skin, skeletal clip, rest pose, material and node tra
   requireClean(test::makeSkinnedTestRig(), dir, "skinned");
   core::Rig r = test::makeIoTestRig();
   r.restPose = Eigen::VectorXf::Constant(r.nControls(), 0.25f);
-  r.material.present = true;
-  r.material.name = "skin";
-  r.material.baseColor = Eigen::Vector4f(0.8f, 0.6f, 0.5f, 1.0f);
+  core::Material skin;
+  skin.name = "skin";
+  skin.baseColor = Eigen::Vector4f(0.8f, 0.6f, 0.5f, 1.0f);
+  r.surface = core::Surface::single(skin, r.nTriangles());
   r.meshTransform = test::rotationX(0.5f);
   requireClean(r, dir, "features");
+}
+
+TEST_CASE("glTF-Validator: three materials, a texture and its image in the buffer are written cleanly", "[cli]") {
+  requireValidator();
+  const std::string dir = test::tmpDir("validator_materials");
+  requireClean(test::makeMaterialTestRig(), dir, "materials");
+  // and once more after a read-back (import → export)
+  requireClean(core::loadGltfFromMemory(core::gltfBytes(test::makeMaterialTestRig(), true), true, "materials.glb"),
+               dir, "materials-again");
 }
 
 TEST_CASE("glTF-Validator: quantized morph targets (KHR_mesh_quantization) are written cleanly", "[cli]") {

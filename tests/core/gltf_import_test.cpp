@@ -147,9 +147,10 @@ TEST_CASE("gltf import: a skin with a skeletal clip, the rest pose and the base 
   core::Rig rig = test::makeSkinnedTestRig();
   rig.restPose = Eigen::VectorXf::Zero(rig.nControls());
   rig.restPose(0) = 0.5f;
-  rig.material.present = true;
-  rig.material.name = "skin";
-  rig.material.baseColor = Eigen::Vector4f(0.75f, 0.5f, 0.25f, 1.0f);
+  core::Material skin;
+  skin.name = "skin";
+  skin.baseColor = Eigen::Vector4f(0.75f, 0.5f, 0.25f, 1.0f);
+  rig.surface = core::Surface::single(skin, rig.nTriangles());
   for (const bool binary : {true, false}) {
     CAPTURE(binary);
     const core::Rig back = core::loadGltfFromMemory(core::gltfBytes(rig, binary), binary, "skinned");
@@ -174,8 +175,8 @@ TEST_CASE("gltf import: a skin with a skeletal clip, the rest pose and the base 
     REQUIRE(back.skeletalClips[0].tracks.size() == 2);
     REQUIRE(back.restPose.size() == rig.nControls());
     REQUIRE(back.restPose(0) == 0.5f);
-    REQUIRE(back.material.present);
-    REQUIRE(back.material.baseColor == rig.material.baseColor);
+    REQUIRE(back.surface.materials.size() == 1);
+    REQUIRE(back.surface.materials[0].baseColor == skin.baseColor);
     // the same frame, skinned, from both
     const core::DenseOperator M(std::make_shared<const Eigen::MatrixXf>(rig.B)),
         Mb(std::make_shared<const Eigen::MatrixXf>(back.B));

@@ -435,9 +435,9 @@ TEST_CASE("gltf_io: sparse morph-target accessors and targetNames import (tinygl
   }
 }
 
-TEST_CASE("gltf_io: primitives sharing targets merge into one rig", "[core]") {
-  // Export a rig, then split its single primitive into two primitives (first half of the triangles, second half)
-  // sharing the same vertex data: the merged import has twice the vertices and all triangles.
+TEST_CASE("gltf_io: primitives sharing their accessors merge into one vertex block", "[core]") {
+  // Export a rig, then add a second primitive with the same attribute, target and index accessors (as FacePlay
+  // writes one primitive per material): the vertices are read once, the triangles of both primitives kept.
   core::Rig rig = test::makeIoTestRig();
   rig.jaw = core::JawRig();
   rig.clips.clear();
@@ -451,13 +451,20 @@ TEST_CASE("gltf_io: primitives sharing targets merge into one rig", "[core]") {
   tinygltf::Primitive second = m.meshes[0].primitives[0];
   m.meshes[0].primitives.push_back(second);
   const core::Rig merged = core::loadGltfFromMemory(modelBytes(m), false, "merged.gltf");
-  const int V = rig.nVertices();
-  REQUIRE(merged.nVertices() == 2 * V);
+  REQUIRE(merged.nVertices() == rig.nVertices());
   REQUIRE(merged.nTriangles() == 2 * rig.nTriangles());
   REQUIRE(merged.targetNames == rig.targetNames);
-  REQUIRE(merged.B.topRows(3 * V) == rig.B);
-  REQUIRE(merged.B.bottomRows(3 * V) == rig.B);
-  REQUIRE(merged.triangles.bottomRows(rig.nTriangles()) == (rig.triangles.array() + V).matrix());
+  REQUIRE(merged.B == rig.B);
+  REQUIRE(merged.triangles.topRows(rig.nTriangles()) == rig.triangles);
+  REQUIRE(merged.triangles.bottomRows(rig.nTriangles()) == rig.triangles);
+  // a primitive with its own copy of the vertices is its own block
+  const int pos = m.meshes[0].primitives[1].attributes.at("POSITION");
+  m.accessors.push_back(m.accessors[static_cast<size_t>(pos)]);
+  m.meshes[0].primitives[1].attributes["POSITION"] = static_cast<int>(m.accessors.size()) - 1;
+  const core::Rig twice = core::loadGltfFromMemory(modelBytes(m), false, "twice.gltf");
+  REQUIRE(twice.nVertices() == 2 * rig.nVertices());
+  REQUIRE(twice.B.bottomRows(3 * rig.nVertices()) == rig.B);
+  REQUIRE(twice.triangles.bottomRows(rig.nTriangles()) == (rig.triangles.array() + rig.nVertices()).matrix());
 }
 
 TEST_CASE("gltf_io: a clip file holds the clips alone, names the rig, and loadGltf refuses it", "[core]") {
