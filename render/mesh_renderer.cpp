@@ -36,9 +36,27 @@ void MeshRenderer::draw(const VertexBuffers& mesh, const OrbitCamera& camera, co
   program_->set("uBaseColor", o.baseColor);
   program_->set("uVertexColors", mesh.hasColors() ? 1 : 0);
   program_->set("uScalarMax", o.scalars ? o.scalars->max : 1.0f);
+  program_->set("uMaterial", 0);
+  program_->set("uTextured", 0);
+  program_->set("uTexture", 0);  // texture unit 0
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(1.0f, 1.0f);
-  mesh.drawTriangles();
+  const bool colourMapped = o.scalars && !o.scalars->tint;  // the colour map ignores the materials
+  if (mesh.surfaceDraws().empty() || colourMapped) {
+    mesh.drawTriangles();
+  } else {  // one draw per material range
+    glActiveTexture(GL_TEXTURE0);
+    for (const VertexBuffers::SurfaceDraw& d : mesh.surfaceDraws()) {
+      program_->set("uMaterial", d.material ? 1 : 0);
+      program_->set("uMaterialColor", d.color);
+      program_->set("uTextured", d.texture != 0 ? 1 : 0);
+      glBindTexture(GL_TEXTURE_2D, d.texture);
+      mesh.drawTriangles(d.firstTriangle, d.nTriangles);
+    }
+    glBindTexture(GL_TEXTURE_2D, 0);
+    program_->set("uMaterial", 0);
+    program_->set("uTextured", 0);
+  }
   glDisable(GL_POLYGON_OFFSET_FILL);
   if (o.wireframe) {
     program_->set("uMode", 1);

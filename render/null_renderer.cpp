@@ -21,6 +21,14 @@ void NullMesh::setColors(const core::Colors& colors) {
   colors_ = colors;
 }
 
+void NullMesh::setSurface(const core::Surface& surface, const core::TexCoords& uv) {
+  if (uv.rows() != 0 && uv.rows() != nVertices())
+    throw InvalidInput("NullMesh::setSurface: uv: expected 0 or " + std::to_string(nVertices()) + " rows, got " +
+                       std::to_string(uv.rows()));
+  core::validateSurface(surface, nVertices(), nTriangles(), uv.rows(), "NullMesh::setSurface");
+  surface_ = surface;
+}
+
 HostVertexView NullMesh::mapHost(bool withScalars) {
   ++maps_;
   if (failMaps) throw GlError("NullMesh::mapHost: failing on purpose (test hook failMaps)");

@@ -25,6 +25,8 @@ class NullMesh final : public MeshBuffers {
   void setColors(const core::Colors& colors) override;
   bool hasColors() const override { return colors_.rows() > 0; }
   const core::Colors& colors() const { return colors_; }
+  void setSurface(const core::Surface& surface, const core::TexCoords& uv) override;
+  const core::Surface& surface() const { return surface_; }  ///< what setSurface was given
 
   const std::vector<float>& positions() const { return data_.positions(); }  ///< V x 3
   const std::vector<float>& normals() const { return data_.normals(); }      ///< V x 3
@@ -37,6 +39,7 @@ class NullMesh final : public MeshBuffers {
   int nTriangles_ = 0, nEdges_ = 0, maps_ = 0;  // before data_: the indices are validated before allocating
   HostVertexSink data_;
   core::Colors colors_;
+  core::Surface surface_;
 };
 
 class NullRenderer final : public Renderer {

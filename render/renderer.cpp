@@ -10,6 +10,11 @@ void applyRigColors(MeshBuffers& mesh, const core::Colors& colors) {
   if (colors.rows() > 0) mesh.setColors(colors);
 }
 
+void applyRigSurface(MeshBuffers& mesh, const core::Rig& rig) {
+  applyRigColors(mesh, rig.colors);
+  if (!rig.surface.empty()) mesh.setSurface(rig.surface, rig.uv);
+}
+
 std::vector<std::uint32_t> uniqueEdges(int nVertices, const core::Triangles& triangles, const char* where) {
   if (nVertices <= 0)
     throw InvalidInput(std::string(where) + ": nVertices: expected > 0, got " + std::to_string(nVertices));

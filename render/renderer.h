@@ -52,10 +52,17 @@ class MeshBuffers : public VertexSink {
   /// uses them instead of DrawOptions::baseColor. Throws InvalidInput for a row count other than V.
   virtual void setColors(const core::Colors& colors) = 0;
   virtual bool hasColors() const = 0;
+  /// The rig's materials (core::Surface: a base colour and texture per triangle range) and its texture coordinates
+  /// (V x 2, or 0 rows), uploaded once; lit shading then draws range by range, albedo = vertex colour ·
+  /// baseColorFactor · texture(uv) (a range without a material: the vertex colour or DrawOptions::baseColor).
+  /// Throws InvalidInput for an invalid surface or a uv row count other than 0 or V.
+  virtual void setSurface(const core::Surface& surface, const core::TexCoords& uv) = 0;
 };
 
 /// The rig's colours on its mesh when it has them (Rig::colors); else nothing (one base colour).
 void applyRigColors(MeshBuffers& mesh, const core::Colors& colors);
+/// The rig's colours and materials on its mesh (Rig::colors, Rig::surface with Rig::uv), what it has of them.
+void applyRigSurface(MeshBuffers& mesh, const core::Rig& rig);
 
 class Renderer {
  public:

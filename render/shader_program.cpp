@@ -67,6 +67,9 @@ void ShaderProgram::set(const char* u, float v) const { glUniform1f(glGetUniform
 void ShaderProgram::set(const char* u, const Eigen::Vector3f& v) const {
   glUniform3f(glGetUniformLocation(program_, u), v.x(), v.y(), v.z());
 }
+void ShaderProgram::set(const char* u, const Eigen::Vector4f& v) const {
+  glUniform4f(glGetUniformLocation(program_, u), v.x(), v.y(), v.z(), v.w());
+}
 void ShaderProgram::set(const char* u, const Eigen::Matrix3f& m) const {
   glUniformMatrix3fv(glGetUniformLocation(program_, u), 1, GL_FALSE, m.data());  // Eigen is column-major like GL
 }

@@ -18,6 +18,7 @@ class ShaderProgram {
   void set(const char* uniform, int v) const;
   void set(const char* uniform, float v) const;
   void set(const char* uniform, const Eigen::Vector3f& v) const;
+  void set(const char* uniform, const Eigen::Vector4f& v) const;
   void set(const char* uniform, const Eigen::Matrix3f& m) const;
   void set(const char* uniform, const Eigen::Matrix4f& m) const;
   unsigned id() const { return program_; }

@@ -50,6 +50,8 @@ VertexBuffers::VertexBuffers(int nVertices, const core::Triangles& triangles)
 VertexBuffers::~VertexBuffers() {
   const GLuint bufs[] = {vboPositions_, vboNormals_, vboScalars_, eboTriangles_, eboEdges_, vboColors_};
   glDeleteBuffers(vboColors_ ? 6 : 5, bufs);
+  if (vboUv_) glDeleteBuffers(1, &vboUv_);
+  if (!textures_.empty()) glDeleteTextures(static_cast<GLsizei>(textures_.size()), textures_.data());
   glDeleteVertexArrays(1, &vao_);
 }
 
@@ -66,6 +68,72 @@ void VertexBuffers::setColors(const core::Colors& colors) {
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   glCheck("VertexBuffers::setColors");
+}
+
+namespace {
+/// GL minification filter for a glTF sampler's value (-1: trilinear); mipmapped ones need glGenerateMipmap.
+GLint minFilterOf(int f) {
+  switch (f) {
+    case GL_NEAREST:
+    case GL_LINEAR:
+    case GL_NEAREST_MIPMAP_NEAREST:
+    case GL_LINEAR_MIPMAP_NEAREST:
+    case GL_NEAREST_MIPMAP_LINEAR:
+    case GL_LINEAR_MIPMAP_LINEAR:
+      return f;
+    default:
+      return GL_LINEAR_MIPMAP_LINEAR;
+  }
+}
+GLint wrapOf(int w) { return w == GL_CLAMP_TO_EDGE || w == GL_MIRRORED_REPEAT ? w : GL_REPEAT; }
+}  // namespace
+
+void VertexBuffers::setSurface(const core::Surface& surface, const core::TexCoords& uv) {
+  if (uv.rows() != 0 && uv.rows() != nVertices_)
+    throw InvalidInput("VertexBuffers::setSurface: uv: expected 0 or " + std::to_string(nVertices_) + " rows, got " +
+                       std::to_string(uv.rows()));
+  core::validateSurface(surface, nVertices_, nTriangles_, uv.rows(), "VertexBuffers::setSurface");
+  if (uv.rows() > 0) {
+    glBindVertexArray(vao_);
+    if (!vboUv_) glGenBuffers(1, &vboUv_);
+    glBindBuffer(GL_ARRAY_BUFFER, vboUv_);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(sizeof(float)) * 2 * nVertices_, uv.data(), GL_STATIC_DRAW);
+    glVertexAttribPointer(4, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glEnableVertexAttribArray(4);
+    glBindVertexArray(0);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+  }
+  if (!textures_.empty()) glDeleteTextures(static_cast<GLsizei>(textures_.size()), textures_.data());
+  textures_.assign(surface.textures.size(), 0);
+  if (!textures_.empty()) glGenTextures(static_cast<GLsizei>(textures_.size()), textures_.data());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  for (size_t k = 0; k < surface.textures.size(); ++k) {
+    const core::Texture& t = surface.textures[k];
+    glBindTexture(GL_TEXTURE_2D, textures_[k]);
+    // row 0 of the image is glTF's v = 0, which is GL's t = 0: uploaded as stored
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, t.width, t.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, t.rgba.data());
+    glGenerateMipmap(GL_TEXTURE_2D);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrapOf(t.wrapS));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrapOf(t.wrapT));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, minFilterOf(t.minFilter));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, t.magFilter == GL_NEAREST ? GL_NEAREST : GL_LINEAR);
+  }
+  glBindTexture(GL_TEXTURE_2D, 0);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  draws_.clear();
+  for (const core::MaterialRange& r : surface.ranges) {
+    SurfaceDraw d;
+    d.firstTriangle = r.firstTriangle;
+    d.nTriangles = r.nTriangles;
+    if (r.material >= 0) {
+      const core::Material& m = surface.materials[static_cast<size_t>(r.material)];
+      d.material = true;
+      d.color = m.baseColor;
+      if (m.baseColorTexture >= 0) d.texture = textures_[static_cast<size_t>(m.baseColorTexture)];
+    }
+    draws_.push_back(d);
+  }
+  glCheck("VertexBuffers::setSurface");
 }
 
 HostVertexView VertexBuffers::mapHost(bool withScalars) {
@@ -127,6 +195,14 @@ void VertexBuffers::drawTriangles() const {
   glBindVertexArray(vao_);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, eboTriangles_);
   glDrawElements(GL_TRIANGLES, 3 * nTriangles_, GL_UNSIGNED_INT, nullptr);
+  glBindVertexArray(0);
+}
+
+void VertexBuffers::drawTriangles(int firstTriangle, int nTriangles) const {
+  glBindVertexArray(vao_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, eboTriangles_);
+  glDrawElements(GL_TRIANGLES, 3 * nTriangles, GL_UNSIGNED_INT,
+                 reinterpret_cast<const void*>(static_cast<std::uintptr_t>(firstTriangle) * 3 * sizeof(std::uint32_t)));
   glBindVertexArray(0);
 }
 

@@ -30,18 +30,34 @@ class VertexBuffers final : public MeshBuffers {
   GlBufferNames glBuffers() const override { return {vboPositions_, vboNormals_, vboScalars_}; }
   void setColors(const core::Colors& colors) override;  ///< a static VBO, attribute 3
   bool hasColors() const override { return vboColors_ != 0; }
+  /// uv: a static VBO, attribute 4; one GL texture per core::Texture (RGBA8, mipmapped, the glTF sampler's wrap and
+  /// filters); the ranges and their materials kept for drawSurface.
+  void setSurface(const core::Surface& surface, const core::TexCoords& uv) override;
+
+  /// One range of the surface as MeshRenderer draws it.
+  struct SurfaceDraw {
+    int firstTriangle = 0, nTriangles = 0;
+    bool material = false;                             ///< false: no material (vertex colours or the base colour)
+    Eigen::Vector4f color = Eigen::Vector4f::Ones();   ///< baseColorFactor
+    unsigned texture = 0;                              ///< GL texture name, 0 = none
+  };
+  const std::vector<SurfaceDraw>& surfaceDraws() const { return draws_; }  ///< empty: no surface
 
   /// Whole-buffer uploads (glBufferSubData) — the alternative to mapHost for callers that already hold the data.
   void upload(const float* positions, const float* normals, const float* scalars = nullptr);
 
   /// Binds the VAO; drawTriangles / drawEdges issue the draw call (the caller has bound a program).
   void drawTriangles() const;
+  void drawTriangles(int firstTriangle, int nTriangles) const;  ///< a range of them
   void drawEdges() const;
 
  private:
   int nVertices_ = 0, nTriangles_ = 0, nEdges_ = 0;
   unsigned vao_ = 0, vboPositions_ = 0, vboNormals_ = 0, vboScalars_ = 0, eboTriangles_ = 0, eboEdges_ = 0, vboColors_ = 0;
   bool mappedScalars_ = false;
+  unsigned vboUv_ = 0;
+  std::vector<unsigned> textures_;
+  std::vector<SurfaceDraw> draws_;
 };
 
 }  // namespace fplay::render

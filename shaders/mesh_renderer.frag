@@ -2,14 +2,21 @@
 // (wireframe overlay), 2 = scalars (a quantity's value / uScalarMax through the colour map of render/colormap.h,
 // lightly lit; the error heatmap is one such quantity), 3 = tint (the lit base colour blended toward red by
 // value / uScalarMax: the region of influence). Lit mode takes the albedo from the vertex colours when
-// uVertexColors is 1 (the rig's materials), else uBaseColor.
+// uVertexColors is 1 (the rig's materials), else uBaseColor; a range drawn with a glTF material (uMaterial 1)
+// multiplies that (white without vertex colours) by its baseColorFactor and, when uTextured is 1, its base colour
+// texture at vUv (glTF's COLOR_0 · factor · texture; the texture's bytes are shown as stored, like the colours).
 #version 330 core
 in vec3 vViewPos;
 in vec3 vViewNormal;
 in float vScalar;
 in vec3 vColor;
+in vec2 vUv;
 uniform int uMode;
 uniform int uVertexColors;
+uniform int uMaterial;
+uniform vec4 uMaterialColor;
+uniform int uTextured;
+uniform sampler2D uTexture;
 uniform vec3 uBaseColor;
 uniform float uScalarMax;
 out vec4 fragColor;
@@ -39,6 +46,15 @@ vec3 shade(vec3 albedo) {
   return albedo * (0.18 + d) + vec3(s);
 }
 
+vec3 albedo() {
+  vec3 a = uVertexColors == 1 ? vColor : (uMaterial == 1 ? vec3(1.0) : uBaseColor);
+  if (uMaterial == 1) {
+    a *= uMaterialColor.rgb;
+    if (uTextured == 1) a *= texture(uTexture, vUv).rgb;
+  }
+  return a;
+}
+
 void main() {
   if (uMode == 1) {
     fragColor = vec4(uBaseColor, 1.0);
@@ -51,8 +67,8 @@ void main() {
     fragColor = vec4(colormap(t) * (0.55 + 0.45 * d), 1.0);
   } else if (uMode == 3) {
     float t = uScalarMax > 0.0 ? clamp(vScalar / uScalarMax, 0.0, 1.0) : 0.0;
-    fragColor = vec4(shade(mix(uVertexColors == 1 ? vColor : uBaseColor, vec3(0.92, 0.12, 0.08), t)), 1.0);
+    fragColor = vec4(shade(mix(albedo(), vec3(0.92, 0.12, 0.08), t)), 1.0);
   } else {
-    fragColor = vec4(shade(uVertexColors == 1 ? vColor : uBaseColor), 1.0);
+    fragColor = vec4(shade(albedo()), 1.0);
   }
 }

@@ -45,7 +45,7 @@ int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
     render::OffscreenTarget target(o.width, o.height);
     render::GlRenderer renderer;
     const std::unique_ptr<render::MeshBuffers> mesh = renderer.createMesh(rig.nVertices(), rig.triangles);
-    render::applyRigColors(*mesh, rig.colors);
+    render::applyRigSurface(*mesh, rig);
     render::OrbitCamera camera;
     Bounds box = rangeBounds(rig);
     if (o.frameAll && session.timelineClip())

@@ -79,7 +79,7 @@ void SceneView::update(AppContext& c, render::Renderer& renderer, FrameTimings& 
       c.evaluator.reset();
       mesh_ = renderer.createMesh(c.session.rig().nVertices(), c.session.rig().triangles);
       c.quantities.setRig(c.session.rig());  // the heatmap's unit and default range
-      render::applyRigColors(*mesh_, c.session.rig().colors);
+      render::applyRigSurface(*mesh_, c.session.rig());
       c.rigChanged = false;
       c.evaluatorChanged = true;
     }

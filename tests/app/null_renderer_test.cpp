@@ -91,6 +91,7 @@ TEST_CASE("null_renderer: bad meshes, viewports and foreign meshes are rejected;
     render::GlBufferNames glBuffers() const override { return {}; }
     void setColors(const core::Colors&) override {}
     bool hasColors() const override { return false; }
+    void setSurface(const core::Surface&, const core::TexCoords&) override {}
   } foreign;
   REQUIRE_THROWS_WITH(r.drawMesh(foreign, render::OrbitCamera(), {0, 0, 1, 1}, {}),
                       Catch::Contains("expected one made by this renderer"));
