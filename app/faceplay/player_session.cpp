@@ -84,7 +84,9 @@ void PlayerSession::installRig(std::shared_ptr<core::Rig> rig, std::unique_ptr<R
   reps_ = std::move(reps);
   rigPath_ = path;
   representation_ = core::Representation::Dense;
+  // the rig's rest pose (a glTF file's default weights), else all 0
   x_ = Eigen::VectorXf::Zero(rig_->nControls());
+  if (rig_->restPose.size() == rig_->nControls()) x_ = rig_->restPose;
   mirror_ = mirrorTable(rig_->rules.controls);
   clips_.clear();
   auto skeletalOf = [&](const std::string& name) {  // a glTF animation's joint tracks go with its weights

@@ -384,3 +384,19 @@ TEST_CASE("player_session: --clip skel.glb loads its joint tracks; a clip that d
   REQUIRE(t2.applyStartupPose("", dir + "/take.csv", std::nullopt).size() == 1);
   REQUIRE(t2.startupUnmapped() == std::vector<std::string>{"HeadYaw"});
 }
+
+TEST_CASE("player_session: a rig opens on its rest pose (a glTF file's default weights)", "[app]") {
+  core::Rig rig = test::tinyRig();
+  rig.restPose = Eigen::VectorXf::Zero(rig.nControls());
+  rig.restPose(1) = 0.4f;
+  const std::string dir = test::tmpDir("player_rest_pose");
+  core::saveRig(rig, dir + "/rest.glb");
+  app::PlayerSession s;
+  s.openRig(dir + "/rest.glb", "", 1);
+  REQUIRE(s.controls().size() == rig.nControls());
+  REQUIRE(s.controls()(1) == 0.4f);
+  REQUIRE(s.controls().cwiseAbs().sum() == 0.4f);
+  // without one: all 0
+  app::PlayerSession t = tinySession();
+  REQUIRE(t.controls().isZero());
+}
