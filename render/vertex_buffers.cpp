@@ -55,18 +55,22 @@ VertexBuffers::~VertexBuffers() {
   glDeleteVertexArrays(1, &vao_);
 }
 
+void VertexBuffers::uploadStatic(unsigned& vbo, const float* data, int comps, unsigned attrib) {
+  glBindVertexArray(vao_);
+  if (!vbo) glGenBuffers(1, &vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(sizeof(float)) * comps * nVertices_, data, GL_STATIC_DRAW);
+  glVertexAttribPointer(attrib, comps, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glEnableVertexAttribArray(attrib);
+  glBindVertexArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+}
+
 void VertexBuffers::setColors(const core::Colors& colors) {
   if (colors.rows() != nVertices_)
     throw InvalidInput("VertexBuffers::setColors: expected " + std::to_string(nVertices_) + " rows, got " +
                        std::to_string(colors.rows()));
-  glBindVertexArray(vao_);
-  if (!vboColors_) glGenBuffers(1, &vboColors_);
-  glBindBuffer(GL_ARRAY_BUFFER, vboColors_);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(sizeof(float)) * 3 * nVertices_, colors.data(), GL_STATIC_DRAW);
-  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-  glEnableVertexAttribArray(3);
-  glBindVertexArray(0);
-  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  uploadStatic(vboColors_, colors.data(), 3, 3);
   glCheck("VertexBuffers::setColors");
 }
 
@@ -93,16 +97,7 @@ void VertexBuffers::setSurface(const core::Surface& surface, const core::TexCoor
     throw InvalidInput("VertexBuffers::setSurface: uv: expected 0 or " + std::to_string(nVertices_) + " rows, got " +
                        std::to_string(uv.rows()));
   core::validateSurface(surface, nVertices_, nTriangles_, uv.rows(), "VertexBuffers::setSurface");
-  if (uv.rows() > 0) {
-    glBindVertexArray(vao_);
-    if (!vboUv_) glGenBuffers(1, &vboUv_);
-    glBindBuffer(GL_ARRAY_BUFFER, vboUv_);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(sizeof(float)) * 2 * nVertices_, uv.data(), GL_STATIC_DRAW);
-    glVertexAttribPointer(4, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
-    glEnableVertexAttribArray(4);
-    glBindVertexArray(0);
-    glBindBuffer(GL_ARRAY_BUFFER, 0);
-  }
+  if (uv.rows() > 0) uploadStatic(vboUv_, uv.data(), 2, 4);
   if (!textures_.empty()) glDeleteTextures(static_cast<GLsizei>(textures_.size()), textures_.data());
   textures_.assign(surface.textures.size(), 0);
   if (!textures_.empty()) glGenTextures(static_cast<GLsizei>(textures_.size()), textures_.data());

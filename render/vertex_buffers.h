@@ -55,6 +55,8 @@ class VertexBuffers final : public MeshBuffers {
   int nVertices_ = 0, nTriangles_ = 0, nEdges_ = 0;
   unsigned vao_ = 0, vboPositions_ = 0, vboNormals_ = 0, vboScalars_ = 0, eboTriangles_ = 0, eboEdges_ = 0, vboColors_ = 0;
   bool mappedScalars_ = false;
+  /// A static per-vertex float attribute (V x comps) into vbo (made on first use), bound to `attrib` of the VAO.
+  void uploadStatic(unsigned& vbo, const float* data, int comps, unsigned attrib);
   unsigned vboUv_ = 0;
   std::vector<unsigned> textures_;
   std::vector<SurfaceDraw> draws_;

@@ -170,29 +170,19 @@ TEST_CASE("gltf materials: what cannot be drawn is listed by material, texture a
     REQUIRE(rig.surface.textures.empty());
     REQUIRE(rig.surface.materials[0].baseColor == Eigen::Vector4f(1, 0, 0, 1));  // the rest is kept
   };
-  {
-    CorpusOptions o;
-    o.textureIndex = 5;
+  CorpusOptions outOfRange, undecodable, noSource;
+  outOfRange.textureIndex = 5;
+  undecodable.image = {'n', 'o', 't', ' ', 'a', 'n', ' ', 'i', 'm', 'a', 'g', 'e'};
+  noSource.textureSource = 3;
+  const std::pair<CorpusOptions, std::string> cases[] = {
+      {outOfRange, "material 2 (\"textured\"): baseColorTexture: texture 5 out of range [0, 1)"},
+      {undecodable, "material 2 (\"textured\"): baseColorTexture: image 0 (\"checker\"): does not decode"},
+      {noSource, "texture 0: source 3 out of range [0, 1)"}};
+  for (const auto& [o, text] : cases) {
     const core::Rig rig = load(o);
     INFO(unusedText(rig));
     requireUntextured(rig);
-    REQUIRE(listed(rig, "material 2 (\"textured\"): baseColorTexture: texture 5 out of range [0, 1)"));
-  }
-  {
-    CorpusOptions o;
-    o.image = {'n', 'o', 't', ' ', 'a', 'n', ' ', 'i', 'm', 'a', 'g', 'e'};
-    const core::Rig rig = load(o);
-    INFO(unusedText(rig));
-    requireUntextured(rig);
-    REQUIRE(listed(rig, "material 2 (\"textured\"): baseColorTexture: image 0 (\"checker\"): does not decode"));
-  }
-  {
-    CorpusOptions o;
-    o.textureSource = 3;
-    const core::Rig rig = load(o);
-    INFO(unusedText(rig));
-    requireUntextured(rig);
-    REQUIRE(listed(rig, "texture 0: source 3 out of range [0, 1)"));
+    REQUIRE(listed(rig, text));
   }
   {
     CorpusOptions o;
