@@ -36,7 +36,8 @@
 // takes — a valid glTF 2.0 file whose one node and mesh carry the rig's name and target names (so a glTF tool binds
 // the animations to the rig by name), extras.fplay holds the rig's name, controls, rules and "clipsOnly": true, the
 // mesh is one degenerate placeholder triangle at the origin with T all-zero morph targets, and the animations are
-// what saveGltf writes for those clips (w = f(x) per key). loadGltfClips reads them; loadGltf refuses them.
+// what saveGltf writes for those clips (w = f(x) per key) plus, for a rig with a skin, the clips' joint tracks on
+// nodes named as the rig's skeleton (the placeholder's three vertices weighted to a "static" joint). loadGltfClips reads them; loadGltf refuses them.
 // Clips only (loadGltfClips): extras.fplay, the primitive signature (T, target names), the rules and the animations;
 // no vertex, index, morph-target, skin or identity accessor is decoded.
 // Code: gltf_read.cpp (import, one function per phase), gltf_write.cpp (export), gltf_extras.h (extras ↔ JSON).
@@ -88,11 +89,16 @@ struct GltfAnimations {
 };
 GltfAnimations loadGltfAnimations(const std::string& path);
 
-/// A clip file for `rig` holding `clips` (control clips of rig, see above). Throws InvalidInput when a clip names a
-/// control the rig lacks or has no keys.
-std::vector<std::uint8_t> gltfClipBytes(const Rig& rig, const std::vector<Clip>& clips, bool binary);
+/// A clip file for `rig` holding `clips` (control clips of rig, see above) and `skeletal` (joint tracks on rig.skin:
+/// the file then carries the rig's skeleton nodes by name, with a placeholder skin, and each skeletal clip's TRS
+/// channels in the animation of its name, so loadGltfAnimations binds them to the rig's joints by name). Throws
+/// InvalidInput when a clip names a control the rig lacks or has no keys, or joint tracks are given for a rig
+/// without a skin.
+std::vector<std::uint8_t> gltfClipBytes(const Rig& rig, const std::vector<Clip>& clips, bool binary,
+                                        const std::vector<SkeletalClip>& skeletal = {});
 /// Writes gltfClipBytes to path (.glb or .gltf by extension) through writeFileAtomic.
-void saveGltfClips(const Rig& rig, const std::vector<Clip>& clips, const std::string& path);
+void saveGltfClips(const Rig& rig, const std::vector<Clip>& clips, const std::string& path,
+                   const std::vector<SkeletalClip>& skeletal = {});
 /// True when path is a clip file (extras.fplay.clipsOnly); reads only the JSON of the file. Throws FileError when it
 /// cannot be read or is not glTF.
 bool isGltfClipFile(const std::string& path);

@@ -608,7 +608,8 @@ void saveGltf(const Rig& rig, const std::string& path, const GltfWriteOptions& o
   writeFileAtomic(path, gltfBytes(rig, ext == ".glb", options));
 }
 
-std::vector<std::uint8_t> gltfClipBytes(const Rig& rig, const std::vector<Clip>& clips, bool binary) {
+std::vector<std::uint8_t> gltfClipBytes(const Rig& rig, const std::vector<Clip>& clips, bool binary,
+                                        const std::vector<SkeletalClip>& skeletal) {
   // the rig's name, target names and rules over a placeholder: one degenerate triangle, T zero targets
   Rig stub;
   stub.name = rig.name;
@@ -622,6 +623,15 @@ std::vector<std::uint8_t> gltfClipBytes(const Rig& rig, const std::vector<Clip>&
   stub.clips = clips;
   for (const Clip& c : clips)
     if (c.nKeys() == 0) throw InvalidInput("saveGltfClips: clip " + quoted(c.name) + ": expected keys, got none");
+  if (!skeletal.empty()) {  // the skeleton's nodes by name, the placeholder's vertices on the writer's static joint
+    if (!rig.skin.present())
+      throw InvalidInput("saveGltfClips: clip " + quoted(skeletal.front().name) + ": joint tracks, but rig " +
+                         quoted(rig.name) + " has no skeleton");
+    stub.skin = rig.skin;
+    stub.skin.vertexJoints = JointIndices::Zero(3, 4);
+    stub.skin.vertexWeights = JointWeights::Zero(3, 4);
+    stub.skeletalClips = skeletal;
+  }
   tinygltf::Model model = buildModel(stub, GltfWriteOptions{});
   json root = toJson(model.extras);
   root["fplay"]["clipsOnly"] = true;
@@ -630,11 +640,12 @@ std::vector<std::uint8_t> gltfClipBytes(const Rig& rig, const std::vector<Clip>&
   return serialize(model, binary, "saveGltfClips: the clips of rig " + quoted(rig.name));
 }
 
-void saveGltfClips(const Rig& rig, const std::vector<Clip>& clips, const std::string& path) {
+void saveGltfClips(const Rig& rig, const std::vector<Clip>& clips, const std::string& path,
+                   const std::vector<SkeletalClip>& skeletal) {
   const std::string ext = fileExtension(path);
   if (ext != ".glb" && ext != ".gltf")
     throw FileError(path + ": expected a .glb or .gltf extension, got " + quoted(ext));
-  writeFileAtomic(path, gltfClipBytes(rig, clips, ext == ".glb"));
+  writeFileAtomic(path, gltfClipBytes(rig, clips, ext == ".glb", skeletal));
 }
 
 }  // namespace fplay::core

@@ -160,4 +160,43 @@ SkeletalClip headEyeTracks(const Clip& clip, const Skin& skin, std::vector<std::
   return sc;
 }
 
+Eigen::Vector3f liveLinkAngles(const Eigen::Quaternionf& rest, const Eigen::Quaternionf& r) {
+  const Eigen::Matrix3f R = (rest.conjugate() * r).normalized().toRotationMatrix();
+  const float pitch = std::asin(std::clamp(-R(1, 2), -1.0f, 1.0f));
+  return {std::atan2(R(0, 2), R(2, 2)), pitch, std::atan2(R(1, 0), R(1, 1))};
+}
+
+Clip headEyeChannels(const SkeletalClip& clip, const Skin& skin, const std::vector<double>& times) {
+  Clip out;
+  out.name = clip.name;
+  out.times = times;
+  if (!skin.present()) return out;
+  const HeadEyeJoints joints = headEyeJoints(skin);
+  const std::pair<const char*, int> groups[] = {{"Head", joints.head}, {"LeftEye", joints.leftEye}, {"RightEye", joints.rightEye}};
+  std::vector<int> turned;
+  bool allStep = true;
+  for (const auto& [prefix, node] : groups) {
+    bool has = false;
+    for (const NodeTrack& tr : clip.tracks)
+      if (tr.node == node && tr.path == NodePath::Rotation) {
+        has = true;
+        allStep = allStep && tr.keys.interpolation == Interpolation::Step;
+      }
+    if (node < 0 || !has) continue;
+    turned.push_back(node);
+    for (const char* axis : {"Yaw", "Pitch", "Roll"}) out.channels.push_back(std::string(prefix) + axis);
+  }
+  out.interpolation = allStep && !turned.empty() ? Interpolation::Step : Interpolation::Linear;
+  out.values = Eigen::MatrixXf::Zero(static_cast<Eigen::Index>(times.size()), out.nChannels());
+  for (std::size_t e = 0; e < times.size(); ++e) {
+    const SkinPose pose = sampleSkinPose(skin, clip, times[e]);
+    for (std::size_t g = 0; g < turned.size(); ++g) {
+      const auto n = static_cast<std::size_t>(turned[g]);
+      out.values.block<1, 3>(static_cast<Eigen::Index>(e), static_cast<Eigen::Index>(3 * g)) =
+          liveLinkAngles(skin.nodes[n].rest.r, pose[n].r).transpose();
+    }
+  }
+  return out;
+}
+
 }  // namespace fplay::core

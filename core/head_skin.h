@@ -55,4 +55,15 @@ HeadEyeJoints headEyeJoints(const Skin& skin);
 /// An empty clip (no tracks) when the skin has none of those joints or the clip none of those channels.
 SkeletalClip headEyeTracks(const Clip& clip, const Skin& skin, std::vector<std::string>* used);
 
+/// The inverse of headEyeTracks, for Live Link export: (yaw, pitch, roll) with r_rest⁻¹ · r = R_y(yaw) R_x(pitch)
+/// R_z(roll), i.e. for R = the matrix of r_rest⁻¹ · r: pitch = asin(−R₁₂), yaw = atan2(R₀₂, R₂₂),
+/// roll = atan2(R₁₀, R₁₁) (exact for |pitch| < π/2; Live Link's ranges are far inside).
+Eigen::Vector3f liveLinkAngles(const Eigen::Quaternionf& rest, const Eigen::Quaternionf& r);
+
+/// Live Link's HeadYaw … RightEyeRoll (the casing of livelink_csv.h's liveLinkChannels) at `times` from `clip`'s
+/// tracks on the skin's head / eye joints (sampleSkinPose, then liveLinkAngles): three channels per joint the clip
+/// turns, none for joints it leaves at rest (an empty clip when it turns none). STEP when every such track is STEP,
+/// else LINEAR.
+Clip headEyeChannels(const SkeletalClip& clip, const Skin& skin, const std::vector<double>& times);
+
 }  // namespace fplay::core
