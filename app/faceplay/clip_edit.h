@@ -1,13 +1,16 @@
 // clip_edit.h — the timeline's editable clip. Every clip is turned into a "control clip" on import
 // (core::toControlClip with kTimelineClip: channels = the rig's controls in order, so a key row is a whole pose x;
-// CubicSpline clips become Linear through their keys) and wrapped in a TimelineClip: the keys, the clip's length and
+// the interpolation and a CUBICSPLINE file's tangents are kept until a key edit recomputes them) and wrapped in a TimelineClip: the keys, the clip's length and
 // frame rate (set by the user for a new clip, inferred from the key spacing for an imported one) and, for a dense
 // capture, its offset layer (offset_layer.h).
 //   keyPose:         inserts (or replaces within 1e-4 s) the row x at time t, keeping times strictly increasing
 //   deleteKey:       removes key k (a clip keeps >= 1 key)
 //   moveKey:         moves key k to time t (re-sorted; refused onto another key)
-//   setInterpolation STEP / LINEAR / CUBICSPLINE (glTF's three; one per clip, as one glTF sampler has one): cubic
-//                    keys get Catmull-Rom tangents m_k = (v_{k+1} − v_{k−1}) / (t_{k+1} − t_{k−1}) (one-sided at the
+//   setInterpolation STEP / LINEAR / CUBICSPLINE (glTF's three), one per clip: a clip's weights are one glTF channel
+//                    (the mesh node's `weights`: one sampler drives every morph target), so a per-control or per-key
+//                    choice could reach a glTF file only resampled; one per clip exports and re-imports exactly
+//                    (clip file, rig export, journal). Joint tracks keep their own (one sampler each). Cubic keys
+//                    get Catmull-Rom tangents m_k = (v_{k+1} − v_{k−1}) / (t_{k+1} − t_{k−1}) (one-sided at the
 //                    ends), recomputed after every key edit
 //   TimelineClip:    x(t) = keys(t) + layer(t); the playhead range is [0, length], length >= the last key
 #pragma once
@@ -25,8 +28,9 @@ namespace fplay::app {
 /// Tolerance (seconds) under which keyPose replaces an existing key instead of inserting a new one.
 constexpr double kKeyTimeTolerance = 1e-4;
 
-/// The timeline's control-clip layout: every rig control in rig order, linear between keys.
-inline constexpr core::ControlClipOptions kTimelineClip{/*allControls=*/true, /*linear=*/true};
+/// The timeline's control-clip layout: every rig control in rig order, the file's interpolation and tangents kept
+/// (so a clip the player exported comes back as it was keyed).
+inline constexpr core::ControlClipOptions kTimelineClip{/*allControls=*/true, /*linear=*/false};
 
 /// A new clip's defaults (the New clip dialog starts with these) and the frame rates it offers: the ones a Live
 /// Link CSV can carry (core::isLiveLinkRate).

@@ -2,6 +2,7 @@
 // undo, the startup pose.
 #include "app/faceplay/player_session.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -12,6 +13,7 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/gltf_io.h"
+#include "core/head_skin.h"
 #include "core/livelink_csv.h"
 #include "core/rig_animation.h"
 #include "core/rig_io.h"
@@ -470,6 +472,46 @@ void PlayerSession::clearLayer() {
 
 std::string PlayerSession::clipPath() const { return active_ >= 0 ? clipPaths_[active_] : std::string(); }
 
+namespace {
+
+/// The skeletal part of a timeline clip under the clip's name (how a glTF animation pairs weights and joints).
+std::vector<core::SkeletalClip> jointTracksOf(const TimelineClip& tc) {
+  if (tc.skeletal.tracks.empty()) return {};
+  core::SkeletalClip s = tc.skeletal;
+  s.name = tc.name();
+  return {std::move(s)};
+}
+
+/// What the CSV export writes: every Live Link channel at every frame of [0, length] at the clip's rate — the
+/// blendshape columns from the keys (toLiveLinkClip, sampled), HeadYaw … RightEyeRoll from the joint tracks
+/// (core::headEyeChannels) where the rig's head / eyes turn — so the file holds what the timeline plays.
+core::Clip liveLinkTake(const TimelineClip& tc, const core::Clip& keys, const core::Rig& rig,
+                        std::vector<std::string>& notCarried) {
+  core::Clip out;
+  out.name = tc.name();
+  out.channels = core::liveLinkChannels();
+  const long long rows = static_cast<long long>(std::floor(tc.length * tc.fps + 1e-6)) + 1;
+  for (long long i = 0; i < rows; ++i) out.times.push_back(static_cast<double>(i) / tc.fps);
+  out.values = Eigen::MatrixXf::Zero(static_cast<Eigen::Index>(rows), out.nChannels());
+  if (keys.nKeys() > 0) {
+    const core::Clip ll = core::toLiveLinkClip(keys, rig.rules, &notCarried);
+    for (long long i = 0; i < rows; ++i) out.values.row(static_cast<Eigen::Index>(i)) = ll.sample(out.times[i]).transpose();
+  }
+  const core::Clip joints = core::headEyeChannels(tc.skeletal, rig.skin, out.times);
+  for (int c = 0; c < joints.nChannels(); ++c) {
+    const auto col = std::find(out.channels.begin(), out.channels.end(), joints.channels[c]) - out.channels.begin();
+    out.values.col(col) = joints.values.col(c);
+  }
+  const core::HeadEyeJoints he = core::headEyeJoints(rig.skin);
+  for (const core::NodeTrack& tr : tc.skeletal.tracks)  // tracks Live Link has no column for
+    if (tr.path != core::NodePath::Rotation || (tr.node != he.head && tr.node != he.leftEye && tr.node != he.rightEye))
+      notCarried.push_back(rig.skin.nodes[static_cast<std::size_t>(tr.node)].name + " " +
+                           core::enumName(core::kNodePathNames, tr.path));
+  return out;
+}
+
+}  // namespace
+
 void PlayerSession::exportClip(const std::string& path) {
   if (active_ < 0) throw InvalidInput("export clip: expected an active clip, got none");
   core::Rig out = *rig_;
@@ -481,9 +523,7 @@ void PlayerSession::exportClip(const std::string& path) {
       replaced = true;
     }
   if (!replaced && c.nKeys() > 0) out.clips.push_back(c);
-  if (!clips_[active_].skeletal.tracks.empty()) {  // the joint tracks, under the same name
-    core::SkeletalClip s = clips_[active_].skeletal;
-    s.name = c.name;
+  for (core::SkeletalClip& s : jointTracksOf(clips_[active_])) {  // the joint tracks, under the same name
     bool replacedSkeletal = false;
     for (auto& existing : out.skeletalClips)
       if (existing.name == s.name) {
@@ -499,15 +539,16 @@ void PlayerSession::exportClip(const std::string& path) {
 std::vector<std::string> PlayerSession::exportClipOnly(const std::string& path) {
   if (active_ < 0) throw InvalidInput("export clip: expected an active clip, got none");
   const TimelineClip& tc = clips_[active_];
-  if (tc.keys.nKeys() == 0)
+  if (tc.keys.nKeys() == 0 && tc.skeletal.tracks.empty())
     throw InvalidInput("export clip " + core::quoted(tc.name()) + ": expected at least one key, got none (press K)");
   const core::Clip c = tc.baked();
   const std::string ext = core::fileExtension(path);
   std::vector<std::string> notCarried;
   if (ext == ".glb" || ext == ".gltf") {
-    core::saveGltfClips(*rig_, {c}, path);
+    core::saveGltfClips(*rig_, c.nKeys() > 0 ? std::vector<core::Clip>{c} : std::vector<core::Clip>{}, path,
+                        jointTracksOf(tc));
   } else if (ext == ".csv") {
-    core::saveLiveLinkCsv(core::toLiveLinkClip(c, rig_->rules, &notCarried), tc.fps, tc.length, path);
+    core::saveLiveLinkCsv(liveLinkTake(tc, c, *rig_, notCarried), tc.fps, tc.length, path);
   } else {
     throw FileError(path + ": export clip: expected .glb / .gltf (a clip file) or .csv (Live Link Face), got " +
                     core::quoted(ext));
@@ -530,6 +571,7 @@ void PlayerSession::restoreWork(Work w) {
       throw InvalidInput("restore: clip " + core::quoted(c.name()) + ": expected the controls of rig " +
                          core::quoted(rig_->name) + ", got " + std::to_string(c.keys.nChannels()) + " other channels");
     if (c.keys.nKeys() > 0) c.keys.validate("restore: clip " + core::quoted(c.name()));
+    if (!c.skeletal.tracks.empty()) c.skeletal.validate(rig_->skin, "restore: clip " + core::quoted(c.name()));
   }
   if (w.active < -1 || w.active >= static_cast<int>(w.clips.size()))
     throw InvalidInput("restore: active clip: expected -1.." + std::to_string(w.clips.size() - 1) + ", got " +

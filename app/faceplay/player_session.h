@@ -162,10 +162,12 @@ class PlayerSession {
   /// Writes the rig with the active clip (layer baked) added (replacing a clip of the same name) through
   /// core::saveRig; marks the clips saved.
   void exportClip(const std::string& path);
-  /// Writes the active clip alone (layer baked): .glb/.gltf a clip file for this rig (core::saveGltfClips), .csv a
-  /// Live Link Face CSV at the clip's frame rate over [0, length] (core::saveLiveLinkCsv). Returns the controls the
-  /// file does not carry (CSV: those no Live Link channel reads). Marks the clips saved. Throws FileError for another
-  /// extension, InvalidInput for a clip without keys.
+  /// Writes the active clip alone (layer baked) with its joint tracks: .glb/.gltf a clip file for this rig
+  /// (core::saveGltfClips: weights, and TRS channels on the skeleton's nodes by name), .csv a Live Link Face CSV of
+  /// every frame of [0, length] at the clip's rate (core::saveLiveLinkCsv; head / eye joint rotations as HeadYaw …
+  /// RightEyeRoll, core::headEyeChannels). Returns what the file does not carry (CSV: the controls no Live Link
+  /// channel reads, "<node> <path>" of joint tracks other than head / eye rotations). Marks the clips saved. Throws
+  /// FileError for another extension, InvalidInput for a clip with neither keys nor joint tracks.
   std::vector<std::string> exportClipOnly(const std::string& path);
   /// The path the active clip was last saved / exported to ("" when never).
   std::string clipPath() const;

@@ -51,6 +51,98 @@ Eigen::VectorXf floats(const json& a, Eigen::Index n, const std::string& where) 
   return v;
 }
 
+/// A K x C matrix as K rows of C numbers.
+json rowsJson(const Eigen::MatrixXf& m) {
+  json rows = json::array();
+  for (Eigen::Index k = 0; k < m.rows(); ++k) rows.push_back(vectorJson(m.row(k).transpose()));
+  return rows;
+}
+
+/// The field `key` of j as K rows of C finite numbers.
+Eigen::MatrixXf rowsField(const json& j, const char* key, Eigen::Index K, Eigen::Index C, const std::string& where) {
+  const json& rows = field(j, key, where);
+  if (!rows.is_array() || static_cast<Eigen::Index>(rows.size()) != K)
+    throw FileError(where + ": \"" + key + "\": expected " + std::to_string(K) + " rows (one per key), got " +
+                    (rows.is_array() ? std::to_string(rows.size()) : std::string(rows.type_name())));
+  Eigen::MatrixXf m(K, C);
+  for (Eigen::Index k = 0; k < K; ++k)
+    m.row(k) = floats(rows[static_cast<std::size_t>(k)], C, where + ": \"" + key + "\" row " + std::to_string(k)).transpose();
+  return m;
+}
+
+/// Key times, values, interpolation and (CUBICSPLINE) tangents of a clip.
+void writeKeys(json& j, const core::Clip& c) {
+  j["interpolation"] = core::enumName(core::kInterpolationNames, c.interpolation);
+  j["times"] = c.times;
+  j["values"] = rowsJson(c.values);
+  if (c.interpolation == core::Interpolation::CubicSpline) {
+    j["inTangents"] = rowsJson(c.inTangents);
+    j["outTangents"] = rowsJson(c.outTangents);
+  }
+}
+
+/// writeKeys's fields into c (whose channels are set); tangents absent from a CUBICSPLINE clip are left empty.
+void readKeys(const json& j, core::Clip& c, const std::string& where) {
+  const json& interp = field(j, "interpolation", where);
+  if (!interp.is_string()) throw FileError(where + ": \"interpolation\": expected a string, got " + interp.dump());
+  c.interpolation = core::parseEnum(core::kInterpolationNames, interp.get<std::string>(), where + ": \"interpolation\"");
+  const json& times = field(j, "times", where);
+  if (!times.is_array()) throw FileError(where + ": \"times\": expected an array, got " + times.dump());
+  const Eigen::Index K = static_cast<Eigen::Index>(times.size()), C = c.nChannels();
+  for (Eigen::Index k = 0; k < K; ++k) {
+    const json& t = times[static_cast<std::size_t>(k)];
+    if (!t.is_number() || !std::isfinite(t.get<double>()))
+      throw FileError(where + ": key " + std::to_string(k) + ": time: expected a finite number, got " + t.dump());
+    c.times.push_back(t.get<double>());
+  }
+  c.values = rowsField(j, "values", K, C, where);
+  if (c.interpolation == core::Interpolation::CubicSpline && j.contains("inTangents")) {
+    c.inTangents = rowsField(j, "inTangents", K, C, where);
+    c.outTangents = rowsField(j, "outTangents", K, C, where);
+  }
+}
+
+/// A timeline clip's joint tracks: [{"node": "<skin node name>", "path": "rotation", <writeKeys>}, ...].
+json jointsJson(const core::SkeletalClip& s, const core::Skin& skin) {
+  json tracks = json::array();
+  for (const core::NodeTrack& tr : s.tracks) {
+    json t;
+    t["node"] = skin.nodes[static_cast<std::size_t>(tr.node)].name;
+    t["path"] = core::enumName(core::kNodePathNames, tr.path);
+    writeKeys(t, tr.keys);
+    tracks.push_back(t);
+  }
+  return tracks;
+}
+
+core::SkeletalClip parseJoints(const json& a, const std::string& name, const std::string& where, const core::Rig& rig) {
+  if (!a.is_array()) throw FileError(where + ": \"joints\": expected an array, got " + a.dump());
+  core::SkeletalClip s;
+  s.name = name;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::string at = where + ": joint track " + std::to_string(i);
+    core::NodeTrack tr;
+    const json& node = field(a[i], "node", at);
+    tr.node = node.is_string() ? rig.skin.nodeIndex(node.get<std::string>()) : -1;
+    if (tr.node < 0)
+      throw FileError(at + ": \"node\": expected a skeleton node of rig " + core::quoted(rig.name) + ", got " + node.dump());
+    const json& path = field(a[i], "path", at);
+    if (!path.is_string()) throw FileError(at + ": \"path\": expected a string, got " + path.dump());
+    tr.path = core::parseEnum(core::kNodePathNames, path.get<std::string>(), at + ": \"path\"");
+    tr.keys.name = name;
+    tr.keys.channels = {"x", "y", "z"};
+    if (tr.path == core::NodePath::Rotation) tr.keys.channels.push_back("w");
+    readKeys(a[i], tr.keys, at);
+    s.tracks.push_back(std::move(tr));
+  }
+  try {
+    if (!s.tracks.empty()) s.validate(rig.skin, where);
+  } catch (const InvalidInput& bad) {
+    throw FileError(bad.what());
+  }
+  return s;
+}
+
 TimelineClip parseClip(const json& j, const std::string& where, const core::Rig& rig) {
   const Eigen::Index C = rig.nControls();
   TimelineClip c;
@@ -61,24 +153,8 @@ TimelineClip parseClip(const json& j, const std::string& where, const core::Rig&
   c.fps = number(j, "fps", where);
   c.length = number(j, "length", where);
   c.dense = field(j, "dense", where).is_boolean() && j["dense"].get<bool>();
-  const json& interp = field(j, "interpolation", where);
-  if (!interp.is_string()) throw FileError(where + ": \"interpolation\": expected a string, got " + interp.dump());
-  const core::Interpolation interpolation =
-      core::parseEnum(core::kInterpolationNames, interp.get<std::string>(), where + ": \"interpolation\"");
-  const json& times = field(j, "times", where);
-  const json& values = field(j, "values", where);
-  if (!times.is_array() || !values.is_array() || times.size() != values.size())
-    throw FileError(where + ": \"times\" and \"values\": expected arrays of the same length");
-  const Eigen::Index K = static_cast<Eigen::Index>(times.size());
-  c.keys.values.resize(K, C);
-  for (Eigen::Index k = 0; k < K; ++k) {
-    const std::string at = where + ": key " + std::to_string(k);
-    const json& t = times[static_cast<std::size_t>(k)];
-    if (!t.is_number() || !std::isfinite(t.get<double>()))
-      throw FileError(at + ": time: expected a finite number, got " + t.dump());
-    c.keys.times.push_back(t.get<double>());
-    c.keys.values.row(k) = floats(values[static_cast<std::size_t>(k)], C, at + ": values").transpose();
-  }
+  readKeys(j, c.keys, where);
+  const Eigen::Index K = c.keys.nKeys();
   const json& layer = field(j, "layer", where);
   if (!layer.is_array()) throw FileError(where + ": \"layer\": expected an array, got " + layer.dump());
   for (std::size_t i = 0; i < layer.size(); ++i) {
@@ -89,9 +165,11 @@ TimelineClip parseClip(const json& j, const std::string& where, const core::Rig&
     e.delta = floats(field(layer[i], "delta", at), C, at + ": delta");
     c.layer.edits.push_back(std::move(e));
   }
+  if (j.contains("joints")) c.skeletal = parseJoints(j["joints"], c.keys.name, where, rig);
   try {
+    if (c.keys.interpolation != core::Interpolation::CubicSpline || c.keys.inTangents.size() == 0)
+      setInterpolation(c.keys, c.keys.interpolation);  // automatic tangents (none written: an older journal)
     if (K > 0) c.keys.validate(where);
-    setInterpolation(c.keys, interpolation);
   } catch (const InvalidInput& bad) {
     throw FileError(bad.what());
   }
@@ -121,15 +199,12 @@ std::string recoveryJson(const PlayerSession& s) {
     jc["fps"] = c.fps;
     jc["length"] = c.length;
     jc["dense"] = c.dense;
-    jc["interpolation"] = core::enumName(core::kInterpolationNames, c.keys.interpolation);
-    jc["times"] = c.keys.times;
-    json rows = json::array();
-    for (int k = 0; k < c.keys.nKeys(); ++k) rows.push_back(vectorJson(c.keys.values.row(k).transpose()));
-    jc["values"] = rows;
+    writeKeys(jc, c.keys);
     json layer = json::array();
     for (const OffsetEdit& e : c.layer.edits)
       layer.push_back({{"time", e.time}, {"easeFrames", e.easeFrames}, {"delta", vectorJson(e.delta)}});
     jc["layer"] = layer;
+    if (!c.skeletal.tracks.empty()) jc["joints"] = jointsJson(c.skeletal, rig.skin);
     clips.push_back(jc);
   }
   j["clips"] = clips;

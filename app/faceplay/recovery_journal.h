@@ -1,13 +1,17 @@
 // recovery_journal.h — the player's crash journal: after every edit the window writes the user's unsaved work
-// (PlayerSession::Work: controls, timeline clips with their keys, length, rate and offset layer, the active clip,
-// the playhead) to a recovery file, atomically (core::writeFileAtomic: temp + fsync + rename), so a crash or SIGKILL
+// (PlayerSession::Work: controls, timeline clips with their keys, interpolation and tangents, length, rate, offset
+// layer and joint tracks, the active clip, the playhead) to a recovery file, atomically (core::writeFileAtomic: temp + fsync + rename), so a crash or SIGKILL
 // loses at most the edit being made. The next start finds the file and offers to restore it (for the same rig);
 // the file goes away when the work is saved, discarded at the quit question, or refused at that offer.
 //   file: {"version": 1, "rig": "<name>", "rigPath": "<path or empty>", "time": t, "active": i,
 //          "poseEdited": b, "clipsEdited": b, "controls": {"<control>": v, ...},
 //          "clips": [{"name", "fps", "length", "dense", "interpolation": "LINEAR"|"STEP"|"CUBICSPLINE",
 //                     "times": [...], "values": [[one row per key, in control order]],
-//                     "layer": [{"time", "easeFrames", "delta": [...]}]}]}
+//                     ("inTangents", "outTangents": rows like "values", CUBICSPLINE only),
+//                     "layer": [{"time", "easeFrames", "delta": [...]}],
+//                     ("joints": [{"node": "<skeleton node name>", "path": "rotation"|"translation"|"scale",
+//                                  "interpolation", "times", "values", ("inTangents", "outTangents")}]: the
+//                                  clip's joint tracks, when it has any)}]}
 // Default place: $XDG_STATE_HOME/faceplay/recovery.json, else ~/.local/state/faceplay/recovery.json
 // (`faceplay --recovery-file PATH` overrides; scripted runs journal only when given one).
 // Cost: one JSON write of the whole work per edit (a dense 60 s capture of 53 controls at 60 fps is ~2 MB).

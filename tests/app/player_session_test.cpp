@@ -384,3 +384,92 @@ TEST_CASE("player_session: --clip skel.glb loads its joint tracks; a clip that d
   REQUIRE(t2.applyStartupPose("", dir + "/take.csv", std::nullopt).size() == 1);
   REQUIRE(t2.startupUnmapped() == std::vector<std::string>{"HeadYaw"});
 }
+
+TEST_CASE("player_session: a clip's head turn survives the clip file and the Live Link CSV export and import",
+          "[app]") {
+  core::Rig file = test::makeSkinnedTestRig();  // "turn": head rotation about +y 0 → 0.6 → 0 rad (LINEAR), neck STEP
+  file.clips.clear();
+  app::PlayerSession s;
+  s.openRig(file, "skel");
+  s.seek(0.5);
+  s.setControl("jawOpen", 0.5f);
+  s.keyCurrentPose();
+  const core::SkeletalClip want = s.timelineClip()->skeletal;
+  const std::string dir = test::tmpDir("session_export_joints");
+  // the clip file: weights and the joint tracks, bound back to the rig's joints by name
+  REQUIRE(s.exportClipOnly(dir + "/turn.glb").empty());
+  REQUIRE(core::isGltfClipFile(dir + "/turn.glb"));
+  REQUIRE(s.importClip(dir + "/turn.glb").empty());
+  const app::TimelineClip& back = *s.timelineClip();
+  REQUIRE(back.keys.times == std::vector<double>{0.5});
+  REQUIRE(back.skeletal.tracks.size() == want.tracks.size());
+  for (std::size_t i = 0; i < want.tracks.size(); ++i) {
+    CAPTURE(i);
+    REQUIRE(back.skeletal.tracks[i].node == want.tracks[i].node);
+    REQUIRE(back.skeletal.tracks[i].keys.interpolation == want.tracks[i].keys.interpolation);
+    REQUIRE(back.skeletal.tracks[i].keys.times == want.tracks[i].keys.times);
+    REQUIRE(back.skeletal.tracks[i].keys.values.isApprox(want.tracks[i].keys.values, 1e-6f));
+  }
+  // a joints-only clip exports too (no keys: no weights animation)
+  app::PlayerSession jointsOnly;
+  jointsOnly.openRig(file, "skel");
+  REQUIRE(jointsOnly.exportClipOnly(dir + "/joints.gltf").empty());
+  REQUIRE(jointsOnly.importClip(dir + "/joints.gltf").empty());
+  REQUIRE(jointsOnly.timelineClip()->skeletal.tracks.size() == 2);
+
+  // Live Link CSV: the head rotation as HeadYaw at every frame; the neck translation has no column
+  REQUIRE(s.exportClipOnly(dir + "/turn.csv") == std::vector<std::string>{"smile", "neck translation"});
+  const core::Clip csv = core::loadLiveLinkCsv(dir + "/turn.csv");
+  const auto col = [&](const char* name) {
+    return static_cast<int>(std::find(csv.channels.begin(), csv.channels.end(), name) - csv.channels.begin());
+  };
+  REQUIRE(csv.sample(0.5)[col("HeadYaw")] == Approx(0.6f).margin(1e-5));
+  REQUIRE(csv.sample(0.25)[col("HeadYaw")] == Approx(0.3f).margin(1e-5));
+  REQUIRE(csv.sample(0.5)[col("HeadPitch")] == Approx(0.0f).margin(1e-6));
+  REQUIRE(csv.sample(0.5)[col("JawOpen")] == Approx(0.5f).margin(1e-6));
+  s.importClip(dir + "/turn.csv");
+  s.seek(0.25);
+  REQUIRE(s.skinPose() != nullptr);
+  const Eigen::Quaternionf expected(Eigen::AngleAxisf(0.3f, Eigen::Vector3f::UnitY()));
+  REQUIRE((*s.skinPose())[2].r.angularDistance(expected) < 1e-4f);
+}
+
+TEST_CASE("player_session: the interpolation set survives undo / redo, the clip file and the rig export", "[app]") {
+  app::PlayerSession s = tinySession();
+  s.newClip("take", 2.0, 30.0);
+  const float jaw[3] = {0.2f, 0.9f, 0.4f};
+  for (int k = 0; k < 3; ++k) {
+    s.seek(k);
+    s.setControl("jawOpen", jaw[k]);
+    s.keyCurrentPose();
+  }
+  s.setInterpolation(core::Interpolation::Step);
+  REQUIRE(s.undo());
+  REQUIRE(s.clip()->interpolation == core::Interpolation::Linear);
+  REQUIRE(s.redo());
+  REQUIRE(s.clip()->interpolation == core::Interpolation::Step);
+  const std::string dir = test::tmpDir("session_interpolation");
+  for (const core::Interpolation kind : {core::Interpolation::Step, core::Interpolation::CubicSpline}) {
+    CAPTURE(core::enumName(core::kInterpolationNames, kind));
+    s.setActiveClip(static_cast<int>(std::find_if(s.clips().begin(), s.clips().end(),
+                                                  [](const app::TimelineClip& c) { return c.name() == "take"; }) -
+                                     s.clips().begin()));
+    s.setInterpolation(kind);
+    const core::Clip keyed = *s.clip();
+    s.exportClipOnly(dir + "/take.glb");
+    s.exportClip(dir + "/rig.glb");
+    s.importClip(dir + "/take.glb");  // the clip file, back on the timeline
+    app::PlayerSession fromRig;
+    fromRig.openRig(dir + "/rig.glb");  // the rig export, opened
+    const core::Clip* rigClip = nullptr;
+    for (const app::TimelineClip& c : fromRig.clips())
+      if (c.name() == "take") rigClip = &c.keys;
+    REQUIRE(rigClip);
+    for (const core::Clip* back : {s.clip(), rigClip}) {
+      REQUIRE(back->interpolation == kind);
+      REQUIRE(back->times == keyed.times);
+      for (const double t : {0.3, 0.5, 1.25, 1.7})
+        REQUIRE(back->sample(t).isApprox(keyed.sample(t), 1e-5f));
+    }
+  }
+}

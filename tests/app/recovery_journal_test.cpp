@@ -1,5 +1,5 @@
 // recovery_journal_test.cpp — the crash journal (app/faceplay/recovery_journal.h): a session's unsaved work (pose,
-// clips with keys, length, rate, interpolation and offset layer) round-trips exactly; the journal is written after
+// clips with keys, length, rate, interpolation and tangents, offset layer and joint tracks) round-trips exactly; the journal is written after
 // a change, removed when nothing is unsaved, and a file for another rig or a broken one is refused by name.
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -8,6 +8,7 @@
 #include "app_test_rig.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "gltf_corpus.h"
 #include "test_paths.h"
 
 using namespace fplay;
@@ -85,4 +86,48 @@ TEST_CASE("recovery_journal: a journal of another rig or a broken one is refused
   std::string bad = text;
   bad.replace(bad.find("\"version\":1"), 11, "\"version\":7");
   REQUIRE_THROWS_WITH(app::parseRecovery(bad, "j.json", s.rig()), Catch::Contains("\"version\": expected 1, got 7"));
+}
+
+TEST_CASE("recovery_journal: a clip's joint tracks (a head turn) and cubic tangents survive the journal", "[app]") {
+  core::Rig file = test::makeSkinnedTestRig();  // joints neck, head; "turn": head rotation LINEAR, neck STEP
+  file.clips.clear();
+  app::PlayerSession s;
+  s.openRig(file, "skel");
+  REQUIRE(s.timelineClip()->skeletal.tracks.size() == 2);
+  s.seek(0.25);
+  s.setControl("jawOpen", 0.5f);
+  s.keyCurrentPose();
+  s.seek(0.75);
+  s.setControl("jawOpen", 0.25f);
+  s.keyCurrentPose();
+  s.setInterpolation(core::Interpolation::CubicSpline);
+  const app::RecoveredWork r = app::parseRecovery(app::recoveryJson(s), "journal", s.rig());
+  const app::TimelineClip& c = r.work.clips[static_cast<std::size_t>(r.work.active)];
+  REQUIRE(c.keys.interpolation == core::Interpolation::CubicSpline);
+  REQUIRE(c.keys.inTangents == s.clip()->inTangents);
+  const core::SkeletalClip& want = s.timelineClip()->skeletal;
+  REQUIRE(c.skeletal.tracks.size() == want.tracks.size());
+  for (std::size_t i = 0; i < want.tracks.size(); ++i) {
+    CAPTURE(i);
+    REQUIRE(c.skeletal.tracks[i].node == want.tracks[i].node);
+    REQUIRE(c.skeletal.tracks[i].path == want.tracks[i].path);
+    REQUIRE(c.skeletal.tracks[i].keys.interpolation == want.tracks[i].keys.interpolation);
+    REQUIRE(c.skeletal.tracks[i].keys.times == want.tracks[i].keys.times);
+    REQUIRE(c.skeletal.tracks[i].keys.values == want.tracks[i].keys.values);
+  }
+  // restored into a fresh session, the head turns at the playhead as before
+  app::PlayerSession fresh;
+  fresh.openRig(file, "skel");
+  fresh.restoreWork(r.work);
+  fresh.seek(0.4);
+  s.seek(0.4);
+  REQUIRE(fresh.skinPose() != nullptr);
+  REQUIRE((*fresh.skinPose())[2].r.angularDistance((*s.skinPose())[2].r) < 1e-6f);
+  REQUIRE(fresh.controls() == s.controls());
+  // a journal naming a joint the rig lacks is refused by name
+  std::string bad = app::recoveryJson(s);
+  bad.replace(bad.find("\"node\":\"head\""), 13, "\"node\":\"tail\"");
+  REQUIRE_THROWS_WITH(app::parseRecovery(bad, "j.json", s.rig()),
+                      Catch::Contains("j.json: clip 0: joint track 0: \"node\": expected a skeleton node of rig "
+                                      "\"io-test\", got \"tail\""));
 }
