@@ -14,14 +14,20 @@ add_executable(fplay_review_driver review_driver.cpp)
 target_include_directories(fplay_review_driver PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(fplay_review_driver PRIVATE fplay_app fplay_warnings)
 
+# fplay_export_driver: the player's clip / rig export in its own process (killed_export_test kills it mid-write).
+add_executable(fplay_export_driver export_driver.cpp)
+target_include_directories(fplay_export_driver PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(fplay_export_driver PRIVATE fplay_app fplay_warnings)
+
 function(fplay_app_tests exe main)
   fplay_test_executable(${exe} app ${main} SOURCES ${ARGN} LIBS fplay_app)
   target_compile_definitions(${exe} PRIVATE
     FPLAY_FACEPLAY_EXE="$<TARGET_FILE:faceplay>"
     FPLAY_FACEPACK_EXE="$<TARGET_FILE:facepack>"
     FPLAY_REVIEW_DRIVER_EXE="$<TARGET_FILE:fplay_review_driver>"
+    FPLAY_EXPORT_DRIVER_EXE="$<TARGET_FILE:fplay_export_driver>"
     FPLAY_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
-  add_dependencies(${exe} faceplay facepack fplay_review_driver)
+  add_dependencies(${exe} faceplay facepack fplay_review_driver fplay_export_driver)
 endfunction()
 
 if(_app_srcs)
