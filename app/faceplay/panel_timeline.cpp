@@ -1,6 +1,6 @@
 // panel_timeline.cpp — the timeline: clip choice, New clip, length and frame rate, play / pause, loop, speed, frame
-// step, a scrub bar over the clip's length with key markers (drag one to move the key; right-click for copy /
-// paste / delete), interpolation, the offset layer's ease of a dense capture, key / delete key, import / export.
+// step, a scrub bar over the clip's length with key markers (the key at the playhead white; drag one to move the
+// key; right-click for copy / paste / delete) over a ruler in seconds, interpolation, the offset layer's ease of a dense capture, key / delete key, import / export.
 #include <imgui.h>
 
 #include <algorithm>
@@ -21,10 +21,24 @@ void drawKeyMarkers(AppContext& c, const TimelineClip& tc, ImVec2 r0, ImVec2 r1,
   const float w = r1.x - r0.x;
   const int stride = std::max(1, clip.nKeys() / 400);
   const bool editable = !tc.dense;  // a capture's keys are its frames: edits go to the layer
+  // a ruler: a tick per step (1, 2, 5, 10 ... s: at most ~12 labels), labelled, under the key markers
+  double stepS = 1.0;
+  for (const double m : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 30.0, 60.0, 120.0, 300.0}) {
+    stepS = m;
+    if (len / m <= 12.0) break;
+  }
+  for (int i = 0; i * stepS <= len + 1e-9; ++i) {
+    const float x = r0.x + float(i * stepS / len) * w;
+    dl->AddLine(ImVec2(x, r1.y + 10), ImVec2(x, r1.y + 14), IM_COL32(170, 170, 170, 255));
+    char label[32];
+    std::snprintf(label, sizeof label, stepS < 1.0 ? "%.1fs" : "%.0fs", i * stepS);
+    dl->AddText(ImVec2(x + 2, r1.y + 9), IM_COL32(170, 170, 170, 255), label);
+  }
+  const int atPlayhead = keyNear(clip, c.session.playback().time(), 0.5 / tc.fps);
   for (int k = 0; k < clip.nKeys(); k += stride) {
     const float x = r0.x + float(clip.times[k] / len) * w;
     dl->AddTriangleFilled(ImVec2(x, r1.y + 1), ImVec2(x - 4, r1.y + 9), ImVec2(x + 4, r1.y + 9),
-                          IM_COL32(255, 200, 80, 220));
+                          k == atPlayhead ? IM_COL32(255, 255, 255, 255) : IM_COL32(255, 200, 80, 220));
     if (!editable) continue;
     ImGui::SetCursorScreenPos(ImVec2(x - 5, r1.y + 1));
     ImGui::PushID(k);
@@ -93,9 +107,10 @@ void drawTimelinePanel(AppContext& c) {
   if (ImGui::Button("Import...")) c.ui.pathAction = PathAction::ImportClip;
   tip("Import a Live Link Face .csv take or the clips of a .glb / .gltf file.");
   ImGui::SameLine();
-  ImGui::BeginDisabled(!clip || clip->nKeys() == 0);
+  ImGui::BeginDisabled(!tc || (clip->nKeys() == 0 && tc->skeletal.tracks.empty()));
   if (ImGui::Button("Export...")) c.ui.pathAction = PathAction::ExportClipOnly;
-  tip("Write this clip alone: .glb / .gltf (a glTF animation naming the rig) or .csv (Live Link Face).");
+  tip("Write this clip alone, head and eye turns included: .glb / .gltf (a glTF animation naming the rig) or .csv "
+      "(Live Link Face).");
   ImGui::EndDisabled();
   if (tc) {
     ImGui::SameLine();
@@ -124,7 +139,8 @@ void drawTimelinePanel(AppContext& c) {
     int interp = static_cast<int>(std::find(std::begin(kinds), std::end(kinds), clip->interpolation) - kinds);
     ImGui::SetNextItemWidth(80);
     if (ImGui::Combo("interp", &interp, names, 3)) s.setInterpolation(kinds[interp]);
-    tip("How the pose moves between keys: linear, step (hold until the next key) or cubic (smooth).");
+    tip("How this clip moves between its keys: linear, step (hold until the next key) or cubic (smooth). One "
+        "choice for the whole clip, as a glTF file keeps it.");
   }
 
   ImGui::BeginDisabled(!clip);
@@ -191,7 +207,7 @@ void drawTimelinePanel(AppContext& c) {
     tip("The playhead: drag to scrub over the clip. Paused, a key past the end makes the clip longer.");
     const ImVec2 r0 = ImGui::GetItemRectMin(), r1 = ImGui::GetItemRectMax();
     drawKeyMarkers(c, *tc, r0, r1, len);
-    ImGui::SetCursorScreenPos(ImVec2(r0.x, r1.y + 15));
+    ImGui::SetCursorScreenPos(ImVec2(r0.x, r1.y + 10 + ImGui::GetTextLineHeight()));
     ImGui::Text("%d keys%s, %.3f s at %d fps   frame %lld   %s", clip->nKeys(), tc->dense ? " (capture)" : "",
                 tc->length, static_cast<int>(tc->fps), static_cast<long long>(std::llround(p.time() * tc->fps)),
                 p.playing() ? "playing" : "paused");
