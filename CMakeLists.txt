@@ -79,13 +79,18 @@ endif()
 # (the Catch2 runners: CATCH_CONFIG_RUNNER) set SKIP_PRECOMPILE_HEADERS. FPLAY_PCH defaults ON, but OFF when the
 # compiler launcher is ccache: ccache refuses to cache a TU built with a PCH unless sloppiness includes
 # pch_defines,time_macros, so the team's ccache dev builds keep their cross-worktree cache hits without it.
-# No unity builds: sources keep file-local helpers in anonymous namespaces with the same names (makeRig, ...), and
-# a batch list that breaks when somebody adds a file is worse than the seconds it would save.
+# Test sources (tests/CMakeLists.txt fplay_test_settings; docs/benchmarks.md "Build and CI time", ci2): Catch's
+# CATCH_CONFIG_FAST_COMPILE (no try/catch per CHECK: an exception thrown inside a CHECK ends its test case, still a
+# failure, instead of being recorded at that assertion), and FPLAY_TEST_OPT (-O1) for the test sources of a Release
+# build: fplay_core, the GPU code and the programs keep -O3 (the test binaries may take -O1 copies of inline header
+# code that core also uses). No unity builds yet: the test files of one executable reuse file-local names (tests/gpu:
+# kNaN, relErr, randomVector; tests/app: kSize, nullMesh, Fixture), so a batch needs those renamed first.
 set(_fplay_pch_default ON)
 if(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache")
   set(_fplay_pch_default OFF)
 endif()
 option(FPLAY_PCH "Precompiled headers for the heavy third-party headers (fplay_precompile)" ${_fplay_pch_default})
+set(FPLAY_TEST_OPT "-O1" CACHE STRING "Optimization flag of the test sources in Release builds (the code under test keeps -O3)")
 function(fplay_precompile target)
   if(FPLAY_PCH)
     target_precompile_headers(${target} PRIVATE ${ARGN})

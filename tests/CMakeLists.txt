@@ -12,7 +12,8 @@ find_package(Catch2 2 REQUIRED)
 # Build speed (CMakeLists.txt "build speed"): each Catch2 runner (main_core.cpp, main_shared.cpp, main_gpu.cpp —
 # Catch's whole implementation, the slowest test TU) is compiled once, into an object library
 # fplay_test_main_<name> that every executable using it links, not once per executable; and all test executables
-# share one precompiled header of Catch2, Eigen/Dense, nlohmann json and the STL (fplay_test_pch).
+# share one precompiled header of Catch2, Eigen/Dense, nlohmann json and the STL (fplay_test_pch). Every test
+# source (and the PCH) gets CATCH_CONFIG_FAST_COMPILE and, in Release, FPLAY_TEST_OPT (-O1; CMakeLists.txt).
 function(fplay_test_settings target)
   target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests)
   target_link_libraries(${target} PRIVATE Catch2::Catch2 fplay_core fplay_warnings nlohmann_json::nlohmann_json)
@@ -22,7 +23,9 @@ function(fplay_test_settings target)
     FPLAY_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/_test_tmp"
     FPLAY_SHARED_DIR="${FPLAY_SHARED_DIR}"
     FPLAY_ICT_DIR="${FPLAY_ICT_DIR}"
-    FPLAY_LIVELINK_DIR="${FPLAY_LIVELINK_DIR}")
+    FPLAY_LIVELINK_DIR="${FPLAY_LIVELINK_DIR}"
+    CATCH_CONFIG_FAST_COMPILE)
+  target_compile_options(${target} PRIVATE $<$<AND:$<CONFIG:Release>,$<COMPILE_LANGUAGE:CXX>>:${FPLAY_TEST_OPT}>)
 endfunction()
 
 # fplay_test_pch: the test executables' precompiled header (Catch2, Eigen/Dense, nlohmann json, the STL), built once
