@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/json_guard.h"
 #include "core/text.h"
 
 namespace fplay::core {
@@ -40,12 +41,7 @@ double finiteNumber(const json& j, const std::string& ctx) {
 }  // namespace
 
 Clip parseClipJson(const std::string& text, const std::string& where) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InvalidInput(where + ": not valid JSON: " + e.what());
-  }
+  json doc = parseCheckedJson(text, where, "clip");  // depth and ranges first (json_guard.h)
   if (!doc.is_object()) throw InvalidInput(where + ": expected a JSON object, got " + doc.dump().substr(0, 40));
   if (doc.contains("version") && !(doc["version"].is_number_integer() && doc["version"].get<int>() == 1))
     throw InvalidInput(where + ": version: expected 1, got " + doc["version"].dump());

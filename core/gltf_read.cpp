@@ -8,11 +8,9 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
@@ -1390,15 +1388,19 @@ JsonGuard gltfJsonGuard() {
 
 /// JSON depth and numeric ranges (json_guard.h) before tinygltf builds anything: the JSON chunk of a GLB (chunk 0),
 /// the whole text of a .gltf.
-void checkGltfJson(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& where) {
+/// The JSON text of a glTF: chunk 0 of a GLB that passed checkGlbContainer (empty when it has no chunk), the whole
+/// text of a .gltf.
+std::string_view gltfJsonText(const std::vector<std::uint8_t>& bytes, bool binary) {
   std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-  if (binary) {  // checkGlbContainer passed: chunk 0's header is inside the file
-    std::uint32_t len = 0;
-    if (bytes.size() < 20) return;
-    std::memcpy(&len, bytes.data() + 12, 4);
-    text = text.substr(20, len);
-  }
-  checkJsonText(text, where + ": JSON", gltfJsonGuard());
+  if (!binary) return text;
+  if (bytes.size() < 20) return {};
+  std::uint32_t len = 0;
+  std::memcpy(&len, bytes.data() + 12, 4);
+  return text.substr(20, len);
+}
+
+void checkGltfJson(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& where) {
+  checkJsonText(gltfJsonText(bytes, binary), where + ": JSON", gltfJsonGuard());
 }
 
 /// tinygltf's file access for buffer and image uris (already percent-decoded by tinygltf), confined to the folder
@@ -1524,25 +1526,16 @@ bool isGltfClipFile(const std::string& path) {
   const std::string ext = fileExtension(path);
   if (ext != ".glb" && ext != ".gltf")
     throw FileError(path + ": expected a .glb or .gltf extension, got " + quoted(ext));
-  std::string text;
-  if (ext == ".gltf") {
-    text = readFileText(path);
-  } else {  // the JSON chunk only: 12-byte header, then chunk 0 = (length, "JSON", bytes)
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw FileError(path + ": cannot open: " + std::strerror(errno));
-    unsigned char head[20] = {};
-    in.read(reinterpret_cast<char*>(head), sizeof head);
-    if (in.gcount() != sizeof head || std::memcmp(head, "glTF", 4) != 0 || std::memcmp(head + 16, "JSON", 4) != 0)
-      throw FileError(path + ": not a GLB file: expected magic \"glTF\" and a JSON chunk first");
-    std::uint32_t len = 0;
-    std::memcpy(&len, head + 12, 4);
-    text.resize(len);
-    in.read(text.data(), static_cast<std::streamsize>(len));
-    if (static_cast<std::uint32_t>(in.gcount()) != len)
-      throw FileError(path + ": truncated GLB: the JSON chunk declares " + std::to_string(len) + " bytes");
+  // the loader's own reads and checks: a regular file only, opened without blocking (a FIFO is refused, never
+  // waited on), the GLB container, then the JSON through the depth and range guard
+  const bool binary = ext == ".glb";
+  const std::vector<std::uint8_t> bytes = readFileBytes(path);
+  if (binary) {
+    checkGlbContainer(bytes, path);
+    if (bytes.size() < 20 || std::memcmp(bytes.data() + 16, "JSON", 4) != 0)
+      throw FileError(path + ": not a GLB file: expected a JSON chunk first");
   }
-  const json j = json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw FileError(path + ": invalid glTF: its JSON does not parse");
+  const json j = parseCheckedJson(gltfJsonText(bytes, binary), path + ": JSON", "glTF", gltfJsonGuard());
   const json* fx = j.contains("extras") && j["extras"].is_object() && j["extras"].contains("fplay")
                        ? &j["extras"]["fplay"] : nullptr;
   return fx && fx->is_object() && fx->value("clipsOnly", false) == true;

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <limits>
 
+#include <nlohmann/json.hpp>
+
 #include "core/bounded_read.h"
 #include "core/error.h"
 #include "core/text.h"
@@ -177,6 +179,16 @@ TextPosition textPosition(std::string_view text, std::size_t offset) {
     }
   }
   return p;
+}
+
+nlohmann::json parseCheckedJson(std::string_view text, const std::string& where, const std::string& what,
+                                const JsonGuard& guard) {
+  checkJsonText(text, where, guard);
+  try {
+    return nlohmann::json::parse(text.begin(), text.end());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw FileError(where + ": not a JSON " + what + ": " + e.what());
+  }
 }
 
 std::string lineColumn(const TextPosition& p) {

@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 namespace fplay::core {
 
 struct JsonGuard {
@@ -37,6 +39,12 @@ std::string lineColumn(const TextPosition& p);
 /// Throws FileError("<where>: line L, column C: JSON nested deeper than 64 levels" / "integer 4294967297 is outside
 /// the 32-bit range" / "number 1e+300 is outside the float range") for the first offending value.
 void checkJsonText(std::string_view text, const std::string& where, const JsonGuard& guard = JsonGuard());
+
+/// The one parse of JSON text from a file (clip JSON, pose, script, review poses, a glTF's JSON when it is read
+/// without tinygltf): checkJsonText(text, where, guard) first, then nlohmann's parser. Throws FileError
+/// "<where>: line L, column C: ..." (the guard) or "<where>: not a JSON <what>: <the parser's message>".
+nlohmann::json parseCheckedJson(std::string_view text, const std::string& where, const std::string& what,
+                                const JsonGuard& guard = JsonGuard());
 
 /// Where the value at `path` starts (object keys and decimal array indices from the root: {"controls", "jawOpen"});
 /// nullopt when there is no such value (keys are compared as written, escapes undecoded).

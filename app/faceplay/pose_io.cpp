@@ -30,13 +30,8 @@ void savePose(const std::string& path, const core::Rig& rig, const Eigen::Vector
 }
 
 LoadedPose parsePose(const std::string& text, const std::string& where, const core::Rig& rig) {
-  core::checkJsonText(text, where);  // depth, 32-bit integers, float range (json_guard.h) before parsing
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw FileError(where + ": not a JSON pose file: " + e.what());
-  }
+  // depth, 32-bit integers, float range (json_guard.h) before parsing
+  nlohmann::json j = core::parseCheckedJson(text, where, "pose file");
   if (!j.is_object()) throw FileError(where + ": expected a JSON object, got " + std::string(j.type_name()));
   if (!j.contains("version") || !j["version"].is_number_integer())
     throw FileError(where + ": \"version\": expected the integer " + std::to_string(kPoseVersion) + ", got " +

@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/file_hash.h"
 #include "core/file_io.h"
+#include "core/json_guard.h"
 #include "core/frame_difference.h"
 #include "core/hss_blob.h"
 #include "core/text.h"
@@ -64,12 +65,8 @@ std::string seconds2(double t) {
 // [SECTION] sources
 
 std::vector<ReviewStimulus> posesFromFile(const core::Rig& rig, const std::string& path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(core::readFileText(path));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw FileError(path + ": not a JSON poses file: " + e.what());
-  }
+  // depth, 32-bit integers, float range (json_guard.h) before parsing
+  nlohmann::json j = core::parseCheckedJson(core::readFileText(path), path, "poses file");
   std::vector<std::pair<std::string, nlohmann::json>> entries;
   if (j.is_object() && j.contains("poses")) {
     if (!j.contains("version") || j["version"] != kPoseVersion)

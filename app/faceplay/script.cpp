@@ -84,13 +84,8 @@ const char* typeName(Arg a) {
 }  // namespace
 
 std::vector<ScriptEvent> parseScript(const std::string& text, const std::string& where, const std::string& baseDir) {
-  core::checkJsonText(text, where);  // depth, 32-bit integers, float range (json_guard.h) before parsing
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw FileError(where + ": not a JSON script: " + e.what());
-  }
+  // depth, 32-bit integers, float range (json_guard.h) before parsing
+  nlohmann::json j = core::parseCheckedJson(text, where, "script");
   if (!j.is_object() || !j.contains("events") || !j["events"].is_array())
     throw FileError(where + ": expected {\"events\": [...]}, got " + std::string(j.type_name()) +
                     (j.is_object() ? " without an \"events\" array" : ""));

@@ -32,11 +32,16 @@ TEST_CASE("clip_json: bad input names the file, track and key", "[core]") {
       core::parseClipJson(text, "c.json");
     } catch (const InvalidInput& e) {
       return std::string(e.what());
+    } catch (const FileError& e) {  // what the JSON itself gets wrong (json_guard.h's parseCheckedJson)
+      return "FileError: " + std::string(e.what());
     }
     return std::string("no error");
   };
   CHECK_THAT(err("[1]"), Catch::Contains("c.json: expected a JSON object"));
-  CHECK_THAT(err("{"), Catch::Contains("c.json: not valid JSON"));
+  CHECK_THAT(err("{"), Catch::Contains("FileError: c.json: not a JSON clip"));
+  // nesting the parser would recurse through is refused by the depth guard before parsing, with its position
+  CHECK_THAT(err(R"({"tracks": {"a": )" + std::string(100000, '[')),
+             Catch::Contains("FileError: c.json: line 1, column 80: JSON nested deeper than 64 levels"));
   CHECK_THAT(err(R"({"version": 2, "tracks": {"a": [[0, 1]]}})"), Catch::Contains("version: expected 1, got 2"));
   CHECK_THAT(err(R"({"tracks": {}})"), Catch::Contains("tracks: expected an object"));
   CHECK_THAT(err(R"({"tracks": {"a": 3}})"), Catch::Contains("track \"a\": expected an array"));

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <sys/stat.h>
 
 #include "core/error.h"
 #include "core/file_io.h"
@@ -485,6 +486,24 @@ TEST_CASE("gltf_io: a clip file holds the clips alone, names the rig, and loadGl
   REQUIRE_THROWS_WITH(core::saveGltfClips(rig, {empty}, dir + "/empty.glb"), Catch::Contains("expected keys, got none"));
   REQUIRE_THROWS_WITH(core::saveGltfClips(rig, {rig.clips[0]}, dir + "/take.obj"), Catch::Contains("expected a .glb or .gltf"));
   REQUIRE_THROWS_AS(core::isGltfClipFile(dir + "/none.glb"), FileError);
+}
+
+TEST_CASE("gltf_io: isGltfClipFile reads as the loader does: no FIFO waited on, the JSON depth guard first", "[core]") {
+  const std::string dir = test::tmpDir("gltf_io_clip_file_checks");
+  // a FIFO named as a clip file: refused as no regular file at once (before, an ifstream waited for a writer)
+  for (const char* name : {"/pipe.glb", "/pipe.gltf"}) {
+    REQUIRE(::mkfifo((dir + name).c_str(), 0600) == 0);
+    REQUIRE_THROWS_WITH(core::isGltfClipFile(dir + name), dir + name + ": expected a file, got a FIFO");
+  }
+  // nesting deeper than the guard's 64 levels: refused with its position, not parsed recursively
+  core::writeFileAtomic(dir + "/deep.gltf", R"({"extras": )" + std::string(100000, '[') + "}");
+  REQUIRE_THROWS_WITH(core::isGltfClipFile(dir + "/deep.gltf"),
+                      Catch::Contains("deep.gltf: JSON: line 1, column 75: JSON nested deeper than 64 levels"));
+  // a GLB whose chunks run past its end, or whose first chunk is not JSON, is refused naming the problem
+  core::writeFileAtomic(dir + "/short.glb", std::string("glTF\x02\0\0\0\x40\0\0\0", 12));
+  REQUIRE_THROWS_WITH(core::isGltfClipFile(dir + "/short.glb"), Catch::Contains("truncated GLB: header declares 64"));
+  core::writeFileAtomic(dir + "/bin.glb", std::string("glTF\x02\0\0\0\x18\0\0\0\x04\0\0\0BIN\0xxxx", 24));
+  REQUIRE_THROWS_WITH(core::isGltfClipFile(dir + "/bin.glb"), Catch::Contains("bin.glb: not a GLB file: expected a JSON chunk"));
 }
 
 TEST_CASE("gltf_io: tinygltf's code comes from libtinygltf, not from the copy libdraco bundles", "[core]") {
