@@ -678,14 +678,22 @@ struct SkinWeights {
   JointWeights weights;  ///< V x 4, renormalized to sum 1 (all 0 on primitives of no skin)
 };
 
-/// The 4 strongest (joint slot, weight) pairs of vertex i over every JOINTS_n / WEIGHTS_n set, renormalized.
+/// The 4 strongest (joint slot, weight) pairs of vertex i over every JOINTS_n / WEIGHTS_n set, renormalized. A
+/// weighted slot that is no integer in [0, INT_MAX] (NaN, 2.5, 1e30: file data, converted range-checked) is refused
+/// as InvalidInput naming the attribute, the vertex and the value; the skin check then bounds it by the joint count.
 void strongestInfluences(const std::vector<std::vector<float>>& J, const std::vector<std::vector<float>>& W, size_t i,
-                         int* joints, float* weights) {
+                         const std::string& where, int* joints, float* weights) {
   std::vector<std::pair<float, int>> inf;
   for (size_t set = 0; set < J.size(); ++set)
     for (size_t c = 0; c < 4; ++c) {
       const float w = W[set][4 * i + c];
-      if (w > 0.0f) inf.emplace_back(w, static_cast<int>(J[set][4 * i + c]));
+      if (!(w > 0.0f)) continue;
+      const float slot = J[set][4 * i + c];
+      const std::optional<long long> s = integralValue(slot, 0, std::numeric_limits<int>::max());
+      if (!s)
+        throw InvalidInput(where + ": JOINTS_" + std::to_string(set) + " of vertex " + std::to_string(i) + ": expected " +
+                           "a joint slot (an integer >= 0), got " + describe(slot));
+      inf.emplace_back(w, static_cast<int>(*s));
     }
   std::stable_sort(inf.begin(), inf.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   float sum = 0.0f;
@@ -768,7 +776,7 @@ SkinWeights fillGeometry(const Reader& rd, const PrimitiveSet& ps, const Primiti
             // compared as float: no float-to-int conversion of file data
             if (J[set][4 * i + c] == static_cast<float>(jj.slot)) s += W[set][4 * i + c];
         sw.s(row) = s;
-        strongestInfluences(J, W, i, sw.joints.row(row).data(), sw.weights.row(row).data());
+        strongestInfluences(J, W, i, rd.where, sw.joints.row(row).data(), sw.weights.row(row).data());
       }
       sw.any = true;
     }

@@ -285,6 +285,19 @@ TEST_CASE("rig_io: a clip channel naming no control is rejected with the accepte
                       "(controls: smile, jawOpen)");
 }
 
+TEST_CASE("rig_io: a skin joint slot that is no integer is refused naming the attribute, vertex and value", "[core]") {
+  // JOINTS_0 pointed at the float WEIGHTS_0 accessor: slots like 0.8333 (before: static_cast<int> of file data,
+  // undefined for 1e30 or NaN, silently 0 for 0.8333)
+  json j = json::parse(gltfText(test::makeIoTestRig()));
+  json& attrs = j["meshes"][0]["primitives"][0]["attributes"];
+  REQUIRE(attrs.contains("JOINTS_0"));
+  attrs["JOINTS_0"] = attrs["WEIGHTS_0"];
+  REQUIRE_THROWS_AS(loadText(j.dump(), "rig.gltf"), InvalidInput);
+  REQUIRE_THROWS_WITH(loadText(j.dump(), "rig.gltf"),
+                      Contains("rig.gltf: JOINTS_0 of vertex ") &&
+                          Contains(": expected a joint slot (an integer >= 0), got 0."));
+}
+
 TEST_CASE("rig_io: bad extras.fplay content and out-of-range indices", "[core]") {
   const json good = json::parse(gltfText(test::makeIoTestRig()));
   {
