@@ -922,19 +922,8 @@ std::vector<int> primaryTargets(const RigRules& rules) {
 
 /// A node's TRS; a matrix node is decomposed (T · R · S, exact for the TRS-decomposable matrices glTF allows).
 NodePose nodePose(const tinygltf::Node& n) {
+  if (n.matrix.size() == 16) return decomposeTrs(nodeLocalMatrix(n));
   NodePose p;
-  if (n.matrix.size() == 16) {
-    const Eigen::Matrix4d M = nodeLocalMatrix(n);
-    p.t = M.block<3, 1>(0, 3).cast<float>();
-    Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
-    Eigen::Vector3d s(R.col(0).norm(), R.col(1).norm(), R.col(2).norm());
-    if (R.determinant() < 0) s.x() = -s.x();
-    for (int c = 0; c < 3; ++c)
-      if (s(c) != 0.0) R.col(c) /= s(c);
-    p.s = s.cast<float>();
-    p.r = Eigen::Quaternionf(Eigen::Quaterniond(R).normalized().cast<float>());
-    return p;
-  }
   if (n.translation.size() == 3) p.t = Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]).cast<float>();
   if (n.rotation.size() == 4)
     p.r = Eigen::Quaternionf(static_cast<float>(n.rotation[3]), static_cast<float>(n.rotation[0]),

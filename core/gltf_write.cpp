@@ -135,16 +135,10 @@ json rulesJson(const RigRules& rules) {
 bool meshNodePose(const Rig& rig, NodePose& pose) {
   const Eigen::Matrix4f& M = rig.meshTransform;
   if (M == Eigen::Matrix4f::Identity() || rig.jaw.present || rig.skin.present()) return false;
-  const Eigen::Matrix4d Md = M.cast<double>();
-  Eigen::Matrix3d R = Md.topLeftCorner<3, 3>();
-  Eigen::Vector3d s(R.col(0).norm(), R.col(1).norm(), R.col(2).norm());
-  if (R.determinant() < 0) s.x() = -s.x();
-  if (s.cwiseAbs().minCoeff() == 0.0) return false;
-  for (int c = 0; c < 3; ++c) R.col(c) /= s(c);
-  if (!(R.transpose() * R).isIdentity(1e-5)) return false;
-  pose.t = Md.block<3, 1>(0, 3).cast<float>();
-  pose.r = Eigen::Quaternionf(Eigen::Quaterniond(R).normalized().cast<float>());
-  pose.s = s.cast<float>();
+  bool exact = false;
+  const NodePose p = decomposeTrs(M.cast<double>(), &exact);
+  if (!exact) return false;
+  pose = p;
   return true;
 }
 

@@ -17,6 +17,20 @@ Eigen::Matrix4f NodePose::matrix() const {
   return A.matrix();
 }
 
+NodePose decomposeTrs(const Eigen::Matrix4d& M, bool* exact) {
+  NodePose p;
+  p.t = M.block<3, 1>(0, 3).cast<float>();
+  Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
+  Eigen::Vector3d s(R.col(0).norm(), R.col(1).norm(), R.col(2).norm());
+  if (R.determinant() < 0) s.x() = -s.x();
+  for (int c = 0; c < 3; ++c)
+    if (s(c) != 0.0) R.col(c) /= s(c);
+  if (exact) *exact = s.cwiseAbs().minCoeff() != 0.0 && (R.transpose() * R).isIdentity(1e-5);
+  p.s = s.cast<float>();
+  p.r = Eigen::Quaternionf(Eigen::Quaterniond(R).normalized().cast<float>());
+  return p;
+}
+
 int Skin::nodeIndex(const std::string& n) const {
   for (std::size_t i = 0; i < nodes.size(); ++i)
     if (nodes[i].name == n) return static_cast<int>(i);

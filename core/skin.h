@@ -32,6 +32,12 @@ struct NodePose {
   Eigen::Matrix4f matrix() const;
 };
 
+/// M = T(t) · R(r) · S(s) decomposed (the one TRS decomposition: the glTF reader's matrix nodes, the writer's mesh
+/// node): t = M's last column, s = the column norms of the linear part L (s_x < 0 when det L < 0), R = L S⁻¹ (a
+/// column of zero scale left as it is) as a unit quaternion. Exact when L's columns are orthogonal; `exact`, when
+/// given, says whether R is a rotation within 1e-5 (RᵀR = I: false for a shear or a zero scale).
+NodePose decomposeTrs(const Eigen::Matrix4d& M, bool* exact = nullptr);
+
 /// One node of the skeleton: a joint or an ancestor of one.
 struct SkinNode {
   std::string name;

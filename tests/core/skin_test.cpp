@@ -132,3 +132,34 @@ TEST_CASE("rig_eval: evaluateFrame applies the skin after the blendshapes and th
   const core::SkinPose wrong(1);
   REQUIRE_THROWS_AS(core::evaluateFrame(rig, M, x, &wrong), InvalidInput);
 }
+
+TEST_CASE("skin: decomposeTrs inverts NodePose::matrix, mirrors with s_x < 0, and flags shear and zero scale",
+          "[core]") {
+  core::NodePose p;
+  p.t = Eigen::Vector3f(1.5f, -2.0f, 0.25f);
+  p.r = Eigen::Quaternionf(Eigen::AngleAxisf(0.7f, Eigen::Vector3f(1, 2, 3).normalized()));
+  p.s = Eigen::Vector3f(2.0f, 0.5f, 3.0f);
+  for (const float sx : {2.0f, -2.0f}) {  // -2: a mirror (det < 0), carried by s_x
+    CAPTURE(sx);
+    p.s.x() = sx;
+    bool exact = false;
+    const core::NodePose q = core::decomposeTrs(p.matrix().cast<double>(), &exact);
+    REQUIRE(exact);
+    REQUIRE((q.t - p.t).norm() < 1e-6f);
+    REQUIRE((q.s - p.s).norm() < 1e-5f);
+    REQUIRE(q.s.x() == Approx(sx));
+    REQUIRE((q.matrix() - p.matrix()).cwiseAbs().maxCoeff() < 1e-5f);
+  }
+  Eigen::Matrix4d shear = Eigen::Matrix4d::Identity();
+  shear(0, 1) = 0.5;
+  bool exact = true;
+  core::decomposeTrs(shear, &exact);
+  REQUIRE_FALSE(exact);  // no T · R · S: the writer keeps such geometry in world space
+  Eigen::Matrix4d flat = Eigen::Matrix4d::Identity();
+  flat(2, 2) = 0.0;
+  exact = true;
+  const core::NodePose z = core::decomposeTrs(flat, &exact);
+  REQUIRE_FALSE(exact);
+  REQUIRE(z.s == Eigen::Vector3f(1, 1, 0));  // the reader keeps the zero scale (a collapsed node)
+  REQUIRE(std::abs(z.r.w()) == Approx(1.0f));
+}
