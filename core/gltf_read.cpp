@@ -1013,6 +1013,33 @@ Skin readSkin(const Reader& rd, const NodeGraph& graph, const JawJoint& jj, cons
 
 /// Phase 8b: the translation / rotation / scale channels of each animation on the kept skin's nodes, as skeletal
 /// clips (named like the animation); channels on other nodes are listed as unused.
+/// The sampler of an animation channel; InvalidInput when its index is out of range.
+const tinygltf::AnimationSampler& channelSampler(const tinygltf::Animation& anim, const tinygltf::AnimationChannel& ch,
+                                                 const std::string& aw) {
+  if (ch.sampler < 0 || ch.sampler >= static_cast<int>(anim.samplers.size()))
+    throw InvalidInput(aw + ": channel sampler " + std::to_string(ch.sampler) + " out of range [0, " +
+                       std::to_string(anim.samplers.size()) + ")");
+  return anim.samplers[static_cast<size_t>(ch.sampler)];
+}
+
+/// A sampler unpacked (the one reading of a glTF sampler: TRS and weight channels): interpolation, the K key times
+/// and the output, K · per · elementsPerKey elements of `outType` (per = 3 for CUBICSPLINE: in-tangent, value,
+/// out-tangent of every key; 1 otherwise).
+struct SamplerKeys {
+  Interpolation interpolation = Interpolation::Linear;
+  std::vector<float> times, out;
+  size_t per = 1;
+};
+SamplerKeys readSamplerKeys(const Reader& rd, const tinygltf::AnimationSampler& smp, const std::string& aw,
+                            const std::string& outLabel, int outType, size_t elementsPerKey) {
+  SamplerKeys k;
+  k.interpolation = parseInterpolation(smp.interpolation, aw);
+  k.times = rd.floats(smp.input, "animation input", TINYGLTF_TYPE_SCALAR);
+  k.per = k.interpolation == Interpolation::CubicSpline ? 3 : 1;
+  k.out = rd.floats(smp.output, outLabel, outType, k.times.size() * k.per * elementsPerKey);
+  return k;
+}
+
 std::vector<SkeletalClip> readSkeletalClips(const Reader& rd, const Skin& skin, const SkinNodes& map,
                                             std::vector<std::string>& unused) {
   const tinygltf::Model& m = rd.m;
@@ -1032,21 +1059,19 @@ std::vector<SkeletalClip> readSkeletalClips(const Reader& rd, const Skin& skin, 
         ++other;
         continue;
       }
-      if (ch.sampler < 0 || ch.sampler >= static_cast<int>(anim.samplers.size()))
-        throw InvalidInput(aw + ": channel sampler " + std::to_string(ch.sampler) + " out of range [0, " +
-                           std::to_string(anim.samplers.size()) + ")");
+      const tinygltf::AnimationSampler& smp = channelSampler(anim, ch, aw);
       NodeTrack tr;
       tr.node = sn;
       tr.path = parseEnum(kNodePathNames, ch.target_path, aw + ": channel target path");
-      const auto& smp = anim.samplers[static_cast<size_t>(ch.sampler)];
       Clip& k = tr.keys;
       k.name = sc.name;
-      k.interpolation = parseInterpolation(smp.interpolation, aw);
-      const auto times = rd.floats(smp.input, "animation input", TINYGLTF_TYPE_SCALAR);
       const int nc = tr.path == NodePath::Rotation ? 4 : 3;
-      const size_t K = times.size(), per = k.interpolation == Interpolation::CubicSpline ? 3 : 1;
-      const auto out = rd.floats(smp.output, "animation output (" + ch.target_path + ")",
-                                 nc == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, K * per);
+      const SamplerKeys sk = readSamplerKeys(rd, smp, aw, "animation output (" + ch.target_path + ")",
+                                             nc == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, 1);
+      k.interpolation = sk.interpolation;
+      const std::vector<float>& times = sk.times;
+      const std::vector<float>& out = sk.out;
+      const size_t K = times.size(), per = sk.per;
       k.channels = nc == 4 ? std::vector<std::string>{"x", "y", "z", "w"} : std::vector<std::string>{"x", "y", "z"};
       k.times.assign(times.begin(), times.end());
       k.values.resize(static_cast<Eigen::Index>(K), nc);
@@ -1201,16 +1226,15 @@ bool readWeightKeys(const Reader& rd, const tinygltf::Animation& anim, const std
     if (ch.target_path != "weights" || ch.target_node < 0 || ch.target_node >= static_cast<int>(m.nodes.size()) ||
         !mn.isMesh[static_cast<size_t>(ch.target_node)])
       continue;
-    if (ch.sampler < 0 || ch.sampler >= static_cast<int>(anim.samplers.size()))
-      throw InvalidInput(aw + ": channel sampler " + std::to_string(ch.sampler) + " out of range [0, " +
-                         std::to_string(anim.samplers.size()) + ")");
-    const auto& smp = anim.samplers[static_cast<size_t>(ch.sampler)];
-    const Interpolation interp = parseInterpolation(smp.interpolation, aw);
-    const auto times = rd.floats(smp.input, "animation input", TINYGLTF_TYPE_SCALAR);
+    const tinygltf::AnimationSampler& smp = channelSampler(anim, ch, aw);
     const int mesh = m.nodes[static_cast<size_t>(ch.target_node)].mesh;
     const std::vector<int>& column = ps.columns[static_cast<size_t>(mesh)];
-    const size_t per = interp == Interpolation::CubicSpline ? 3 : 1, K = times.size(), Tm = column.size();
-    const auto out = rd.floats(smp.output, "animation output (weights)", TINYGLTF_TYPE_SCALAR, K * per * Tm);
+    const size_t Tm = column.size();
+    const SamplerKeys sk = readSamplerKeys(rd, smp, aw, "animation output (weights)", TINYGLTF_TYPE_SCALAR, Tm);
+    const Interpolation interp = sk.interpolation;
+    const std::vector<float>& times = sk.times;
+    const std::vector<float>& out = sk.out;
+    const size_t per = sk.per, K = times.size();
     if (first) {
       wk.interpolation = interp;
       wk.times = times;

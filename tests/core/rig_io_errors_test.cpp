@@ -15,6 +15,7 @@
 #include "core/obj_folder_io.h"
 #include "core/rig_io.h"
 #include "glb_bytes.h"
+#include "gltf_corpus.h"
 #include "io_test_rig.h"
 #include "test_paths.h"
 
@@ -296,6 +297,29 @@ TEST_CASE("rig_io: a skin joint slot that is no integer is refused naming the at
   REQUIRE_THROWS_WITH(loadText(j.dump(), "rig.gltf"),
                       Contains("rig.gltf: JOINTS_0 of vertex ") &&
                           Contains(": expected a joint slot (an integer >= 0), got 0."));
+}
+
+TEST_CASE("rig_io: weight and TRS channels read their samplers alike: a bad sampler index, a short output", "[core]") {
+  for (const bool skinned : {false, true}) {  // weights of the io-test rig's clips; the skinned rig's rotation track
+    CAPTURE(skinned);
+    const json good = json::parse(gltfText(skinned ? test::makeSkinnedTestRig() : test::makeIoTestRig()));
+    const char* path = skinned ? "rotation" : "weights";
+    size_t a = 0, c = 0;
+    bool found = false;
+    for (a = 0; a < good["animations"].size() && !found; ++a)
+      for (c = 0; c < good["animations"][a]["channels"].size() && !found; ++c)
+        found = good["animations"][a]["channels"][c]["target"]["path"] == path;
+    REQUIRE(found);
+    --a, --c;
+    json j = good;
+    j["animations"][a]["channels"][c]["sampler"] = 99;
+    REQUIRE_THROWS_WITH(loadText(j.dump(), "rig.gltf"), Contains("channel sampler 99 out of range [0, "));
+    j = good;
+    const int s = j["animations"][a]["channels"][c]["sampler"].get<int>();
+    j["animations"][a]["samplers"][s]["output"] = j["animations"][a]["samplers"][s]["input"];  // K scalars
+    REQUIRE_THROWS_WITH(loadText(j.dump(), "rig.gltf"),
+                        Contains(std::string("animation output (") + path + ")") && Contains("expected"));
+  }
 }
 
 TEST_CASE("rig_io: bad extras.fplay content and out-of-range indices", "[core]") {
