@@ -30,6 +30,12 @@ RigFingerprint fingerprint(const Positions& n, const Eigen::MatrixXf& B);
 /// The error budget a blob was compressed to (facepack compress --rel-error / --max-error-mm) and what it met,
 /// measured against the rig's B when it was written (format version 2; a version-1 blob has none).
 ///   relative error  ‖B − P H Q‖_F / ‖B‖_F;  max vertex error  max_v max_j ‖(B − PHQ)(v, j)‖ (report.h), mesh units
+/// The one budget rule (ErrorBudget::met for a blob's record, HssBudget::metBy for the search, hss_budget.h): every
+/// limit that is set (> 0) holds for its measured value.
+inline bool meetsErrorLimits(double relativeLimit, double maxVertexLimit, double relativeError, double maxVertexError) {
+  return (relativeLimit <= 0 || relativeError <= relativeLimit) && (maxVertexLimit <= 0 || maxVertexError <= maxVertexLimit);
+}
+
 struct ErrorBudget {
   float relativeError = 0;      ///< the limit asked for (0 = none)
   float maxVertexError = 0;     ///< the limit asked for, mesh units (0 = none)
@@ -37,10 +43,7 @@ struct ErrorBudget {
   float metMaxVertexError = 0;  ///< measured, mesh units
   float mmPerMeshUnit = 0;      ///< mm per mesh unit the mm limit was converted with (0 = unknown / not in mm)
   /// Both limits (where set) hold for the measured values.
-  bool met() const {
-    return (relativeError <= 0 || metRelativeError <= relativeError) &&
-           (maxVertexError <= 0 || metMaxVertexError <= maxVertexError);
-  }
+  bool met() const { return meetsErrorLimits(relativeError, maxVertexError, metRelativeError, metMaxVertexError); }
 };
 
 struct HssBlob {

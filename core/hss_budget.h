@@ -20,6 +20,7 @@
 #pragma once
 #include <vector>
 
+#include "core/hss_blob.h"
 #include "core/hss_build.h"
 #include "core/hss_matrix.h"
 #include "core/progress.h"
@@ -33,8 +34,7 @@ struct HssBudget {
   double maxVertexError = 0;   ///< limit on the max vertex error, mesh units (0 = none)
   /// Whether e meets every limit that is set.
   bool metBy(const ErrorReport& e) const {
-    return (relativeError <= 0 || e.relativeError <= relativeError) &&
-           (maxVertexError <= 0 || e.maxVertexError <= maxVertexError);
+    return meetsErrorLimits(relativeError, maxVertexError, e.relativeError, e.maxVertexError);
   }
 };
 

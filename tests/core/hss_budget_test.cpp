@@ -110,3 +110,20 @@ TEST_CASE("hss_budget: over candidate precisions the smallest trial that meets t
   checkResult(rig, c, budget);
   REQUIRE(c.options.precision == core::Precision::F32);
 }
+
+TEST_CASE("hss_budget: a blob's ErrorBudget::met and the search's HssBudget::metBy apply one rule", "[core]") {
+  // limits 0 (none) or set; measurements under, at and over them: the record and the search never disagree
+  for (const float relLimit : {0.0f, 1e-3f})
+    for (const float maxLimit : {0.0f, 0.05f})
+      for (const float rel : {5e-4f, 1e-3f, 2e-3f})
+        for (const float vmax : {0.01f, 0.05f, 0.5f}) {
+          core::ErrorBudget record{relLimit, maxLimit, rel, vmax, 0.0f};
+          core::HssBudget search{relLimit, maxLimit};
+          core::ErrorReport e;
+          e.relativeError = rel;
+          e.maxVertexError = vmax;
+          CAPTURE(relLimit, maxLimit, rel, vmax);
+          REQUIRE(record.met() == search.metBy(e));
+          REQUIRE(record.met() == ((relLimit == 0 || rel <= relLimit) && (maxLimit == 0 || vmax <= maxLimit)));
+        }
+}
