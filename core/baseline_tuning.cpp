@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/operator_registry.h"
+#include "core/report.h"
 #include "core/text.h"
 
 namespace fplay::core {
@@ -162,27 +163,6 @@ TunedBaseline tuneToRelativeError(Representation r, const Rig& rig, double targe
   if (r == Representation::VBlock || r == Representation::VBlockFp16)
     return tuneVertexBlocks(r, rig, target, tolerance, normB);
   return tunePca(r, rig, target, tolerance);
-}
-
-double relativeErrorToDense(const Eigen::MatrixXf& B, const BlendshapeOperator& M) {
-  if (M.nRows() != B.rows() || M.nCols() != B.cols())
-    throw InvalidInput("relativeErrorToDense: operator " + M.name() + ": expected " + std::to_string(B.rows()) + " x " +
-                       std::to_string(B.cols()) + ", got " + std::to_string(M.nRows()) + " x " +
-                       std::to_string(M.nCols()));
-  const Eigen::Index nv = B.rows() / 3;
-  constexpr Eigen::Index chunk = 1024;
-  double err2 = 0, ref2 = 0;
-  std::vector<int> vs;
-  for (Eigen::Index v0 = 0; v0 < nv; v0 += chunk) {
-    const Eigen::Index n = std::min(chunk, nv - v0);
-    vs.resize(static_cast<std::size_t>(n));
-    std::iota(vs.begin(), vs.end(), static_cast<int>(v0));
-    const Eigen::MatrixXf R = M.vertexRows(vs);
-    const auto A = B.middleRows(3 * v0, 3 * n);
-    err2 += (A - R).cast<double>().squaredNorm();
-    ref2 += A.cast<double>().squaredNorm();
-  }
-  return ref2 > 0 ? std::sqrt(err2 / ref2) : std::sqrt(err2);
 }
 
 }  // namespace fplay::core

@@ -44,8 +44,4 @@ bool isTunable(Representation r);
 /// InvalidInput for an untunable r, a target or tolerance out of range, or B = 0.
 TunedBaseline tuneToRelativeError(Representation r, const Rig& rig, double target, double tolerance = 0.02);
 
-/// ‖B − M‖_F / ‖B‖_F read through M.vertexRows() in chunks (any non-HSS operator; HSS ones work but are slow).
-/// Cost O(3V·T) + the reads. B = 0 → ‖M‖_F.
-double relativeErrorToDense(const Eigen::MatrixXf& B, const BlendshapeOperator& M);
-
 }  // namespace fplay::core

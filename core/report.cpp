@@ -31,6 +31,50 @@ double frameMaxError(const Rig& rig, const BlendshapeOperator& M, const Eigen::V
   return worst;
 }
 
+/// Σ_(v,j) ‖(B − M)(v, j)‖², Σ ‖B(v, j)‖² and, when `vertexMax` is given (V zeros), e_v = max_j ‖(B − M)(v, j)‖: M's
+/// entries read through applyBatch on unit vectors for HSS operators, through vertexRows in chunks for the others
+/// (the header's rule). The one entry-wise comparison with B (compareToDense, relativeErrorToDense).
+struct EntryErrors {
+  double err2 = 0, ref2 = 0;
+};
+EntryErrors entryErrors(const Eigen::MatrixXf& B, const BlendshapeOperator& M, std::vector<double>* vertexMax) {
+  const Eigen::Index m = B.rows(), T = B.cols(), nv = m / 3;
+  double err2 = 0, ref2 = 0;
+  const auto add = [&](Eigen::Index v, const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+    const double e = (a - b).squaredNorm();
+    err2 += e;
+    ref2 += a.squaredNorm();
+    if (vertexMax) {
+      double& ev = (*vertexMax)[static_cast<std::size_t>(v)];
+      ev = std::max(ev, std::sqrt(e));
+    }
+  };
+  const std::optional<Representation> kind = representationOf(M);
+  if (kind && traits(*kind).isHss) {
+    constexpr int chunk = 16;
+    Eigen::MatrixXf E = Eigen::MatrixXf::Zero(T, chunk), D(m, chunk);
+    for (Eigen::Index j0 = 0; j0 < T; j0 += chunk) {
+      const int k = static_cast<int>(std::min<Eigen::Index>(chunk, T - j0));
+      E.setZero();
+      for (int i = 0; i < k; ++i) E(j0 + i, i) = 1.0f;
+      M.applyBatch(E.data(), k, D.data());
+      for (int i = 0; i < k; ++i)
+        for (Eigen::Index v = 0; v < nv; ++v) add(v, B.block<3, 1>(3 * v, j0 + i), D.block<3, 1>(3 * v, i));
+    }
+  } else {
+    constexpr int chunk = 1024;
+    std::vector<int> vs;
+    for (Eigen::Index v0 = 0; v0 < nv; v0 += chunk) {
+      vs.clear();
+      for (Eigen::Index v = v0; v < std::min<Eigen::Index>(nv, v0 + chunk); ++v) vs.push_back(static_cast<int>(v));
+      const Eigen::MatrixXf R = M.vertexRows(vs);
+      for (std::size_t i = 0; i < vs.size(); ++i)
+        for (Eigen::Index j = 0; j < T; ++j) add(vs[i], B.block<3, 1>(3 * vs[i], j), R.block<3, 1>(3 * i, j));
+    }
+  }
+  return {err2, ref2};
+}
+
 }  // namespace
 
 ErrorReport compareToDense(const Rig& rig, const BlendshapeOperator& M, const ErrorOptions& options) {
@@ -44,44 +88,8 @@ ErrorReport compareToDense(const Rig& rig, const BlendshapeOperator& M, const Er
                        std::to_string(options.clipFrames) + " and " + std::to_string(options.randomPoses));
   ErrorReport r;
   std::vector<double> ev(static_cast<std::size_t>(nv), 0.0);
-  double err2 = 0, ref2 = 0;
-  const std::optional<Representation> kind = representationOf(M);
-  if (kind && traits(*kind).isHss) {
-    constexpr int chunk = 16;
-    Eigen::MatrixXf E = Eigen::MatrixXf::Zero(T, chunk), D(m, chunk);
-    for (Eigen::Index j0 = 0; j0 < T; j0 += chunk) {
-      const int k = static_cast<int>(std::min<Eigen::Index>(chunk, T - j0));
-      E.setZero();
-      for (int i = 0; i < k; ++i) E(j0 + i, i) = 1.0f;
-      M.applyBatch(E.data(), k, D.data());
-      for (int i = 0; i < k; ++i)
-        for (Eigen::Index v = 0; v < nv; ++v) {
-          const Eigen::Vector3f a = rig.B.block<3, 1>(3 * v, j0 + i), b = D.block<3, 1>(3 * v, i);
-          const double e = (a - b).squaredNorm();
-          err2 += e;
-          ref2 += a.squaredNorm();
-          ev[v] = std::max(ev[v], std::sqrt(e));
-        }
-    }
-  } else {
-    constexpr int chunk = 1024;
-    std::vector<int> vs;
-    for (Eigen::Index v0 = 0; v0 < nv; v0 += chunk) {
-      vs.clear();
-      for (Eigen::Index v = v0; v < std::min<Eigen::Index>(nv, v0 + chunk); ++v) vs.push_back(static_cast<int>(v));
-      const Eigen::MatrixXf R = M.vertexRows(vs);
-      for (std::size_t i = 0; i < vs.size(); ++i) {
-        const Eigen::Index v = vs[i];
-        for (Eigen::Index j = 0; j < T; ++j) {
-          const Eigen::Vector3f a = rig.B.block<3, 1>(3 * v, j), b = R.block<3, 1>(3 * i, j);
-          const double e = (a - b).squaredNorm();
-          err2 += e;
-          ref2 += a.squaredNorm();
-          ev[v] = std::max(ev[v], std::sqrt(e));
-        }
-      }
-    }
-  }
+  const EntryErrors ee = entryErrors(rig.B, M, &ev);
+  const double err2 = ee.err2, ref2 = ee.ref2;
   r.relativeError = ref2 > 0 ? std::sqrt(err2 / ref2) : std::sqrt(err2);
   if (nv > 0) {
     r.maxVertexError = *std::max_element(ev.begin(), ev.end());
@@ -124,6 +132,15 @@ ErrorReport compareToDense(const Rig& rig, const BlendshapeOperator& M, const Er
   activate(rig.rules, Eigen::VectorXf::Ones(nc), w);
   r.allOnMaxVertexError = frameMaxError(rig, M, w, ref, got);
   return r;
+}
+
+double relativeErrorToDense(const Eigen::MatrixXf& B, const BlendshapeOperator& M) {
+  if (M.nRows() != B.rows() || M.nCols() != B.cols())
+    throw InvalidInput("relativeErrorToDense: operator " + M.name() + ": expected " + std::to_string(B.rows()) + " x " +
+                       std::to_string(B.cols()) + ", got " + std::to_string(M.nRows()) + " x " +
+                       std::to_string(M.nCols()));
+  const EntryErrors e = entryErrors(B, M, nullptr);
+  return e.ref2 > 0 ? std::sqrt(e.err2 / e.ref2) : std::sqrt(e.err2);
 }
 
 double medianApplyMs(const BlendshapeOperator& M, int runs, double activeFraction, unsigned seed) {

@@ -44,6 +44,10 @@ struct ErrorReport {
 /// Compares M with rig.B (same shape, else InvalidInput naming both shapes).
 ErrorReport compareToDense(const Rig& rig, const BlendshapeOperator& M, const ErrorOptions& options = ErrorOptions());
 
+/// relativeError alone (the tuning's measure, baseline_tuning.h): ‖B − M‖_F / ‖B‖_F, M's entries read as
+/// compareToDense reads them (the same sums). InvalidInput naming both shapes when they differ. B = 0 → ‖M‖_F.
+double relativeErrorToDense(const Eigen::MatrixXf& B, const BlendshapeOperator& M);
+
 /// Median wall time of `runs` calls of M.apply() (after 2 warm-up calls) on a fixed seeded random w with about
 /// `activeFraction` of the weights nonzero (1 = all), in milliseconds. runs >= 1.
 double medianApplyMs(const BlendshapeOperator& M, int runs, double activeFraction = 1.0, unsigned seed = 1);

@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/hss_build.h"
+#include "core/hss_operator.h"
 #include "core/operator_registry.h"
 #include "core/report.h"
 #include "core/sparse_operators.h"
@@ -59,4 +61,23 @@ TEST_CASE("operator_registry: every non-HSS name builds, unknown names list the 
   }
   REQUIRE_THROWS_WITH(core::makeOperator("nosuch", rig),
                       Catch::Contains("unknown operator \"nosuch\"") && Catch::Contains("dense, csr, vblock"));
+}
+
+TEST_CASE("report: relativeErrorToDense is compareToDense's relative error, for HSS and other operators", "[core]") {
+  const core::Rig rig = smallRig(200, 6);
+  Eigen::MatrixXf M = rig.B;
+  M(3 * 17 + 1, 4) += 0.5f;
+  M(3 * 120 + 2, 1) -= 0.125f;
+  auto sparse = core::makeActiveDenseOperator(M);
+  REQUIRE(core::relativeErrorToDense(rig.B, *sparse) == core::compareToDense(rig, *sparse).relativeError);
+  REQUIRE(core::relativeErrorToDense(rig.B, *sparse) ==
+          Approx(std::sqrt(0.25 + 0.015625) / rig.B.norm()).epsilon(1e-4));
+  core::HssOptions o;
+  o.tau = 1e-2f;
+  o.levels = 2;
+  auto hss = core::makeHssOperator(core::buildHss(rig.B, o));  // read through applyBatch by both
+  REQUIRE(core::relativeErrorToDense(rig.B, *hss) == core::compareToDense(rig, *hss).relativeError);
+  auto wrong = core::makeCsrOperator(Eigen::MatrixXf::Ones(6, 6));
+  REQUIRE_THROWS_WITH(core::relativeErrorToDense(rig.B, *wrong),
+                      Catch::Contains("relativeErrorToDense: operator") && Catch::Contains("expected 600 x 6, got 6 x 6"));
 }
