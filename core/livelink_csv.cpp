@@ -315,14 +315,20 @@ Clip toLiveLinkClip(const Clip& controlClip, const RigRules& rules, std::vector<
 }
 
 bool isLiveLinkRate(double fps) {
-  for (double r : {24.0, 25.0, 30.0, 48.0, 50.0, 60.0, 120.0, 240.0})
+  for (double r : kLiveLinkRates)
     if (fps == r) return true;
   return false;
 }
 
+std::string liveLinkRateList() {
+  std::string s;
+  for (double r : kLiveLinkRates) s += (s.empty() ? "" : ", ") + describe(r);
+  return s;
+}
+
 std::string liveLinkCsvText(const Clip& clip, double fps, double length) {
   if (!isLiveLinkRate(fps))
-    throw InvalidInput("Live Link CSV: fps: expected one of 24, 25, 30, 48, 50, 60, 120, 240, got " + describe(fps));
+    throw InvalidInput("Live Link CSV: fps: expected one of " + liveLinkRateList() + ", got " + describe(fps));
   if (!std::isfinite(length) || length < 0.0)
     throw InvalidInput("Live Link CSV: length: expected a finite number of seconds >= 0, got " + describe(length));
   if (clip.nKeys() == 0) throw InvalidInput("Live Link CSV: clip " + quoted(clip.name) + ": expected keys, got none");

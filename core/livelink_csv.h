@@ -40,8 +40,12 @@ const std::vector<std::string>& liveLinkChannels();
 /// channel naming no control of `rules`.
 Clip toLiveLinkClip(const Clip& controlClip, const RigRules& rules, std::vector<std::string>* unexported);
 
-/// The frame rates a Live Link CSV can be written at: the reader infers the rate from the frame numbers.
+/// The frame rates a Live Link CSV can be written at: the reader infers the rate from the frame numbers. The one
+/// list of frame rates: the timeline's new clips and frame-rate menu offer these (app/faceplay/clip_edit.h).
+inline constexpr double kLiveLinkRates[] = {24, 25, 30, 48, 50, 60, 120, 240};
 bool isLiveLinkRate(double fps);
+/// kLiveLinkRates for messages: "24, 25, 30, 48, 50, 60, 120, 240".
+std::string liveLinkRateList();
 
 /// CSV text of `clip` (channels = column names) sampled at every frame of [0, length] at `fps`: row i holds
 /// clip.sample(i / fps), floor(length·fps + 1e-6) + 1 rows. Timecodes HH:MM:SS:FF.000 start at 00:00:00:<fps−1>, so

@@ -18,6 +18,7 @@
 #include "app/faceplay/offset_layer.h"
 #include "core/clip.h"
 #include "core/clip_binding.h"
+#include "core/livelink_csv.h"
 #include "core/rig.h"
 
 namespace fplay::app {
@@ -32,7 +33,7 @@ inline constexpr core::ControlClipOptions kTimelineClip{/*allControls=*/true, /*
 /// Link CSV can carry (core::isLiveLinkRate).
 constexpr double kDefaultClipLength = 5.0;
 constexpr double kDefaultClipFps = 30.0;
-inline constexpr double kClipFrameRates[] = {24, 25, 30, 48, 50, 60, 120, 240};
+inline constexpr const auto& kClipFrameRates = core::kLiveLinkRates;
 
 /// An empty-timeline clip with one key of x at t = 0.
 core::Clip singleKeyClip(const core::RigRules& rules, const Eigen::VectorXf& x, const std::string& name);

@@ -374,8 +374,8 @@ void PlayerSession::setClipLength(double length) {
 
 void PlayerSession::setClipFps(double fps) {
   if (active_ < 0) throw InvalidInput("clip frame rate: expected an active clip, got none");
-  if (std::find(std::begin(kClipFrameRates), std::end(kClipFrameRates), fps) == std::end(kClipFrameRates))
-    throw InvalidInput("clip frame rate: expected one of 24, 25, 30, 48, 50, 60, 120, 240, got " + core::describe(fps));
+  if (!core::isLiveLinkRate(fps))
+    throw InvalidInput("clip frame rate: expected one of " + core::liveLinkRateList() + ", got " + core::describe(fps));
   beginEdit("clip frame rate");
   clips_[active_].fps = fps;
   edited(true);

@@ -3,8 +3,10 @@
 // .glb and clip export; a skinned glb's skeletal clip playing (o = LBS of the sampled joint matrices), exported
 // and read back, --clip skel.glb, a clip that drives nothing.
 #include <catch2/catch.hpp>
+#include <iterator>
 #include <sstream>
 
+#include "app/faceplay/clip_edit.h"
 #include "app/faceplay/frame_evaluator.h"
 #include "app/faceplay/player_session.h"
 #include "app_test_rig.h"
@@ -234,6 +236,20 @@ TEST_CASE("player_session: a new clip has the length set; a key past the end ext
   REQUIRE(s.clip()->nKeys() == 0);
   REQUIRE(s.timelineClip()->length == 1.0);
   REQUIRE_THROWS_WITH(s.newClip("bad", 2.0, 31.0), Catch::Contains("frame rate"));
+}
+
+TEST_CASE("player_session: the clip frame rates are the Live Link rates, for a new clip and for setClipFps", "[app]") {
+  app::PlayerSession s = tinySession();
+  s.newClip("take", 1.0, 30.0);
+  for (const double r : app::kClipFrameRates) {  // one list (core::kLiveLinkRates): every rate offered exports
+    CAPTURE(r);
+    REQUIRE(core::isLiveLinkRate(r));
+    REQUIRE_NOTHROW(s.setClipFps(r));
+    REQUIRE(s.timelineClip()->fps == r);
+  }
+  REQUIRE(std::size(app::kClipFrameRates) == std::size(core::kLiveLinkRates));
+  REQUIRE_THROWS_WITH(s.setClipFps(29.97),
+                      Catch::Contains("clip frame rate: expected one of 24, 25, 30, 48, 50, 60, 120, 240, got 29.97"));
 }
 
 TEST_CASE("player_session: three keys at 0, 1, 2 s export alone as a glTF clip file and as Live Link CSV", "[app]") {

@@ -191,3 +191,9 @@ TEST_CASE("livelink_csv: values far outside [0, 1] and huge headers are refused 
   REQUIRE(clip.name == "mem");
   REQUIRE(clip.values(0, 3) == -0.5f);
 }
+
+TEST_CASE("livelink_csv: one list of frame rates, for isLiveLinkRate and its messages", "[core]") {
+  REQUIRE(core::liveLinkRateList() == "24, 25, 30, 48, 50, 60, 120, 240");
+  for (const double r : core::kLiveLinkRates) REQUIRE(core::isLiveLinkRate(r));
+  for (const double r : {0.0, 23.976, 29.97, 59.94, 100.0}) REQUIRE_FALSE(core::isLiveLinkRate(r));
+}
