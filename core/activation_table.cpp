@@ -82,7 +82,7 @@ ActivationTable compileActivation(const RigRules& rules, const JawRig& jaw) {
     J.leftControl = jaw.leftControl;
     J.rightControl = jaw.rightControl;
     J.forwardControl = jaw.forwardControl;
-    for (int c : {J.openControl, J.leftControl, J.rightControl, J.forwardControl})
+    for (int c : jaw.controls())
       if (c >= C)
         throw InvalidInput("compileActivation: jaw control index expected < " + std::to_string(C) + ", got " +
                            std::to_string(c));

@@ -7,6 +7,7 @@
 //   LBS:  p_v' = (1 - s_v) p_v + s_v T(x) p_v, s_v = skinWeights[v] in [0,1]
 // A control index of -1 means that parameter is absent (held at 0). Cost: T(x) O(1); LBS O(V).
 #pragma once
+#include <array>
 #include <string>
 
 #include <Eigen/Core>
@@ -27,6 +28,9 @@ struct JawRig {
   float sideAngle = 0.0f;        ///< radians at side = 1
   float forwardDistance = 0.0f;  ///< mesh units at fwd = 1
   int openControl = -1, leftControl = -1, rightControl = -1, forwardControl = -1;
+  /// The controls the jaw parameters come from: open, left, right, forward (-1 where absent). The one list of the
+  /// jaw's controls (the manipulator's jaw flags, the RBF's training bounds, the view's range box, activation).
+  std::array<int, 4> controls() const { return {openControl, leftControl, rightControl, forwardControl}; }
   Eigen::VectorXf skinWeights;   ///< V values in [0,1]
   float fitRmsError = -1.0f;     ///< when derived by fitting (jaw_fit.h): RMS residual, mesh units; -1 if not fitted
   float fitMaxError = -1.0f;     ///< ditto, max per-vertex residual

@@ -32,10 +32,6 @@ JawRbf::JawRbf(const Rig& rig, const BlendshapeOperator& M, const Eigen::VectorX
   const JawRig& jaw = rig.jaw;
   if (!jaw.present) return;
   rest_ = lower;
-  for (int c : {jaw.openControl, jaw.leftControl, jaw.rightControl, jaw.forwardControl})
-    if (c >= 0) controls_.push_back(c);
-  std::sort(controls_.begin(), controls_.end());
-  controls_.erase(std::unique(controls_.begin(), controls_.end()), controls_.end());
   const int o = jaw.openControl, l = jaw.leftControl, r = jaw.rightControl, f = jaw.forwardControl;
   auto lo = [&](int c) { return c >= 0 ? lower[c] : 0.0; };
   auto hi = [&](int c) { return c >= 0 ? upper[c] : 0.0; };

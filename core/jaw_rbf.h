@@ -67,8 +67,6 @@ class JawRbf {
 
   /// Writes the jaw controls of parameters p into x (nControls values), clamped to the bounds (rule above).
   void controlsOf(const Eigen::Vector3d& p, Eigen::VectorXd& x) const;
-  /// The controls the jaw parameters come from (open, left, right, forward when present), ascending.
-  const std::vector<int>& controls() const { return controls_; }
 
  private:
   const JawRig* jaw_ = nullptr;
@@ -76,7 +74,6 @@ class JawRbf {
   Eigen::VectorXd rest_, lower_, upper_;   ///< per control
   Eigen::Vector3d lo_ = Eigen::Vector3d::Zero(), hi_ = Eigen::Vector3d::Zero();
   std::array<bool, 3> active_{{false, false, false}};
-  std::vector<int> controls_;
   int vertex_ = -1;
   Eigen::MatrixX3d q_, p_;
   BiharmonicRbf rbf_;

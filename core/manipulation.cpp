@@ -316,7 +316,7 @@ Manipulator::Manipulator(const Rig& rig, const BlendshapeOperator& M, const Mani
   baseLower_ = defaultBound(options_.lower, C, 0.0);
   baseUpper_ = defaultBound(options_.upper, C, 1.0);
   jawControl_.assign(static_cast<std::size_t>(C), 0);
-  for (int c : {rig.jaw.openControl, rig.jaw.leftControl, rig.jaw.rightControl, rig.jaw.forwardControl})
+  for (int c : rig.jaw.controls())
     if (rig.jaw.present && c >= 0 && c < C) jawControl_[static_cast<std::size_t>(c)] = 1;
   setOperator(M);
   if (options_.symmetry) symmetry();

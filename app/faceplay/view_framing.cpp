@@ -41,7 +41,7 @@ Bounds rangeBounds(const core::Rig& rig) {
     box.hi = hi;
   }
   if (rig.jaw.present) {
-    for (int c : {rig.jaw.openControl, rig.jaw.leftControl, rig.jaw.rightControl, rig.jaw.forwardControl}) {
+    for (int c : rig.jaw.controls()) {
       if (c < 0 || c >= rig.nControls()) continue;
       Eigen::VectorXf x = Eigen::VectorXf::Zero(rig.nControls());
       x[c] = 1.0f;
