@@ -43,15 +43,6 @@ void permuteKeys(core::Clip& clip, const std::vector<int>& order) {
 
 }  // namespace
 
-core::Clip singleKeyClip(const core::RigRules& rules, const Eigen::VectorXf& x, const std::string& name) {
-  core::Clip c;
-  c.name = name;
-  c.channels = rules.controls;
-  c.times = {0.0};
-  c.values = x.transpose();
-  return c;
-}
-
 int keyPose(core::Clip& clip, double t, const Eigen::VectorXf& x) {
   if (x.size() != clip.nChannels())
     throw InvalidInput("keyPose: x: expected " + std::to_string(clip.nChannels()) + " values, got " +

@@ -35,9 +35,6 @@ constexpr double kDefaultClipLength = 5.0;
 constexpr double kDefaultClipFps = 30.0;
 inline constexpr const auto& kClipFrameRates = core::kLiveLinkRates;
 
-/// An empty-timeline clip with one key of x at t = 0.
-core::Clip singleKeyClip(const core::RigRules& rules, const Eigen::VectorXf& x, const std::string& name);
-
 /// Returns the index of the key written. Throws InvalidInput when x has the wrong size or t is not finite.
 int keyPose(core::Clip& clip, double t, const Eigen::VectorXf& x);
 

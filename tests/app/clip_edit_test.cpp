@@ -41,7 +41,11 @@ TEST_CASE("clip_edit: keyPose inserts in time order and replaces a key at the sa
 }
 
 TEST_CASE("clip_edit: deleteKey removes one key and keeps the others", "[app]") {
-  core::Clip c = app::singleKeyClip(test::tinyRig().rules, Eigen::VectorXf::Constant(4, 0.1f), "k");
+  core::Clip c;  // one key of 0.1 at t = 0 on every control
+  c.name = "k";
+  c.channels = test::tinyRig().rules.controls;
+  c.times = {0.0};
+  c.values = Eigen::RowVectorXf::Constant(4, 0.1f);
   app::keyPose(c, 1.0, Eigen::VectorXf::Constant(4, 0.2f));
   app::keyPose(c, 2.0, Eigen::VectorXf::Constant(4, 0.3f));
   app::deleteKey(c, 1);
