@@ -672,7 +672,7 @@ Rig makeDemoRig(const DemoRigOptions& options) {
     return rig;
   }
   Parts parts;
-  const int partLat = options.resolution == 1 ? 18 : 7, partLon = options.resolution == 1 ? 28 : 12;
+  constexpr int partLat = 18, partLon = 28;  // parts exist at resolution 1 only (features)
   const float zMouth = frontPoint(0.0f, kMouthY).z();
   auto flat = [](const Eigen::Vector3f& colour) { return [colour](const Eigen::Vector3f&) { return colour; }; };
   addEllipsoid(parts, {0.0f, kMouthY - 0.2f, zMouth - 2.0f}, {2.2f, 1.5f, 1.6f}, partLat, partLon, 0.0f, flat(kCavity));

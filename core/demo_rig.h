@@ -7,7 +7,10 @@
 namespace fplay::core {
 
 struct DemoRigOptions {
-  int resolution = 1;  ///< 1 = default size (>= 20k vertices); 0 = a small version for fast tests (~2k vertices)
+  /// 1 = the default rig (>= 20k vertices) with its features: a mouth cut the jaw opens, eye holes and rigid coloured
+  /// parts (eyeballs, teeth, mouth cavity). 0 = a small closed shell for fast tests (~2k vertices, no features, no
+  /// colours: the picking, BVH-tie and corrective-choice tests are built on that shell). Intended, not a size switch.
+  int resolution = 1;
 };
 
 /// Same options → bit-identical rig. rig.synthetic = true.
