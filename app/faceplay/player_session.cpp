@@ -15,6 +15,7 @@
 #include "core/livelink_csv.h"
 #include "core/rig_animation.h"
 #include "core/rig_io.h"
+#include "core/rig_symmetry.h"
 #include "core/text.h"
 
 namespace fplay::app {
@@ -29,21 +30,12 @@ std::string blobPathBeside(const std::string& rigPath) {
 }
 
 namespace {
+/// The L/R lock's partner of each control, -1 for none: core::mirrorControls (the manipulator's symmetry pairs the
+/// same controls), whose unpaired controls map to themselves.
 std::vector<int> mirrorTable(const std::vector<std::string>& names) {
-  std::vector<int> m(names.size(), -1);
-  auto swapSide = [](const std::string& n) -> std::string {
-    auto ends = [&](const std::string& s) { return n.size() > s.size() && n.compare(n.size() - s.size(), s.size(), s) == 0; };
-    const std::pair<const char*, const char*> pairs[] = {{"_L", "_R"}, {"_R", "_L"}, {"Left", "Right"}, {"Right", "Left"}};
-    for (const auto& [a, b] : pairs)
-      if (ends(a)) return n.substr(0, n.size() - std::string(a).size()) + b;
-    return "";
-  };
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    const std::string other = swapSide(names[i]);
-    if (other.empty()) continue;
-    for (std::size_t j = 0; j < names.size(); ++j)
-      if (names[j] == other) m[i] = static_cast<int>(j);
-  }
+  std::vector<int> m = core::mirrorControls(names);
+  for (std::size_t c = 0; c < m.size(); ++c)
+    if (m[c] == static_cast<int>(c)) m[c] = -1;
   return m;
 }
 }  // namespace

@@ -17,6 +17,7 @@
 #include "core/gltf_io.h"
 #include "core/livelink_csv.h"
 #include "core/rig_io.h"
+#include "core/rig_symmetry.h"
 #include "test_paths.h"
 
 using namespace fplay;
@@ -236,6 +237,26 @@ TEST_CASE("player_session: a new clip has the length set; a key past the end ext
   REQUIRE(s.clip()->nKeys() == 0);
   REQUIRE(s.timelineClip()->length == 1.0);
   REQUIRE_THROWS_WITH(s.newClip("bad", 2.0, 31.0), Catch::Contains("frame rate"));
+}
+
+TEST_CASE("player_session: the L/R lock pairs the controls core::mirrorControls pairs (one mirror table)", "[app]") {
+  core::Rig rig = test::tinyRig();
+  // suffixes and prefixes the old app-only table missed ("_l", "L_"), and a one-sided name that pairs with nothing
+  rig.rules.controls = {"jawOpen", "brow_l", "brow_r", "L_cheek"};
+  rig.clips[0].channels = {"jawOpen", "brow_l"};
+  rig.name = "mirror";
+  app::PlayerSession s;
+  s.openRig(rig, "mirror");
+  const std::vector<int> m = core::mirrorControls(rig.rules.controls);
+  for (int c = 0; c < rig.nControls(); ++c) {
+    CAPTURE(c);
+    REQUIRE(s.mirrorOf(c) == (m[static_cast<size_t>(c)] == c ? -1 : m[static_cast<size_t>(c)]));
+  }
+  REQUIRE(s.mirrorOf(1) == 2);
+  REQUIRE(s.mirrorOf(3) == -1);
+  s.symmetryLock = true;
+  s.setControl("brow_r", 0.6f);
+  REQUIRE(s.controls()[1] == Approx(0.6f));
 }
 
 TEST_CASE("player_session: the clip frame rates are the Live Link rates, for a new clip and for setClipFps", "[app]") {
