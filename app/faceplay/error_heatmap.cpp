@@ -63,7 +63,7 @@ void ErrorHeatmap::drawUi(const AppContext& c) {
     return;
   }
   const char* u = unit_.name.c_str();
-  ImGui::TextWrapped("%s per vertex, %s", legendTitle(core::representationName(c.session.representation())).c_str(), u);
+  ImGui::TextWrapped("%s", windowCaption().c_str());  // the title is painted below, once
   tip(unit_.source.c_str());
   // the same legend as headless PNGs (render/heatmap_legend.h), painted into the window's draw list
   const float top = toReadout(max);

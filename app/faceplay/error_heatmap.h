@@ -43,6 +43,9 @@ class ErrorHeatmap final : public MeshQuantity {
   float toReadout(float meshUnits) const { return static_cast<float>(meshUnits * unit_.perMeshUnit); }
   /// The legend's title: "|o - o_dense| (hss-banded vs dense)".
   static std::string legendTitle(const std::string& representation);
+  /// The legend window's text line above the painted legend: "per vertex, in mm" (the title is painted once, in
+  /// the legend itself: issue 12, the window showed it twice).
+  std::string windowCaption() const { return "per vertex, in " + unit_.name; }
 
  private:
   float frameMax_ = 0.0f;

@@ -115,6 +115,21 @@ TEST_CASE("mesh_quantity: the heatmap reads out in mm on a known cm rig, over a 
   REQUIRE(heat.max == Approx(0.002f));
 }
 
+TEST_CASE("mesh_quantity: the heatmap legend window shows its title once (painted), the caption only the unit",
+          "[app]") {
+  app::ErrorHeatmap heat;
+  core::Rig rig = test::tinyRig();
+  rig.name = "demo-small";  // cm → mm
+  heat.setRig(rig);
+  const std::string title = app::ErrorHeatmap::legendTitle("hss-banded");
+  REQUIRE(title == "|o - o_dense| (hss-banded vs dense)");
+  REQUIRE(heat.windowCaption() == "per vertex, in mm");  // issue 12: it repeated the painted title
+  REQUIRE(heat.windowCaption().find("o_dense") == std::string::npos);
+  rig.name = "tiny";
+  heat.setRig(rig);
+  REQUIRE(heat.windowCaption() == "per vertex, in mesh units");
+}
+
 TEST_CASE("mesh_quantity: a quantity of its own writes the mesh's scalars and styles the draw", "[app]") {
   const core::Rig rig = test::tinyRig();
   const auto dense = core::makeDenseOperator(rig.B);
