@@ -61,12 +61,11 @@ constexpr std::uint32_t kFlagBudget = 2u;     // v3 header flags bit 1: the budg
 constexpr std::uint32_t kNodeUBanded = 1u, kNodeVBanded = 2u;
 // v3 node record word at +36: 4 bits per block, code = position in kPrecisionNames (0 fp32, 1 fp16, 2 bf16), in this
 // order; bits 28..31 zero. Banded taus are always fp32 (not coded).
-constexpr int kPrecisionFields = 7;
-const char* const kPrecisionFieldNames[kPrecisionFields] = {"D", "U", "V", "B01", "B10", "Ub v", "Vb v"};
+// (hss_matrix.h's nodeBlocks: the first kNodeValueBlocks)
+constexpr int kPrecisionFields = kNodeValueBlocks;
 template <class Node>  // HssNode or const HssNode
 auto* precisionField(Node& n, int i) {
-  decltype(&n.D) const f[kPrecisionFields] = {&n.D, &n.U, &n.V, &n.B01, &n.B10, &n.Ub.v, &n.Vb.v};
-  return f[i];
+  return nodeBlocks(n)[static_cast<std::size_t>(i)];
 }
 std::uint32_t precisionWord(const HssNode& n) {
   std::uint32_t w = 0;
@@ -554,7 +553,7 @@ HssBlob parseBlob(const std::shared_ptr<const BlobBytes>& bytes, const std::stri
       const std::uint32_t code = (reserved >> (4 * i)) & 0xfu;
       const std::optional<Precision> p = enumFromCode(kPrecisionNames, code);
       if (!p)
-        throw fail("section nodes: node " + std::to_string(k) + ": " + kPrecisionFieldNames[i] + " precision: expected " +
+        throw fail("section nodes: node " + std::to_string(k) + ": " + kNodeBlockNames[i] + " precision: expected " +
                    codeRange(kPrecisionNames) + ", got " + std::to_string(code));
       precisionField(n, i)->precision = *p;
     }
@@ -601,10 +600,10 @@ void validateHssBlob(const HssBlob& blob, bool headerBanded) {
   // v3: block by block in its own precision (validate() has put every block inside the arena)
   for (std::size_t k = 0; k < H.nodes.size(); ++k) {
     const HssNode& n = H.nodes[k];
-    const std::pair<const char*, const Block*> blocks[] = {{"D", &n.D},         {"U", &n.U},          {"V", &n.V},
-                                                           {"B01", &n.B01},     {"B10", &n.B10},      {"Ub v", &n.Ub.v},
-                                                           {"Ub tau", &n.Ub.tau}, {"Vb v", &n.Vb.v}, {"Vb tau", &n.Vb.tau}};
-    for (const auto& [name, b] : blocks) {
+    const auto blocks = nodeBlocks(n);
+    for (int bi = 0; bi < kNodeBlocks; ++bi) {
+      const char* name = kNodeBlockNames[bi];
+      const Block* b = blocks[static_cast<std::size_t>(bi)];
       const std::string where = "arena: node " + std::to_string(k) + " " + name + " (" +
                                 enumName(kPrecisionNames, b->precision) + ", floats [" + std::to_string(b->offset) +
                                 ", +" + std::to_string(b->words()) + "))";

@@ -62,7 +62,7 @@ Eigen::MatrixXf HssMatrix::decode(const Block& b) const {
 
 bool HssMatrix::anyHalf() const {
   for (const HssNode& n : nodes)
-    for (const Block* b : {&n.D, &n.U, &n.V, &n.B01, &n.B10, &n.Ub.v, &n.Vb.v, &n.Ub.tau, &n.Vb.tau})
+    for (const Block* b : nodeBlocks(n))
       if (b->precision != Precision::F32) return true;
   return false;
 }

@@ -38,6 +38,7 @@
 // is odd. The sweeps decode half blocks on the fly and accumulate in float32 (hss_matvec.h).
 #pragma once
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -104,6 +105,18 @@ struct HssNode : ClusterNode {
   /// Rows m of the basis (leaf U: nRows, leaf V: nCols, inner: the children's ranks stacked).
   int basisRows(Basis b) const { return banded(b) ? bandedForm(b).m : dense(b).rows; }
 };
+
+/// The one list of a node's stored blocks, in the blob's order (docs/hss-blob.md): D, U, V, B01, B10, Ub v, Vb v —
+/// the kNodeValueBlocks that carry a storage precision — then the banded Householder taus Ub tau, Vb tau (always
+/// float32). Every loop over "all of a node's blocks" (precision codes, finiteness checks, anyHalf, storedPrecision)
+/// walks nodeBlocks(n) with kNodeBlockNames.
+inline constexpr int kNodeValueBlocks = 7, kNodeBlocks = 9;
+inline constexpr const char* kNodeBlockNames[kNodeBlocks] = {"D",    "U",    "V",      "B01",   "B10",
+                                                             "Ub v", "Vb v", "Ub tau", "Vb tau"};
+template <class Node>  // HssNode or const HssNode: Block* or const Block*
+auto nodeBlocks(Node& n) {
+  return std::array<decltype(&n.D), kNodeBlocks>{&n.D, &n.U, &n.V, &n.B01, &n.B10, &n.Ub.v, &n.Vb.v, &n.Ub.tau, &n.Vb.tau};
+}
 
 /// H plus the permutations. nodes[0] is the root; children come after their parent; levels[l] lists the node
 /// indices of level l (independent work in either sweep).

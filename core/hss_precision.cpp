@@ -102,7 +102,8 @@ HssMatrix decodedToFp32(const HssMatrix& H) {
 Precision storedPrecision(const HssMatrix& H) {
   bool bf = false;
   for (const HssNode& n : H.nodes)
-    for (const Block* b : {&n.D, &n.U, &n.V, &n.B01, &n.B10, &n.Ub.v, &n.Vb.v}) {
+    for (int i = 0; i < kNodeValueBlocks; ++i) {  // the taus are always float32
+      const Block* b = nodeBlocks(n)[static_cast<std::size_t>(i)];
       if (b->precision == Precision::F16) return Precision::F16;
       bf = bf || b->precision == Precision::BF16;
     }
