@@ -152,16 +152,17 @@ nlohmann::json benchRig(const std::string& label, const core::Rig& rig, float ta
 
 int main(int argc, char** argv) {
   CLI::App cli{"compression_bench: every representation of B on ICT, ICT+identities and the synthetic rig"};
-  std::string ict = bench::defaultIctDir(), jsonOut;
+  bench::RigInputs in;
+  std::string jsonOut;
   std::vector<std::string> synth;
-  float tau = 1e-3f;
   int runs = 21;
   bool skipIct = false;
-  cli.add_option("--ict", ict, "ICT-FaceKit FaceXModel folder");
+  bench::addRigOptions(cli, in, bench::kIctOption | bench::kTauOption);
+  const std::string& ict = in.ict;
+  const float& tau = in.tau;
   cli.add_option("--synth", synth,
                  "synthetic rig(s) (.glb from facepack synth; repeatable: smooth, sculpted, ...); default: generate "
                  "the smooth one in-process");
-  cli.add_option("--tau", tau, "HSS tolerance");
   cli.add_option("--runs", runs, "matvec timing runs (median)");
   cli.add_flag("--skip-ict", skipIct, "only the synthetic rig");
   cli.add_option("--json", jsonOut, "also write the figures as JSON");

@@ -183,16 +183,15 @@ void run(const char* label, const core::Rig& rig, float tau, int reps, int busyR
 
 int main(int argc, char** argv) {
   CLI::App app("CPU matvec: representations vs the best dense GEMV, 1/2 threads, run-time choice, busy process");
-  std::string ict = bench::defaultIctDir(), synth;
-  float tau = 1e-3f;
+  bench::RigInputs in;
   int reps = 101, busyReps = 41;
-  bool noSynth = false, noTune = false;
-  app.add_option("--ict", ict, "ICT-FaceKit FaceXModel folder");
-  app.add_option("--synth", synth, "paper-scale synthetic rig (.glb from facepack synth); default: generated");
-  app.add_option("--tau", tau, "HSS tolerance");
+  bool noTune = false;
+  bench::addRigOptions(app, in);
+  const std::string &ict = in.ict, &synth = in.synth;
+  const float& tau = in.tau;
+  const bool& noSynth = in.noSynth;
   app.add_option("--reps", reps, "timed products per quiet measurement (median)")->check(CLI::PositiveNumber);
   app.add_option("--busy-reps", busyReps, "timed products per busy measurement (median)")->check(CLI::PositiveNumber);
-  app.add_flag("--no-synth", noSynth, "ICT only");
   app.add_flag("--no-tune", noTune, "leave out vblock / vblock-fp16 tuned to hss-banded's error");
   CLI11_PARSE(app, argc, argv);
   try {

@@ -273,15 +273,14 @@ nlohmann::json benchRig(const std::string& label, const core::Rig& rig, float ta
 
 int main(int argc, char** argv) {
   CLI::App cli{"gpu_frame: the whole frame from x on the CUDA device, every operator in the same pipeline"};
-  std::string ict = bench::defaultIctDir(), synth, jsonOut;
-  float tau = 1e-3f;
+  bench::RigInputs in;
+  std::string jsonOut;
   int frames = 500;
-  bool noSynth = false;
-  cli.add_option("--ict", ict, "ICT-FaceKit FaceXModel folder");
-  cli.add_option("--synth", synth, "paper-scale synthetic rig (.glb); default: generate it in-process from ICT");
-  cli.add_flag("--no-synth", noSynth, "ICT only");
+  bench::addRigOptions(cli, in);
+  const std::string &ict = in.ict, &synth = in.synth;
+  const float& tau = in.tau;
+  const bool& noSynth = in.noSynth;
   cli.add_option("--frames", frames, "timed frames per variant (median)")->check(CLI::Range(1, 100000));
-  cli.add_option("--tau", tau, "HSS tolerance");
   cli.add_option("--json", jsonOut, "also write the figures as JSON");
   CLI11_PARSE(cli, argc, argv);
   try {

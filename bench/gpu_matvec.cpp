@@ -170,13 +170,13 @@ nlohmann::json benchRig(const std::string& label, const core::Rig& rig, float ta
 
 int main(int argc, char** argv) {
   CLI::App cli{"gpu_matvec: dense (cuBLAS, own kernel) vs HSS sweeps on the CUDA device"};
-  std::string ict = bench::defaultIctDir(), synth, jsonOut;
-  float tau = 1e-3f;
+  bench::RigInputs in;
+  std::string jsonOut;
   int iters = 200;
-  cli.add_option("--ict", ict, "ICT-FaceKit FaceXModel folder");
-  cli.add_option("--synth", synth, "paper-scale synthetic rig (.glb); default: generate it in-process from ICT");
+  bench::addRigOptions(cli, in, bench::kIctOption | bench::kSynthOption | bench::kTauOption);
+  const std::string &ict = in.ict, &synth = in.synth;
+  const float& tau = in.tau;
   cli.add_option("--iters", iters, "timed products per variant and mode (median)")->check(CLI::Range(1, 100000));
-  cli.add_option("--tau", tau, "HSS tolerance");
   cli.add_option("--json", jsonOut, "also write the figures as JSON");
   CLI11_PARSE(cli, argc, argv);
   try {

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_inputs.h"
 #include "core/dense_operator.h"
 #include "core/hss_build.h"
 #include "core/hss_operator.h"
@@ -110,27 +111,26 @@ double medianMs(int reps, F&& f) {
 
 int main(int argc, char** argv) {
   CLI::App cli{"fplay_bench_hss: HSS build / storage / error / matvec on a synthetic blendshape matrix"};
-  int V = 45000, T = 720, reps = 30;
-  double density = 0.3;
+  bench::MatrixInputs mi;
+  int reps = 30;
   float tau = 1e-3f;
   std::vector<int> levelsList = {-1};
   std::string reorder = "kl", order = "hilbert";
   std::vector<std::string> bandedList = {"none", "all"};
-  unsigned seed = 1;
   std::vector<int> threadsList;
   const int maxThreads = omp_get_max_threads();
   cli.add_option("--threads", threadsList, "also time the HSS matvec with these OpenMP thread counts");
-  cli.add_option("--vertices", V, "V (rows = 3V)");
-  cli.add_option("--targets", T, "T (columns)");
-  cli.add_option("--density", density, "fraction of vertices each target moves");
+  bench::addMatrixOptions(cli, mi);
   cli.add_option("--tau", tau, "HSS truncation tolerance");
   cli.add_option("--levels", levelsList, "tree depths to try (-1 = hssLevels)");
   cli.add_option("--reorder", reorder, "none | kl | metis");
   cli.add_option("--banded", bandedList, "banded modes to try: none all transfer");
   cli.add_option("--vertex-order", order, "rows | hilbert | random");
   cli.add_option("--reps", reps, "matvec repetitions (median reported)");
-  cli.add_option("--seed", seed, "generator seed");
   CLI11_PARSE(cli, argc, argv);
+  const int V = mi.vertices, T = mi.targets;
+  const double density = mi.density;
+  const unsigned seed = mi.seed;
 
   const auto tg = Clock::now();
   const Eigen::MatrixXf B = synthMatrix(V, T, density, order, seed);

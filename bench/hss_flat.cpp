@@ -75,15 +75,13 @@ void run(const char* label, const core::Rig& rig, float tau, int reps) {
 
 int main(int argc, char** argv) {
   CLI::App app("flat HSS form vs nested sweeps vs dense, CPU");
-  std::string ict = bench::defaultIctDir(), synth;
-  float tau = 1e-3f;
+  bench::RigInputs in;
   int reps = 200;
-  bool skipSynth = false;
-  app.add_option("--ict", ict, "ICT-FaceKit FaceXModel folder");
-  app.add_option("--synth", synth, "paper-scale synthetic rig (.glb from facepack synth); default: generated");
-  app.add_option("--tau", tau, "HSS tolerance");
+  bench::addRigOptions(app, in);
+  const std::string &ict = in.ict, &synth = in.synth;
+  const float& tau = in.tau;
+  const bool& skipSynth = in.noSynth;
   app.add_option("--reps", reps, "timed products per form");
-  app.add_flag("--no-synth", skipSynth, "ICT only");
   CLI11_PARSE(app, argc, argv);
   const core::Rig ictRig = core::loadRig(ict);
   run("ICT-FaceKit", ictRig, tau, reps);

@@ -246,12 +246,13 @@ std::string loadAverage() {
 
 int main(int argc, char** argv) {
   CLI::App app{"fplay_bench_manipulation: direct-manipulation solve time per drag event (one core)"};
-  std::string ictDir = bench::defaultIctDir(), synthPath, rigs = "ict,synth";
+  bench::RigInputs in;
+  std::string rigs = "ict,synth";
   int handles = 12, events = 40, primaries = 104, maxEvals = 0, gnSteps = -1;
   double slowMs = 0.0, xtol = 0.0;
   bool paper = true;
-  app.add_option("--ict", ictDir, "ICT-FaceKit FaceXModel folder");
-  app.add_option("--synth", synthPath, "paper-scale synthetic rig (.glb from `facepack synth`); default: generated");
+  bench::addRigOptions(app, in, bench::kIctOption | bench::kSynthOption);
+  const std::string &ictDir = in.ict, &synthPath = in.synth;
   app.add_option("--rigs", rigs, "comma-separated: ict, synth");
   app.add_option("--handles", handles, "handles per configuration")->check(CLI::PositiveNumber);
   app.add_option("--events", events, "drag events per handle")->check(CLI::PositiveNumber);

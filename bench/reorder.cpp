@@ -10,22 +10,22 @@
 #include <cstdio>
 #include <random>
 
+#include "bench/bench_inputs.h"
 #include "core/reorder.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"fplay_bench_reorder: time core::reorder() on a synthetic block-norm matrix"};
-  int V = 45000, T = 720, levels = 9, passes = 8;
-  double density = 0.3;
-  unsigned seed = 1;
+  bench::MatrixInputs mi;
+  int levels = 9, passes = 8;
   std::vector<std::string> methods = {"kl", "metis"};
-  app.add_option("--vertices", V, "rows V")->check(CLI::PositiveNumber);
-  app.add_option("--targets", T, "columns T")->check(CLI::PositiveNumber);
-  app.add_option("--density", density, "fraction of nonzero blocks")->check(CLI::Range(0.0, 1.0));
+  bench::addMatrixOptions(app, mi);
   app.add_option("--levels", levels, "bisection depth (-1 = hssLevels)");
   app.add_option("--passes", passes, "KL passes per bisection");
-  app.add_option("--seed", seed, "RNG seed");
   app.add_option("--method", methods, "methods to time (none, kl, metis)");
   CLI11_PARSE(app, argc, argv);
+  const int V = mi.vertices, T = mi.targets;
+  const double density = mi.density;
+  const unsigned seed = mi.seed;
 
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
