@@ -25,7 +25,7 @@ ReviewScreen::ReviewScreen(std::unique_ptr<ReviewSession> session, const std::st
 void ReviewScreen::stop(const std::exception& e) {
   phase_ = ReviewPhase::Stopped;
   failure_ = e.what();
-  drag_ = Drag::None;
+  drag_ = CameraDrag();
 }
 
 void ReviewScreen::frame(render::Renderer& renderer, const FrameSize& size, double now) {
@@ -67,29 +67,14 @@ bool ReviewScreen::key(ReviewKey k, double now) {
 }
 
 void ReviewScreen::press(ReviewButton b, bool alt, double x, double y, bool overUi) {
-  if (drag_ != Drag::None || (overUi && !alt)) return;
-  drag_ = b == ReviewButton::Left ? Drag::Orbit : b == ReviewButton::Middle ? Drag::Pan : Drag::Dolly;
-  dragButton_ = b;
-  lastX_ = x;
-  lastY_ = y;
+  if (drag_.active()) return;
+  const CameraDrag::Kind d = CameraDrag::forPress(b, alt, overUi, CameraDrag::Kind::Dolly);
+  if (d != CameraDrag::Kind::None) drag_.begin(d, b, x, y);
 }
 
-void ReviewScreen::release(ReviewButton b) {
-  if (b == dragButton_) drag_ = Drag::None;
-}
+void ReviewScreen::release(ReviewButton b) { drag_.end(b); }
 
-void ReviewScreen::move(double x, double y) {
-  const float dx = float(x - lastX_), dy = float(y - lastY_);
-  lastX_ = x;
-  lastY_ = y;
-  render::OrbitCamera& c = view_.camera;
-  switch (drag_) {
-    case Drag::Orbit: c.orbit(dx, dy); break;
-    case Drag::Pan: c.pan(dx, dy, viewHeight_); break;
-    case Drag::Dolly: c.dolly(dx - dy); break;
-    case Drag::None: break;
-  }
-}
+void ReviewScreen::move(double x, double y) { drag_.move(view_.camera, x, y, viewHeight_); }
 
 void ReviewScreen::scroll(double notches, bool overUi) {
   if (!overUi) view_.camera.zoomWheel(float(notches));

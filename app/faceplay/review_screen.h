@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "app/faceplay/app_options.h"
+#include "app/faceplay/camera_drag.h"
 #include "app/faceplay/review_session.h"
 #include "app/faceplay/review_view.h"
 
@@ -33,7 +34,7 @@ constexpr double kReviewFlipSeconds = 1.0;  ///< flip mode: how long each side s
 
 enum class ReviewKey { Left, Right, Down, Confidence1, Confidence2, Confidence3, Submit, Frame, Quit };
 /// Mouse buttons in GLFW's numbering.
-enum class ReviewButton { Left = 0, Right = 1, Middle = 2 };
+using ReviewButton = MouseButton;  ///< camera_drag.h
 enum class ReviewPhase { Trial, Finished, Stopped };
 
 /// What the reviewer has chosen for the trial on screen.
@@ -119,10 +120,7 @@ class ReviewScreen {
   std::optional<double> trialStart_;  ///< the first frame of the trial on screen
   std::string message_, failure_, resultsPath_;
   int viewHeight_ = 1;
-  enum class Drag { None, Orbit, Pan, Dolly };
-  Drag drag_ = Drag::None;
-  ReviewButton dragButton_ = ReviewButton::Left;
-  double lastX_ = 0, lastY_ = 0;
+  CameraDrag drag_;  ///< camera_drag.h: the player's navigation, with a plain RMB drag that dollies
 };
 
 /// What `faceplay --review` / `--resume` does before its window opens: loads the rig (core::loadRig; with --resume

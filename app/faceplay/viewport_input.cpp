@@ -4,39 +4,28 @@
 namespace fplay::app {
 
 void ViewportInput::press(AppContext& c, MouseButton b, Modifiers m, double x, double y, bool overUi) {
-  if (drag_ != Drag::None) return;
-  Drag d = Drag::None;
+  if (camera_.active() || manipulating_) return;
   if (b == MouseButton::Left && !m.alt && !overUi && c.manipulation.press(c, x, y, m.shift, m.ctrl)) {
-    d = Drag::Manipulate;
-  } else if (m.alt) {
-    d = b == MouseButton::Left ? Drag::Orbit : b == MouseButton::Middle ? Drag::Pan : Drag::Dolly;
-  } else if (!overUi) {
-    d = b == MouseButton::Left ? Drag::Orbit : b == MouseButton::Middle ? Drag::Pan : Drag::None;
+    manipulating_ = true;
+    return;
   }
-  if (d == Drag::None) return;
-  drag_ = d;
-  dragButton_ = b;
-  lastX_ = x;
-  lastY_ = y;
+  // a plain RMB drag does nothing in the player (the review screen's dollies)
+  const CameraDrag::Kind d = CameraDrag::forPress(b, m.alt, overUi, CameraDrag::Kind::None);
+  if (d != CameraDrag::Kind::None) camera_.begin(d, b, x, y);
 }
 
 void ViewportInput::release(AppContext& c, MouseButton b) {
-  if (b != dragButton_ || drag_ == Drag::None) return;
-  if (drag_ == Drag::Manipulate) c.manipulation.release(c);
-  drag_ = Drag::None;
+  if (manipulating_ && b == MouseButton::Left) {
+    c.manipulation.release(c);
+    manipulating_ = false;
+    return;
+  }
+  camera_.end(b);
 }
 
 void ViewportInput::move(AppContext& c, double x, double y, int viewportHeight) {
-  const float dx = float(x - lastX_), dy = float(y - lastY_);
-  lastX_ = x;
-  lastY_ = y;
-  switch (drag_) {
-    case Drag::Orbit: c.camera.orbit(dx, dy); break;
-    case Drag::Pan: c.camera.pan(dx, dy, viewportHeight); break;
-    case Drag::Dolly: c.camera.dolly(dx - dy); break;
-    case Drag::Manipulate: c.manipulation.move(c, x, y); break;
-    case Drag::None: break;
-  }
+  camera_.move(c.camera, x, y, viewportHeight);
+  if (manipulating_) c.manipulation.move(c, x, y);
 }
 
 void ViewportInput::scroll(AppContext& c, double notches, bool overUi) {

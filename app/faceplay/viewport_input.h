@@ -10,10 +10,10 @@
 //   (panel_help.cpp) lists these.
 #pragma once
 #include "app/faceplay/app_context.h"
+#include "app/faceplay/camera_drag.h"
 
 namespace fplay::app {
 
-enum class MouseButton { Left = 0, Right = 1, Middle = 2 };
 struct Modifiers {
   bool alt = false, ctrl = false, shift = false;
 };
@@ -30,10 +30,8 @@ class ViewportInput {
   enum : int { KeyLeft = 1000, KeyRight, KeyEscape };
 
  private:
-  enum class Drag { None, Orbit, Pan, Dolly, Manipulate };
-  Drag drag_ = Drag::None;
-  MouseButton dragButton_ = MouseButton::Left;
-  double lastX_ = 0, lastY_ = 0;
+  CameraDrag camera_;           ///< orbit / pan / dolly (camera_drag.h, shared with the review screen)
+  bool manipulating_ = false;   ///< an LMB drag of direct manipulation
 };
 
 }  // namespace fplay::app

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include "app/faceplay/camera_drag.h"
 #include "render/camera.h"
 
 using namespace fplay;
@@ -76,4 +77,40 @@ TEST_CASE("camera: the ray through a projected point passes through it (picking)
     const Eigen::Vector3f toP = (p - c.eye()).normalized();
     REQUIRE((d - toP).norm() < 1e-5f);
   }
+}
+
+TEST_CASE("camera_drag: one press table and one move rule for the player and the review screen", "[app]") {
+  using app::CameraDrag;
+  using app::MouseButton;
+  using K = CameraDrag::Kind;
+  for (const K plainRight : {K::None, K::Dolly}) {  // the player's RMB, the review's
+    CAPTURE(static_cast<int>(plainRight));
+    REQUIRE(CameraDrag::forPress(MouseButton::Left, false, false, plainRight) == K::Orbit);
+    REQUIRE(CameraDrag::forPress(MouseButton::Middle, false, false, plainRight) == K::Pan);
+    REQUIRE(CameraDrag::forPress(MouseButton::Right, false, false, plainRight) == plainRight);
+    REQUIRE(CameraDrag::forPress(MouseButton::Left, false, true, plainRight) == K::None);  // over a panel
+    REQUIRE(CameraDrag::forPress(MouseButton::Left, true, true, plainRight) == K::Orbit);  // Alt: even over one
+    REQUIRE(CameraDrag::forPress(MouseButton::Middle, true, false, plainRight) == K::Pan);
+    REQUIRE(CameraDrag::forPress(MouseButton::Right, true, false, plainRight) == K::Dolly);
+  }
+  render::OrbitCamera cam, expected;
+  CameraDrag d;
+  d.move(cam, 50, 50, 600);  // no drag: the camera stays
+  REQUIRE(cam.yaw == expected.yaw);
+  d.begin(K::Orbit, MouseButton::Left, 10, 20);
+  d.move(cam, 30, 25, 600);
+  expected.orbit(20, 5);
+  REQUIRE(cam.yaw == expected.yaw);
+  REQUIRE(cam.pitch == expected.pitch);
+  REQUIRE_FALSE(d.end(MouseButton::Middle));  // not its button
+  REQUIRE(d.end(MouseButton::Left));
+  d.begin(K::Dolly, MouseButton::Right, 0, 0);
+  d.move(cam, 4, -6, 600);
+  expected.dolly(4 - -6);
+  REQUIRE(cam.distance == expected.distance);
+  d.end(MouseButton::Right);
+  d.begin(K::Pan, MouseButton::Middle, 0, 0);
+  d.move(cam, 7, 3, 600);
+  expected.pan(7, 3, 600);
+  REQUIRE(cam.target == expected.target);
 }
