@@ -15,10 +15,10 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"fplay_bench_reorder: time core::reorder() on a synthetic block-norm matrix"};
-  bench::MatrixInputs mi;
+  fplay::bench::MatrixInputs mi;
   int levels = 9, passes = 8;
   std::vector<std::string> methods = {"kl", "metis"};
-  bench::addMatrixOptions(app, mi);
+  fplay::bench::addMatrixOptions(app, mi);
   app.add_option("--levels", levels, "bisection depth (-1 = hssLevels)");
   app.add_option("--passes", passes, "KL passes per bisection");
   app.add_option("--method", methods, "methods to time (none, kl, metis)");
