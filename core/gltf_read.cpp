@@ -8,11 +8,9 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
@@ -697,14 +695,22 @@ struct SkinWeights {
   JointWeights weights;  ///< V x 4, renormalized to sum 1 (all 0 on primitives of no skin)
 };
 
-/// The 4 strongest (joint slot, weight) pairs of vertex i over every JOINTS_n / WEIGHTS_n set, renormalized.
+/// The 4 strongest (joint slot, weight) pairs of vertex i over every JOINTS_n / WEIGHTS_n set, renormalized. A
+/// weighted slot that is no integer in [0, INT_MAX] (NaN, 2.5, 1e30: file data, converted range-checked) is refused
+/// as InvalidInput naming the attribute, the vertex and the value; the skin check then bounds it by the joint count.
 void strongestInfluences(const std::vector<std::vector<float>>& J, const std::vector<std::vector<float>>& W, size_t i,
-                         int* joints, float* weights) {
+                         const std::string& where, int* joints, float* weights) {
   std::vector<std::pair<float, int>> inf;
   for (size_t set = 0; set < J.size(); ++set)
     for (size_t c = 0; c < 4; ++c) {
       const float w = W[set][4 * i + c];
-      if (w > 0.0f) inf.emplace_back(w, static_cast<int>(J[set][4 * i + c]));
+      if (!(w > 0.0f)) continue;
+      const float slot = J[set][4 * i + c];
+      const std::optional<long long> s = integralValue(slot, 0, std::numeric_limits<int>::max());
+      if (!s)
+        throw InvalidInput(where + ": JOINTS_" + std::to_string(set) + " of vertex " + std::to_string(i) + ": expected " +
+                           "a joint slot (an integer >= 0), got " + describe(slot));
+      inf.emplace_back(w, static_cast<int>(*s));
     }
   std::stable_sort(inf.begin(), inf.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   float sum = 0.0f;
@@ -795,7 +801,7 @@ SkinWeights fillGeometry(const Reader& rd, const PrimitiveSet& ps, const Primiti
             // compared as float: no float-to-int conversion of file data
             if (J[set][4 * i + c] == static_cast<float>(jj.slot)) s += W[set][4 * i + c];
         sw.s(row) = s;
-        strongestInfluences(J, W, i, sw.joints.row(row).data(), sw.weights.row(row).data());
+        strongestInfluences(J, W, i, rd.where, sw.joints.row(row).data(), sw.weights.row(row).data());
       }
       sw.any = true;
     }
@@ -941,19 +947,8 @@ std::vector<int> primaryTargets(const RigRules& rules) {
 
 /// A node's TRS; a matrix node is decomposed (T · R · S, exact for the TRS-decomposable matrices glTF allows).
 NodePose nodePose(const tinygltf::Node& n) {
+  if (n.matrix.size() == 16) return decomposeTrs(nodeLocalMatrix(n));
   NodePose p;
-  if (n.matrix.size() == 16) {
-    const Eigen::Matrix4d M = nodeLocalMatrix(n);
-    p.t = M.block<3, 1>(0, 3).cast<float>();
-    Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
-    Eigen::Vector3d s(R.col(0).norm(), R.col(1).norm(), R.col(2).norm());
-    if (R.determinant() < 0) s.x() = -s.x();
-    for (int c = 0; c < 3; ++c)
-      if (s(c) != 0.0) R.col(c) /= s(c);
-    p.s = s.cast<float>();
-    p.r = Eigen::Quaternionf(Eigen::Quaterniond(R).normalized().cast<float>());
-    return p;
-  }
   if (n.translation.size() == 3) p.t = Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]).cast<float>();
   if (n.rotation.size() == 4)
     p.r = Eigen::Quaternionf(static_cast<float>(n.rotation[3]), static_cast<float>(n.rotation[0]),
@@ -1043,6 +1038,33 @@ Skin readSkin(const Reader& rd, const NodeGraph& graph, const JawJoint& jj, cons
 
 /// Phase 8b: the translation / rotation / scale channels of each animation on the kept skin's nodes, as skeletal
 /// clips (named like the animation); channels on other nodes are listed as unused.
+/// The sampler of an animation channel; InvalidInput when its index is out of range.
+const tinygltf::AnimationSampler& channelSampler(const tinygltf::Animation& anim, const tinygltf::AnimationChannel& ch,
+                                                 const std::string& aw) {
+  if (ch.sampler < 0 || ch.sampler >= static_cast<int>(anim.samplers.size()))
+    throw InvalidInput(aw + ": channel sampler " + std::to_string(ch.sampler) + " out of range [0, " +
+                       std::to_string(anim.samplers.size()) + ")");
+  return anim.samplers[static_cast<size_t>(ch.sampler)];
+}
+
+/// A sampler unpacked (the one reading of a glTF sampler: TRS and weight channels): interpolation, the K key times
+/// and the output, K · per · elementsPerKey elements of `outType` (per = 3 for CUBICSPLINE: in-tangent, value,
+/// out-tangent of every key; 1 otherwise).
+struct SamplerKeys {
+  Interpolation interpolation = Interpolation::Linear;
+  std::vector<float> times, out;
+  size_t per = 1;
+};
+SamplerKeys readSamplerKeys(const Reader& rd, const tinygltf::AnimationSampler& smp, const std::string& aw,
+                            const std::string& outLabel, int outType, size_t elementsPerKey) {
+  SamplerKeys k;
+  k.interpolation = parseInterpolation(smp.interpolation, aw);
+  k.times = rd.floats(smp.input, "animation input", TINYGLTF_TYPE_SCALAR);
+  k.per = k.interpolation == Interpolation::CubicSpline ? 3 : 1;
+  k.out = rd.floats(smp.output, outLabel, outType, k.times.size() * k.per * elementsPerKey);
+  return k;
+}
+
 std::vector<SkeletalClip> readSkeletalClips(const Reader& rd, const Skin& skin, const SkinNodes& map,
                                             std::vector<std::string>& unused) {
   const tinygltf::Model& m = rd.m;
@@ -1062,21 +1084,19 @@ std::vector<SkeletalClip> readSkeletalClips(const Reader& rd, const Skin& skin, 
         ++other;
         continue;
       }
-      if (ch.sampler < 0 || ch.sampler >= static_cast<int>(anim.samplers.size()))
-        throw InvalidInput(aw + ": channel sampler " + std::to_string(ch.sampler) + " out of range [0, " +
-                           std::to_string(anim.samplers.size()) + ")");
+      const tinygltf::AnimationSampler& smp = channelSampler(anim, ch, aw);
       NodeTrack tr;
       tr.node = sn;
       tr.path = parseEnum(kNodePathNames, ch.target_path, aw + ": channel target path");
-      const auto& smp = anim.samplers[static_cast<size_t>(ch.sampler)];
       Clip& k = tr.keys;
       k.name = sc.name;
-      k.interpolation = parseInterpolation(smp.interpolation, aw);
-      const auto times = rd.floats(smp.input, "animation input", TINYGLTF_TYPE_SCALAR);
       const int nc = tr.path == NodePath::Rotation ? 4 : 3;
-      const size_t K = times.size(), per = k.interpolation == Interpolation::CubicSpline ? 3 : 1;
-      const auto out = rd.floats(smp.output, "animation output (" + ch.target_path + ")",
-                                 nc == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, K * per);
+      const SamplerKeys sk = readSamplerKeys(rd, smp, aw, "animation output (" + ch.target_path + ")",
+                                             nc == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, 1);
+      k.interpolation = sk.interpolation;
+      const std::vector<float>& times = sk.times;
+      const std::vector<float>& out = sk.out;
+      const size_t K = times.size(), per = sk.per;
       k.channels = nc == 4 ? std::vector<std::string>{"x", "y", "z", "w"} : std::vector<std::string>{"x", "y", "z"};
       k.times.assign(times.begin(), times.end());
       k.values.resize(static_cast<Eigen::Index>(K), nc);
@@ -1351,16 +1371,15 @@ bool readWeightKeys(const Reader& rd, const tinygltf::Animation& anim, const std
     if (ch.target_path != "weights" || ch.target_node < 0 || ch.target_node >= static_cast<int>(m.nodes.size()) ||
         !mn.isMesh[static_cast<size_t>(ch.target_node)])
       continue;
-    if (ch.sampler < 0 || ch.sampler >= static_cast<int>(anim.samplers.size()))
-      throw InvalidInput(aw + ": channel sampler " + std::to_string(ch.sampler) + " out of range [0, " +
-                         std::to_string(anim.samplers.size()) + ")");
-    const auto& smp = anim.samplers[static_cast<size_t>(ch.sampler)];
-    const Interpolation interp = parseInterpolation(smp.interpolation, aw);
-    const auto times = rd.floats(smp.input, "animation input", TINYGLTF_TYPE_SCALAR);
+    const tinygltf::AnimationSampler& smp = channelSampler(anim, ch, aw);
     const int mesh = m.nodes[static_cast<size_t>(ch.target_node)].mesh;
     const std::vector<int>& column = ps.columns[static_cast<size_t>(mesh)];
-    const size_t per = interp == Interpolation::CubicSpline ? 3 : 1, K = times.size(), Tm = column.size();
-    const auto out = rd.floats(smp.output, "animation output (weights)", TINYGLTF_TYPE_SCALAR, K * per * Tm);
+    const size_t Tm = column.size();
+    const SamplerKeys sk = readSamplerKeys(rd, smp, aw, "animation output (weights)", TINYGLTF_TYPE_SCALAR, Tm);
+    const Interpolation interp = sk.interpolation;
+    const std::vector<float>& times = sk.times;
+    const std::vector<float>& out = sk.out;
+    const size_t per = sk.per, K = times.size();
     if (first) {
       wk.interpolation = interp;
       wk.times = times;
@@ -1536,15 +1555,19 @@ JsonGuard gltfJsonGuard() {
 
 /// JSON depth and numeric ranges (json_guard.h) before tinygltf builds anything: the JSON chunk of a GLB (chunk 0),
 /// the whole text of a .gltf.
-void checkGltfJson(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& where) {
+/// The JSON text of a glTF: chunk 0 of a GLB that passed checkGlbContainer (empty when it has no chunk), the whole
+/// text of a .gltf.
+std::string_view gltfJsonText(const std::vector<std::uint8_t>& bytes, bool binary) {
   std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-  if (binary) {  // checkGlbContainer passed: chunk 0's header is inside the file
-    std::uint32_t len = 0;
-    if (bytes.size() < 20) return;
-    std::memcpy(&len, bytes.data() + 12, 4);
-    text = text.substr(20, len);
-  }
-  checkJsonText(text, where + ": JSON", gltfJsonGuard());
+  if (!binary) return text;
+  if (bytes.size() < 20) return {};
+  std::uint32_t len = 0;
+  std::memcpy(&len, bytes.data() + 12, 4);
+  return text.substr(20, len);
+}
+
+void checkGltfJson(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& where) {
+  checkJsonText(gltfJsonText(bytes, binary), where + ": JSON", gltfJsonGuard());
 }
 
 /// tinygltf's file access for buffer and image uris (already percent-decoded by tinygltf), confined to the folder
@@ -1666,25 +1689,16 @@ bool isGltfClipFile(const std::string& path) {
   const std::string ext = fileExtension(path);
   if (ext != ".glb" && ext != ".gltf")
     throw FileError(path + ": expected a .glb or .gltf extension, got " + quoted(ext));
-  std::string text;
-  if (ext == ".gltf") {
-    text = readFileText(path);
-  } else {  // the JSON chunk only: 12-byte header, then chunk 0 = (length, "JSON", bytes)
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw FileError(path + ": cannot open: " + std::strerror(errno));
-    unsigned char head[20] = {};
-    in.read(reinterpret_cast<char*>(head), sizeof head);
-    if (in.gcount() != sizeof head || std::memcmp(head, "glTF", 4) != 0 || std::memcmp(head + 16, "JSON", 4) != 0)
-      throw FileError(path + ": not a GLB file: expected magic \"glTF\" and a JSON chunk first");
-    std::uint32_t len = 0;
-    std::memcpy(&len, head + 12, 4);
-    text.resize(len);
-    in.read(text.data(), static_cast<std::streamsize>(len));
-    if (static_cast<std::uint32_t>(in.gcount()) != len)
-      throw FileError(path + ": truncated GLB: the JSON chunk declares " + std::to_string(len) + " bytes");
+  // the loader's own reads and checks: a regular file only, opened without blocking (a FIFO is refused, never
+  // waited on), the GLB container, then the JSON through the depth and range guard
+  const bool binary = ext == ".glb";
+  const std::vector<std::uint8_t> bytes = readFileBytes(path);
+  if (binary) {
+    checkGlbContainer(bytes, path);
+    if (bytes.size() < 20 || std::memcmp(bytes.data() + 16, "JSON", 4) != 0)
+      throw FileError(path + ": not a GLB file: expected a JSON chunk first");
   }
-  const json j = json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw FileError(path + ": invalid glTF: its JSON does not parse");
+  const json j = parseCheckedJson(gltfJsonText(bytes, binary), path + ": JSON", "glTF", gltfJsonGuard());
   const json* fx = j.contains("extras") && j["extras"].is_object() && j["extras"].contains("fplay")
                        ? &j["extras"]["fplay"] : nullptr;
   return fx && fx->is_object() && fx->value("clipsOnly", false) == true;
