@@ -1,6 +1,9 @@
 // hss_bench.cpp — dev benchmark of the HSS pipeline (core/hss_build.h, core/hss_operator.h) on a synthetic
 // blendshape-like matrix: build time split (reorder / HSS / banded), storage % of dense, relative Frobenius error,
 // matvec ms vs Eigen's dense GEMV (single-thread, and the row-blocked OpenMP DenseOperator) in the same run.
+// --precision fp16 / bf16 stores the generators in half precision (core/hss_precision.h); --batch K also times
+// applyBatch with K vectors (ms per batch); --vblock-fp16 EPS also times the fp16 vertex-block baseline at that
+// drop tolerance (apply, and applyBatch with --batch).
 //
 // Synthetic matrix (marked synthetic in every report): V vertices on a w x w grid (w = ceil(sqrt V)), numbered in a
 // mesh-like order (--vertex-order: "rows" scanline, "hilbert" space-filling curve, "random"); T targets, each a
@@ -22,6 +25,8 @@
 #include "core/dense_operator.h"
 #include "core/hss_build.h"
 #include "core/hss_operator.h"
+#include "core/hss_precision.h"
+#include "core/sparse_operators.h"
 
 using namespace fplay;
 
@@ -118,6 +123,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> bandedList = {"none", "all"};
   unsigned seed = 1;
   std::vector<int> threadsList;
+  std::string precision = "fp32";
+  int batch = 0;
+  float vblockEps = -1.0f;
   const int maxThreads = omp_get_max_threads();
   cli.add_option("--threads", threadsList, "also time the HSS matvec with these OpenMP thread counts");
   cli.add_option("--vertices", V, "V (rows = 3V)");
@@ -130,6 +138,9 @@ int main(int argc, char** argv) {
   cli.add_option("--vertex-order", order, "rows | hilbert | random");
   cli.add_option("--reps", reps, "matvec repetitions (median reported)");
   cli.add_option("--seed", seed, "generator seed");
+  cli.add_option("--precision", precision, "generator storage: fp32 | fp16 | bf16");
+  cli.add_option("--batch", batch, "also time applyBatch with this many vectors (ms per batch)");
+  cli.add_option("--vblock-fp16", vblockEps, "also time vblock-fp16 at this drop tolerance");
   CLI11_PARSE(cli, argc, argv);
 
   const auto tg = Clock::now();
@@ -147,6 +158,20 @@ int main(int argc, char** argv) {
   const auto denseOp = core::makeDenseOperator(std::make_shared<const Eigen::MatrixXf>(B));
   const double gemvOmp = medianMs(reps, [&] { denseOp->apply(w.data(), d.data()); });
   std::printf("dense: %.1f MB, Eigen GEMV 1 thread %.2f ms, DenseOperator (OpenMP rows) %.2f ms\n", denseBytes / 1e6, gemv1, gemvOmp);
+  const Eigen::MatrixXf W = Eigen::MatrixXf::Random(T, std::max(batch, 1));
+  Eigen::MatrixXf DW(B.rows(), std::max(batch, 1));
+  /// " batch K: X ms;" for op, or "" without --batch
+  auto batchMs = [&](const core::BlendshapeOperator& op) {
+    if (batch <= 0) return std::string();
+    const double ms = medianMs(reps, [&] { op.applyBatch(W.data(), batch, DW.data()); });
+    return " batch " + std::to_string(batch) + ": " + std::to_string(ms) + " ms;";
+  };
+  if (vblockEps >= 0.0f) {
+    const auto vb = core::makeVertexBlockFp16Operator(B, vblockEps);
+    const double ms = medianMs(reps, [&] { vb->apply(w.data(), dh.data()); });
+    std::printf("vblock-fp16 eps %.1e: storage %.2f%% of dense | apply %.3f ms;%s\n", static_cast<double>(vblockEps),
+                100.0 * static_cast<double>(vb->storageBytes()) / denseBytes, ms, batchMs(*vb).c_str());
+  }
 
   for (int levels : levelsList) {
     for (const std::string& bm : bandedList) {
@@ -155,6 +180,7 @@ int main(int argc, char** argv) {
       o.levels = levels;
       o.banded = core::parseBandedMode(bm);
       o.reorder.method = core::parseReorderMethod(reorder);
+      o.precision = core::parsePrecision(precision);
       core::HssBuildTimings tm;
       const auto t0 = Clock::now();
       const core::HssMatrix H = core::buildHss(B, o, {}, &tm);
@@ -176,9 +202,10 @@ int main(int argc, char** argv) {
       for (int nt : threadsList) {
         omp_set_num_threads(nt);
         const double ms = medianMs(reps, [&] { op->apply(w.data(), dh.data()); });
-        perThreads += " " + std::to_string(nt) + "T " + std::to_string(ms) + " ms;";
+        perThreads += " " + std::to_string(nt) + "T " + std::to_string(ms) + " ms;" + batchMs(*op);
       }
       omp_set_num_threads(maxThreads);
+      if (threadsList.empty()) perThreads = batchMs(*op);
       d.noalias() = B * w;
       const double mvErr = (dh - d).norm() / d.norm();
       std::size_t leafD = 0, leafU = 0, leafV = 0, inner = 0;
@@ -192,10 +219,10 @@ int main(int argc, char** argv) {
       }
       const double sb = static_cast<double>(H.storageBytes());
       std::printf(
-          "levels %d (L=%d) banded %-8s tau %.0e | build %.1f s (reorder %.1f, hss %.1f, banded %.1f) | storage %.2f MB "
+          "levels %d (L=%d) banded %-8s %s tau %.0e | build %.1f s (reorder %.1f, hss %.1f, banded %.1f) | storage %.2f MB "
           "= %.2f%% of dense [leaf D %.2f%% U %.2f%% V %.2f%%, inner %.2f%%] | rel.err %.4f%% (bound %.4f%%) | "
           "matvec %.3f ms (%.1fx vs GEMV 1 thread, %.1fx vs DenseOperator), rel.err %.2e | max ku %d |%s\n",
-          levels, H.nLevels() - 1, bm.c_str(), static_cast<double>(tau), total, tm.reorderSeconds, tm.hssSeconds,
+          levels, H.nLevels() - 1, bm.c_str(), precision.c_str(), static_cast<double>(tau), total, tm.reorderSeconds, tm.hssSeconds,
           tm.bandedSeconds, sb / 1e6, 100 * sb / denseBytes, 400.0 * static_cast<double>(leafD) / denseBytes,
           400.0 * static_cast<double>(leafU) / denseBytes, 400.0 * static_cast<double>(leafV) / denseBytes,
           400.0 * static_cast<double>(inner) / denseBytes, 100 * std::sqrt(errSq) / normB,

@@ -119,6 +119,7 @@ struct Row {
   double fxShare = 0, productShare = 0, predictorShare = 0, optimizerShare = 0, setupShare = 0;
   Spread residual;  ///< handle-to-goal distance / c_max
   Spread click;     ///< ms of click(): vertexRows, importance, S(t), the problem
+  Spread reclick;   ///< ms of click() on the same handle at the drag's last pose (the player's re-click on release)
 };
 
 std::vector<int> pickHandles(const Rig& rig, int count, unsigned seed) {
@@ -168,7 +169,7 @@ Row run(const std::string& rigName, const Rig& rig, const BlendshapeOperator& M,
   const std::vector<int> handles = pickHandles(rig, nHandles, 17);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(0.0, 0.3), s(-1.0, 1.0);
-  std::vector<double> wall, cpu, evals, preds, nvar, fx, prod, pred, optm, setup, resid, click;
+  std::vector<double> wall, cpu, evals, preds, nvar, fx, prod, pred, optm, setup, resid, click, reclick;
   for (int h : handles) {
     Eigen::VectorXd x0(rig.nControls());
     for (Eigen::Index c = 0; c < x0.size(); ++c) x0[c] = u(rng);
@@ -180,6 +181,7 @@ Row run(const std::string& rigName, const Rig& rig, const BlendshapeOperator& M,
     man.click(h, x0);
     click.push_back(cw.ms());
     const double range = std::max(man.importance().maxCoeff(), 1e-9);
+    Eigen::VectorXd last = x0;
     const Eigen::Vector3d dir = Eigen::Vector3d(s(rng), s(rng), 0.3 * s(rng)).normalized();
     for (int k = 1; k <= nEvents; ++k) {
       const int phase = k % 40;  // out 20 steps of 1% of c_max, back 20
@@ -188,6 +190,7 @@ Row run(const std::string& rigName, const Rig& rig, const BlendshapeOperator& M,
       Stopwatch sw;
       const SolveResult r = man.drag(man.clickPosition() + along * dir);
       wall.push_back(sw.ms());
+      last = r.x;
       cpu.push_back(threadCpuMs() - c0);
       evals.push_back(r.stats.evaluations);
       preds.push_back(r.stats.predictorEvaluations);
@@ -206,6 +209,10 @@ Row run(const std::string& rigName, const Rig& rig, const BlendshapeOperator& M,
                     r.stats.predictorObjective, r.stats.objective);
     }
     man.release();
+    Stopwatch rw;  // the handle stays selected after release: clicked again at the new pose
+    man.click(h, last);
+    reclick.push_back(rw.ms());
+    man.release();
   }
   Row row;
   row.rig = rigName;
@@ -219,6 +226,7 @@ Row run(const std::string& rigName, const Rig& rig, const BlendshapeOperator& M,
   row.n = spread(nvar);
   row.residual = spread(resid);
   row.click = spread(click);
+  row.reclick = spread(reclick);
   double sf = 0, sp = 0, sg = 0, so = 0, ss = 0;
   for (std::size_t i = 0; i < fx.size(); ++i) sf += fx[i], sp += prod[i], sg += pred[i], so += optm[i], ss += setup[i];
   const double tot = sf + sp + sg + so + ss;
@@ -309,13 +317,13 @@ int main(int argc, char** argv) {
   std::printf("\nload average at end %s\n", loadAverage().c_str());
   std::printf("\n| rig | configuration | events | wall median / p95 / max ms | CPU median / p95 / max ms | BOBYQA evals "
               "median / p95 | predictor evals median | n median / max | f(x) | B̄ products | predictor | BOBYQA | "
-              "setup | residual / c_max | click ms |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "setup | residual / c_max | click ms | re-click ms |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows)
     std::printf("| %s | %s | %d | %.3f / %.2f / %.1f | %.3f / %.2f / %.1f | %.0f / %.0f | %.0f | %.0f / %.0f | %.0f%% | "
-                "%.0f%% | %.0f%% | %.0f%% | %.0f%% | %.4f | %.2f |\n",
+                "%.0f%% | %.0f%% | %.0f%% | %.0f%% | %.4f | %.2f | %.3f |\n",
                 r.rig.c_str(), r.config.c_str(), r.events, r.wall.median, r.wall.p95, r.wall.max, r.cpu.median,
                 r.cpu.p95, r.cpu.max, r.evals.median, r.evals.p95, r.preds.median, r.n.median, r.n.max, 100 * r.fxShare,
                 100 * r.productShare, 100 * r.predictorShare, 100 * r.optimizerShare, 100 * r.setupShare,
-                r.residual.median, r.click.median);
+                r.residual.median, r.click.median, r.reclick.median);
   return 0;
 }
