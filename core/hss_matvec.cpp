@@ -11,6 +11,7 @@
 #include "core/banded_householder.h"
 #include "core/error.h"
 #include "core/gemv_kernels.h"
+#include "core/half_float.h"
 
 namespace fplay::core {
 
@@ -67,6 +68,38 @@ void rowsTimes(const Eigen::Map<const Eigen::MatrixXf>& M, Trans op, int r0, int
     if (whole) product(M); else product(M.middleRows(r0, r1 - r0));
   } else {
     if (whole) product(M.transpose()); else product(M.middleCols(r0, r1 - r0).transpose());
+  }
+}
+
+/// Rows [r0, r1) of op(M) X for block b (rowsTimes' contract), decoding only what those rows read. A float32 block,
+/// or the whole range, goes through view(). A half block's share of the rows is decoded into this thread's scratch
+/// `slot`: op = T reads columns r0..r1 of M (one contiguous run of the column-major block), op = N rows r0..r1 of
+/// each column (one run per column). The nodes above the cut split their rows across the team, so the team decodes
+/// each top block once per matvec instead of once per thread; the arena stays the only copy of the values.
+void blockRowsTimes(const HssMatrix& H, const Block& b, Trans op, int r0, int r1, const float* X, int ldx, int k,
+                    float* Y, int ldy, bool accumulate, int slot = 0) {
+  const int outRows = op == Trans::N ? b.rows : b.cols;
+  if (b.precision == Precision::F32 || (r0 == 0 && r1 == outRows) || r1 <= r0) {
+    rowsTimes(view(H, b, slot), op, r0, r1, X, ldx, k, Y, ldy, accumulate);
+    return;
+  }
+  thread_local std::vector<float> panel[2];
+  std::vector<float>& s = panel[slot];
+  const int share = r1 - r0;
+  const std::size_t n = static_cast<std::size_t>(share) * static_cast<std::size_t>(op == Trans::N ? b.cols : b.rows);
+  if (s.size() < n) s.resize(n);
+  const char* halves = reinterpret_cast<const char*>(H.arena() + b.offset);  // 2 bytes per value
+  const std::size_t m = static_cast<std::size_t>(b.rows);
+  if (op == Trans::T) {
+    decodeHalves(b.precision, halves + 2 * m * static_cast<std::size_t>(r0), n, s.data());
+    rowsTimes(Eigen::Map<const Eigen::MatrixXf>(s.data(), b.rows, share), op, 0, share, X, ldx, k, Y + r0, ldy,
+              accumulate);
+  } else {
+    for (int c = 0; c < b.cols; ++c)
+      decodeHalves(b.precision, halves + 2 * (m * static_cast<std::size_t>(c) + static_cast<std::size_t>(r0)),
+                   static_cast<std::size_t>(share), s.data() + static_cast<std::size_t>(c) * share);
+    rowsTimes(Eigen::Map<const Eigen::MatrixXf>(s.data(), share, b.cols), op, 0, share, X, ldx, k, Y + r0, ldy,
+              accumulate);
   }
 }
 }  // namespace
@@ -173,7 +206,7 @@ void upRows(const SweepCtx& c, int id, int r0, int r1) {
     if (r0 == 0) basisApply(c.H, id, Basis::V, Trans::T, in, ldin, c.k, c.gOf(id), c.ldg);
     return;
   }
-  rowsTimes(view(c.H, n.V), Trans::T, r0, r1, in, ldin, c.k, c.gOf(id), c.ldg, false);
+  blockRowsTimes(c.H, n.V, Trans::T, r0, r1, in, ldin, c.k, c.gOf(id), c.ldg, false);
 }
 
 /// Rows [r0, r1) of inner node id's down-sweep output [f_a; f_b] = U_p f_p + [B01 g_b; B10 g_a] (mu = ku_a + ku_b
@@ -192,14 +225,14 @@ void downRows(const SweepCtx& c, int id, int r0, int r1, bool withTransfer) {
     else if (n.uBanded)
       basisApply(H, id, Basis::U, Trans::N, c.fOf(id), c.ldf, c.k, fab, c.ldf);
     else
-      rowsTimes(view(H, n.U), Trans::N, r0, r1, c.fOf(id), c.ldf, c.k, fab, c.ldf, false);
+      blockRowsTimes(H, n.U, Trans::N, r0, r1, c.fOf(id), c.ldf, c.k, fab, c.ldf, false);
   }
   // f_a += B01 g_b on rows [0, ku_a), f_b += B10 g_a on rows [ku_a, mu)
   if (!n.B01.empty() && r0 < kua)
-    rowsTimes(view(H, n.B01), Trans::N, r0, std::min(r1, kua), c.gOf(n.child[1]), c.ldg, c.k, fab, c.ldf, true);
+    blockRowsTimes(H, n.B01, Trans::N, r0, std::min(r1, kua), c.gOf(n.child[1]), c.ldg, c.k, fab, c.ldf, true);
   if (!n.B10.empty() && r1 > kua)
-    rowsTimes(view(H, n.B10), Trans::N, std::max(r0, kua) - kua, r1 - kua, c.gOf(n.child[0]), c.ldg, c.k, fab + kua,
-              c.ldf, true);
+    blockRowsTimes(H, n.B10, Trans::N, std::max(r0, kua) - kua, r1 - kua, c.gOf(n.child[0]), c.ldg, c.k, fab + kua,
+                   c.ldf, true);
 }
 
 /// Leaf k: y(r_k) = D_k x(c_k) + U_k f_k, through `scratch` (P applied on the way out when rowMap is set).

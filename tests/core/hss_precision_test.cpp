@@ -13,6 +13,7 @@
 #include "core/hss_operator.h"
 #include "core/hss_precision.h"
 #include "core/hss_to_dense.h"
+#include "core/thread_choice.h"
 #include "hss_test_matrices.h"
 
 using namespace fplay;
@@ -131,6 +132,35 @@ TEST_CASE("hss_precision: the mixed-form matvec matches the dense product of the
     for (int i = 0; i < 3; ++i) {
       const int v = i == 0 ? 0 : i == 1 ? 7 : 199;
       REQUIRE((R.middleRows(3 * i, 3) - Hd.middleRows(3 * v, 3)).norm() <= 1e-5f * Hd.norm());
+    }
+  }
+}
+
+TEST_CASE("hss_precision: the nodes above the cut, split by rows across threads, give the float32 decode's product", "[core]") {
+  // Big enough for the parallel sweeps (arena x k >= 2^15 floats) and 5 levels, so levels 0-3 are "top" nodes whose
+  // rows each thread decodes only its share of (hss_matvec.cpp blockRowsTimes); 3 threads give uneven shares.
+  core::HssOptions o;
+  o.tau = 1e-5f;
+  o.levels = 5;
+  const Eigen::MatrixXf B = test::localizedTargets(1600, 64, 5) + 1e-2f * test::randomMatrix(4800, 64, 6);
+  for (core::BandedMode banded : {core::BandedMode::None, core::BandedMode::All}) {
+    o.banded = banded;
+    for (core::Precision p : {core::Precision::F16, core::Precision::BF16}) {
+      CAPTURE(core::toString(banded), core::toString(p));
+      const core::HssMatrix L = core::withPrecision(core::buildHss(B, o), p);
+      const core::HssMatrix F = core::decodedToFp32(L);
+      REQUIRE(L.arenaFloats() >= (1u << 15));  // parallel at k = 1 too
+      for (int threads : {1, 2, 3})
+        for (int k : {1, 4}) {
+          CAPTURE(threads, k);
+          const core::ScopedOmpThreads team(threads);
+          const Eigen::MatrixXf X = test::randomMatrix(L.nCols, k, 12);
+          Eigen::MatrixXf Y(L.nRows, k), Yf(L.nRows, k);
+          core::hssMatvec(L, X.data(), k, Y.data());
+          core::hssMatvec(F, X.data(), k, Yf.data());
+          REQUIRE(Yf.norm() > 0.0f);
+          REQUIRE((Y - Yf).norm() <= 1e-6f * Yf.norm());
+        }
     }
   }
 }
