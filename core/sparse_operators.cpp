@@ -229,19 +229,10 @@ class VertexBlockFp16Operator final : public BlendshapeOperator {
     return col_.size() * (3 * sizeof(std::uint16_t) + sizeof(std::uint16_t)) + ptr_.size() * sizeof(int) +
            scale_.size() * sizeof(float);
   }
-  void apply(const float* w, float* d) const override {
-    std::vector<float> ws(static_cast<std::size_t>(cols_));
-    for (Eigen::Index j = 0; j < cols_; ++j) ws[j] = w[j] * scale_[j];
-    applyScaled(ws.data(), d);
-  }
+  void apply(const float* w, float* d) const override { applyScaled(scaled(w, 1), 1, d); }
   void applyBatch(const float* W, int k, float* D) const override {
     checkBatch(k, name());
-    std::vector<float> ws(static_cast<std::size_t>(cols_));
-    for (int b = 0; b < k; ++b) {
-      const float* w = W + static_cast<std::size_t>(b) * cols_;
-      for (Eigen::Index j = 0; j < cols_; ++j) ws[j] = w[j] * scale_[j];
-      applyScaled(ws.data(), D + static_cast<std::size_t>(b) * rows_);
-    }
+    if (k > 0) applyScaled(scaled(W, k), k, D);
   }
   Eigen::MatrixXf vertexRows(const std::vector<int>& vertices) const override {
     checkVertices(vertices, rows_ / 3, name());
@@ -254,23 +245,37 @@ class VertexBlockFp16Operator final : public BlendshapeOperator {
   }
 
  private:
-  /// d = B̂ diag(s) w with ws = diag(s) w: the values of kChunk vertices at a time decoded in bulk (decodeHalf:
-  /// F16C / AVX-512 where the CPU has them) into per-thread scratch, then the same 3-vector loop as vblock.
-  void applyScaled(const float* ws, float* d) const {
+  /// WS = diag(s) W for k columns of W, in this thread's scratch (valid until its next call on this thread).
+  const float* scaled(const float* W, int k) const {
+    thread_local std::vector<float> ws;
+    const std::size_t T = static_cast<std::size_t>(cols_);
+    ws.resize(T * static_cast<std::size_t>(k));
+    for (std::size_t b = 0; b < static_cast<std::size_t>(k); ++b)
+      for (std::size_t j = 0; j < T; ++j) ws[b * T + j] = W[b * T + j] * scale_[j];
+    return ws.data();
+  }
+  /// D = B̂ WS for k columns of WS = diag(s) W: the values of kChunk vertices at a time decoded in bulk once per
+  /// batch (decodeHalf: F16C / AVX-512 where the CPU has them) into per-thread scratch that lives as long as the
+  /// thread (no allocation once grown), then the same 3-vector loop as vblock for each of the k columns.
+  void applyScaled(const float* WS, int k, float* D) const {
     constexpr Eigen::Index kChunk = 32;
     const Eigen::Index nv = rows_ / 3, nChunks = (nv + kChunk - 1) / kChunk;
 #pragma omp parallel
     {
-      std::vector<float> buf;
+      thread_local std::vector<float> buf;
 #pragma omp for schedule(static)
       for (Eigen::Index c = 0; c < nChunks; ++c) {
         const Eigen::Index v0 = c * kChunk, v1 = std::min(nv, v0 + kChunk);
         const std::size_t e0 = static_cast<std::size_t>(ptr_[v0]), e1 = static_cast<std::size_t>(ptr_[v1]);
-        buf.resize(3 * (e1 - e0));
+        if (buf.size() < 3 * (e1 - e0)) buf.resize(3 * (e1 - e0));
         decodeHalf(val_.data() + 3 * e0, buf.data(), 3 * (e1 - e0));
-        for (Eigen::Index v = v0; v < v1; ++v)
-          blockRowProduct(ptr_[v], ptr_[v + 1], col_.data(),
-                          buf.data() + 3 * (static_cast<std::size_t>(ptr_[v]) - e0), ws, d + 3 * v);
+        for (int b = 0; b < k; ++b) {
+          const float* ws = WS + static_cast<std::size_t>(b) * static_cast<std::size_t>(cols_);
+          float* d = D + static_cast<std::size_t>(b) * static_cast<std::size_t>(rows_);
+          for (Eigen::Index v = v0; v < v1; ++v)
+            blockRowProduct(ptr_[v], ptr_[v + 1], col_.data(),
+                            buf.data() + 3 * (static_cast<std::size_t>(ptr_[v]) - e0), ws, d + 3 * v);
+        }
       }
     }
   }
