@@ -36,7 +36,13 @@ void positionsFromWeights(const Rig& rig, const BlendshapeOperator& M, const Eig
   t.matvec = sw.lap();
   applyJawLbs(rig.jaw, x, positions);
   if (rig.skin.present()) {
-    jointMatrices(rig.skin, skinPose ? *skinPose : restPose(rig.skin), K);
+    if (!skinPose) {  // the rest pose, in per-thread scratch: no SkinPose allocated per frame
+      thread_local SkinPose rest;
+      rest.resize(rig.skin.nodes.size());
+      for (std::size_t i = 0; i < rest.size(); ++i) rest[i] = rig.skin.nodes[i].rest;
+      skinPose = &rest;
+    }
+    jointMatrices(rig.skin, *skinPose, K);
     applySkinLbs(rig.skin, K, positions);
   } else {
     K.resize(0, 12);
@@ -72,7 +78,7 @@ void evaluatePositions(const Rig& rig, const BlendshapeOperator& M, const Eigen:
     throw InvalidInput("evaluatePositions: w: expected " + std::to_string(rig.nTargets()) + " target weights, got " +
                        std::to_string(w.size()));
   EvalTimings t;
-  JointMatrices K;
+  thread_local JointMatrices K;  // scratch of every call on this thread (the heatmap's reference, each frame)
   positionsFromWeights(rig, M, x, w, positions, t, skinPose, K);
   if (timings) *timings = t;
 }

@@ -76,10 +76,12 @@ void jointMatrices(const Skin& skin, const SkinPose& pose, JointMatrices& K) {
   if (pose.size() != skin.nodes.size())
     throw InvalidInput("jointMatrices: expected a pose of " + std::to_string(skin.nodes.size()) + " nodes, got " +
                        std::to_string(pose.size()));
-  std::vector<Eigen::Matrix4f> G(skin.nodes.size());
+  thread_local std::vector<Eigen::Matrix4f> G;  // per-frame scratch: no allocation once grown
+  G.resize(skin.nodes.size());
   for (std::size_t i = 0; i < skin.nodes.size(); ++i) {
+    const Eigen::Matrix4f local = pose[i].matrix();
     const int p = skin.nodes[i].parent;
-    G[i] = p >= 0 ? Eigen::Matrix4f(G[static_cast<std::size_t>(p)] * pose[i].matrix()) : pose[i].matrix();
+    G[i] = p >= 0 ? Eigen::Matrix4f(G[static_cast<std::size_t>(p)] * local) : local;
   }
   K.resize(skin.nJoints(), 12);
   for (int j = 0; j < skin.nJoints(); ++j) {
