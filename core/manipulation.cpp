@@ -335,6 +335,9 @@ void Manipulator::setOperator(const BlendshapeOperator& M) {
                        " x " + std::to_string(rig_.nTargets()) + " (3V x T of rig '" + rig_.name + "'), got " +
                        std::to_string(M.nRows()) + " x " + std::to_string(M.nCols()));
   op_ = &M;
+  handleModel_ = HandleModel();  // rows of the old operator: extracted again at the next click
+  spareModel_ = HandleModel();
+  if (problem_) problem_->modelOp = nullptr;
   jawRbf_ = JawRbf(rig_, M, baseLower_, baseUpper_);
   if (active_) {
     clickState();
@@ -381,15 +384,21 @@ void Manipulator::click(int vertex, const Eigen::VectorXd& x) {
   active_ = true;
   dragged_ = false;
   events_ = 0;
-  problem_.reset();
+  retireProblem();
   rebuild();
   std::lock_guard<std::mutex> lock(mailbox_);
   pendingGoal_ = clickPos_;
   solvedSeq_ = postedSeq_;
 }
 
+void Manipulator::retireProblem() {
+  if (problem_ && problem_->modelOp == op_) spareModel_ = std::move(problem_->model);
+  problem_.reset();
+}
+
 void Manipulator::clickState() {
-  handleModel_ = HandleModel(rig_, *op_, {handle_});
+  // vertexRows once per handle and operator (setOperator clears the model): a re-click at a new pose reuses them
+  if (handleModel_.vertices() != std::vector<int>{handle_}) handleModel_ = HandleModel(rig_, *op_, {handle_});
   clickPos_ = handleModel_.positions(x0_);
   std::vector<char> candidates(jawControl_.size());
   for (std::size_t c = 0; c < candidates.size(); ++c) candidates[c] = !jawControl_[c];
@@ -422,6 +431,9 @@ void Manipulator::rebuild() {
     }
   if (problem_ && problem_->vertices == P->vertices && problem_->modelOp == op_) {
     P->model = std::move(problem_->model);
+  } else if (!problem_ && spareModel_.vertices() == P->vertices) {  // a re-click: the last problem's rows
+    P->model = std::move(spareModel_);
+    spareModel_ = HandleModel();
   } else {
     P->model = HandleModel(rig_, *op_, P->vertices);
   }
@@ -693,7 +705,7 @@ ManipulationRecord Manipulator::release(bool keepAsPin) {
   r.after = x_;
   r.events = events_;
   active_ = false;
-  problem_.reset();
+  retireProblem();
   if (keepAsPin) addPin(handle_, x_);
   return r;
 }

@@ -223,7 +223,8 @@ class Manipulator {
 
  private:
   struct Problem;
-  void clickState();  ///< handle model, click position and importance at x0 (click, new representation)
+  void clickState();  ///< handle model (when the handle or the operator changed), click position and importance at x0
+  void retireProblem();  ///< problem_ → null, its model kept as spareModel_
   void rebuild();     ///< constraints and variables from the handle, pins, options and S(t)
   SolveResult solve(const Eigen::Vector3d& m);
 
@@ -247,8 +248,11 @@ class Manipulator {
   Eigen::VectorXd importance_;
   double ell_ = 1.0;
   std::vector<int> S_;
-  HandleModel handleModel_;                ///< the handle alone (positions, importance)
+  HandleModel handleModel_;                ///< the handle alone (positions, importance); kept while the handle and
+                                           ///< the operator stay (a re-click at a new pose extracts no rows)
   std::unique_ptr<Problem> problem_;       ///< constraints, variables, split model
+  HandleModel spareModel_;                 ///< the last problem's constraint model, kept across release / click so a
+                                           ///< re-click with the same constraint vertices reuses its rows
 
   std::vector<Pin> pins_;
   int nextPinId_ = 1;

@@ -337,6 +337,49 @@ TEST_CASE("manipulation: a representation switch keeps the manipulation going", 
   REQUIRE((xb - man.x0()).cwiseAbs().maxCoeff() > 1e-3);
 }
 
+TEST_CASE("manipulation: a re-click of the same handle at a new pose extracts no rows; a new handle or operator does",
+          "[core]") {
+  const core::Rig& rig = test::smallDemoRig();
+  /// The dense operator, counting the rows it hands out (vertexRows calls × vertices).
+  struct Counting final : core::BlendshapeOperator {
+    const core::BlendshapeOperator& M;
+    mutable long long rows = 0;
+    explicit Counting(const core::BlendshapeOperator& m) : M(m) {}
+    std::string name() const override { return M.name(); }
+    Eigen::Index nRows() const override { return M.nRows(); }
+    Eigen::Index nCols() const override { return M.nCols(); }
+    std::size_t storageBytes() const override { return M.storageBytes(); }
+    void apply(const float* w, float* d) const override { M.apply(w, d); }
+    Eigen::MatrixXf vertexRows(const std::vector<int>& v) const override {
+      rows += static_cast<long long>(v.size());
+      return M.vertexRows(v);
+    }
+  };
+  Counting counted(test::smallDemoDense()), other(test::smallDemoDense());
+  core::Manipulator man(rig, counted, dataOnly()), fresh(rig, test::smallDemoDense(), dataOnly());
+  const int h = upperLip(rig);
+  man.click(h, test::genericPose(rig.nControls()));
+  const Eigen::VectorXd x1 = man.drag(man.clickPosition() + Eigen::Vector3d(0.0, 0.05, 0.0)).x;
+  man.release();
+  const long long afterFirst = counted.rows;
+  REQUIRE(afterFirst > 0);
+  man.click(h, x1);  // the player's re-click after release (or after a slider edit)
+  REQUIRE(counted.rows == afterFirst);
+  // ... and it is the same manipulation as a fresh manipulator's click at that pose
+  fresh.click(h, x1);
+  REQUIRE(man.clickPosition() == fresh.clickPosition());
+  REQUIRE(man.importance() == fresh.importance());
+  const Eigen::Vector3d m2 = man.clickPosition() + Eigen::Vector3d(0.02, 0.0, 0.0);
+  REQUIRE(man.drag(m2).x == fresh.drag(m2).x);
+  man.release();
+  man.click(h + 1, x1);  // another handle: its rows
+  REQUIRE(counted.rows > afterFirst);
+  const long long beforeSwitch = counted.rows;
+  man.setOperator(other);  // another operator: rows from it, none from the old one
+  REQUIRE(counted.rows == beforeSwitch);
+  REQUIRE(other.rows > 0);
+}
+
 TEST_CASE("manipulation: bad input names the field", "[core]") {
   const core::Rig& rig = test::smallDemoRig();
   const core::BlendshapeOperator& M = test::smallDemoDense();
