@@ -8,6 +8,19 @@
 
 namespace fplay::app {
 
+namespace {
+/// Whether `pose` (null: the rest pose) is `cached` (empty: the rest pose), value for value.
+bool samePose(const core::SkinPose* pose, const core::SkinPose& cached) {
+  if (!pose) return cached.empty();
+  if (pose->size() != cached.size()) return false;
+  for (std::size_t i = 0; i < cached.size(); ++i) {
+    const core::NodePose &a = (*pose)[i], &b = cached[i];
+    if (a.t != b.t || a.s != b.s || a.r.coeffs() != b.r.coeffs()) return false;
+  }
+  return true;
+}
+}  // namespace
+
 CpuFrameEvaluator::CpuFrameEvaluator(const core::Rig& rig, const core::BlendshapeOperator& M,
                                      const core::BlendshapeOperator* reference)
     : rig_(rig), M_(M), reference_(reference) {
@@ -22,11 +35,20 @@ std::string CpuFrameEvaluator::device() const {
          std::to_string(threads_.current()) + " now)";
 }
 
+const core::Positions* CpuFrameEvaluator::framePositions(const Eigen::VectorXf& x, const core::SkinPose* pose) const {
+  if (!frameValid_ || x.size() != frameX_.size() || x != frameX_ || !samePose(pose, framePose_)) return nullptr;
+  return &frame_.positions;
+}
+
 void CpuFrameEvaluator::evaluate(const Eigen::VectorXf& x, render::VertexSink& sink, FrameTimings& t) {
   if (sink.nVertices() != rig_.nVertices())
     throw InvalidInput("CpuFrameEvaluator: sink: expected " + std::to_string(rig_.nVertices()) + " vertices, got " +
                        std::to_string(sink.nVertices()));
+  frameValid_ = false;  // until evaluateFrame returns
   core::runThreaded(threads_, [&] { core::evaluateFrame(rig_, M_, x, frame_, skinPose()); });
+  frameX_ = x;
+  framePose_ = skinPose() ? *skinPose() : core::SkinPose{};
+  frameValid_ = true;
   t.weights = frame_.timings.weights;
   t.matvec = frame_.timings.matvec;
   t.lbs = frame_.timings.lbs;
@@ -34,8 +56,15 @@ void CpuFrameEvaluator::evaluate(const Eigen::VectorXf& x, render::VertexSink& s
 
   t.heatmap = 0.0;
   core::Stopwatch sw;
-  if (heatmap_) {  // o_ref from the frame's own w: positions only
-    core::evaluatePositions(rig_, *reference_, x, frame_.w, oRef_, nullptr, skinPose());
+  if (heatmap_) {  // o_ref from the frame's own w: positions only, again only when x or the skin pose changed
+    const core::SkinPose* pose = skinPose();
+    if (!refValid_ || x != refX_ || !samePose(pose, refPose_)) {
+      core::evaluatePositions(rig_, *reference_, x, frame_.w, oRef_, nullptr, pose);
+      refX_ = x;
+      refPose_ = pose ? *pose : core::SkinPose{};
+      refValid_ = true;
+      ++refEvaluations_;
+    }
     maxError_ = core::vertexDistances(frame_.positions, oRef_, error_);
     t.heatmap = sw.lap();
   }

@@ -8,6 +8,8 @@
 //                       the device, written into the sink's GL buffers through CUDA–GL interop (cuda_gl_interop.h)
 // Heatmap: with a reference operator (dense B), the evaluator also writes per-vertex ‖o − o_ref‖₂ (mesh units) into
 // the sink's scalars, o_ref = LBS_jaw(n + B f(x)) (core::evaluatePositions with the frame's w, core::vertexDistances).
+// The CPU evaluator keeps o_ref while x and the skin pose stay the same (a paused pose, a held slider between its
+// changes): only the distances are recomputed then.
 #pragma once
 #include <Eigen/Core>
 #include <string>
@@ -50,6 +52,14 @@ class FrameEvaluator {
   /// Heatmap on/off (needs the reference operator); maxError() is the largest distance of the last frame.
   virtual void setHeatmap(bool on) = 0;
   virtual float maxError() const = 0;
+  /// The positions (V x 3, skinned) of the last frame when it was evaluated on the host at exactly x and `pose`
+  /// (null: the rest pose), else null (not evaluated yet, another pose, or a device evaluator: the frame lives in
+  /// GL buffers). Picking uses it to ray-cast the frame on screen without evaluating another one.
+  virtual const core::Positions* framePositions(const Eigen::VectorXf& x, const core::SkinPose* pose) const {
+    (void)x;
+    (void)pose;
+    return nullptr;
+  }
   /// The skeleton pose the next evaluate() uses for a rig with a skin (PlayerSession::skinPose; copied), null for
   /// the rest pose. An evaluator without a skin path (CUDA refuses skinned rigs) never sees a skinned rig.
   void setSkinPose(const core::SkinPose* pose) {
@@ -78,10 +88,13 @@ class CpuFrameEvaluator final : public FrameEvaluator {
   const Eigen::VectorXf& weights() const override { return frame_.w; }
   void setHeatmap(bool on) override { heatmap_ = on && reference_ != nullptr; }
   float maxError() const override { return maxError_; }
+  const core::Positions* framePositions(const Eigen::VectorXf& x, const core::SkinPose* pose) const override;
 
   /// The last frame's positions / normals (V x 3), for tests.
   const core::Positions& positions() const { return frame_.positions; }
   const core::Positions& normals() const { return frame_.normals; }
+  /// How many times the heatmap's reference o_ref was evaluated (tests: the cache on x and the skin pose).
+  long long referenceEvaluations() const { return refEvaluations_; }
   /// The per-frame team-size choice (tests, the stats panel).
   const core::ThreadChoice& threads() const { return threads_; }
 
@@ -93,7 +106,14 @@ class CpuFrameEvaluator final : public FrameEvaluator {
   float maxError_ = 0.0f;
   core::ThreadChoice threads_;  ///< team size of evaluateFrame, chosen from the frame times
   core::Frame frame_;      ///< the last frame: w, o, N
-  core::Positions oRef_;   ///< o_ref, positions only (heatmap frames)
+  bool frameValid_ = false;  ///< frame_ is the frame of frameX_ and framePose_
+  Eigen::VectorXf frameX_;
+  core::SkinPose framePose_;  ///< empty: the rest pose
+  core::Positions oRef_;   ///< o_ref, positions only (heatmap frames), kept while x and the skin pose stay
+  bool refValid_ = false;  ///< oRef_ is the reference of refX_ and refPose_
+  long long refEvaluations_ = 0;
+  Eigen::VectorXf refX_;
+  core::SkinPose refPose_;  ///< empty: the rest pose
   Eigen::VectorXf error_;  ///< e_v (heatmap frames)
 };
 

@@ -50,6 +50,61 @@ TEST_CASE("frame_evaluator: heatmap scalars are |o - o_dense| per vertex", "[app
   REQUIRE(ev.maxError() == Approx(sink.scalars()[4]));
 }
 
+TEST_CASE("frame_evaluator: the heatmap's reference is kept while x and the skin pose stay, redone when either changes", "[app]") {
+  core::Rig rig = test::tinyRig();
+  const Eigen::Index V = rig.nVertices();
+  core::Skin& skin = rig.skin;  // one rigid "head" joint carrying every vertex
+  skin.nodes.push_back(core::SkinNode{"head", -1, core::NodePose{}});
+  skin.joints = {0};
+  skin.inverseBind = {Eigen::Matrix4f::Identity()};
+  skin.vertexJoints = core::JointIndices::Zero(V, 4);
+  skin.vertexWeights = core::JointWeights::Zero(V, 4);
+  skin.vertexWeights.col(0).setOnes();
+  const auto dense = core::makeDenseOperator(rig.B);
+  const auto csr = core::makeCsrOperator(rig.B, 0.3f);
+  app::CpuFrameEvaluator ev(rig, *csr, dense.get());
+  ev.setHeatmap(true);
+  render::HostVertexSink sink(rig.nVertices());
+  app::FrameTimings t;
+  core::SkinPose turned = core::restPose(skin);
+  turned[0].r = Eigen::Quaternionf(Eigen::AngleAxisf(0.6f, Eigen::Vector3f::UnitY()));
+  turned[0].t = Eigen::Vector3f(0.5f, 0.0f, 0.0f);
+  /// The scalars must be the distances of this frame's o to the dense o_ref at the same x and pose.
+  auto check = [&](const Eigen::VectorXf& x, const core::SkinPose* pose) {
+    Eigen::VectorXf w, e;
+    core::activate(rig.rules, x, w);
+    core::Positions o, r;
+    core::evaluatePositions(rig, *csr, x, w, o, nullptr, pose);
+    core::evaluatePositions(rig, *dense, x, w, r, nullptr, pose);
+    const float maxE = core::vertexDistances(o, r, e);
+    for (Eigen::Index v = 0; v < V; ++v) REQUIRE(sink.scalars()[v] == Approx(e[v]).margin(1e-6));
+    REQUIRE(ev.maxError() == Approx(maxE).margin(1e-6));
+  };
+  Eigen::VectorXf x(4);
+  x << 0.0f, 1.0f, 1.0f, 1.0f;
+  ev.setSkinPose(nullptr);
+  ev.evaluate(x, sink, t);
+  check(x, nullptr);
+  REQUIRE(ev.referenceEvaluations() == 1);
+  ev.evaluate(x, sink, t);  // the same x and pose: o_ref is kept
+  check(x, nullptr);
+  REQUIRE(ev.referenceEvaluations() == 1);
+  ev.setSkinPose(&turned);  // the head turns, x stays: a stale o_ref would put every vertex off by the turn
+  ev.evaluate(x, sink, t);
+  check(x, &turned);
+  REQUIRE(ev.referenceEvaluations() == 2);
+  ev.evaluate(x, sink, t);
+  REQUIRE(ev.referenceEvaluations() == 2);
+  x[1] = 0.4f;  // x changes, the pose stays
+  ev.evaluate(x, sink, t);
+  check(x, &turned);
+  REQUIRE(ev.referenceEvaluations() == 3);
+  ev.setSkinPose(nullptr);  // back to the rest pose
+  ev.evaluate(x, sink, t);
+  check(x, nullptr);
+  REQUIRE(ev.referenceEvaluations() == 4);
+}
+
 TEST_CASE("frame_evaluator: mismatched operator or sink is rejected", "[app]") {
   const core::Rig rig = test::tinyRig();
   const auto dense = core::makeDenseOperator(rig.B);
