@@ -2,6 +2,8 @@
 // (direct_manipulation.h).
 #include "app/faceplay/direct_manipulation.h"
 
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -15,11 +17,49 @@ namespace fplay::app {
 
 Eigen::VectorXd DirectManipulation::pose(const AppContext& c) const { return c.session.controls().cast<double>(); }
 
+void DirectManipulation::refreshSkin(const AppContext& c) {
+  const core::Rig& rig = c.session.rig();
+  if (rig.skin.present())
+    core::jointMatrices(rig.skin, c.session.skinPose() ? *c.session.skinPose() : core::restPose(rig.skin), K_);
+  else
+    K_.resize(0, 12);
+}
+
+Eigen::Matrix<double, 3, 4> DirectManipulation::skinAt(int vertex) const {
+  // A_v = Σ_k w_vk K_{j_vk}: core::applySkinLbs for one vertex (identity when unskinned: weights all 0)
+  Eigen::Matrix<double, 3, 4> A = Eigen::Matrix<double, 3, 4>::Identity();
+  if (!rig_ || K_.rows() == 0 || vertex < 0 || vertex >= rig_->skin.vertexWeights.rows()) return A;
+  const core::Skin& skin = rig_->skin;
+  A.setZero();
+  double wsum = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    const double w = skin.vertexWeights(vertex, k);
+    if (w == 0.0) continue;
+    const float* m = K_.row(skin.vertexJoints(vertex, k)).data();
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) A(r, c) += w * double(m[4 * r + c]);
+    wsum += w;
+  }
+  if (wsum == 0.0) A.setIdentity();
+  return A;
+}
+
+Eigen::Vector3d DirectManipulation::posed(int vertex, const Eigen::Vector3d& p) const {
+  const Eigen::Matrix<double, 3, 4> A = skinAt(vertex);
+  return A.leftCols<3>() * p + A.col(3);
+}
+
+Eigen::Vector3d DirectManipulation::clickPosition() const {
+  if (!man_ || !man_->active()) return Eigen::Vector3d::Zero();
+  return posed(man_->handleVertex(), man_->clickPosition());
+}
+
 bool DirectManipulation::ensure(AppContext& c) {
   if (!c.session.rigPtr()) return false;
   if (rig_ != c.session.rigPtr()) {  // another rig: everything of the old one goes
     man_.reset();
     bvhBuilt_ = false;
+    K_.resize(0, 12);
     gesture_ = Gesture::None;
     last_.reset();
     rig_ = c.session.rigPtr();
@@ -64,12 +104,21 @@ std::optional<core::RayHit> DirectManipulation::pick(AppContext& c, double x, do
   const render::Viewport& vp = view_.viewport;
   const double fx = x * view_.pixelsPerUnitX, fy = view_.fbHeight - y * view_.pixelsPerUnitY;
   if (fx < vp.x || fx > vp.x + vp.width || fy < vp.y || fy > vp.y + vp.height) return std::nullopt;  // off the view
-  // The positions on screen: the frame of the active representation at the current x (what every evaluator
-  // draws, the CUDA one to float rounding), jaw LBS included. Only on press: a drag needs no ray cast.
+  // The positions on screen: the CPU evaluator's last frame when it is the current x and skin pose; else (the CUDA
+  // evaluator, or x changed since the frame was drawn) that frame evaluated here: the active representation at the
+  // current x and skin pose (what every evaluator draws, the CUDA one to float rounding). Only on press: a drag
+  // needs no ray cast.
   const core::Rig& rig = c.session.rig();
-  const core::Positions P =
-      core::evaluateFrame(rig, c.session.representations().get(c.session.representation()), c.session.controls())
-          .positions;
+  const core::Positions* shown =
+      c.evaluator ? c.evaluator->framePositions(c.session.controls(), c.session.skinPose()) : nullptr;
+  core::Positions evaluated;
+  if (!shown) {
+    evaluated = core::evaluateFrame(rig, c.session.representations().get(c.session.representation()),
+                                    c.session.controls(), c.session.skinPose())
+                    .positions;
+    shown = &evaluated;
+  }
+  const core::Positions& P = *shown;
   if (!bvhBuilt_) {
     bvh_ = core::MeshBvh(rig.triangles, P);
     bvhBuilt_ = true;
@@ -82,6 +131,7 @@ std::optional<core::RayHit> DirectManipulation::pick(AppContext& c, double x, do
 }
 
 void DirectManipulation::select(AppContext& c, int vertex) {
+  refreshSkin(c);  // the drawn space of this click
   man_->click(vertex, pose(c));
   poseAtSelect_ = c.session.controls();
   ++version_;
@@ -130,7 +180,7 @@ bool DirectManipulation::pressUnguarded(AppContext& c, double x, double y, bool 
   // The press point on the drag plane maps to the handle: the goal follows the cursor's motion from there.
   Eigen::Vector3f o, d;
   rayAt(c.camera, x, y, o, d);
-  const Eigen::Vector3d h = man_->clickPosition();
+  const Eigen::Vector3d h = clickPosition();  // drawn space, as the ray
   pressOffset_ = h - core::goalOnDragPlane(o.cast<double>(), d.cast<double>(), h, c.camera.forward().cast<double>());
   return true;
 }
@@ -148,8 +198,7 @@ void DirectManipulation::pickVertex(AppContext& c, int vertex) {
 Eigen::Vector3d DirectManipulation::goalAt(const AppContext& c, double x, double y) const {
   Eigen::Vector3f o, d;
   rayAt(c.camera, x, y, o, d);
-  return core::goalOnDragPlane(o.cast<double>(), d.cast<double>(), man_->clickPosition(),
-                               c.camera.forward().cast<double>()) +
+  return core::goalOnDragPlane(o.cast<double>(), d.cast<double>(), clickPosition(), c.camera.forward().cast<double>()) +
          pressOffset_;
 }
 
@@ -157,7 +206,10 @@ void DirectManipulation::postGoal(AppContext& c, const Eigen::Vector3d& m) {
   (void)c;
   if (gesture_ != Gesture::Drag || !man_)
     throw InvalidInput("drag: no vertex is being dragged (pick one first)");
-  man_->postGoal(m);  // the latest one wins: update() solves it once, the ones it replaced are dropped
+  // drawn space → rest space through the handle's skin transform at the click (rigid for a head: invertible)
+  const Eigen::Matrix<double, 3, 4> A = skinAt(man_->handleVertex());
+  const Eigen::Vector3d rest = A.leftCols<3>().partialPivLu().solve(m - A.col(3));
+  man_->postGoal(rest);  // the latest one wins: update() solves it once, the ones it replaced are dropped
   ++posted_;
 }
 
@@ -201,6 +253,7 @@ void DirectManipulation::togglePin(AppContext& c, int vertex) {
       ++version_;
       return;
     }
+  refreshSkin(c);
   man_->addPin(vertex, pose(c));
   ++version_;
 }
@@ -230,10 +283,12 @@ void DirectManipulation::updateUnguarded(AppContext& c) {
     man_.reset();
     rig_.reset();
     bvhBuilt_ = false;
+    K_.resize(0, 12);
     gesture_ = Gesture::None;
     last_.reset();
     ++version_;
   }
+  if (man_ && gesture_ != Gesture::Drag) refreshSkin(c);  // the markers follow a head turned by the timeline
   if (man_ && ensure(c) && man_->active()) {
     if (gesture_ != Gesture::Drag && c.session.controls() != poseAtSelect_)
       select(c, man_->handleVertex());  // the pose changed elsewhere: the selection follows it

@@ -3,12 +3,18 @@
 // drive it with an AppContext on the NullRenderer.
 //
 //   LMB press on the face (no modifier)  pick: a ray through the cursor (OrbitCamera::rayDirection) cast into a
-//                                        core::MeshBvh refit to the positions of the frame on screen (the active
-//                                        representation at the current x, jaw LBS included) → its nearest vertex is
-//                                        the handle: Manipulator::click(vertex, x)
+//                                        core::MeshBvh refit to the positions of the frame on screen (the CPU
+//                                        evaluator's last frame when it is at the current x and skin pose, else that
+//                                        frame evaluated once: jaw LBS and the head skin included) → its nearest
+//                                        vertex is the handle: Manipulator::click(vertex, x)
 //   motion while dragging                every event posts the goal m = the cursor's point on the plane through the
 //                                        handle facing the camera, offset so the press point maps to the handle
 //                                        (no jump on the first event)
+// Spaces: the face is drawn skinned (o = A_v p for vertex v, A_v = Σ_k w_vk K_{j_vk} at the session's skin pose,
+// core/skin.h: a turned head), the manipulator solves in the rig's rest space (p = LBS_jaw(n + B f(x))). Picking, the drag
+// plane, goals (postGoal, scripts' "goal" / "by") and the markers are in the drawn space; a goal is mapped to the
+// solver as A_h⁻¹ m with the handle's A_h of the pose at the press (rigid for a head skin, so distances, the
+// symmetry's mirror and the jaw's RBF all see the drag as on an unturned face). Without a skin both are the same.
 //   once per frame, update()             the latest posted goal is solved (Manipulator::solvePending): the goals it
 //                                        replaced are dropped, never queued; x → the session. One solve costs
 //                                        0.05–1 ms here (docs/benchmarks.md), so it runs within the frame.
@@ -34,6 +40,7 @@
 #include "core/manipulation.h"
 #include "core/mesh_bvh.h"
 #include "core/representation.h"
+#include "core/skin.h"
 #include "render/camera.h"
 #include "render/renderer.h"
 
@@ -74,7 +81,7 @@ class DirectManipulation {
   // [SECTION] the same by vertex and goal (scripts, tests)
   /// Selects `vertex` as the handle at the current pose and starts a drag gesture. InvalidInput for a bad vertex.
   void pickVertex(AppContext& c, int vertex);
-  /// Posts a goal (mesh units) for the handle of the gesture started by pickVertex / press.
+  /// Posts a goal (mesh units, drawn space) for the handle of the gesture started by pickVertex / press.
   void postGoal(AppContext& c, const Eigen::Vector3d& m);
   /// Pins `vertex` at the current pose (toggles: a pinned vertex is unpinned).
   void togglePin(AppContext& c, int vertex);
@@ -103,6 +110,10 @@ class DirectManipulation {
   const Eigen::VectorXf& tint(AppContext& c);
   /// Increments whenever the selection, S(t) or the pose changed (the quantity rewrites its scalars then).
   long long version() const { return version_; }
+  /// A rest-space point p of vertex v in the drawn space (A_v p at the skin pose of the last selection or frame).
+  Eigen::Vector3d posed(int vertex, const Eigen::Vector3d& p) const;
+  /// The handle's click position in the drawn space (Manipulator::clickPosition() is in rest space).
+  Eigen::Vector3d clickPosition() const;
   /// The cursor position of the last press or motion (window units): where a script's "drag to" starts.
   Eigen::Vector2d cursor() const { return cursor_; }
 
@@ -118,12 +129,16 @@ class DirectManipulation {
   void select(AppContext& c, int vertex);
   Eigen::Vector3d goalAt(const AppContext& c, double x, double y) const;
   Eigen::VectorXd pose(const AppContext& c) const;
+  void refreshSkin(const AppContext& c);  ///< K_ for the session's skin pose
+  /// Vertex v's skin transform A_v of K_ (identity without a skin), in double.
+  Eigen::Matrix<double, 3, 4> skinAt(int vertex) const;
 
   PickView view_;
   std::shared_ptr<const core::Rig> rig_;            ///< the rig the manipulator was built for (kept alive for it)
   std::unique_ptr<core::Manipulator> man_;          ///< after rig_: destroyed first
   core::Representation representation_ = core::Representation::Dense;
   core::MeshBvh bvh_;
+  core::JointMatrices K_;                           ///< the skin's joint matrices at the session's pose (0 rows: none)
   bool bvhBuilt_ = false;
   Gesture gesture_ = Gesture::None;
   Eigen::VectorXf poseAtSelect_;                    ///< the session's x the selection was clicked / last solved at

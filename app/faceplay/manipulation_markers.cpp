@@ -42,13 +42,17 @@ const core::Triangles& sphereTriangles() {
 
 std::vector<Marker> manipulationMarkers(const AppContext& c) {
   std::vector<Marker> out;
-  const core::Manipulator* m = c.manipulation.manipulator();
+  const DirectManipulation& d = c.manipulation;
+  const core::Manipulator* m = d.manipulator();
   if (!m) return out;
-  for (const core::Pin& p : m->pins()) out.push_back({p.goal.cast<float>(), kMarkerRadius, {0.2f, 0.85f, 0.95f}});
+  // the manipulator's positions are in rest space: drawn where the (skinned) face is
+  auto at = [&](int v, const Eigen::Vector3d& p) { return Eigen::Vector3f(d.posed(v, p).cast<float>()); };
+  for (const core::Pin& p : m->pins()) out.push_back({at(p.vertex, p.goal), kMarkerRadius, {0.2f, 0.85f, 0.95f}});
   if (!m->active()) return out;
-  out.push_back({m->handlePosition().cast<float>(), kMarkerRadius, {1.0f, 0.85f, 0.1f}});
-  if (c.manipulation.dragging()) out.push_back({m->goal().cast<float>(), 0.6f * kMarkerRadius, {0.95f, 0.95f, 0.95f}});
-  if (m->mirrorVertex() >= 0) out.push_back({m->mirrorPosition().cast<float>(), kMarkerRadius, {1.0f, 0.5f, 0.1f}});
+  const int h = m->handleVertex();
+  out.push_back({at(h, m->handlePosition()), kMarkerRadius, {1.0f, 0.85f, 0.1f}});
+  if (d.dragging()) out.push_back({at(h, m->goal()), 0.6f * kMarkerRadius, {0.95f, 0.95f, 0.95f}});
+  if (m->mirrorVertex() >= 0) out.push_back({at(m->mirrorVertex(), m->mirrorPosition()), kMarkerRadius, {1.0f, 0.5f, 0.1f}});
   return out;
 }
 

@@ -25,16 +25,16 @@ nlohmann::ordered_json manipulationState(const AppContext& c) {
   j["handle"] = on ? m->handleVertex() : -1;
   j["mirror"] = on ? m->mirrorVertex() : -1;
   if (on) {
-    j["click_position"] = point(m->clickPosition());
-    j["goal"] = point(m->goal());
-    j["handle_position"] = point(m->handlePosition());
+    j["click_position"] = point(d.clickPosition());  // the drawn (skinned) space, as scripts' goals
+    j["goal"] = point(d.posed(m->handleVertex(), m->goal()));
+    j["handle_position"] = point(d.posed(m->handleVertex(), m->handlePosition()));
     nlohmann::ordered_json shapes = nlohmann::ordered_json::array();
     for (const core::ActiveShape& s : m->activeShapes()) shapes.push_back(s.name);
     j["shapes"] = shapes;
   }
   nlohmann::ordered_json pins = nlohmann::ordered_json::array();
   if (m)
-    for (const core::Pin& p : m->pins()) pins.push_back({{"vertex", p.vertex}, {"goal", point(p.goal)}});
+    for (const core::Pin& p : m->pins()) pins.push_back({{"vertex", p.vertex}, {"goal", point(d.posed(p.vertex, p.goal))}});
   j["pins"] = pins;
   j["alpha"] = d.options.alpha;
   j["beta"] = d.options.beta;
@@ -104,11 +104,10 @@ void manipulationEvent(AppContext& c, ViewportInput& input, const ScriptEvent& e
     }
   } else if (what == "drag") {
     if (!d.dragging()) throw InvalidInput("drag: no vertex is being dragged (pick one first)");
-    const core::Manipulator& m = *d.manipulator();
     if (a.contains("goal")) {
       d.postGoal(c, Eigen::Vector3d(a["goal"][0].get<double>(), a["goal"][1].get<double>(), a["goal"][2].get<double>()));
     } else if (a.contains("by")) {
-      d.postGoal(c, m.clickPosition() + Eigen::Vector3d(a["by"][0].get<double>(), a["by"][1].get<double>(),
+      d.postGoal(c, d.clickPosition() + Eigen::Vector3d(a["by"][0].get<double>(), a["by"][1].get<double>(),
                                                         a["by"][2].get<double>()));
     } else {  // mouse motion events through ViewportInput, from the last cursor position
       const Eigen::Vector2d from = d.cursor(), to(a["to"][0].get<double>(), a["to"][1].get<double>());

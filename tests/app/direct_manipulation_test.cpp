@@ -16,7 +16,10 @@
 #include "app/faceplay/viewport_input.h"
 #include "core/handle_model.h"
 #include "core/manipulation.h"
+#include "core/gltf_io.h"
 #include "core/rig_eval.h"
+#include "gltf_corpus.h"
+#include "test_paths.h"
 #include "render/null_renderer.h"
 
 using namespace fplay;
@@ -31,8 +34,9 @@ struct Fixture {
   render::NullRenderer renderer;
   app::SceneView view;
   app::ViewportInput input;
-  Fixture() {
-    c.session.openRig("", "", 0);
+  /// path "": the small demo rig; else that rig file.
+  explicit Fixture(const std::string& path = "") {
+    c.session.openRig(path, "", 0);
     c.device = "cpu";
     frame();
   }
@@ -98,6 +102,69 @@ TEST_CASE("direct_manipulation: a press on the face picks the vertex under the c
   f.input.release(f.c, app::MouseButton::Left);
   REQUIRE_FALSE(f.c.manipulation.dragging());
   REQUIRE(f.c.camera.yaw != yaw);
+}
+
+TEST_CASE("direct_manipulation: on a turned head a press picks the vertex drawn under the cursor; the drag follows "
+          "the cursor on screen", "[app]") {
+  core::Rig file = test::makeSkinnedTestRig();  // joints neck, head; clip "turn": the head 0.6 rad about y at 0.5 s
+  file.clips.clear();
+  const std::string path = test::tmpDir("dm_turned_head") + "/head.glb";
+  core::saveGltf(file, path);
+  Fixture f(path);
+  f.c.session.seek(0.5);
+  f.frame();
+  REQUIRE(f.c.session.skinPose() != nullptr);
+  const core::Rig& rig = f.c.session.rig();
+  const core::BlendshapeOperator& dense = f.c.session.representations().dense();
+  auto drawnFrame = [&] {
+    return core::evaluateFrame(rig, dense, f.c.session.controls(), f.c.session.skinPose()).positions;
+  };
+  const core::Positions drawn = drawnFrame();
+  // the vertex (inside the view) that the turn moves furthest on screen: picking the unskinned frame, a press there
+  // would find another vertex or none
+  const render::Viewport vp = app::viewLayout(kSize);
+  int v = -1;
+  double shift = 0.0;
+  for (int i = 0; i < rig.nVertices(); ++i) {
+    const Eigen::Vector2d q = f.project(drawn.row(i).transpose());
+    const bool inside = q.x() > vp.x + 5 && q.x() < vp.x + vp.width - 5 && q.y() > kSize.fbHeight - vp.y - vp.height + 5 &&
+                        q.y() < kSize.fbHeight - vp.y - 5;
+    const double s = (q - f.project(rig.n.row(i).transpose())).norm();
+    if (inside && s > shift) shift = s, v = i;
+  }
+  REQUIRE(v >= 0);
+  REQUIRE(shift > 20.0);
+  const Eigen::Vector2d at = f.project(drawn.row(v).transpose());
+  f.input.press(f.c, app::MouseButton::Left, {}, at.x(), at.y(), false);
+  REQUIRE(f.c.manipulation.dragging());
+  const core::Manipulator& m = *f.c.manipulation.manipulator();
+  REQUIRE(m.handleVertex() == v);
+  REQUIRE((f.c.manipulation.clickPosition() - drawn.row(v).transpose().cast<double>()).norm() < 1e-4);
+  // a target: where the handle is DRAWN (skinned) when one of its shapes moves by 0.5 (the one that moves it most on
+  // screen)
+  Eigen::Vector2d target = at;
+  for (const core::ActiveShape& s : m.activeShapes()) {
+    Eigen::VectorXf xs = m.x0().cast<float>();
+    xs[s.control] = std::min(1.0f, xs[s.control] + 0.5f);
+    const Eigen::Vector3f p = core::evaluateFrame(rig, dense, xs, f.c.session.skinPose()).positions.row(v).transpose();
+    const Eigen::Vector2d q = f.project(p);
+    if ((q - at).norm() > (target - at).norm()) target = q;
+  }
+  REQUIRE((target - at).norm() > 3.0);
+  for (int i = 1; i <= 8; ++i) {
+    const Eigen::Vector2d p = at + (target - at) * i / 8.0;
+    f.input.move(f.c, p.x(), p.y(), 1);
+  }
+  f.frame();
+  REQUIRE(f.c.manipulation.goalsSolved() == 1);
+  const Eigen::Vector3f o = drawnFrame().row(v).transpose();
+  CAPTURE(at.transpose(), target.transpose(), f.project(o).transpose());
+  REQUIRE((f.project(o) - target).norm() < 0.5 * (at - target).norm());
+  // the handle's marker is drawn on the drawn vertex
+  const auto markers = app::manipulationMarkers(f.c);
+  REQUIRE(markers.size() == 2);
+  REQUIRE((markers[0].center - o).norm() < 1e-4f);
+  f.input.release(f.c, app::MouseButton::Left);
 }
 
 TEST_CASE("direct_manipulation: every motion posts a goal, a frame solves the latest only, undo restores the pose",
