@@ -47,11 +47,7 @@ int runHeadless(const AppOptions& o, std::ostream& out, std::ostream& err) {
     const std::unique_ptr<render::MeshBuffers> mesh = renderer.createMesh(rig.nVertices(), rig.triangles);
     render::applyRigColors(*mesh, rig.colors);
     render::OrbitCamera camera;
-    Bounds box = rangeBounds(rig);
-    if (o.frameAll && session.timelineClip())
-      addClipBounds(box, rig, session.representations().dense(), session.timelineClip()->baked(),
-                    session.timelineClip()->length);
-    applyView(camera, o.camera.empty() ? CameraView{} : parseCameraView(o.camera), box);
+    applyView(camera, o.camera.empty() ? CameraView{} : parseCameraView(o.camera), viewBounds(session, o.frameAll));
     MeshQuantities quantities;
     auto& heat = dynamic_cast<ErrorHeatmap&>(*quantities.find("heatmap"));
     configureHeatmap(heat, o);

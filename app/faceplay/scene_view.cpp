@@ -85,11 +85,7 @@ void SceneView::update(AppContext& c, render::Renderer& renderer, FrameTimings& 
     }
     if (c.evaluatorChanged) rebuildEvaluator(c, creatingCuda);
     if (c.ui.frameRequested) {
-      Bounds box = rangeBounds(c.session.rig());
-      if (c.ui.frameAll && c.session.timelineClip())
-        addClipBounds(box, c.session.rig(), c.session.representations().dense(), c.session.timelineClip()->baked(),
-                      c.session.timelineClip()->length);
-      applyView(c.camera, c.ui.view, box);
+      applyView(c.camera, c.ui.view, viewBounds(c.session, c.ui.frameAll));
       c.ui.frameRequested = false;
     }
     if (!evaluationStopped_ && c.evaluator) evaluateInto(*c.evaluator, c.session.controls(), *mesh_, c.quantities, t, c.session.skinPose());

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "app/faceplay/player_session.h"
 #include "core/error.h"
 #include "core/rig_eval.h"
 #include "core/text.h"
@@ -54,25 +55,40 @@ Bounds rangeBounds(const core::Rig& rig) {
 }
 
 void addClipBounds(Bounds& box, const core::Rig& rig, const core::BlendshapeOperator& M, const core::Clip& clip,
-                   double length) {
+                   double length, const core::SkeletalClip* skeletal) {
   if (clip.nKeys() == 0) return;
   std::vector<int> control(clip.channels.size());
   for (std::size_t k = 0; k < clip.channels.size(); ++k) control[k] = rig.controlIndex(clip.channels[k]);
-  std::vector<double> times(clip.times);
+  std::vector<double> times;
+  const int nKeys = clip.nKeys();
+  const int keySamples = std::min(nKeys, kClipSamples);  // evenly through the keys, the first and the last included
+  for (int s = 0; s < keySamples; ++s)
+    times.push_back(clip.times[static_cast<std::size_t>(keySamples == 1 ? 0 : std::lround(double(s) * (nKeys - 1) / (keySamples - 1)))]);
   const double end = std::max(length, clip.endTime());
   for (int s = 0; s <= kClipSamples && end > 0.0; ++s) times.push_back(end * s / kClipSamples);
+  const bool skinned = skeletal && rig.skin.present() && !skeletal->tracks.empty();
   Eigen::VectorXf x = Eigen::VectorXf::Zero(rig.nControls()), w;
   core::Positions p;
+  core::SkinPose pose;
   for (double t : times) {
     const Eigen::VectorXf values = clip.sample(t);
     x.setZero();
     for (std::size_t k = 0; k < control.size(); ++k)
       if (control[k] >= 0) x[control[k]] = values[Eigen::Index(k)];
     if (!x.allFinite()) continue;
+    if (skinned) pose = core::sampleSkinPose(rig.skin, *skeletal, t);
     core::activate(rig.rules, x, w);
-    core::evaluatePositions(rig, M, x, w, p);
+    core::evaluatePositions(rig, M, x, w, p, nullptr, skinned ? &pose : nullptr);
     box.add(p);
   }
+}
+
+Bounds viewBounds(PlayerSession& session, bool frameAll) {
+  Bounds box = rangeBounds(session.rig());
+  const TimelineClip* clip = session.timelineClip();
+  if (frameAll && clip)
+    addClipBounds(box, session.rig(), session.representations().dense(), clip->baked(), clip->length, &clip->skeletal);
+  return box;
 }
 
 CameraView parseCameraView(const std::string& text) {

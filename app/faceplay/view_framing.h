@@ -1,8 +1,11 @@
 // view_framing.h — where the camera looks: the box of everything the rig can show, and the named views.
 //
 //   range box  = box( n  ∪  {n + b_j : every target j at weight 1}  ∪  {LBS_jaw(n, e_c) : every jaw control c at 1} )
-//   frame-all  = range box  ∪  box( {o(clip(t_k))} )     o = LBS_skin(LBS_jaw(n + B f(x))), t_k = the clip's keys and
-//                                                        up to kClipSamples uniform times over [0, length]
+//   frame-all  = range box  ∪  box( {o(clip(t_k))} )     o = LBS_skin(LBS_jaw(n + B f(x))), t_k = up to
+//                                                        kClipSamples of the clip's keys (evenly through the key
+//                                                        list, first and last included) and kClipSamples + 1
+//                                                        uniform times over [0, length]; the skin at the clip's
+//                                                        joint tracks when it has them
 //
 // The camera (render::OrbitCamera) looks at the box's centre from the view's direction at the distance where the
 // box's bounding sphere fills the view; near/far follow the sphere, so no pose of the range is clipped. The range
@@ -18,7 +21,9 @@
 // three-quarter view raised to 30° instead, so it never renders blank.
 //
 // Cost: rangeBounds O(V·T) (one pass over B's columns, no evaluation) + one O(V) LBS per jaw control; addClipBounds
-// one dense evaluation (f(x), M w, LBS) per sample, at most kClipSamples + K.
+// one dense evaluation (f(x), M w, LBS) per sample, at most 2·kClipSamples + 1 whatever the clip's key count (a
+// Live Link capture has a key per frame). The trade: a pose held by fewer keys than the stride between sampled keys
+// (a one-frame spike of a long capture) may fall outside the box.
 #pragma once
 #include <Eigen/Core>
 #include <string>
@@ -26,9 +31,12 @@
 #include "core/blendshape_operator.h"
 #include "core/clip.h"
 #include "core/rig.h"
+#include "core/skeletal_clip.h"
 #include "render/camera.h"
 
 namespace fplay::app {
+
+class PlayerSession;
 
 /// An axis-aligned box; empty until the first point.
 struct Bounds {
@@ -40,10 +48,14 @@ struct Bounds {
 
 /// The rig's range box (above).
 Bounds rangeBounds(const core::Rig& rig);
-/// Adds the frames of a control clip (channels = the rig's controls, by name) evaluated with M (dense).
+/// Adds the frames of a control clip (channels = the rig's controls, by name) evaluated with M (dense), at the
+/// sampled times above; `skeletal` (may be null): the clip's joint tracks on the rig's skin, sampled at the same times.
 constexpr int kClipSamples = 120;
 void addClipBounds(Bounds& box, const core::Rig& rig, const core::BlendshapeOperator& M, const core::Clip& clip,
-                   double length);
+                   double length, const core::SkeletalClip* skeletal = nullptr);
+/// The box the camera frames for a session: rangeBounds of its rig, plus (frameAll) its timeline clip's frames. The
+/// one framing of the window (F, View menu) and headless renders.
+Bounds viewBounds(PlayerSession& session, bool frameAll);
 
 /// A view direction, and optionally a distance.
 struct CameraView {

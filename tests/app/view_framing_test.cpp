@@ -62,6 +62,41 @@ TEST_CASE("view_framing: frame-all adds the clip's frames (shapes summed beyond 
   CHECK(box.lo.z() == 0.0f);
 }
 
+TEST_CASE("view_framing: frame-all costs at most 2 kClipSamples + 1 evaluations, however many keys the clip has",
+          "[app]") {
+  core::Rig rig = test::tinyRig();
+  rig.B(3 * 4 + 2, 0) = 1.0f;  // jawOpen and mouthSmile both lift the centre by 1: together by 2
+  rig.B(3 * 4 + 2, 3) = 1.0f;
+  /// dense, counting its products
+  struct Counting final : core::BlendshapeOperator {
+    core::DenseOperator M;
+    mutable int applies = 0;
+    explicit Counting(const Eigen::MatrixXf& B) : M(std::make_shared<const Eigen::MatrixXf>(B)) {}
+    std::string name() const override { return "dense"; }
+    Eigen::Index nRows() const override { return M.nRows(); }
+    Eigen::Index nCols() const override { return M.nCols(); }
+    std::size_t storageBytes() const override { return M.storageBytes(); }
+    void apply(const float* w, float* d) const override {
+      ++applies;
+      M.apply(w, d);
+    }
+  } counted(rig.B);
+  core::Clip clip;  // a capture-like clip: a key every 1/60 s for 100 s, both ramping 0 → 1 at the last key
+  clip.name = "capture";
+  clip.channels = {"mouthSmile", "jawOpen"};
+  const int K = 6000;
+  clip.values.resize(K, 2);
+  for (int k = 0; k < K; ++k) {
+    clip.times.push_back(k / 60.0);
+    clip.values(k, 0) = clip.values(k, 1) = float(k) / float(K - 1);
+  }
+  app::Bounds box = app::rangeBounds(rig);
+  app::addClipBounds(box, rig, counted, clip, clip.endTime());
+  CHECK(counted.applies <= 2 * app::kClipSamples + 1);
+  CHECK(counted.applies > app::kClipSamples);
+  CHECK(box.hi.z() == Approx(2.0f));  // the last key (both at 1) is among the samples
+}
+
 TEST_CASE("view_framing: every view keeps the whole box between the near and far planes", "[app]") {
   app::Bounds box;
   box.add(Eigen::Vector3f(-1.0f, -2.0f, -0.5f));
