@@ -45,6 +45,7 @@ struct UiState {
   PathAction promptOpen = PathAction::None;   ///< the prompt on screen (drawPopups)
   char pathBuffer[1024] = {};                 ///< the browser's file name / path field
   std::string browseDir;                      ///< the browser's folder ("" = the working folder)
+  FolderListing listing;                      ///< its entries, read on open, folder change or Refresh
   RecentFiles recent;                         ///< File > Recent files and the browser's list (file_browser.h)
   std::string lastPosePath = "pose.json";
   char posePanelPath[1024] = {};              ///< the pose panel's text field

@@ -36,6 +36,23 @@ std::vector<BrowserEntry> listFolder(const std::string& folder, const std::vecto
   return folders;
 }
 
+const std::vector<BrowserEntry>& FolderListing::entries(const std::string& folder,
+                                                         const std::vector<std::string>& extensions) {
+  if (valid_ && folder == folder_ && extensions == extensions_) return entries_;
+  folder_ = folder;
+  extensions_ = extensions;
+  valid_ = true;
+  ++reads_;
+  error_.clear();
+  try {
+    entries_ = listFolder(folder, extensions);
+  } catch (const FileError& e) {
+    entries_.clear();
+    error_ = e.what();
+  }
+  return entries_;
+}
+
 RecentFiles::RecentFiles(std::string path) : path_(std::move(path)) {
   std::error_code ec;
   if (path_.empty() || !fs::exists(path_, ec)) return;

@@ -18,6 +18,26 @@ struct BrowserEntry {
 /// read.
 std::vector<BrowserEntry> listFolder(const std::string& folder, const std::vector<std::string>& extensions);
 
+/// listFolder's result for the browser, which is drawn every frame: the folder is read again only when the folder
+/// or the filter changes or after refresh() (the browser opening, its Refresh button), not once per frame.
+class FolderListing {
+ public:
+  /// The entries of `folder` for `extensions` (listFolder). A folder that cannot be read gives no entries and its
+  /// FileError's message in error(), also kept until the folder changes or refresh().
+  const std::vector<BrowserEntry>& entries(const std::string& folder, const std::vector<std::string>& extensions);
+  const std::string& error() const { return error_; }
+  void refresh() { valid_ = false; }
+  long long reads() const { return reads_; }  ///< folders listed so far (tests)
+
+ private:
+  bool valid_ = false;
+  std::string folder_;
+  std::vector<std::string> extensions_;
+  std::vector<BrowserEntry> entries_;
+  std::string error_;
+  long long reads_ = 0;
+};
+
 class RecentFiles {
  public:
   static constexpr std::size_t kMaxRecent = 12;

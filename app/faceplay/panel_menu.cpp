@@ -214,6 +214,9 @@ bool drawBrowser(AppContext& c, PathAction a) {
   if (ImGui::SmallButton("Up")) c.ui.browseDir = fs::path(dir).parent_path().string();
   tip("The folder above this one.");
   ImGui::SameLine();
+  if (ImGui::SmallButton("Refresh")) c.ui.listing.refresh();
+  tip("List the folder again (it is read when the browser opens and when the folder changes).");
+  ImGui::SameLine();
   ImGui::TextDisabled("showing: ");
   for (const std::string& e : filterOf(a)) {
     ImGui::SameLine(0, 2);
@@ -221,24 +224,21 @@ bool drawBrowser(AppContext& c, PathAction a) {
   }
   bool chosen = false;
   ImGui::BeginChild("entries", ImVec2(560, 220), true);
-  try {
-    for (const BrowserEntry& e : listFolder(dir, filterOf(a))) {
-      const std::string label = e.folder ? e.name + "/" : e.name;
-      const std::string full = (fs::path(dir) / e.name).string();
-      if (ImGui::Selectable(label.c_str(), full == c.ui.pathBuffer, ImGuiSelectableFlags_AllowDoubleClick)) {
-        const bool rigFolder = a == PathAction::OpenRig || a == PathAction::OpenAny;  // an OBJ folder is a rig
-        const bool enterFolder = e.folder && (ImGui::IsMouseDoubleClicked(0) || !rigFolder);
-        if (enterFolder) {
-          c.ui.browseDir = full;
-        } else {
-          setPath(c, full);
-          chosen = ImGui::IsMouseDoubleClicked(0);
-        }
+  for (const BrowserEntry& e : c.ui.listing.entries(dir, filterOf(a))) {
+    const std::string label = e.folder ? e.name + "/" : e.name;
+    const std::string full = (fs::path(dir) / e.name).string();
+    if (ImGui::Selectable(label.c_str(), full == c.ui.pathBuffer, ImGuiSelectableFlags_AllowDoubleClick)) {
+      const bool rigFolder = a == PathAction::OpenRig || a == PathAction::OpenAny;  // an OBJ folder is a rig
+      const bool enterFolder = e.folder && (ImGui::IsMouseDoubleClicked(0) || !rigFolder);
+      if (enterFolder) {
+        c.ui.browseDir = full;
+      } else {
+        setPath(c, full);
+        chosen = ImGui::IsMouseDoubleClicked(0);
       }
     }
-  } catch (const std::exception& ex) {
-    ImGui::TextWrapped("%s", ex.what());
   }
+  if (!c.ui.listing.error().empty()) ImGui::TextWrapped("%s", c.ui.listing.error().c_str());
   ImGui::EndChild();
   if (!saves(a) && !c.ui.recent.files().empty()) {
     ImGui::TextUnformatted("Recent");
@@ -267,6 +267,7 @@ void drawPopups(AppContext& c) {
     open = c.ui.pathAction;
     if (open == PathAction::SavePose || open == PathAction::LoadPose) setPath(c, c.ui.lastPosePath);
     if (open == PathAction::ExportClipOnly && !c.session.clipPath().empty()) setPath(c, c.session.clipPath());
+    c.ui.listing.refresh();  // the folder as it is now
     ImGui::OpenPopup("Path");
   }
   if (ImGui::BeginPopupModal("Path", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {

@@ -25,6 +25,26 @@ TEST_CASE("file_browser: a folder lists its sub-folders, then the files of the t
   REQUIRE_THROWS_AS(app::listFolder(dir + "/none", {}), FileError);
 }
 
+TEST_CASE("file_browser: the listing is read once per folder and filter, again only after refresh", "[app]") {
+  const std::string dir = test::tmpDir("file_browser_listing");
+  core::writeFileAtomic(dir + "/a.csv", "x");
+  app::FolderListing l;
+  REQUIRE(l.entries(dir, {".csv"}).size() == 1);
+  core::writeFileAtomic(dir + "/b.csv", "x");
+  for (int frame = 0; frame < 5; ++frame) REQUIRE(l.entries(dir, {".csv"}).size() == 1);  // drawn every frame
+  REQUIRE(l.reads() == 1);
+  l.refresh();  // the Refresh button (and opening the browser)
+  REQUIRE(l.entries(dir, {".csv"}).size() == 2);
+  REQUIRE(l.entries(dir, {}).size() == 2);  // another filter: read again
+  REQUIRE(l.reads() == 3);
+  REQUIRE(l.entries(dir + "/none", {}).empty());  // an unreadable folder: no entries, the reason, read once
+  REQUIRE_THAT(l.error(), Catch::Contains(dir + "/none"));
+  REQUIRE(l.entries(dir + "/none", {}).empty());
+  REQUIRE(l.reads() == 4);
+  REQUIRE(l.entries(dir, {}).size() == 2);  // back to a good folder: the error goes
+  REQUIRE(l.error().empty());
+}
+
 TEST_CASE("file_browser: recent files are newest first, once each, at most kMaxRecent, kept on disk", "[app]") {
   const std::string dir = test::tmpDir("file_browser_recent");
   const std::string store = dir + "/cfg/recent.json";
