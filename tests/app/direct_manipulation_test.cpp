@@ -134,7 +134,18 @@ TEST_CASE("direct_manipulation: on a turned head a press picks the vertex drawn 
   }
   REQUIRE(v >= 0);
   REQUIRE(shift > 20.0);
-  const Eigen::Vector2d at = f.project(drawn.row(v).transpose());
+  // aim just inside a triangle of v, nearest v (a ray through a boundary vertex itself may graze past the mesh)
+  int tri = -1;
+  for (int t = 0; t < rig.nTriangles() && tri < 0; ++t)
+    for (int k = 0; k < 3; ++k)
+      if (rig.triangles(t, k) == v) tri = t;
+  REQUIRE(tri >= 0);
+  Eigen::Vector3f aim = Eigen::Vector3f::Zero();
+  for (int k = 0; k < 3; ++k) {
+    const int u = rig.triangles(tri, k);
+    aim += (u == v ? 0.8f : 0.1f) * Eigen::Vector3f(drawn.row(u).transpose());
+  }
+  const Eigen::Vector2d at = f.project(aim);
   f.input.press(f.c, app::MouseButton::Left, {}, at.x(), at.y(), false);
   REQUIRE(f.c.manipulation.dragging());
   const core::Manipulator& m = *f.c.manipulation.manipulator();
@@ -159,7 +170,11 @@ TEST_CASE("direct_manipulation: on a turned head a press picks the vertex drawn 
   REQUIRE(f.c.manipulation.goalsSolved() == 1);
   const Eigen::Vector3f o = drawnFrame().row(v).transpose();
   CAPTURE(at.transpose(), target.transpose(), f.project(o).transpose());
-  REQUIRE((f.project(o) - target).norm() < 0.5 * (at - target).norm());
+  // toward the cursor on screen (the regularizers α, β hold it back on the first event: about half way here); a goal
+  // taken as rest-space would pull it off along the head turn instead
+  const Eigen::Vector2d start = f.project(drawn.row(v).transpose());
+  REQUIRE((f.project(o) - target).norm() < 0.6 * (start - target).norm());
+  REQUIRE((f.project(o) - start).dot(target - start) > 0.3 * (target - start).squaredNorm());
   // the handle's marker is drawn on the drawn vertex
   const auto markers = app::manipulationMarkers(f.c);
   REQUIRE(markers.size() == 2);
