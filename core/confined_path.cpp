@@ -36,7 +36,9 @@ std::string confinedPath(const std::string& folder, const std::string& ref, cons
   std::error_code ec;
   const fs::path root = fs::canonical(folder, ec);
   if (ec) throw refuse("its folder " + quoted(folder) + " cannot be resolved: " + ec.message());
-  const fs::path real = fs::weakly_canonical(joined, ec);
+  // weakly_canonical of a relative path none of whose parts exists stays relative ("shot.png" in the folder "."):
+  // resolve it from the absolute folder so that the prefix comparison below compares two absolute paths
+  const fs::path real = fs::weakly_canonical(root / rel, ec);
   if (ec) throw refuse("it cannot be resolved: " + ec.message());
   const std::string r = real.string(), f = root.string();
   const bool inside = r == f || (r.size() > f.size() && r.compare(0, f.size(), f) == 0 &&

@@ -23,6 +23,17 @@ TEST_CASE("confined_path: relative names inside the folder resolve beside the fi
   REQUIRE(core::confinedPath(dir, "missing.bin", "r.gltf: uri") == dir + "/missing.bin");  // the reader says so
 }
 
+TEST_CASE("confined_path: a relative folder (\".\", a script run from its own folder) and new files in it", "[core]") {
+  const std::string dir = test::tmpDir("confined_relative");
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir);
+  // a name none of whose parts exists yet (a screenshot the script will write): inside, not "through a symlink"
+  CHECK(core::confinedPath(".", "shot.png", "events.json: path") == "shot.png");
+  CHECK(core::confinedPath(".", "new/deeper/shot.png", "events.json: path") == "new/deeper/shot.png");
+  CHECK_THROWS_WITH(core::confinedPath(".", "../x.png", "events.json: path"), Contains("climbs out"));
+  std::filesystem::current_path(cwd);
+}
+
 TEST_CASE("confined_path: absolute, escaping, symlinked-out and special files are refused", "[core]") {
   const std::string dir = test::tmpDir("confined_bad");
   REQUIRE_THROWS_WITH(core::confinedPath(dir, "/etc/passwd", "r.gltf: uri"),
