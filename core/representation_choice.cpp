@@ -5,17 +5,14 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/format_number.h"
 #include "core/error.h"
 #include "core/text.h"
 
 namespace fplay::core {
 
 namespace {
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
+std::string fmt(const char* f, double v) { return formatNumber(f, v); }
 std::string lengthText(double meshUnits, double lengthScale, const std::string& unitName) {
   return fmt("%.3g", meshUnits * lengthScale) + " " + unitName;
 }

@@ -3,13 +3,11 @@
 
 #include <cstdio>
 
+#include "core/format_number.h"
+
 namespace fplay::app {
 namespace {
-std::string format(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
-}
+std::string format(const char* fmt, double v) { return core::formatNumber(fmt, v); }
 }  // namespace
 
 TableCells tableCells(const core::TableRow& r, double lengthScale) {

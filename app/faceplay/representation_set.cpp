@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "core/format_number.h"
 #include "core/baseline_tuning.h"
 #include "core/dense_operator.h"
 #include "core/error.h"
@@ -76,11 +77,7 @@ const core::BlendshapeOperator& RepresentationSet::get(core::Representation r, c
 namespace fplay::app {
 
 namespace {
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
+std::string fmt(const char* f, double v) { return core::formatNumber(f, v); }
 /// Errors against B from T applies on unit vectors (report.h), no random poses and one frame per clip.
 core::ErrorReport measuredErrors(const core::Rig& rig, const core::BlendshapeOperator& op) {
   core::ErrorOptions eo;
