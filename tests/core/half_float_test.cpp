@@ -19,6 +19,9 @@ std::uint32_t bits(float f) {
   std::memcpy(&b, &f, 4);
   return b;
 }
+/// NaN patterns told by their bits: std::isnan of a signaling NaN raises FE_INVALID, which the sanitizer leg traps
+bool halfIsNanBits(std::uint32_t h) { return (h & 0x7c00u) == 0x7c00u && (h & 0x3ffu) != 0; }
+bool bf16IsNanBits(std::uint32_t b) { return (b & 0x7f80u) == 0x7f80u && (b & 0x7fu) != 0; }
 }  // namespace
 
 TEST_CASE("half_float: bulk fp16 decode equals the scalar decode at every supported level", "[core]") {
@@ -26,7 +29,7 @@ TEST_CASE("half_float: bulk fp16 decode equals the scalar decode at every suppor
   // after the last full vector
   std::vector<std::uint16_t> all;
   for (std::uint32_t h = 0; h < 65536; ++h)
-    if ((h & 0x7c00u) != 0x7c00u || (h & 0x3ffu) == 0) all.push_back(static_cast<std::uint16_t>(h));  // NaN by its bits: isnan on a signaling NaN traps too
+    if (!halfIsNanBits(h)) all.push_back(static_cast<std::uint16_t>(h));
   for (std::uint16_t h : {0x3c00, 0xbc00, 0x0001, 0x7bff, 0xfc00, 0x0400, 0x8000}) all.push_back(h);
   for (const core::SimdLevel level : core::supportedSimdLevels()) {
     CAPTURE(core::enumName(core::kSimdLevelNames, level));
@@ -48,8 +51,8 @@ TEST_CASE("half_float: bulk fp16 decode equals the scalar decode at every suppor
 
 TEST_CASE("half_float: fp16 encode rounds to nearest even and round-trips every half", "[core]") {
   for (std::uint32_t h = 0; h < 65536; ++h) {
+    if (halfIsNanBits(h)) continue;
     const float f = core::halfToFloat(static_cast<std::uint16_t>(h));
-    if (std::isnan(f)) continue;
     REQUIRE(core::floatToHalf(f) == h);
   }
   CHECK(core::floatToHalf(1.0f + 0x1p-11f) == 0x3c00);  // halfway: even (down)
@@ -71,8 +74,8 @@ TEST_CASE("half_float: bf16 encode rounds to nearest even; decode is exact", "[c
   core::decodeBf16(in.data(), out.data(), in.size());
   for (std::size_t i = 0; i < in.size(); ++i) CHECK(bits(out[i]) == static_cast<std::uint32_t>(in[i]) << 16);
   for (std::uint32_t b = 0; b < 65536; ++b) {  // every non-NaN bf16 round-trips
+    if (bf16IsNanBits(b)) continue;
     const float f = core::bf16ToFloat(static_cast<std::uint16_t>(b));
-    if (std::isnan(f)) continue;
     REQUIRE(core::floatToBf16(f) == b);
   }
 }
