@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/json_guard.h"
 
 namespace fplay::app {
 
@@ -57,7 +58,7 @@ RecentFiles::RecentFiles(std::string path) : path_(std::move(path)) {
   std::error_code ec;
   if (path_.empty() || !fs::exists(path_, ec)) return;
   try {
-    const nlohmann::json j = nlohmann::json::parse(core::readFileText(path_), nullptr, false);
+    const nlohmann::json j = core::parseCheckedJson(core::readFileText(path_), path_, "recent-files list");
     if (!j.is_object() || !j.contains("recent") || !j["recent"].is_array()) return;
     for (const auto& f : j["recent"])
       if (f.is_string() && files_.size() < kMaxRecent) files_.push_back(f.get<std::string>());

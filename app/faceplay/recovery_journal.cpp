@@ -4,11 +4,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "app/faceplay/clip_edit.h"
+#include "core/bounded_read.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/json_guard.h"
 #include "core/text.h"
 
 namespace fplay::app {
@@ -35,6 +38,16 @@ double number(const json& j, const char* key, const std::string& where) {
   if (!v.is_number() || !std::isfinite(v.get<double>()))
     throw FileError(where + ": \"" + key + "\": expected a finite number, got " + v.dump());
   return v.get<double>();
+}
+
+/// An integer field of [lo, hi] (range-checked: a journal's 1e300 is refused, never cast).
+int integer(const json& j, const char* key, const std::string& where, int lo, int hi) {
+  const double v = number(j, key, where);
+  const std::optional<long long> i = core::integralValue(v, lo, hi);
+  if (!i)
+    throw FileError(where + ": \"" + key + "\": expected an integer in [" + std::to_string(lo) + ", " +
+                    std::to_string(hi) + "], got " + field(j, key, where).dump());
+  return static_cast<int>(*i);
 }
 
 Eigen::VectorXf floats(const json& a, Eigen::Index n, const std::string& where) {
@@ -161,7 +174,7 @@ TimelineClip parseClip(const json& j, const std::string& where, const core::Rig&
     const std::string at = where + ": layer " + std::to_string(i);
     OffsetEdit e;
     e.time = number(layer[i], "time", at);
-    e.easeFrames = static_cast<int>(number(layer[i], "easeFrames", at));
+    e.easeFrames = integer(layer[i], "easeFrames", at, 0, 1 << 20);
     e.delta = floats(field(layer[i], "delta", at), C, at + ": delta");
     c.layer.edits.push_back(std::move(e));
   }
@@ -212,8 +225,8 @@ std::string recoveryJson(const PlayerSession& s) {
 }
 
 RecoveredWork parseRecovery(const std::string& text, const std::string& where, const core::Rig& rig) {
-  const json j = json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) throw FileError(where + ": not a recovery file: its JSON does not parse");
+  const json j = core::parseCheckedJson(text, where, "recovery file");
+  if (!j.is_object()) throw FileError(where + ": not a recovery file: expected a JSON object");
   if (!j.contains("version") || j["version"] != kRecoveryVersion)
     throw FileError(where + ": \"version\": expected " + std::to_string(kRecoveryVersion) + ", got " +
                     (j.contains("version") ? j["version"].dump() : std::string("nothing")));
@@ -226,7 +239,7 @@ RecoveredWork parseRecovery(const std::string& text, const std::string& where, c
   if (j.contains("rigPath") && j["rigPath"].is_string()) r.rigPath = j["rigPath"].get<std::string>();
   PlayerSession::Work& w = r.work;
   w.time = number(j, "time", where);
-  w.active = static_cast<int>(number(j, "active", where));
+  w.active = integer(j, "active", where, -1, 1 << 20);  // then checked against the clips read
   w.poseEdited = j.value("poseEdited", true);
   w.clipsEdited = j.value("clipsEdited", true);
   w.x = Eigen::VectorXf::Zero(rig.nControls());

@@ -82,7 +82,18 @@ TEST_CASE("recovery_journal: a journal of another rig or a broken one is refused
   other.name = "other";
   REQUIRE_THROWS_WITH(app::parseRecovery(text, "j.json", other),
                       Catch::Contains("j.json: \"rig\": the work of rig \"tiny\", but rig \"other\" is open"));
-  REQUIRE_THROWS_WITH(app::parseRecovery("{", "j.json", s.rig()), Catch::Contains("j.json: not a recovery file"));
+  REQUIRE_THROWS_WITH(app::parseRecovery("{", "j.json", s.rig()),
+                      Catch::Contains("j.json") && Catch::Contains("recovery file"));
+  // the guarded parse (core::parseCheckedJson): nesting past its depth is refused before nlohmann sees it
+  REQUIRE_THROWS_WITH(app::parseRecovery(std::string(100000, '[') + std::string(100000, ']'), "j.json", s.rig()),
+                      Catch::Contains("j.json"));
+  // integer fields are range-checked, never cast: an "active" of 1e20 (a float, past int) is refused with its value
+  std::string huge = text;
+  const std::size_t at = huge.find("\"active\":");
+  REQUIRE(at != std::string::npos);
+  huge.replace(at, huge.find_first_of(",}", at) - at, "\"active\":1e20");
+  REQUIRE_THROWS_WITH(app::parseRecovery(huge, "j.json", s.rig()),
+                      Catch::Contains("j.json: \"active\": expected an integer in [-1, 1048576], got 1e+20"));
   std::string bad = text;
   bad.replace(bad.find("\"version\":1"), 11, "\"version\":7");
   REQUIRE_THROWS_WITH(app::parseRecovery(bad, "j.json", s.rig()), Catch::Contains("\"version\": expected 1, got 7"));
